@@ -1,0 +1,52 @@
+"""`kidnap_recovery library show LIB`: the place x object matrix (the thesis's Table 10) and the
+pairwise set distances with the library quality figure (§3.1.2)."""
+import json
+
+from ..library import Library
+
+
+def add_parser(sub):
+    p = sub.add_parser("library", help="inspect a feature library")
+    lsub = p.add_subparsers(dest="library_command", metavar="action")
+    lsub.required = True
+    show = lsub.add_parser("show", help="print the place x object matrix and set distances")
+    show.add_argument("library", help="library YAML file")
+    show.add_argument("--no-images", action="store_true", help="do not check the image files")
+    show.add_argument("--json", action="store_true", help="machine-readable output")
+    show.set_defaults(func=show_library)
+
+
+def show_library(args):
+    lib = Library.load(args.library, check_images=not args.no_images)
+    places = list(lib.places)
+    matrix = lib.matrix()
+    dist = lib.pairwise_distances()
+    quality = lib.quality()
+    if args.json:
+        print(json.dumps({
+            "name": lib.name, "places": places,
+            "triggers": {p: lib.places[p].trigger for p in places},
+            "matrix": {o: dict(zip(places, row)) for o, row in zip(lib.objects, matrix)},
+            "distances": {f"{a}-{b}": d for (a, b), d in dist.items()},
+            "quality": quality,
+        }, indent=2))
+        return 0
+    print(f"library {lib.name}: {len(places)} places, {len(lib.objects)} objects, "
+          f"{len(lib.triggers)} trigger(s)")
+    w = max([len(o) for o in lib.objects] + [len("trigger")]) + 2
+    print("".ljust(w) + "".join(p.rjust(8) for p in places))
+    print("trigger".ljust(w) + "".join(lib.places[p].trigger[:7].rjust(8) for p in places))
+    for o, row in zip(lib.objects, matrix):
+        print(o.ljust(w) + "".join(str(v).rjust(8) for v in row))
+    print("\nset distances D = 1 - NS/(NA + NB - NS):")
+    print("".ljust(4) + "".join(p.rjust(8) for p in places))
+    for a in places:
+        cells = []
+        for b in places:
+            d = 0.0 if a == b else dist.get((a, b), dist.get((b, a)))
+            cells.append(f"{d:8.4f}")
+        print(a.ljust(4) + "".join(cells))
+    if quality["mean"] is not None:
+        print(f"\nquality: mean pairwise distance {quality['mean']:.4f}, "
+              f"smallest {quality['min']:.4f}")
+    return 0

@@ -1,0 +1,321 @@
+"""The feature library: triggers, objects (in voting order) and the places they mark.
+
+The YAML format (config/<building>/library.yaml) is the user-facing one; the node gets the same
+dict from the parameter server. Units are metres and radians in the map frame (REP 103).
+Every validation error is one line naming the file, the key path and what was expected.
+"""
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import yaml
+
+from .errors import InputError
+
+PLACE_KINDS = ("hallway", "room")
+
+
+class DuplicateKeyError(yaml.YAMLError):
+    pass
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses duplicate keys (plain YAML keeps the last one silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                m = key_node.start_mark
+                raise DuplicateKeyError(f"duplicate key '{key}' at line {m.line + 1}")
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+class LibraryError(InputError):
+    """Invalid library input; str() is a one-line message naming the file and key path."""
+
+    def __init__(self, source, key, message):
+        self.source, self.key = source, key
+        super().__init__(f"{source}: {key}: {message}" if key else f"{source}: {message}")
+
+
+@dataclass(frozen=True)
+class Pattern:
+    """A planar thing with a picture: a trigger marker or a library object."""
+
+    id: str
+    width: float  # metres
+    height: float  # metres
+    image: Optional[str] = None  # absolute path, or None where only the matrix matters
+
+
+@dataclass(frozen=True)
+class MarkerPose:
+    x: float
+    y: float
+    yaw: float  # direction the marker's face points to, radians in the map frame
+    z: Optional[float] = None  # height of the marker's centre above the floor, if known
+
+
+@dataclass(frozen=True)
+class Place:
+    id: str
+    trigger: str
+    kind: str
+    marker: MarkerPose
+    objects: tuple
+    second_marker: Optional[MarkerPose] = None
+
+
+@dataclass
+class Library:
+    name: str
+    triggers: Dict[str, Pattern]
+    objects: Dict[str, Pattern]  # insertion order is the voting order
+    places: Dict[str, Place]
+    room_marker: Optional[Pattern] = None  # the second marker every room shares (§3.1.4)
+    source: str = "<library>"
+    extra: dict = field(default_factory=dict)  # top-level keys other tools own (e.g. marking)
+
+    # -- loading -----------------------------------------------------------------------------
+    @classmethod
+    def load(cls, path, check_images=True):
+        """Load and validate a library YAML file; image paths are relative to it."""
+        try:
+            with open(path, "rb") as f:
+                data = yaml.load(f, Loader=UniqueKeyLoader)
+        except OSError as e:
+            raise LibraryError(path, "", f"cannot read: {e.strerror}") from None
+        except DuplicateKeyError as e:
+            raise LibraryError(path, "", str(e)) from None
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+            raise LibraryError(path, "", f"not valid YAML{where}") from None
+        return cls.from_dict(data, source=path, base_dir=os.path.dirname(os.path.abspath(path)),
+                             check_images=check_images)
+
+    @classmethod
+    def from_dict(cls, data, source="<library>", base_dir=".", check_images=True):
+        """Validate a library dict (from a file or the parameter server)."""
+        v = _Validator(source, base_dir, check_images)
+        data = v.mapping(data, "", required=("triggers", "objects", "places"),
+                         optional=("name", "room_marker", "marking"))
+        name = v.string(data.get("name", os.path.splitext(os.path.basename(source))[0]), "name")
+        triggers = {k: v.pattern(val, f"triggers.{k}") for k, val in
+                    v.ids(data["triggers"], "triggers").items()}
+        objects = {k: v.pattern(val, f"objects.{k}") for k, val in
+                   v.ids(data["objects"], "objects", allow_empty=True).items()}
+        for k in objects:
+            if k in triggers:
+                raise LibraryError(source, f"objects.{k}", "id already used by a trigger")
+        places = {k: v.place(val, f"places.{k}", triggers, objects) for k, val in
+                  v.ids(data["places"], "places").items()}
+        room_marker = None
+        if data.get("room_marker") is not None:
+            room_marker = v.pattern(data["room_marker"], "room_marker")
+        elif any(p.kind == "room" for p in places.values()):
+            v.fail("room_marker", "missing (the second marker's picture and size, used by rooms)")
+        extra = {k: data[k] for k in ("marking",) if k in data}
+        return cls(name, triggers, objects, places, room_marker, source, extra)
+
+    # -- saving ------------------------------------------------------------------------------
+    def to_dict(self, base_dir=None):
+        def rel(path):
+            if path is None or base_dir is None:
+                return path
+            return os.path.relpath(path, base_dir)
+
+        def pattern(p):
+            d = {"width": p.width, "height": p.height}
+            if p.image is not None:
+                d["image"] = rel(p.image)
+            return d
+
+        def pose(m):
+            d = {"x": m.x, "y": m.y, "yaw": m.yaw}
+            if m.z is not None:
+                d["z"] = m.z
+            return d
+
+        places = {}
+        for p in self.places.values():
+            d = {"trigger": p.trigger, "kind": p.kind, "marker": pose(p.marker),
+                 "objects": list(p.objects)}
+            if p.second_marker is not None:
+                d["second_marker"] = pose(p.second_marker)
+            places[p.id] = d
+        out = {"name": self.name,
+               "triggers": {k: pattern(t) for k, t in self.triggers.items()},
+               "objects": {k: pattern(o) for k, o in self.objects.items()},
+               "places": places}
+        if self.room_marker is not None:
+            out["room_marker"] = pattern(self.room_marker)
+        out.update(self.extra)
+        return out
+
+    def save(self, path):
+        base = os.path.dirname(os.path.abspath(path))
+        with open(path, "w") as f:
+            yaml.safe_dump(self.to_dict(base_dir=base), f, sort_keys=False,
+                           default_flow_style=None)
+
+    # -- queries -----------------------------------------------------------------------------
+    def branch(self, trigger_id) -> List[Place]:
+        """The places a trigger selects, in library order."""
+        return [p for p in self.places.values() if p.trigger == trigger_id]
+
+    def voting_order(self, places) -> List[str]:
+        """The library's objects that any of `places` holds, in voting order."""
+        held = set().union(*(set(p.objects) for p in places)) if places else set()
+        return [o for o in self.objects if o in held]
+
+    def matrix(self):
+        """Rows = objects in voting order, columns = places: 1 where the place holds it."""
+        return [[1 if o in p.objects else 0 for p in self.places.values()] for o in self.objects]
+
+    def distance(self, a, b):
+        return set_distance(self._set(a), self._set(b))
+
+    def _set(self, place_id):
+        p = self.places[place_id]
+        return frozenset(p.objects)
+
+    def pairwise_distances(self):
+        ids = list(self.places)
+        return {(a, b): self.distance(a, b) for i, a in enumerate(ids) for b in ids[i + 1:]}
+
+    def quality(self):
+        """The thesis's library figure (§3.1.2): the average pairwise distance; and the minimum."""
+        d = list(self.pairwise_distances().values())
+        if not d:
+            return {"mean": None, "min": None}
+        return {"mean": sum(d) / len(d), "min": min(d)}
+
+
+def set_distance(a, b):
+    """D(O_A, O_B) = 1 - NS / (N_A + N_B - NS) (thesis §3.1): 0 for equal sets, 1 for disjoint.
+
+    The sets are the places' objects without the trigger: the trigger is shared by the whole
+    branch and is not voted, so counting it would only shrink every distance by the same
+    shared element (see docs/thesis_deviations.md).
+    """
+    a, b = set(a), set(b)
+    union = len(a | b)
+    if union == 0:
+        return 0.0
+    return 1.0 - len(a & b) / union
+
+
+class _Validator:
+    def __init__(self, source, base_dir, check_images):
+        self.source, self.base_dir, self.check_images = source, base_dir, check_images
+
+    def fail(self, key, message):
+        raise LibraryError(self.source, key, message)
+
+    def mapping(self, value, key, required=(), optional=()):
+        if not isinstance(value, dict):
+            self.fail(key or "(top level)", f"expected a mapping, got {_kind(value)}")
+        for r in required:
+            if r not in value:
+                self.fail(_join(key, r), "missing")
+        allowed = set(required) | set(optional)
+        for k in value:
+            if k not in allowed:
+                self.fail(_join(key, str(k)),
+                          f"unknown key (expected one of: {', '.join(sorted(allowed))})")
+        return value
+
+    def ids(self, value, key, allow_empty=False):
+        if value is None and allow_empty:
+            return {}
+        value = self.mapping(value, key, optional=value.keys() if isinstance(value, dict) else ())
+        if not value and not allow_empty:
+            self.fail(key, "expected at least one entry")
+        for k in value:
+            if not isinstance(k, str) or not k.strip():
+                self.fail(f"{key}.{k}", "id must be a non-empty string")
+        return value
+
+    def string(self, value, key):
+        if not isinstance(value, str) or not value.strip():
+            self.fail(key, f"expected a non-empty string, got {_kind(value)}")
+        return value
+
+    def number(self, value, key, positive=False):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            self.fail(key, f"expected a number, got {_kind(value)}")
+        if positive and value <= 0:
+            self.fail(key, f"expected a positive size in metres, got {value}")
+        if positive and value > 100:
+            self.fail(key, f"expected a size in metres, got {value} (over 100 m)")
+        return float(value)
+
+    def pattern(self, value, key):
+        value = self.mapping(value, key, required=("width", "height"), optional=("image",))
+        width = self.number(value["width"], f"{key}.width", positive=True)
+        height = self.number(value["height"], f"{key}.height", positive=True)
+        image = None
+        if value.get("image") is not None:
+            rel = self.string(value["image"], f"{key}.image")
+            image = os.path.normpath(os.path.join(self.base_dir, rel))
+            if self.check_images:
+                self.readable_image(image, f"{key}.image")
+        return Pattern(key.rsplit(".", 1)[-1], width, height, image)
+
+    def readable_image(self, path, key):
+        import cv2  # only needed where images are checked
+
+        if not os.path.isfile(path):
+            self.fail(key, f"image not found: {path}")
+        img = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+        if img is None or img.size == 0:
+            self.fail(key, f"image unreadable (not a PNG/JPEG?): {path}")
+        if min(img.shape) < 16:
+            self.fail(key, f"image too small ({img.shape[1]}x{img.shape[0]} px): {path}")
+
+    def pose(self, value, key):
+        value = self.mapping(value, key, required=("x", "y", "yaw"), optional=("z",))
+        z = value.get("z")
+        return MarkerPose(self.number(value["x"], f"{key}.x"), self.number(value["y"], f"{key}.y"),
+                          self.number(value["yaw"], f"{key}.yaw"),
+                          None if z is None else self.number(z, f"{key}.z"))
+
+    def place(self, value, key, triggers, objects):
+        value = self.mapping(value, key, required=("trigger", "kind", "marker", "objects"),
+                             optional=("second_marker",))
+        trigger = self.string(value["trigger"], f"{key}.trigger")
+        if trigger not in triggers:
+            self.fail(f"{key}.trigger", f"unknown trigger '{trigger}' (triggers: "
+                                        f"{', '.join(triggers)})")
+        kind = value["kind"]
+        if kind not in PLACE_KINDS:
+            self.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {kind!r}")
+        marker = self.pose(value["marker"], f"{key}.marker")
+        objs = value["objects"]
+        if not isinstance(objs, list) or not objs:
+            self.fail(f"{key}.objects", f"expected a non-empty list of object ids, got {_kind(objs)}")
+        for i, o in enumerate(objs):
+            if not isinstance(o, str) or o not in objects:
+                self.fail(f"{key}.objects[{i}]", f"unknown object {o!r}")
+            if o in objs[:i]:
+                self.fail(f"{key}.objects[{i}]", f"duplicate object '{o}'")
+        second = value.get("second_marker")
+        if kind == "room" and second is None:
+            self.fail(f"{key}.second_marker", "missing (a room needs a second marker, §3.3.3)")
+        if kind == "hallway" and second is not None:
+            self.fail(f"{key}.second_marker", "only rooms have a second marker")
+        second = None if second is None else self.pose(second, f"{key}.second_marker")
+        return Place(key.split(".", 1)[1], trigger, kind, marker, tuple(objs), second)
+
+
+def _join(key, sub):
+    return f"{key}.{sub}" if key else sub
+
+
+def _kind(value):
+    return "nothing" if value is None else type(value).__name__
