@@ -20,27 +20,27 @@ places:
   A:
     trigger: trigger
     kind: hallway
-    marker: {x: 0.05, y: 1.2, z: 1.2, yaw: 0.0}
+    marker: {x: 0.0, y: 1.5, z: 1.2, yaw: 0.0}
     objects: [fiducial_1, fire_alarm]
   B:
     trigger: trigger
     kind: hallway
-    marker: {x: 29.95, y: 1.2, z: 1.2, yaw: 3.14159265}
+    marker: {x: 30.0, y: 1.5, z: 1.2, yaw: 3.14159265}
     objects: [fire_alarm, fire_extinguisher, door]
   C:
     trigger: trigger
     kind: hallway
-    marker: {x: 1.2, y: 19.95, z: 1.2, yaw: -1.57079633}
+    marker: {x: 1.5, y: 20.0, z: 1.2, yaw: -1.57079633}
     objects: [fiducial_1, door]
   D:
     trigger: trigger
     kind: hallway
-    marker: {x: 28.8, y: 19.95, z: 1.2, yaw: -1.57079633}
+    marker: {x: 28.5, y: 20.0, z: 1.2, yaw: -1.57079633}
     objects: [door, poster_1]
   E:
     trigger: trigger
     kind: hallway
-    marker: {x: 0.05, y: 18.8, z: 1.2, yaw: 0.0}
+    marker: {x: 15.0, y: 20.0, z: 1.2, yaw: -1.57079633}
     objects: [fire_alarm, poster_2]
   F:
     trigger: trigger

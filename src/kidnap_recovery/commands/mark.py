@@ -1,0 +1,180 @@
+"""`kidnap_recovery mark`: plan where the trigger and fiducial markers go (thesis §3.1)."""
+import argparse
+import json
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from ..gridmap import GridMap
+from ..marking import (ALL_FAILED, NO_CANDIDATE, REASONS, UNREACHABLE, Candidates, FieldOfView,
+                       plan)
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "mark", help="plan the markers: map + candidates -> library (flood coverage, §3.1)",
+        description="Flood the map's free cells from a start point and choose trigger places "
+                    "(and fiducial markers) so every cell sees a place and every two places of "
+                    "a trigger are at least the threshold apart. See docs/marking.md.")
+    p.add_argument("--map", required=True, help="map_server YAML")
+    p.add_argument("--candidates", required=True, help="candidates YAML (docs/marking.md)")
+    p.add_argument("--fov", required=True, type=_pair, metavar="MIN,MAX",
+                   help="distances (m) at which the camera recognises a marked place")
+    p.add_argument("--angle", required=True, type=float, metavar="DEG",
+                   help="largest angle between a marker's facing direction and the view")
+    p.add_argument("--threshold", type=float, default=0.6, metavar="T",
+                   help="smallest set distance between two places of a trigger (default 0.6)")
+    p.add_argument("--start", required=True, type=_pair, metavar="X,Y",
+                   help="flood start point in the map frame (a corner is best, §3.1.2)")
+    p.add_argument("--max-fiducials", type=int, default=3, metavar="N",
+                   help="most fiducial markers added to one place (default 3)")
+    p.add_argument("-o", "--output", required=True, help="library YAML to write")
+    p.add_argument("--plot", metavar="PNG", help="picture of the flood and what each place covers")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.set_defaults(func=run)
+
+
+def _pair(text):
+    try:
+        a, b = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers A,B, got {text!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return a, b
+
+
+def run(args):
+    grid = GridMap.load(args.map)
+    cands = Candidates.load(args.candidates)
+    fov = FieldOfView(args.fov[0], args.fov[1], math.radians(args.angle))
+    m = plan(grid, cands, fov, args.threshold, args.start, args.max_fiducials)
+    try:
+        m.library.save(args.output)
+    except OSError as e:
+        raise InputError(f"-o {args.output}: cannot write: {e.strerror}") from None
+    if args.plot:
+        import cv2
+
+        if not cv2.imwrite(args.plot, render(grid, cands, m)):
+            raise InputError(f"--plot {args.plot}: cannot write (a .png path in a directory "
+                             "that exists?)")
+    r = m.report
+    if args.json:
+        print(json.dumps(r.to_dict(), indent=1))
+        return 0
+    names = ", ".join(_label(p) for p in r.places)
+    print(f"{args.output}: {len(r.places)} places ({names}); fiducials "
+          f"{', '.join(r.fiducials_used) or 'none'}")
+    dist = ("n/a" if r.min_distance is None
+            else f"min {r.min_distance:.3f}, mean {r.mean_distance:.3f}")
+    print(f"coverage {100 * r.coverage:.1f}% of {r.free_cells} free cells; "
+          f"pairwise distance {dist}")
+    for why, n in r.uncovered.items():
+        x, y = r.uncovered_examples[why][0]
+        print(f"uncovered: {n} cells, {why} (first at {x:.2f}, {y:.2f})")
+    for what, ids in (("failed the distance test", r.failed_candidates),
+                      ("seen from no reachable cell", r.unseen_candidates)):
+        if ids:
+            print(f"candidates {what}: {', '.join(ids)}")
+    for room, ids in r.rooms.items():
+        if not ids:
+            print(f"room {room}: no place chosen")
+    return 0
+
+
+def _label(place):
+    """A place and the fiducials the planner added to it: `C+fiducial_1`."""
+    return "+".join((place.id,) + tuple(place.fiducials_added))
+
+
+# -- the plot ------------------------------------------------------------------------------------
+# Saturated, darker than any place colour: the eye should land on what is not covered.
+_UNCOVERED_BGR = {UNREACHABLE: (80, 80, 80), NO_CANDIDATE: (30, 30, 200), ALL_FAILED: (200, 0, 200)}
+
+
+def render(grid, cands, m, panel_px=900):
+    """Two panels, north up: the flood order (colour ramp, early dark) and the coverage (one
+    colour per place, its marker an arrow along its facing; uncovered cells by reason)."""
+    import cv2
+
+    h, w = grid.data.shape
+    base = np.full((h, w, 3), 160, np.uint8)
+    base[grid.free] = 255
+    base[grid.occupied] = 0
+
+    flood = base.copy()
+    ramp = np.zeros(h * w, np.uint8)
+    ramp[m.order] = np.linspace(0, 255, len(m.order)).astype(np.uint8)
+    colours = cv2.applyColorMap(ramp.reshape(h, w), cv2.COLORMAP_VIRIDIS)
+    reached = np.zeros(h * w, bool)
+    reached[m.order] = True
+    reached = reached.reshape(h, w)
+    flood[reached] = colours[reached]
+
+    cover = base.copy()
+    palette = _palette(len(m.report.places))
+    owned = m.owner >= 0
+    cover[owned] = palette[m.owner[owned]]
+    for code, why in enumerate(REASONS):
+        cover[m.status == code] = _UNCOVERED_BGR[why]
+
+    scale = panel_px / max(h, w)
+    size = (max(1, round(w * scale)), max(1, round(h * scale)))
+    interp = cv2.INTER_NEAREST if scale >= 1 else cv2.INTER_AREA
+    panels = [cv2.resize(np.flipud(p), size, interpolation=interp) for p in (flood, cover)]
+
+    def px(x, y):
+        c = (x - grid.origin[0]) / grid.resolution * scale
+        r = (y - grid.origin[1]) / grid.resolution * scale
+        return int(round(c)), int(round(size[1] - r))
+
+    font, arrow = cv2.FONT_HERSHEY_SIMPLEX, max(12, panel_px // 40)
+    chosen = {p.id: i for i, p in enumerate(m.report.places)}
+    for panel in panels:
+        start = m.library.extra["marking"]["start"]
+        cv2.drawMarker(panel, px(*start), (0, 0, 255), cv2.MARKER_STAR, 18, 2)
+        for c in cands.candidates.values():
+            p0 = px(c.marker.x, c.marker.y)
+            if c.id not in chosen:
+                cv2.circle(panel, p0, 4, (120, 120, 120), 1, cv2.LINE_AA)
+                cv2.putText(panel, c.id, (p0[0] + 5, p0[1] - 5), font, 0.35, (120, 120, 120), 1,
+                            cv2.LINE_AA)
+                continue
+            col = tuple(int(v) for v in palette[chosen[c.id]] // 2)
+            tip = (int(p0[0] + arrow * math.cos(c.marker.yaw)),
+                   int(p0[1] - arrow * math.sin(c.marker.yaw)))
+            cv2.arrowedLine(panel, p0, tip, col, 2, cv2.LINE_AA, tipLength=0.35)
+            cv2.circle(panel, p0, 5, col, -1, cv2.LINE_AA)
+            if c.second_marker is not None:
+                q = px(c.second_marker.x, c.second_marker.y)
+                cv2.rectangle(panel, (q[0] - 4, q[1] - 4), (q[0] + 4, q[1] + 4), col, -1)
+            label = _label(m.report.places[chosen[c.id]])
+            (tw, _), _ = cv2.getTextSize(label, font, 0.45, 1)
+            x = p0[0] + 6 if p0[0] + 6 + tw < panel.shape[1] else p0[0] - 6 - tw  # stay inside
+            cv2.putText(panel, label, (x, min(p0[1] + 14, panel.shape[0] - 4)), font, 0.45,
+                        (0, 0, 0), 1, cv2.LINE_AA)
+    r = m.report
+    dist = "" if r.min_distance is None else f"{r.min_distance:.2f}"
+    captions = ["flood order (dark = early), start *",
+                f"coverage {100 * r.coverage:.1f}%  places {len(r.places)}  fiducials "
+                f"{len(r.fiducials_used)}  min dist {dist}"
+                "  red: sees no candidate  magenta: all failed  grey: unreachable"]
+    out = []
+    for panel, text in zip(panels, captions):
+        bar = np.full((28, panel.shape[1], 3), 255, np.uint8)
+        cv2.putText(bar, text, (6, 19), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+        out.append(np.vstack([panel, bar]))
+    gap = np.full((out[0].shape[0], 8, 3), 255, np.uint8)
+    return np.hstack([out[0], gap, out[1]])
+
+
+def _palette(n):
+    """n light, well-separated colours (BGR), hues clear of the uncovered reds and magenta."""
+    import cv2
+
+    hsv = np.zeros((1, max(n, 1), 3), np.uint8)
+    hsv[0, :, 0] = 15 + (np.arange(max(n, 1)) * 120 * 0.618034) % 120  # golden-ratio steps
+    hsv[0, :, 1], hsv[0, :, 2] = 110, 250
+    return cv2.cvtColor(hsv, cv2.COLOR_HSV2BGR)[0]

@@ -1,0 +1,379 @@
+"""Trigger detection (ORB) and library object matching (SIFT + FLANN), with the thesis's match
+confidence (§3.1).
+
+Pixel coordinates follow OpenCV: (0, 0) is the centre of the top-left pixel, so a pattern image
+of w x h pixels spans [-0.5, w - 0.5] x [-0.5, h - 0.5]; its corners (TriggerDetection.corners)
+are the printed marker's physical corners.
+
+Match confidence (§3.1, r = 0.8)::
+
+    success:  R = r + (1 - r) * S          failure:  R = r + (1 - r) * (1 - S)
+    S = min(1, sum(Dr_match) / N_q)
+
+The thesis leaves Dr_match and N_q vague; we read them as follows.
+
+* Dr_match = 1 - d1/d2 for a pair whose nearest / second-nearest descriptor distances are d1, d2.
+  The thesis "dumps a pair if its distance ratio is less than a threshold", so its ratio grows
+  with distinctiveness; 1 - d1/d2 does, and is in (0.3, 1] for pairs passing Lowe's 0.7.
+  For a success the sum runs over the geometric inliers only (chance pairs are not "well
+  matched"); for a failure over every pair passing the ratio test, so a scene with many chance
+  pairs makes a failure less certain.
+* N_q = the query image's keypoints that the scene could show: those whose size, at the scale
+  the object appears, is at least the smallest keypoint SIFT found in the scene. Counting every
+  keypoint of a 480 px library photo against an object 60 px tall in the frame would make S
+  tiny for any true match. The scale comes from the homography for a success and, for a
+  failure, from the trigger's pixels per metre and the object's size in metres (objects stand
+  near their trigger); without either, every keypoint counts.
+
+The geometric check: the good pairs must fit a homography (USAC MAGSAC) with at least
+`min_inliers` inliers whose projected outline is a sane quadrilateral (convex, not mirrored,
+a plausible size and aspect). Without it, any textured scene yields a dozen ratio-test survivors
+and "matched" would mean little; with it a detection also says where the object is.
+"""
+from dataclasses import dataclass
+from typing import Dict, Iterable, List
+
+import cv2
+import numpy as np
+
+from .errors import InputError
+from .voting import Report
+
+CONFIDENCE_R = 0.8  # the thesis's r
+LOWE_RATIO = 0.7
+
+
+class ImageError(InputError):
+    """An image that cannot be read or used."""
+
+
+def read_gray(path):
+    img = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+    if img is None:
+        raise ImageError(f"cannot read image: {path}")
+    return img
+
+
+def to_gray(image):
+    image = np.asarray(image)
+    if image.ndim == 3 and image.shape[2] == 3:
+        return cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+    if image.ndim == 3 and image.shape[2] == 4:
+        return cv2.cvtColor(image, cv2.COLOR_BGRA2GRAY)
+    if image.ndim == 2:
+        return image
+    raise ImageError(f"expected a gray or BGR image, got shape {image.shape}")
+
+
+def pattern_outline(width, height):
+    """TL, TR, BR, BL corners of a w x h pixel image (pixel-centre convention)."""
+    return np.array([[-0.5, -0.5], [width - 0.5, -0.5], [width - 0.5, height - 0.5],
+                     [-0.5, height - 0.5]], np.float64)
+
+
+def project(H, points):
+    pts = np.asarray(points, np.float64).reshape(-1, 1, 2)
+    return cv2.perspectiveTransform(pts, H).reshape(-1, 2)
+
+
+def signed_area(quad):
+    x, y = quad[:, 0], quad[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def quad_is_sane(quad, pattern_aspect, min_area, max_area, max_aspect_change=3.0):
+    """A plausible view of a planar rectangle: convex, same winding, sized, not squashed.
+
+    pattern_aspect = width / height of the pattern; the quad's mean side lengths may change it
+    by at most `max_aspect_change` (strong foreshortening), and opposite sides may differ by at
+    most that factor too.
+    """
+    if not np.all(np.isfinite(quad)):
+        return False
+    area = signed_area(quad)  # TL,TR,BR,BL is positive with y down, as in the pattern
+    if not min_area <= area <= max_area:
+        return False
+    edges = np.roll(quad, -1, axis=0) - quad
+    cross = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(edges, -1,
+                                                                                   axis=0)[:, 0]
+    if np.any(cross <= 0):
+        return False
+    lengths = np.linalg.norm(edges, axis=1)  # top, right, bottom, left
+    if lengths.min() <= 0:
+        return False
+    top, right, bottom, left = lengths
+    for a, b in ((top, bottom), (left, right)):
+        if max(a, b) / min(a, b) > max_aspect_change:
+            return False
+    aspect = ((top + bottom) / 2) / ((left + right) / 2)
+    change = aspect / pattern_aspect
+    return bool(1.0 / max_aspect_change <= change <= max_aspect_change)
+
+
+def homography_inliers(src, dst, reproj_px):
+    """Homography src -> dst by USAC MAGSAC; (H, inlier mask) or (None, None)."""
+    if len(src) < 4:
+        return None, None
+    H, mask = cv2.findHomography(src, dst, cv2.USAC_MAGSAC, reproj_px, confidence=0.999,
+                                 maxIters=2000)
+    if H is None:
+        return None, None
+    return H, mask.ravel().astype(bool)
+
+
+def local_scale(H, point):
+    """Linear magnification of homography H at `point` (sqrt of its Jacobian's determinant)."""
+    x, y = point
+    w = H[2, 0] * x + H[2, 1] * y + H[2, 2]
+    det = np.linalg.det(H) / w ** 3
+    return float(np.sqrt(abs(det)))
+
+
+@dataclass
+class TriggerDetection:
+    id: str
+    homography: np.ndarray  # 3x3, pattern-image px -> scene px
+    corners: np.ndarray  # 4x2, scene px, the pattern's TL, TR, BR, BL
+    pattern_points: np.ndarray  # Nx2 inliers, pattern-image px
+    scene_points: np.ndarray  # Nx2 inliers, scene px
+    n_matches: int  # pairs passing the ratio test
+    n_inliers: int
+
+    @property
+    def centre(self):
+        return self.corners.mean(axis=0)
+
+    @property
+    def area(self):
+        return signed_area(self.corners)
+
+
+class _OrbPattern:
+    def __init__(self, pattern, orb, scales, pad):
+        if pattern.image is None:
+            raise ImageError(f"pattern '{pattern.id}' has no image")
+        gray = read_gray(pattern.image)
+        self.id, self.size = pattern.id, (gray.shape[1], gray.shape[0])
+        # ORB's own pyramid spans only a few octaves: describing smaller copies too lets a
+        # 480 px print be found 80 px tall in the frame. The light margin stands for the wall:
+        # without it ORB drops the marker's outer corners, its strongest features.
+        pts, descs = [], []
+        for s in scales:
+            img = gray if s == 1 else cv2.resize(gray, None, fx=s, fy=s,
+                                                 interpolation=cv2.INTER_AREA)
+            img = cv2.copyMakeBorder(img, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=200)
+            kps, d = orb.detectAndCompute(img, None)
+            if d is None:
+                continue
+            pts.append((np.float32([k.pt for k in kps]) - pad + 0.5) / s - 0.5)
+            descs.append(d)
+        if not descs:
+            raise ImageError(f"pattern '{pattern.id}' has no ORB features: {pattern.image}")
+        self.points, self.descriptors = np.vstack(pts), np.vstack(descs)
+
+
+class TriggerDetector:
+    """Finds planar markers (the triggers, the room marker) in a frame with ORB.
+
+    Patterns are described once here; `detect` describes the frame once and tries each pattern:
+    Hamming brute-force kNN, ratio test, one pair per scene keypoint, a USAC homography and the
+    quad sanity checks.
+    """
+
+    def __init__(self, patterns: Iterable, n_features=3000, ratio=0.8, min_inliers=15,
+                 reproj_px=4.0, pattern_scales=(1.0, 0.5, 0.25, 0.125), min_area_px=300.0,
+                 patch_px=19):
+        self.ratio, self.min_inliers, self.reproj_px = ratio, min_inliers, reproj_px
+        self.min_area_px, self.n_features = min_area_px, n_features
+        # A small patch keeps far, small markers describable; both sides must use the same.
+        self._orb = dict(scaleFactor=1.2, nlevels=8, edgeThreshold=patch_px, patchSize=patch_px)
+        self._scene_orbs = {}
+        pattern_orb = cv2.ORB_create(nfeatures=800, firstLevel=2, **self._orb)
+        self.patterns = {p.id: _OrbPattern(p, pattern_orb, pattern_scales, patch_px + 1)
+                         for p in patterns}
+        if not self.patterns:
+            raise InputError("no patterns to detect")
+        self._bf = cv2.BFMatcher(cv2.NORM_HAMMING)
+
+    def detect(self, gray, ids=None) -> List[TriggerDetection]:
+        """Every pattern found in `gray` (ids: restrict to these), most inliers first."""
+        gray = to_gray(gray)
+        kps, desc = self._scene_orb(gray.shape).detectAndCompute(gray, None)
+        if desc is None or len(kps) < self.min_inliers:
+            return []
+        scene_pts = np.float32([k.pt for k in kps])
+        max_area = float(gray.shape[0] * gray.shape[1])
+        found = []
+        for pid in (ids if ids is not None else self.patterns):
+            pat = self.patterns[pid]
+            det = self._detect_one(pat, desc, scene_pts, max_area)
+            if det is not None:
+                found.append(det)
+        return sorted(found, key=lambda d: -d.n_inliers)
+
+    def _scene_orb(self, shape):
+        """ORB for a frame size. At 640x480 two upscaled pyramid levels (firstLevel=2) find a
+        trigger 80 px tall; a larger frame shows the same trigger bigger and needs fewer, which
+        saves most of the scan's cost at 1280x720 (no upscaled level there)."""
+        octaves = np.log(np.sqrt(shape[0] * shape[1] / (640 * 480))) / np.log(1.2)
+        first = int(np.clip(np.round(2 - octaves), 0, 2))
+        if first not in self._scene_orbs:
+            self._scene_orbs[first] = cv2.ORB_create(nfeatures=self.n_features,
+                                                     firstLevel=first, **self._orb)
+        return self._scene_orbs[first]
+
+    def _detect_one(self, pat, desc, scene_pts, max_area):
+        qi, ti, _ = ratio_pairs(self._bf.knnMatch(pat.descriptors, desc, k=2), self.ratio)
+        if len(qi) < self.min_inliers:
+            return None
+        src, dst = pat.points[qi], scene_pts[ti]
+        H, inl = homography_inliers(src, dst, self.reproj_px)
+        if H is None or inl.sum() < self.min_inliers:
+            return None
+        corners = project(H, pattern_outline(*pat.size))
+        if not quad_is_sane(corners, pat.size[0] / pat.size[1], self.min_area_px, max_area):
+            return None
+        return TriggerDetection(pat.id, H, corners, src[inl].astype(np.float64),
+                                dst[inl].astype(np.float64), len(qi), int(inl.sum()))
+
+
+def ratio_pairs(knn, ratio):
+    """Lowe's ratio test, then one pair per train (scene) keypoint, the most distinctive kept.
+
+    Returns (query indices, train indices, d1/d2 ratios) as arrays.
+    """
+    best = {}
+    for m in knn:
+        if len(m) < 2:
+            continue
+        a, b = m
+        if b.distance <= 0 or a.distance >= ratio * b.distance:
+            continue
+        r = a.distance / b.distance
+        if a.trainIdx not in best or r < best[a.trainIdx][1]:
+            best[a.trainIdx] = (a.queryIdx, r)
+    if not best:
+        return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+    t = np.fromiter(best.keys(), int)
+    q = np.array([best[k][0] for k in best], int)
+    r = np.array([best[k][1] for k in best], float)
+    return q, t, r
+
+
+def roi_around(detection, size_m, frame_shape, half_size_m):
+    """The frame region where a trigger's place objects stand: +-half_size_m = (across, up and
+    down) metres around the trigger centre, converted to pixels with the trigger's own pixels
+    per metre (size_m = the trigger's (width, height) in metres). Objects away from the
+    trigger's depth scale differently; the half sizes should carry that margin.
+    Returns (x0, y0, x1, y1, px_per_m).
+    """
+    px_per_m = np.sqrt(max(detection.area, 1.0) / (size_m[0] * size_m[1]))
+    cx, cy = detection.centre
+    hx, hy = half_size_m[0] * px_per_m, half_size_m[1] * px_per_m
+    h, w = frame_shape[:2]
+    x0, y0 = int(max(0, np.floor(cx - hx))), int(max(0, np.floor(cy - hy)))
+    x1, y1 = int(min(w, np.ceil(cx + hx))), int(min(h, np.ceil(cy + hy)))
+    return x0, y0, x1, y1, float(px_per_m)
+
+
+class SceneFeatures:
+    """SIFT keypoints of one frame's region of interest, with a FLANN KD-tree index built once;
+    every object of the vote is matched against it.
+
+    A region larger than `max_pixels` is downscaled first: objects that fill that many pixels
+    keep plenty of features, and SIFT's cost grows with the area (it doubles the image).
+    """
+
+    def __init__(self, gray, roi=None, px_per_m=None, max_pixels=300_000, sift=None,
+                 flann_trees=4, flann_checks=32):
+        gray = to_gray(gray)
+        x0, y0, x1, y1 = roi if roi is not None else (0, 0, gray.shape[1], gray.shape[0])
+        crop = gray[y0:y1, x0:x1]
+        self.roi, self.px_per_m = (x0, y0, x1, y1), px_per_m
+        self.scale = min(1.0, np.sqrt(max_pixels / max(1, crop.size)))
+        if self.scale < 1.0:
+            crop = cv2.resize(crop, None, fx=self.scale, fy=self.scale,
+                              interpolation=cv2.INTER_AREA)
+        sift = sift or cv2.SIFT_create()
+        kps, desc = sift.detectAndCompute(crop, None)
+        self.n = len(kps)
+        if self.n:
+            pts = np.float32([k.pt for k in kps])
+            self.points = (pts + 0.5) / self.scale - 0.5 + np.float32([x0, y0])
+            self.min_size = float(min(k.size for k in kps)) / self.scale
+        else:
+            self.points, self.min_size = np.zeros((0, 2), np.float32), 0.0
+        self.matcher = None
+        if self.n >= 2:
+            self.matcher = cv2.FlannBasedMatcher(dict(algorithm=1, trees=flann_trees),
+                                                 dict(checks=flann_checks))
+            self.matcher.add([desc])
+            self.matcher.train()
+
+    def knn(self, descriptors):
+        if self.matcher is None:
+            return []
+        return self.matcher.knnMatch(descriptors, k=2)
+
+
+class _SiftObject:
+    def __init__(self, pattern, sift):
+        if pattern.image is None:
+            raise ImageError(f"object '{pattern.id}' has no image")
+        gray = read_gray(pattern.image)
+        kps, desc = sift.detectAndCompute(gray, None)
+        if desc is None or len(kps) < 4:
+            raise ImageError(f"object '{pattern.id}' has too few SIFT features: {pattern.image}")
+        self.id, self.size_px = pattern.id, (gray.shape[1], gray.shape[0])
+        self.size_m = (pattern.width, pattern.height)
+        self.points = np.float32([k.pt for k in kps])
+        self.sizes = np.float32([k.size for k in kps])
+        self.descriptors = desc
+
+
+def match_confidence(matched, dr_sum, n_query, r=CONFIDENCE_R):
+    """The thesis's R for a success or a failure (§3.1); see the module docstring."""
+    s = min(1.0, dr_sum / n_query) if n_query > 0 else 0.0
+    return r + (1 - r) * (s if matched else 1 - s)
+
+
+class ObjectMatcher:
+    """Matches library objects against SceneFeatures with SIFT + FLANN + a homography check.
+
+    Every object image is described once, here.
+    """
+
+    def __init__(self, library, ratio=LOWE_RATIO, min_inliers=8, reproj_px=5.0, r=CONFIDENCE_R,
+                 max_features=1000, min_area_px=150.0):
+        self.ratio, self.min_inliers, self.reproj_px, self.r = ratio, min_inliers, reproj_px, r
+        self.min_area_px = min_area_px
+        sift = cv2.SIFT_create(nfeatures=max_features)
+        self.objects: Dict[str, _SiftObject] = {
+            oid: _SiftObject(p, sift) for oid, p in library.objects.items()}
+
+    def match(self, scene: SceneFeatures, object_id) -> Report:
+        obj = self.objects[object_id]
+        qi, ti, ratios = ratio_pairs(scene.knn(obj.descriptors), self.ratio)
+        details = {"n_good": int(len(qi)), "n_inliers": 0, "corners": None}
+        H, inl = homography_inliers(obj.points[qi], scene.points[ti], self.reproj_px)
+        matched = False
+        if H is not None and inl.sum() >= self.min_inliers:
+            corners = project(H, pattern_outline(*obj.size_px))
+            x0, y0, x1, y1 = scene.roi
+            matched = quad_is_sane(corners, obj.size_px[0] / obj.size_px[1], self.min_area_px,
+                                   4.0 * (x1 - x0) * (y1 - y0))
+            if matched:
+                details.update(n_inliers=int(inl.sum()), corners=corners.tolist())
+        if matched:
+            scale = local_scale(H, (obj.size_px[0] / 2, obj.size_px[1] / 2))
+            dr_sum = float(np.sum(1.0 - ratios[inl]))
+        else:
+            scale = (scene.px_per_m * obj.size_m[0] / obj.size_px[0]
+                     if scene.px_per_m else None)
+            dr_sum = float(np.sum(1.0 - ratios))
+        n_query = (len(obj.sizes) if scale is None
+                   else int(np.count_nonzero(obj.sizes * scale >= scene.min_size)))
+        n_query = max(n_query, details["n_inliers"], 1)
+        details.update(n_query=n_query, scale=scale)
+        conf = match_confidence(matched, dr_sum, n_query, self.r)
+        return Report(object_id, matched, float(min(1.0, max(0.0, conf))), details)

@@ -1,0 +1,35 @@
+"""Small worlds for the simulator tests, written to a temporary directory."""
+import cv2
+import numpy as np
+import yaml
+
+
+def write_world(tmp_path, walls, objects=(), rooms=None, camera=None, laser=None, name="test"):
+    data = {"name": name, "walls": [{"points": w} for w in walls],
+            "rooms": rooms or {"room": {"seed": [0.0, 0.0]}},
+            "robot": {"start": {"x": 0.0, "y": 0.0, "yaw": 0.0}},
+            "objects": list(objects)}
+    if camera is not None:
+        data["camera"] = camera
+    if laser is not None:
+        data["laser"] = laser
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def square(half):
+    return [[-half, -half], [half, -half], [half, half], [-half, half], [-half, -half]]
+
+
+def dot_texture(path, size=(200, 200), dot=(150, 50), radius=3, color=(0, 255, 0)):
+    """A black picture with one bright square dot centred on texture edge coordinates `dot`."""
+    img = np.zeros((size[1], size[0], 3), dtype=np.uint8)
+    x, y = dot
+    img[y - radius:y + radius, x - radius:x + radius] = color
+    cv2.imwrite(str(path), img)
+    return str(path)
+
+
+NO_EFFECTS = {"exposure_sigma": 0, "blur_sigma": 0, "vignetting": 0, "noise_sigma": 0,
+              "exposure_time": 0}

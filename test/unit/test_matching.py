@@ -1,0 +1,178 @@
+"""Trigger detection (ORB), object matching (SIFT + FLANN + homography) and the thesis's match
+confidence (§3.1), on synthetic scenes made from the Broun Hall library."""
+import os
+
+import cv2
+import numpy as np
+import pytest
+
+from conftest import REPO
+from kidnap_recovery import artwork, scenes
+from kidnap_recovery.library import Library
+from kidnap_recovery.matching import (ObjectMatcher, SceneFeatures, TriggerDetector,
+                                      homography_inliers, match_confidence, quad_is_sane,
+                                      ratio_pairs)
+
+LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
+
+
+@pytest.fixture(scope="module")
+def lib():
+    return Library.load(LIB)
+
+
+@pytest.fixture(scope="module")
+def detector(lib):
+    return TriggerDetector(list(lib.triggers.values()))
+
+
+@pytest.fixture(scope="module")
+def matcher(lib):
+    return ObjectMatcher(lib)
+
+
+def gray(scene):
+    return cv2.cvtColor(scene.image, cv2.COLOR_BGR2GRAY)
+
+
+# -- the thesis's confidence ---------------------------------------------------------------------
+
+def test_confidence_formula_success_and_failure():
+    # S = sum(Dr) / N_q = 30 / 100 = 0.3, r = 0.8
+    assert match_confidence(True, 30.0, 100) == pytest.approx(0.8 + 0.2 * 0.3)  # 0.86
+    assert match_confidence(False, 30.0, 100) == pytest.approx(0.8 + 0.2 * 0.7)  # 0.94
+    assert match_confidence(True, 0.0, 50) == pytest.approx(0.8)
+    assert match_confidence(False, 0.0, 50) == pytest.approx(1.0)
+    # S saturates at 1
+    assert match_confidence(True, 500.0, 100) == pytest.approx(1.0)
+    assert match_confidence(False, 500.0, 100) == pytest.approx(0.8)
+    assert match_confidence(True, 30.0, 100, r=0.5) == pytest.approx(0.5 + 0.5 * 0.3)
+
+
+def test_ratio_test_and_one_pair_per_scene_keypoint():
+    knn = [
+        [cv2.DMatch(0, 5, 10.0), cv2.DMatch(0, 6, 100.0)],  # ratio 0.1: kept
+        [cv2.DMatch(1, 7, 80.0), cv2.DMatch(1, 8, 100.0)],  # ratio 0.8: dropped by Lowe 0.7
+        [cv2.DMatch(2, 5, 30.0), cv2.DMatch(2, 9, 100.0)],  # same scene point 5, less distinct
+        [cv2.DMatch(3, 4, 60.0), cv2.DMatch(3, 1, 100.0)],  # ratio 0.6: kept
+        [cv2.DMatch(4, 2, 1.0)],  # no second neighbour: no ratio, dropped
+    ]
+    q, t, r = ratio_pairs(knn, 0.7)
+    got = sorted(zip(q.tolist(), t.tolist(), r.round(3).tolist()))
+    assert got == [(0, 5, 0.1), (3, 4, 0.6)]
+
+
+def test_quad_sanity():
+    square = np.array([[0, 0], [100, 0], [100, 100], [0, 100]], float)
+    assert quad_is_sane(square, 1.0, 100, 1e6)
+    assert not quad_is_sane(square[::-1], 1.0, 100, 1e6)  # mirrored
+    assert not quad_is_sane(square * 0.05, 1.0, 100, 1e6)  # too small
+    bowtie = square[[0, 2, 1, 3]]
+    assert not quad_is_sane(bowtie, 1.0, 100, 1e6)
+    assert not quad_is_sane(square * [1, 0.1], 1.0, 100, 1e6)  # squashed 10:1
+    assert quad_is_sane(square * [1, 0.5], 0.5 * 2, 100, 1e6)  # 2:1 of a 1:1 pattern is fine
+    concave = np.array([[0, 0], [100, 0], [30, 30], [0, 100]], float)
+    assert not quad_is_sane(concave, 1.0, 100, 1e6)
+
+
+def test_chance_correspondences_fit_no_homography():
+    rng = np.random.default_rng(3)
+    src = rng.uniform(0, 400, (60, 2)).astype(np.float32)
+    dst = rng.uniform(0, 600, (60, 2)).astype(np.float32)
+    _, inl = homography_inliers(src, dst, 5.0)
+    assert inl is None or inl.sum() < 10
+
+
+# -- trigger detection -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("size,ppm", [((1280, 720), None), ((640, 480), None)])
+def test_trigger_found_with_accurate_corners(lib, detector, size, ppm):
+    scene = scenes.place_scene(lib, "B", size=size, px_per_m=ppm, seed=5)
+    found = detector.detect(gray(scene))
+    assert found and found[0].id == "trigger"
+    det = found[0]
+    # the library trigger image is the print file, so its corners are the physical ones
+    assert np.abs(det.corners - scene.corners["trigger"]).max() < 3.0
+    assert det.n_inliers >= 15 and len(det.pattern_points) == det.n_inliers
+    reproj = cv2.perspectiveTransform(det.pattern_points.reshape(-1, 1, 2), det.homography)
+    assert np.linalg.norm(reproj.reshape(-1, 2) - det.scene_points, axis=1).max() < 4.5
+
+
+def test_no_trigger_no_detection(lib, detector):
+    scene = scenes.place_scene(lib, "D", trigger=False, seed=2, distractors=3)
+    assert detector.detect(gray(scene)) == []
+
+
+def test_same_detector_finds_the_room_marker(lib):
+    marker = cv2.imread(scenes.texture_path(lib.room_marker))
+    scene = scenes.compose(lib, ["door"], trigger=False, seed=4, extra_pictures=[marker])
+    found = TriggerDetector([lib.room_marker]).detect(gray(scene))
+    assert [d.id for d in found] == ["room_marker"]
+    assert found[0].area > 1000
+
+
+def test_detect_restricted_to_ids(lib, detector):
+    scene = scenes.place_scene(lib, "A", seed=1)
+    assert detector.detect(gray(scene), ids=[]) == []
+    assert [d.id for d in detector.detect(gray(scene), ids=["trigger"])] == ["trigger"]
+
+
+# -- object matching ---------------------------------------------------------------------------
+
+def test_scene_features_live_in_frame_pixels_inside_the_roi(lib):
+    scene = scenes.place_scene(lib, "C", seed=3)
+    roi = (200, 100, 1100, 700)
+    sf = SceneFeatures(gray(scene), roi, px_per_m=280.0, max_pixels=100_000)
+    assert sf.scale < 1.0 and sf.n > 50
+    assert np.all(sf.points[:, 0] >= 199) and np.all(sf.points[:, 0] <= 1100)
+    assert np.all(sf.points[:, 1] >= 99) and np.all(sf.points[:, 1] <= 700)
+
+
+def test_present_objects_match_where_they_are_absent_ones_fail(lib, matcher):
+    scene = scenes.place_scene(lib, "F", seed=7)
+    sf = SceneFeatures(gray(scene), px_per_m=1280 / 4.5)
+    for oid in lib.objects:
+        rep = matcher.match(sf, oid)
+        present = oid in lib.places["F"].objects
+        assert rep.matched == present, (oid, rep.details)
+        if present:
+            assert rep.details["n_inliers"] >= 10
+            centre = np.mean(rep.details["corners"], axis=0)
+            true_centre = scene.corners[oid].mean(axis=0)
+            assert np.linalg.norm(centre - true_centre) < 15
+            assert 0.8 < rep.confidence < 1.0
+        else:
+            assert rep.details["corners"] is None
+            assert rep.confidence > 0.9  # a clear failure is a confident one
+
+
+def test_geometric_check_rejects_chance_matches(lib, matcher):
+    # unrelated posters and clutter: the ratio test lets chance pairs through, the
+    # homography does not
+    scene = scenes.compose(lib, [], seed=11, distractors=5)
+    sf = SceneFeatures(gray(scene), px_per_m=1280 / 4.5)
+    reports = [matcher.match(sf, oid) for oid in lib.objects]
+    assert not any(r.matched for r in reports)
+    assert max(r.details["n_good"] for r in reports) >= 4
+
+
+def test_failure_scale_from_the_trigger_limits_n_q(lib, matcher):
+    scene = scenes.compose(lib, [], seed=12)
+    g = gray(scene)
+    near = matcher.match(SceneFeatures(g, px_per_m=1000.0), "door").details["n_query"]
+    far = matcher.match(SceneFeatures(g, px_per_m=60.0), "door").details["n_query"]
+    unknown = matcher.match(SceneFeatures(g), "door").details["n_query"]
+    assert far < near <= unknown == len(matcher.objects["door"].sizes)
+
+
+def test_every_library_picture_is_feature_rich(lib, matcher, detector):
+    for oid, obj in matcher.objects.items():
+        assert len(obj.sizes) >= 200, oid
+    for pid, pat in detector.patterns.items():
+        assert len(pat.points) >= 300, pid
+
+
+def test_artwork_is_deterministic():
+    a = artwork.poster(120, 160, 7)
+    assert np.array_equal(a, artwork.poster(120, 160, 7))
+    assert not np.array_equal(a, artwork.poster(120, 160, 8))

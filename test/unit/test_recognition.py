@@ -1,0 +1,123 @@
+"""Place recognition on synthetic frames of the Broun Hall library (Table 10): the right place
+for each of A-F, no recognition without a trigger or without the place's objects, never a
+wrong place."""
+import json
+import os
+
+import cv2
+import numpy as np
+import pytest
+
+from conftest import REPO
+from kidnap_recovery import artwork, cli, scenes
+from kidnap_recovery.library import Library
+from kidnap_recovery.recognition import Recognizer, annotate
+
+LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
+PLACES = "ABCDEF"
+
+
+@pytest.fixture(scope="module")
+def lib():
+    return Library.load(LIB)
+
+
+@pytest.fixture(scope="module")
+def rec(lib):
+    return Recognizer(lib)
+
+
+@pytest.mark.parametrize("place", PLACES)
+@pytest.mark.parametrize("size", [(1280, 720), (640, 480)])
+def test_right_place(lib, rec, place, size):
+    scene = scenes.place_scene(lib, place, size=size, seed=PLACES.index(place))
+    r = rec.recognize(scene.image)
+    assert r.trigger is not None and r.trigger.id == "trigger"
+    assert r.place is not None and r.place.id == place, r.vote
+    assert r.vote.confidence >= 0.6
+    assert set(r.timings) == {"trigger", "describe", "vote", "confirm", "total"}
+    assert r.timings["total"] >= r.timings["trigger"] + r.timings["describe"]
+
+
+def test_vote_stops_early_and_confirms_the_rest(lib, rec):
+    # B's last object (door) is redundant: the vote stops after the extinguisher (§4.3.2)
+    r = rec.recognize(scenes.place_scene(lib, "B", seed=1).image)
+    assert r.place.id == "B" and r.vote.stopped_early
+    assert [x.object for x in r.vote.reports] == ["fiducial_1", "fire_alarm",
+                                                  "fire_extinguisher"]
+    assert [(x.object, x.matched) for x in r.confirmations] == [("door", True)]
+
+
+def test_no_trigger_no_recognition(lib, rec):
+    r = rec.recognize(scenes.place_scene(lib, "F", trigger=False, seed=2).image)
+    assert r.trigger is None and r.vote is None and r.place is None
+    assert not r.recognised
+
+
+def test_unrelated_objects_give_a_failure(lib, rec):
+    posters = [artwork.poster(300, 420, 900 + i) for i in range(3)]
+    for seed in range(3):
+        scene = scenes.compose(lib, [], seed=seed, distractors=3, extra_pictures=posters)
+        r = rec.recognize(scene.image)
+        assert r.trigger is not None
+        assert r.place is None
+        assert not any(x.matched for x in r.vote.reports)
+
+
+def test_a_missed_object_does_not_crown_a_wrong_place(lib):
+    # A's frame without its fire alarm: fiducial matched, fire alarm failed -> C leads alone
+    # at weight 1 without its door being tested. Voting on the door takes C back to zero.
+    scene = scenes.compose(lib, ["fiducial_1"], seed=4)
+    trusting = Recognizer(lib, confirm=False).recognize(scene.image)
+    assert trusting.place is not None and trusting.place.id == "C"
+    careful = Recognizer(lib).recognize(scene.image)
+    assert careful.vote.winner == "C" and careful.place is None
+    assert [(x.object, x.matched) for x in careful.confirmations] == [("door", False)]
+
+
+def test_one_hidden_object_among_many_still_recognises(lib, rec):
+    # F without its turtlebot: the vote stops before it; its failure in the confirmation
+    # leaves F leading
+    scene = scenes.compose(lib, ["door", "road_block", "chair_2"], seed=8)
+    r = rec.recognize(scene.image)
+    assert r.place is not None and r.place.id == "F"
+    assert ("turtlebot", False) in [(x.object, x.matched) for x in r.confirmations]
+
+
+def test_min_confidence_refuses_an_unsure_winner(lib):
+    scene = scenes.place_scene(lib, "A", seed=0)
+    r = Recognizer(lib, min_confidence=1.01).recognize(scene.image)
+    assert r.vote.winner == "A" and r.place is None
+
+
+def test_gray_input_and_annotation(lib, rec):
+    scene = scenes.place_scene(lib, "D", seed=3)
+    g = cv2.cvtColor(scene.image, cv2.COLOR_BGR2GRAY)
+    r = rec.recognize(g)
+    assert r.place.id == "D"
+    out = annotate(scene.image, r)
+    assert out.shape == scene.image.shape and not np.array_equal(out, scene.image)
+    # the trigger box is drawn in yellow on its outline
+    x, y = np.round(r.trigger.corners.mean(axis=0) * [1, 0] + r.trigger.corners[0] * [0, 1])
+    patch = out[int(y) - 2:int(y) + 3, int(x) - 2:int(x) + 3].reshape(-1, 3)
+    assert any((p[1] > 200) and (p[2] > 200) and (p[0] < 80) for p in patch)
+
+
+def test_cli_recognize(lib, tmp_path, capsys):
+    img = tmp_path / "e.png"
+    cv2.imwrite(str(img), scenes.place_scene(lib, "E", seed=6).image)
+    ann = tmp_path / "ann.png"
+    assert cli.main(["recognize", str(img), "--library", LIB, "--json",
+                     "--annotate", str(ann)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["place"] == "E" and out["confidence"] > 0.6
+    assert [r["object"] for r in out["reports"]][-1] == "poster_2"
+    assert cv2.imread(str(ann)) is not None
+
+    none = tmp_path / "none.png"
+    cv2.imwrite(str(none), scenes.place_scene(lib, "E", trigger=False, seed=6).image)
+    assert cli.main(["recognize", str(none), "--library", LIB]) == 1
+    assert "no trigger" in capsys.readouterr().out
+
+    assert cli.main(["recognize", str(tmp_path / "missing.png"), "--library", LIB]) == 2
+    assert "missing.png" in capsys.readouterr().err
