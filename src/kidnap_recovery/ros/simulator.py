@@ -1,0 +1,256 @@
+"""The simulator node: a TurtleBot with a Hokuyo URG-04LX and a Logitech C920 in a world file.
+
+Publishes (relative names, so a namespace or remaps place it):
+  scan                 sensor_msgs/LaserScan, frame `laser`, ~scan_rate (10 Hz)
+  camera/image_raw     sensor_msgs/Image bgr8, frame `camera_optical_frame`, ~camera_rate (10 Hz)
+  camera/camera_info   sensor_msgs/CameraInfo, same stamp and frame
+  odom                 nav_msgs/Odometry odom -> base_footprint (drifting), ~odom_rate (50 Hz)
+  /tf                  odom -> base_footprint;  /tf_static: base_footprint -> laser,
+                       base_footprint -> camera_link -> camera_optical_frame (REP 103/105)
+  ~ground_truth        nav_msgs/Odometry map -> base_footprint, the true pose: for tests and
+                       evaluation only, never for the recovery node
+  /clock               when /use_sim_time is true (the node is then the clock, ~time_factor)
+Subscribes: cmd_vel (geometry_msgs/Twist; the robot stops ~cmd_vel_timeout s after the last),
+  ~kidnap_to (geometry_msgs/PoseStamped in `map`: teleport there).
+Service: ~kidnap_random (std_srvs/Trigger: teleport to a random free pose; message "x y yaw").
+Odometry is never told about a kidnap.
+"""
+import math
+import os
+import queue
+import sys
+import threading
+import time
+
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from std_srvs.srv import Trigger, TriggerResponse
+
+from ..errors import InputError
+from ..sim.simulation import Simulation
+from ..sim.world import World
+from .conversions import bgr_to_image, pose_from_xy_yaw, quaternion_from_yaw, xy_yaw_from_pose
+
+# camera_link (x forward, z up) -> optical frame (z forward, x right, y down): REP 103
+OPTICAL_QUATERNION = (-0.5, 0.5, -0.5, 0.5)
+# Kobuki-like odometry covariances (x, y, yaw diagonal; the rest unused in 2-D)
+POSE_COVARIANCE = [0.01, 0.01, 1e6, 1e6, 1e6, 0.05]
+TWIST_COVARIANCE = [0.01, 0.01, 1e6, 1e6, 1e6, 0.05]
+
+
+def _diagonal(values):
+    cov = [0.0] * 36
+    for i, v in enumerate(values):
+        cov[i * 7] = v
+    return cov
+
+
+def _default_world():
+    import rospkg
+
+    return os.path.join(rospkg.RosPack().get_path("kidnap_recovery"), "config", "broun_hall",
+                        "world.yaml")
+
+
+class SimulatorNode:
+    def __init__(self):
+        try:
+            world = World.load(rospy.get_param("~world", None) or _default_world())
+        except InputError as e:
+            rospy.logfatal(str(e))
+            sys.exit(2)
+        width, height = rospy.get_param("~image_width", 0), rospy.get_param("~image_height", 0)
+        seed = rospy.get_param("~seed", -1)
+        try:
+            camera = world.camera_model(width, height) if width or height else world.camera
+        except InputError as e:
+            rospy.logfatal(f"~image_width/~image_height: {e}")
+            sys.exit(2)
+        self.sim = Simulation(world, seed=None if seed < 0 else seed, camera=camera,
+                              effects=rospy.get_param("~effects", True))
+        start = rospy.get_param("~start", None)  # [x, y, yaw] instead of the world's start
+        if start is not None:
+            self.sim.robot.kidnap(start)
+        self.frames = {k: rospy.get_param(f"~{k}_frame", d) for k, d in (
+            ("map", "map"), ("odom", "odom"), ("base", "base_footprint"),
+            ("laser", world.laser.frame_id), ("camera", "camera_link"),
+            ("optical", camera.frame_id))}
+        self.camera_rate = rospy.get_param("~camera_rate", world.camera_rate)
+        self.scan_rate = rospy.get_param("~scan_rate", world.laser.rate)
+        self.odom_rate = rospy.get_param("~odom_rate", 50.0)
+        self.cmd_timeout = rospy.get_param("~cmd_vel_timeout", 0.5)
+        self.time_factor = rospy.get_param("~time_factor", 1.0)
+        self.sim_time = 0.0 if rospy.get_param("/use_sim_time", False) else None
+
+        self.lock = threading.Lock()
+        self.cmd = (0.0, 0.0, -math.inf)  # v, w, node time received
+        self.pub_scan = rospy.Publisher("scan", LaserScan, queue_size=2)
+        self.pub_image = rospy.Publisher("camera/image_raw", Image, queue_size=1)
+        self.pub_info = rospy.Publisher("camera/camera_info", CameraInfo, queue_size=1)
+        self.pub_odom = rospy.Publisher("odom", Odometry, queue_size=10)
+        self.pub_truth = rospy.Publisher("~ground_truth", Odometry, queue_size=10)
+        self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=10) \
+            if self.sim_time is not None else None
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=1)
+        rospy.Subscriber("~kidnap_to", PoseStamped, self._on_kidnap_to, queue_size=1)
+        rospy.Service("~kidnap_random", Trigger, self._on_kidnap_random)
+        self.frames_q = queue.Queue(maxsize=1)
+        self.camera_info = self._camera_info(camera)
+
+    # -- time ----------------------------------------------------------------------------------
+    def now(self):
+        return rospy.Time.from_sec(self.sim_time) if self.sim_time is not None else rospy.Time.now()
+
+    # -- callbacks -----------------------------------------------------------------------------
+    def _on_cmd_vel(self, msg):
+        with self.lock:
+            self.cmd = (msg.linear.x, msg.angular.z, self.now().to_sec())
+
+    def _on_kidnap_to(self, msg):
+        if msg.header.frame_id not in ("", self.frames["map"]):
+            rospy.logwarn(f"~kidnap_to: pose in frame '{msg.header.frame_id}' ignored "
+                          f"(expected '{self.frames['map']}')")
+            return
+        try:
+            with self.lock:
+                x, y, yaw = self.sim.kidnap(xy_yaw_from_pose(msg.pose))
+        except ValueError as e:
+            rospy.logwarn(f"~kidnap_to: {e}")
+            return
+        rospy.loginfo(f"kidnapped to {x:.2f} {y:.2f} {yaw:.3f}")
+
+    def _on_kidnap_random(self, _req):
+        with self.lock:
+            x, y, yaw = self.sim.kidnap()
+        rospy.loginfo(f"kidnapped to {x:.2f} {y:.2f} {yaw:.3f}")
+        return TriggerResponse(success=True, message=f"{x:.3f} {y:.3f} {yaw:.4f}")
+
+    # -- messages ------------------------------------------------------------------------------
+    def _camera_info(self, camera):
+        d = camera.to_camera_info_dict()
+        msg = CameraInfo()
+        msg.header.frame_id = self.frames["optical"]
+        msg.width, msg.height = d["width"], d["height"]
+        msg.distortion_model = d["distortion_model"]
+        msg.D, msg.K, msg.R, msg.P = d["D"], d["K"], d["R"], d["P"]
+        return msg
+
+    def _transform(self, parent, child, x, y, z, q, stamp):
+        t = TransformStamped()
+        t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = x, y, z
+        t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, \
+            t.transform.rotation.w = q
+        return t
+
+    def _publish_static(self):
+        f, laser, mount = self.frames, self.sim.laser, self.sim.renderer.mount
+        stamp = self.now()
+        cy, sy = math.cos(mount.yaw / 2), math.sin(mount.yaw / 2)
+        cp, sp = math.cos(mount.pitch / 2), math.sin(mount.pitch / 2)
+        yaw_pitch = (-sy * sp, cy * sp, sy * cp, cy * cp)  # q(yaw about z) * q(pitch about y)
+        q = quaternion_from_yaw(laser.yaw)
+        self.tf_static.sendTransform([
+            self._transform(f["base"], f["laser"], laser.x, laser.y, laser.z,
+                            (q.x, q.y, q.z, q.w), stamp),
+            self._transform(f["base"], f["camera"], mount.x, mount.y, mount.z, yaw_pitch, stamp),
+            self._transform(f["camera"], f["optical"], 0.0, 0.0, 0.0, OPTICAL_QUATERNION, stamp)])
+
+    def _odometry(self, frame, pose, v, w, stamp):
+        msg = Odometry()
+        msg.header.stamp, msg.header.frame_id = stamp, frame
+        msg.child_frame_id = self.frames["base"]
+        msg.pose.pose = pose_from_xy_yaw(*pose)
+        msg.pose.covariance = _diagonal(POSE_COVARIANCE)
+        msg.twist.twist.linear.x, msg.twist.twist.angular.z = v, w
+        msg.twist.covariance = _diagonal(TWIST_COVARIANCE)
+        return msg
+
+    def _publish_motion(self, stamp):
+        robot = self.sim.robot
+        self.pub_odom.publish(self._odometry(self.frames["odom"], robot.odom, robot.odom_v,
+                                             robot.odom_w, stamp))
+        self.pub_truth.publish(self._odometry(self.frames["map"], robot.pose, robot.v, robot.w,
+                                              stamp))
+        q = quaternion_from_yaw(robot.odom[2])
+        self.tf.sendTransform(self._transform(self.frames["odom"], self.frames["base"],
+                                              robot.odom[0], robot.odom[1], 0.0,
+                                              (q.x, q.y, q.z, q.w), stamp))
+
+    def _publish_scan(self, stamp):
+        laser = self.sim.laser
+        msg = LaserScan()
+        msg.header.stamp, msg.header.frame_id = stamp, self.frames["laser"]
+        msg.angle_min, msg.angle_max = laser.angle_min, laser.angle_min + laser.angle_increment * (
+            laser.count - 1)
+        msg.angle_increment = laser.angle_increment
+        msg.scan_time = 1.0 / self.scan_rate
+        # the URG-04LX sweeps 1024 steps per turn in scan_time; our scan is instantaneous
+        msg.time_increment = msg.scan_time / (2 * math.pi / laser.angle_increment)
+        msg.range_min, msg.range_max = laser.range_min, laser.range_max
+        with self.lock:
+            msg.ranges = self.sim.scan().tolist()
+        self.pub_scan.publish(msg)
+
+    # -- the camera thread ---------------------------------------------------------------------
+    def _camera_loop(self):
+        while not rospy.is_shutdown():
+            try:
+                stamp, pose, dt, yaw_rate = self.frames_q.get(timeout=0.5)
+            except queue.Empty:
+                continue
+            img = self.sim.image(pose=pose, dt=dt, yaw_rate=yaw_rate)
+            self.pub_image.publish(bgr_to_image(img, stamp, self.frames["optical"]))
+            self.camera_info.header.stamp = stamp
+            self.pub_info.publish(self.camera_info)
+
+    # -- the main loop -------------------------------------------------------------------------
+    def run(self):
+        self._publish_static()
+        threading.Thread(target=self._camera_loop, daemon=True).start()
+        tick = 1.0 / self.odom_rate
+        wall_tick = tick / self.time_factor if self.sim_time is not None else tick
+        next_scan = next_image = t_prev = self.now().to_sec()
+        last_image = t_prev
+        wall_next = time.monotonic()
+        while not rospy.is_shutdown():
+            if self.sim_time is not None:
+                self.sim_time += tick
+                self.pub_clock.publish(Clock(clock=self.now()))
+            stamp = self.now()
+            t = stamp.to_sec()
+            with self.lock:
+                v, w, t_cmd = self.cmd
+                if t - t_cmd > self.cmd_timeout:
+                    v = w = 0.0
+                self.sim.step(v, w, t - t_prev)
+            t_prev = t
+            self._publish_motion(stamp)
+            if t >= next_scan:
+                self._publish_scan(stamp)
+                next_scan = max(next_scan + 1.0 / self.scan_rate, t)
+            if t >= next_image:
+                try:  # a frame still rendering means this one is dropped, as a busy USB bus does
+                    self.frames_q.put_nowait((stamp, self.sim.robot.pose, t - last_image,
+                                              self.sim.robot.w))
+                    last_image = t
+                except queue.Full:
+                    pass
+                next_image = max(next_image + 1.0 / self.camera_rate, t)
+            wall_next += wall_tick
+            delay = wall_next - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                wall_next = time.monotonic()  # running late: do not try to catch up in a burst
+
+
+def main():
+    rospy.init_node("simulator")
+    SimulatorNode().run()
