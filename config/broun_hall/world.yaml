@@ -88,7 +88,7 @@ objects:
   - {id: hall_door_28, color: [150, 108, 68], x: 13.25, y: 13, z: 1.0, yaw: 0, width: 0.86, height: 2.0}
   - {id: hall_door_29, color: [128, 92, 60], x: 16.75, y: 13, z: 1.0, yaw: 3.1415927, width: 0.86, height: 2.0}
 robot:
-  start: {x: 10.0, y: 1.5, yaw: 3.14159265}   # south hallway, facing place A 10 m away
+  start: {x: 6.5, y: 1.5, yaw: 3.14159265}   # south hallway, facing place A 6.5 m away
   max_v: 0.7          # m/s, TurtleBot 2 (Kobuki)
   max_w: 3.14159265   # rad/s
   odometry: {trans_per_trans: 4.0e-4, trans_per_rot: 1.0e-4, rot_per_rot: 4.0e-4,

@@ -27,6 +27,18 @@ def wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
 
+def compose(a, b):
+    """Planar pose a (+) b: b given in a's frame, expressed in a's parent frame."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], float(wrap(a[2] + b[2])))
+
+
+def inverse(a):
+    """The planar pose that composes with a to the identity."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
 # amcl's parameter name -> LocalizerConfig field
 AMCL_PARAMS = {
     "min_particles": "min_particles", "max_particles": "max_particles", "kld_err": "kld_err",
@@ -220,11 +232,13 @@ def pose_bins(particles):
     return np.stack([ix, iy, iyaw], axis=1)
 
 
-def _bin_codes(bins):
-    """One int64 per bin, unique for bins within (and one bin around) the set's extent."""
-    lo = bins[:, :2].min(axis=0) - 1
-    span_y = bins[:, 1].max() - lo[1] + 2
-    return ((bins[:, 0] - lo[0]) * span_y + (bins[:, 1] - lo[1])) * N_YAW_BINS + bins[:, 2], lo, span_y
+def _bin_codes(bins, frame=None):
+    """One int64 per bin; frame (the corner and the y span, from the set's bins by default)
+    keeps codes unique within the set's extent and one bin around it."""
+    if frame is None:
+        frame = bins[:, :2].min(axis=0) - 1, bins[:, 1].max() - bins[:, 1].min() + 3
+    (x0, y0), span_y = frame
+    return ((bins[:, 0] - x0) * span_y + (bins[:, 1] - y0)) * N_YAW_BINS + bins[:, 2], frame
 
 
 def kld_resample_size(particles, weights, cfg, rng):
@@ -235,7 +249,7 @@ def kld_resample_size(particles, weights, cfg, rng):
     cdf = np.cumsum(weights)
     draws = np.minimum(np.searchsorted(cdf, rng.random(cfg.max_particles) * cdf[-1], "right"),
                        len(weights) - 1)
-    codes = _bin_codes(pose_bins(particles[draws]))[0]
+    codes, _ = _bin_codes(pose_bins(particles[draws]))
     first = np.zeros(len(codes), dtype=bool)
     first[np.unique(codes, return_index=True)[1]] = True
     need = kld_sample_count(np.cumsum(first), cfg.kld_err, cfg.kld_z, cfg.min_particles,
@@ -249,8 +263,8 @@ def cluster_labels(particles):
     """Cluster index per particle: connected components of occupied histogram bins (26-
     neighbourhood, yaw wrapping), as amcl's kd-tree clustering."""
     bins = pose_bins(particles)
-    codes, lo, span_y = _bin_codes(bins)
-    uniq, first, inverse = np.unique(codes, return_index=True, return_inverse=True)
+    codes, frame = _bin_codes(bins)
+    uniq, first, bin_of = np.unique(codes, return_index=True, return_inverse=True)
     ub = bins[first]
     a_list, b_list = [], []
     for dx in (-1, 0, 1):
@@ -260,7 +274,7 @@ def cluster_labels(particles):
                     continue
                 nb = ub + np.array([dx, dy, 0])
                 nb[:, 2] = (ub[:, 2] + dt) % N_YAW_BINS
-                c = ((nb[:, 0] - lo[0]) * span_y + (nb[:, 1] - lo[1])) * N_YAW_BINS + nb[:, 2]
+                c, _ = _bin_codes(nb, frame)
                 pos = np.minimum(np.searchsorted(uniq, c), len(uniq) - 1)
                 hit = uniq[pos] == c
                 a_list.append(np.flatnonzero(hit))
@@ -278,7 +292,7 @@ def cluster_labels(particles):
         if np.array_equal(new, labels):
             break
         labels = new
-    return np.unique(labels, return_inverse=True)[1][inverse]
+    return np.unique(labels, return_inverse=True)[1][bin_of]
 
 
 def _mean_pose(p, w):
@@ -344,7 +358,8 @@ class Localizer:
         pose = np.asarray(pose, dtype=float)
         if cov.shape != (3, 3) or pose.shape != (3,) or not (np.isfinite(cov).all()
                                                                and np.isfinite(pose).all()):
-            raise InputError("initial pose: expected finite (x, y, yaw) and a 3x3 or 6x6 covariance")
+            raise InputError("initial pose: expected finite (x, y, yaw) and a 3x3 or 6x6 "
+                             "covariance")
         vals, vecs = np.linalg.eigh((cov + cov.T) / 2)
         std = np.sqrt(np.clip(vals, 0.0, None))  # a slightly negative eigenvalue means none
         n = self.config.max_particles
@@ -379,7 +394,7 @@ class Localizer:
         """One scan with the odometry pose at its time. Returns True when the filter updated
         (moved past update_min_d / update_min_a, first scan, or after a reset)."""
         c = self.config
-        odom_pose = np.asarray(odom_pose, dtype=float)
+        odom_pose = np.array(odom_pose, dtype=float)  # a copy: the caller may reuse its array
         if self.odom is not None:
             d = odom_pose - self.odom
             moved = (abs(d[0]) > c.update_min_d or abs(d[1]) > c.update_min_d
@@ -396,7 +411,8 @@ class Localizer:
         rmax = c.laser_max_range if c.laser_max_range > 0 else range_max
         r, a = select_beams(ranges, angles, rmin, rmax, c.max_beams)
         if len(r) == 0:
-            return True  # nothing seen: the motion update alone; resampling would only lose diversity
+            # Nothing seen: the motion update alone; resampling would only lose diversity.
+            return True
         # A scan without a finite range_max has no max-range reading to normalise z_rand by.
         norm = rmax if math.isfinite(rmax) and rmax > 0 else max(float(r.max()), 1.0)
         w = self.weights * self.field.likelihood(self.particles, r, a, laser_pose, norm)

@@ -180,7 +180,7 @@ class TriggerDetector:
     quad sanity checks.
     """
 
-    def __init__(self, patterns: Iterable, n_features=3000, ratio=0.8, min_inliers=15,
+    def __init__(self, patterns: Iterable, n_features=2000, ratio=0.8, min_inliers=15,
                  reproj_px=4.0, pattern_scales=(1.0, 0.5, 0.25, 0.125), min_area_px=300.0,
                  patch_px=19):
         self.ratio, self.min_inliers, self.reproj_px = ratio, min_inliers, reproj_px

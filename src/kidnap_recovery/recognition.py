@@ -94,7 +94,6 @@ class Recognizer:
         timings.update(describe=t2 - t1, vote=t3 - t2, confirm=t4 - t3, total=t4 - t0)
         return Recognition(trig, vote, place, timings, (x0, y0, x1, y1), confirmations)
 
-
     def _confirm(self, vote, scene):
         tested = {r.object for r in vote.reports}
         winner = self.library.places[vote.winner]

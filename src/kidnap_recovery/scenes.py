@@ -132,9 +132,11 @@ def _wall(rng, w, h, ppm):
     if floor < h:
         wall[floor:] = artwork.texture(rng, w, h - floor, ((90, 100, 110), (60, 70, 80)), 8)
         cv2.line(wall, (0, floor), (w, floor), (50, 50, 50), 3)
-    # clutter: scuffs, cables, switch plates
-    artwork.shapes(wall, rng, 12, (0, 0, w, h), [(120, 120, 120), (90, 90, 90),
-                                                  tuple(c - 40 for c in paint)])
+    # clutter: scuffs, switch plates, stickers, in small patches all over
+    palette = [(120, 120, 120), (90, 90, 90), tuple(c - 40 for c in paint)]
+    for _ in range(8):
+        x, y = int(rng.integers(0, w - w // 8)), int(rng.integers(0, h - h // 8))
+        artwork.shapes(wall, rng, 3, (x, y, x + w // 8, y + h // 8), palette)
     return wall
 
 
@@ -168,7 +170,8 @@ def main(argv=None):
     ap.add_argument("--place", required=True, help="place id")
     ap.add_argument("-o", "--output", required=True, help="PNG to write")
     ap.add_argument("--size", default="1280x720", help="WxH in pixels (default 1280x720)")
-    ap.add_argument("--px-per-m", type=float, help="scale on the wall (default: the nearest view showing every object)")
+    ap.add_argument("--px-per-m", type=float,
+                    help="scale on the wall (default: the nearest view showing every object)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--no-trigger", action="store_true", help="leave the trigger out")
     args = ap.parse_args(argv)

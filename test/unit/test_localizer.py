@@ -10,8 +10,9 @@ import yaml
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.localizer import (
-    AMCL_PARAMS, LikelihoodField, Localizer, LocalizerConfig, cluster_labels, estimate, kld_resample_size,
-    kld_sample_count, low_variance_resample, sample_motion_diff, select_beams, wrap)
+    AMCL_PARAMS, LikelihoodField, Localizer, LocalizerConfig, cluster_labels, compose, estimate,
+    inverse, kld_resample_size, kld_sample_count, low_variance_resample, sample_motion_diff, select_beams,
+    wrap)
 from kidnap_recovery.sim.laser import Laser
 
 from conftest import REPO
@@ -45,6 +46,13 @@ def segments_of(width, height, inner=()):
 
 def quiet(**kw):
     return LocalizerConfig(**{"alpha1": 0, "alpha2": 0, "alpha3": 0, "alpha4": 0, **kw})
+
+
+def test_compose_and_inverse_are_planar_transforms():
+    a = (1.0, 2.0, math.pi / 2)
+    assert compose(a, (1.0, 0.0, 0.5)) == pytest.approx((1.0, 3.0, math.pi / 2 + 0.5))
+    assert compose(a, inverse(a)) == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
+    assert compose(inverse(a), a) == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
 
 
 # -- motion model -------------------------------------------------------------------------------
@@ -376,3 +384,42 @@ def test_shipped_configs_agree_with_each_other_and_load():
     cfg = LocalizerConfig.from_amcl_params(ours)
     assert cfg.odom_model_type == "diff-corrected" and cfg.sigma_hit == ours["laser_sigma_hit"]
     assert set(AMCL_PARAMS) <= set(ours)  # every filter parameter is set explicitly
+
+
+# -- the node's message helpers (message classes only, no master) -------------------------------
+def test_beam_headings_follow_the_laser_mounting_upside_down_included():
+    ros = pytest.importorskip("kidnap_recovery.ros.localizer")
+    from geometry_msgs.msg import Transform
+
+    t = Transform()
+    t.translation.x, t.translation.y = 0.2, -0.1
+    t.rotation.x, t.rotation.w = 1.0, 0.0  # rolled by pi: the scan runs clockwise
+    origin, headings = ros.beam_directions(t, np.array([-0.5, 0.0, 0.5]))
+    assert origin == pytest.approx((0.2, -0.1))
+    assert headings == pytest.approx([0.5, 0.0, -0.5])
+    t.rotation.x, t.rotation.z, t.rotation.w = 0.0, math.sin(0.25), math.cos(0.25)  # yaw 0.5
+    _, headings = ros.beam_directions(t, np.array([-0.5, 0.0, 0.5]))
+    assert headings == pytest.approx([0.0, 0.5, 1.0])
+
+
+def test_occupancy_grid_message_becomes_a_gridmap_or_is_refused():
+    ros = pytest.importorskip("kidnap_recovery.ros.localizer")
+    from nav_msgs.msg import OccupancyGrid
+
+    msg = OccupancyGrid()
+    msg.info.width, msg.info.height, msg.info.resolution = 3, 2, 0.1
+    msg.info.origin.position.x, msg.info.origin.orientation.w = -1.0, 1.0
+    msg.data = [0, 100, -1, 0, 0, 0]
+    m = ros.gridmap_from_msg(msg)
+    assert m.data.tolist() == [[0, 100, -1], [0, 0, 0]]
+    assert m.origin == pytest.approx((-1.0, 0.0, 0.0)) and m.resolution == pytest.approx(0.1)
+    msg.data = [0] * 5
+    with pytest.raises(InputError, match="5 cells"):
+        ros.gridmap_from_msg(msg)
+    msg.data, msg.info.resolution = [0] * 6, 0.0
+    with pytest.raises(InputError, match="resolution"):
+        ros.gridmap_from_msg(msg)
+    msg.info.width = msg.info.height = 0
+    msg.data, msg.info.resolution = [], 0.05
+    with pytest.raises(InputError, match="no cells"):
+        Localizer(ros.gridmap_from_msg(msg))

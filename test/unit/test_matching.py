@@ -103,12 +103,16 @@ def test_no_trigger_no_detection(lib, detector):
     assert detector.detect(gray(scene)) == []
 
 
-def test_same_detector_finds_the_room_marker(lib):
+def test_same_detector_finds_the_room_marker_and_tells_them_apart(lib, detector):
     marker = cv2.imread(scenes.texture_path(lib.room_marker))
     scene = scenes.compose(lib, ["door"], trigger=False, seed=4, extra_pictures=[marker])
     found = TriggerDetector([lib.room_marker]).detect(gray(scene))
     assert [d.id for d in found] == ["room_marker"]
     assert found[0].area > 1000
+    assert detector.detect(gray(scene)) == []  # the room marker is no trigger
+    both = TriggerDetector([lib.triggers["trigger"], lib.room_marker])
+    scene = scenes.compose(lib, ["door"], seed=4, extra_pictures=[marker])
+    assert sorted(d.id for d in both.detect(gray(scene))) == ["room_marker", "trigger"]
 
 
 def test_detect_restricted_to_ids(lib, detector):

@@ -1,0 +1,22 @@
+# The recovery node's parameters (scripts/recovery_node; see README "The recovery node").
+map_frame: map
+odom_frame: odom
+base_frame: base_footprint
+pose_model: pnp            # pnp (default: see bench/pose_accuracy.py) | thesis
+min_confidence: 0.9        # place confidence under which no pose is published
+min_scan_agreement: 0.6    # fraction of beams on mapped obstacles under which a pose is rejected
+search_step_deg: 40.0      # active search: turn by this much when no trigger is in sight (§3.2)
+search_speed: 0.8          # rad/s while turning
+settle_time: 0.4           # s to wait after a turn before taking a frame
+frame_timeout: 3.0         # s without a fresh camera frame before reporting the camera lost
+attempts_per_view: 2       # frames tried per view when a trigger is seen but not recognised
+kidnap_covariance: 1.0     # m², xx + yy of amcl_pose above which the robot looks kidnapped
+kidnap_scan_agreement: 0.35  # scan/map agreement at the localizer's pose below which ...
+kidnap_scans: 5            # ... for this many scans in a row, the robot looks kidnapped
+quiet_after_recovery: 5.0  # s after publishing a pose during which kidnap signs are ignored
+recover_on_start: true     # recover at start-up: a robot that wakes up does not know its pose
+recover_timeout: 60.0      # s the ~recover service waits for the outcome
+publish_tf: false          # map -> odom from the recovery itself; off: amcl owns it (REP 105)
+verify_period: 2.0         # s between checks of the camera against the localizer (0: off)
+verify_distance: 1.0       # m: a trigger's pose this far from the localizer's is a kidnap
+verify_angle_deg: 15.0     # degrees, likewise

@@ -1,0 +1,233 @@
+"""The recovery pipeline on one frame: recognise the place, estimate the pose, check it.
+
+    image ─► Recognizer (trigger ORB → SIFT on its region → match-then-vote → confirmation)
+          ─► pose from the trigger marker (PnP by default, or the thesis's model)
+          ─► refined with the scan around that estimate (ScanMatcher.refine), then checked:
+             the scan taken at the pose must agree with the map
+          ─► RecoveryResult (status "recovered" with a pose and covariance, or why not)
+
+The thesis publishes the pose and lets amcl filter it; we check first, so that a wrong pose is
+never published: a place confidence under `min_confidence` or a scan that contradicts the map is
+a failure the caller can retry (turn, take another frame), not a pose.
+"""
+import time
+from dataclasses import dataclass, field, replace
+from typing import Optional
+
+import numpy as np
+
+from .geometry import PoseError, PoseEstimate, covariance_6x6, estimate_pose
+from .localizer import LikelihoodField, select_beams
+from .recognition import Recognition, Recognizer
+
+# Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
+RECOVERED = "recovered"
+NO_TRIGGER = "no_trigger"
+NOT_RECOGNISED = "not_recognised"
+NO_POSE = "no_pose"
+SCAN_REJECTED = "scan_rejected"
+
+
+@dataclass
+class Scan:
+    """A laser scan in the laser frame, and the laser's mount on the robot (x, y, yaw)."""
+
+    ranges: np.ndarray
+    angles: np.ndarray
+    range_min: float
+    range_max: float
+    mount: tuple = (0.0, 0.0, 0.0)
+
+
+@dataclass
+class RecoveryResult:
+    status: str
+    reason: str
+    recognition: Optional[Recognition] = None
+    pose: Optional[PoseEstimate] = None  # also kept when rejected, for the log; publish if ok
+    scan_agreement: Optional[float] = None  # fraction of beams ending on a mapped obstacle
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def ok(self):
+        return self.status == RECOVERED
+
+    @property
+    def place(self):
+        rec = self.recognition
+        if rec is None:
+            return None
+        return rec.place.id if rec.place is not None else (rec.vote.winner if rec.vote else None)
+
+    def to_dict(self):
+        """The ~result message's JSON (also the CLI's and the evaluation's record)."""
+        rec = self.recognition
+        vote = rec.vote if rec is not None else None
+        reports = []
+        if vote is not None:
+            for r in list(vote.reports) + list(rec.confirmations):
+                reports.append({"object": r.object, "matched": r.matched,
+                                "confidence": round(r.confidence, 4),
+                                "good_matches": r.details.get("n_good"),
+                                "inliers": r.details.get("n_inliers")})
+        out = {"status": self.status, "reason": self.reason, "place": self.place,
+               "trigger": rec.trigger.id if rec is not None and rec.trigger is not None else None,
+               "weight": round(vote.weight, 4) if vote else None,
+               "confidence": round(vote.confidence, 4) if vote else None,
+               "objects_tested": vote.tested if vote else 0, "reports": reports,
+               "scan_agreement": (round(self.scan_agreement, 3)
+                                  if self.scan_agreement is not None else None),
+               "timings": {k: round(v, 4) for k, v in self.timings.items()}}
+        if self.pose is not None:
+            p = self.pose
+            out["pose"] = {"x": p.x, "y": p.y, "yaw": p.yaw, "model": p.model,
+                           "distance": p.distance, "bearing": p.bearing,
+                           "covariance": list(p.covariance)}
+        return out
+
+
+def beam_endpoints(poses, ranges, angles, laser_pose):
+    """Map coordinates (each (n_poses, n_beams)) of the beams' endpoints from robot poses."""
+    cos_t, sin_t = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    lx = poses[:, 0] + cos_t * laser_pose[0] - sin_t * laser_pose[1]
+    ly = poses[:, 1] + sin_t * laser_pose[0] + cos_t * laser_pose[1]
+    beam_yaw = poses[:, 2:3] + laser_pose[2] + np.asarray(angles)[None, :]
+    return (lx[:, None] + ranges[None, :] * np.cos(beam_yaw),
+            ly[:, None] + ranges[None, :] * np.sin(beam_yaw))
+
+
+class ScanMatcher:
+    """Scores and refines a pose against the map with the scan taken there.
+
+    agreement(): the fraction of valid beams whose endpoint lies within `hit_distance` of a
+    mapped obstacle: a pose the scan contradicts (walls where the map has none) scores low.
+    refine(): the pose most likely given the marker's estimate (a Gaussian prior with its
+    covariance) and the scan (a likelihood field), by a few rounds of sampling around the
+    estimate (cross-entropy). The marker pins the distance; the scan pins what the marker
+    measures poorly far away (the side-to-side position on its arc, the heading), and the
+    prior keeps it from sliding to a look-alike stretch of hallway.
+    """
+
+    SIGMA_HIT = 0.08  # m: the likelihood field's width (the URG-04LX's ±30 mm and map cells)
+    MIN_SIGMA = np.array([0.02, 0.02, np.radians(0.5)])  # floor of the prior, and of the result
+
+    def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
+        self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
+                                     z_rand=0.1)
+        self.hit_distance, self.max_beams = hit_distance, max_beams
+        self.samples, self.rounds = samples, rounds
+        self.rng = np.random.default_rng(seed)
+
+    def _beams(self, scan):
+        return select_beams(np.asarray(scan.ranges, dtype=float),
+                            np.asarray(scan.angles, dtype=float),
+                            scan.range_min, scan.range_max, self.max_beams)
+
+    def _distances(self, poses, scan, beams):
+        ranges, angles = beams
+        hx, hy = beam_endpoints(poses, ranges, angles, scan.mount)
+        return self.field.distances(hx, hy)
+
+    def agreement(self, pose, scan: Scan):
+        beams = self._beams(scan)
+        if len(beams[0]) == 0:
+            return None  # nothing measured: the scan cannot confirm or contradict
+        d = self._distances(np.array([pose], dtype=float), scan, beams)
+        return float(np.mean(d <= self.hit_distance))
+
+    def refine(self, pose, cov3, scan: Scan):
+        """(x, y, yaw) and a 3×3 covariance; the input back unchanged when the scan is empty."""
+        beams = self._beams(scan)
+        mean = np.asarray(pose, dtype=float)
+        if len(beams[0]) < 10:
+            return mean, cov3
+        prior = np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2)
+        prior_inv = np.linalg.inv(prior)
+        log_floor = np.log(self.field.z_rand / scan.range_max)
+
+        def score(poses):
+            d = self._distances(poses, scan, beams)
+            pz = self.field.z_hit * np.exp(-d * d / (2 * self.SIGMA_HIT ** 2))
+            log_lik = np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1)
+            dev = poses - pose
+            dev[:, 2] = (dev[:, 2] + np.pi) % (2 * np.pi) - np.pi
+            return log_lik - 0.5 * np.einsum("ni,ij,nj->n", dev, prior_inv, dev)
+
+        spread = prior * 2.0  # look a little wider than the marker's own estimate
+        best, best_score = mean, score(mean[None, :])[0]
+        for _ in range(self.rounds):
+            poses = self.rng.multivariate_normal(mean, spread, size=self.samples)
+            poses = np.vstack([poses, best])
+            scores = score(poses)
+            elite = poses[np.argsort(scores)[-max(10, self.samples // 10):]]
+            i = int(np.argmax(scores))
+            if scores[i] > best_score:
+                best, best_score = poses[i], scores[i]
+            mean = best
+            spread = np.cov(elite.T) + np.diag(self.MIN_SIGMA ** 2)
+        best = best.copy()
+        best[2] = (best[2] + np.pi) % (2 * np.pi) - np.pi
+        return best, spread
+
+
+class Recoverer:
+    """One frame (and the scan taken with it) to a checked pose, or the reason there is none."""
+
+    def __init__(self, library, camera, mount, gridmap=None, pose_model="pnp", calibration=None,
+                 min_confidence=0.9, min_scan_agreement=0.6, refine=True, recognizer=None,
+                 **recognizer_args):
+        self.library, self.camera, self.mount = library, camera, mount
+        self.pose_model, self.calibration = pose_model, calibration
+        self.min_scan_agreement = min_scan_agreement
+        self.recognizer = recognizer or Recognizer(library, min_confidence=min_confidence,
+                                                   **recognizer_args)
+        self.scan_matcher = ScanMatcher(gridmap) if gridmap is not None else None
+        self.refine = refine
+
+    def recover(self, image, scan: Optional[Scan] = None) -> RecoveryResult:
+        t0 = time.perf_counter()
+        rec = self.recognizer.recognize(image)
+        timings = {f"recognition_{k}": v for k, v in rec.timings.items()}
+        if rec.trigger is None:
+            return self._done(NO_TRIGGER, "no trigger marker in sight", rec, None, None, timings,
+                              t0)
+        if rec.place is None:
+            vote = rec.vote
+            why = ("no place leads the vote" if vote is None or vote.winner is None else
+                   f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
+            return self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0)
+        t1 = time.perf_counter()
+        pattern = self.library.triggers[rec.trigger.id]
+        try:
+            pose = estimate_pose(rec.place, rec.trigger, pattern, self.camera, self.mount,
+                                 model=self.pose_model, calibration=self.calibration)
+        except PoseError as e:
+            timings["pose"] = time.perf_counter() - t1
+            return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
+        t2 = time.perf_counter()
+        timings["pose"] = t2 - t1
+        agreement = None
+        if self.scan_matcher is not None and scan is not None:
+            if self.refine:
+                pose = self._refined(pose, scan)
+            agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+            timings["scan"] = time.perf_counter() - t2
+            if agreement is not None and agreement < self.min_scan_agreement:
+                return self._done(SCAN_REJECTED,
+                                  f"place {rec.place.id}: the scan contradicts the pose "
+                                  f"({100 * agreement:.0f} % of beams on the map)",
+                                  rec, pose, agreement, timings, t0)
+        return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0)
+
+    def _refined(self, pose, scan):
+        cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+        (x, y, yaw), cov3 = self.scan_matcher.refine((pose.x, pose.y, pose.yaw), cov, scan)
+        details = dict(pose.details, marker_pose={"x": pose.x, "y": pose.y, "yaw": pose.yaw})
+        return replace(pose, x=float(x), y=float(y), yaw=float(yaw),
+                       covariance=covariance_6x6(cov3), model=pose.model + "+scan",
+                       details=details)
+
+    @staticmethod
+    def _done(status, reason, rec, pose, agreement, timings, t0):
+        timings["total"] = time.perf_counter() - t0
+        return RecoveryResult(status, reason, rec, pose, agreement, timings)

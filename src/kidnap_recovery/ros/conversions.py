@@ -1,0 +1,109 @@
+"""Message <-> core conversions shared by the nodes (poses, covariances, images, scans)."""
+import math
+
+import numpy as np
+from geometry_msgs.msg import Pose, PoseWithCovarianceStamped, Quaternion, Transform
+from sensor_msgs.msg import Image
+
+
+def quaternion_from_yaw(yaw):
+    return Quaternion(0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+
+
+def yaw_from_quaternion(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def pose_from_xy_yaw(x, y, yaw):
+    p = Pose()
+    p.position.x, p.position.y = float(x), float(y)
+    p.orientation = quaternion_from_yaw(yaw)
+    return p
+
+
+def xy_yaw_from_pose(pose):
+    return pose.position.x, pose.position.y, yaw_from_quaternion(pose.orientation)
+
+
+def transform_from_xy_yaw(x, y, yaw):
+    t = Transform()
+    t.translation.x, t.translation.y = float(x), float(y)
+    t.rotation = quaternion_from_yaw(yaw)
+    return t
+
+
+def xy_yaw_from_transform(t):
+    return t.translation.x, t.translation.y, yaw_from_quaternion(t.rotation)
+
+
+def pose_with_covariance(frame_id, stamp, x, y, yaw, covariance):
+    msg = PoseWithCovarianceStamped()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    msg.pose.pose = pose_from_xy_yaw(x, y, yaw)
+    msg.pose.covariance = [float(c) for c in covariance]
+    return msg
+
+
+class ImageError(ValueError):
+    """An Image message that cannot be turned into a picture; str() says why in one line."""
+
+
+_CHANNELS = {"bgr8": 3, "rgb8": 3, "bgra8": 4, "rgba8": 4, "mono8": 1, "mono16": 1,
+             "8UC1": 1, "8UC3": 3, "16UC1": 1, "yuv422": 2, "uyvy": 2, "yuyv": 2,
+             "yuv422_yuy2": 2}
+_BAYER = {"bayer_rggb8": "RG", "bayer_bggr8": "BG", "bayer_gbrg8": "GB", "bayer_grbg8": "GR"}
+
+
+def image_to_bgr(msg: Image):
+    """A BGR8 (or gray8) numpy image from any encoding a camera driver sends; ImageError if not."""
+    import cv2
+
+    enc = msg.encoding
+    if msg.width == 0 or msg.height == 0:
+        raise ImageError(f"empty image ({msg.width}x{msg.height})")
+    if enc in _BAYER:
+        channels, depth = 1, np.uint8
+    elif enc in _CHANNELS:
+        channels = _CHANNELS[enc]
+        depth = np.uint16 if enc in ("mono16", "16UC1") else np.uint8
+    else:
+        raise ImageError(f"unsupported image encoding '{enc}'")
+    row_bytes = msg.width * channels * np.dtype(depth).itemsize
+    if msg.step < row_bytes or len(msg.data) < msg.step * msg.height:
+        raise ImageError(f"truncated image: {len(msg.data)} bytes for {msg.width}x{msg.height} "
+                         f"{enc} with step {msg.step}")
+    buf = np.frombuffer(msg.data, dtype=np.uint8, count=msg.step * msg.height)
+    rows = buf.reshape(msg.height, msg.step)[:, :row_bytes]
+    img = rows.copy().view(depth).reshape(msg.height, msg.width, channels)
+    if depth == np.uint16:
+        if msg.is_bigendian != (np.little_endian is False):
+            img = img.byteswap()
+        return (img[:, :, 0] >> 8).astype(np.uint8)
+    if enc in _BAYER:
+        return cv2.cvtColor(img[:, :, 0], getattr(cv2, f"COLOR_Bayer{_BAYER[enc]}2BGR"))
+    if channels == 2:
+        code = cv2.COLOR_YUV2BGR_UYVY if enc in ("yuv422", "uyvy") else cv2.COLOR_YUV2BGR_YUY2
+        return cv2.cvtColor(img, code)
+    if enc == "rgb8":
+        return img[:, :, ::-1].copy()
+    if enc == "rgba8":
+        return cv2.cvtColor(img, cv2.COLOR_RGBA2BGR)
+    if enc == "bgra8":
+        return cv2.cvtColor(img, cv2.COLOR_BGRA2BGR)
+    return img[:, :, 0] if channels == 1 else img
+
+
+def bgr_to_image(img, stamp=None, frame_id=""):
+    """sensor_msgs/Image (bgr8 or mono8) from a numpy image."""
+    msg = Image()
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    img = np.ascontiguousarray(img)
+    msg.height, msg.width = img.shape[:2]
+    msg.encoding = "mono8" if img.ndim == 2 else "bgr8"
+    msg.is_bigendian = 0
+    msg.step = msg.width * (1 if img.ndim == 2 else 3)
+    msg.data = img.tobytes()
+    return msg

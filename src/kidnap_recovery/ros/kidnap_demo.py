@@ -1,0 +1,110 @@
+"""The scripted kidnapping of `roslaunch kidnap_recovery broun_hall.launch demo:=true`.
+
+The simulated robot starts lost and recovers; it is then kidnapped twice (once facing a wall, so
+that it has to turn to find a trigger, once facing a place) and recovers each time on its own.
+Each result is printed with its error against the simulator's ground truth, then the localizer's
+error once it has refined the pose. Exits 0 when every recovery succeeded within its limits.
+"""
+import json
+import math
+import sys
+
+import rospy
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from nav_msgs.msg import Odometry
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from .conversions import pose_from_xy_yaw, xy_yaw_from_pose
+
+# (label, kidnap pose or None for the start pose)
+SCENARIO = [
+    ("start-up, lost", None),
+    ("kidnapped to the east hallway, facing the wall", (28.5, 14.5, 0.0)),
+    ("kidnapped to the cross hallway, facing place E", (15.0, 12.0, math.pi / 2)),
+]
+POSE_LIMIT = (0.5, math.radians(5.0))  # what /initialpose must be within (m, rad)
+SETTLE = 8.0  # s the localizer gets to refine the pose
+
+
+def angle_diff(a, b):
+    return (a - b + math.pi) % (2 * math.pi) - math.pi
+
+
+class Demo:
+    def __init__(self):
+        self.truth = self.localizer_pose = None
+        self.results = []
+        rospy.Subscriber("simulator/ground_truth", Odometry, self._on_truth, queue_size=1)
+        rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self._on_localizer, queue_size=1)
+        rospy.Subscriber("kidnap_recovery/result", String, self._on_result, queue_size=10)
+        self.kidnap = rospy.Publisher("simulator/kidnap_to", PoseStamped, queue_size=1, latch=True)
+
+    def _on_truth(self, msg):
+        self.truth = xy_yaw_from_pose(msg.pose.pose)
+
+    def _on_localizer(self, msg):
+        self.localizer_pose = xy_yaw_from_pose(msg.pose.pose)
+
+    def _on_result(self, msg):
+        self.results.append(json.loads(msg.data))
+
+    def error(self, pose):
+        t = self.truth
+        return math.hypot(pose[0] - t[0], pose[1] - t[1]), abs(angle_diff(pose[2], t[2]))
+
+    def wait_result(self, since, timeout):
+        deadline = rospy.Time.now() + rospy.Duration(timeout)
+        while not rospy.is_shutdown() and rospy.Time.now() < deadline:
+            if len(self.results) > since:
+                return self.results[since]
+            rospy.sleep(0.05)
+        return None
+
+    def run(self):
+        ok = True
+        while self.truth is None and not rospy.is_shutdown():
+            rospy.sleep(0.1)
+        for label, pose in SCENARIO:
+            since = len(self.results)
+            t0 = rospy.Time.now()
+            if pose is not None:
+                msg = PoseStamped()
+                msg.header.frame_id, msg.header.stamp = "map", t0
+                msg.pose = pose_from_xy_yaw(*pose)
+                self.kidnap.publish(msg)
+            print(f"\n== {label}", flush=True)
+            result = self.wait_result(since, 20.0)
+            if result is None:
+                # The node did not notice on its own: ask it, as a user would.
+                print("   not noticed in 20 s: calling ~recover", flush=True)
+                rospy.ServiceProxy("kidnap_recovery/recover", Trigger)()
+                result = self.wait_result(since, 60.0)
+            ok &= self.report(result, (rospy.Time.now() - t0).to_sec())
+        print(f"\n{'all recoveries succeeded' if ok else 'a recovery FAILED'}", flush=True)
+        return ok
+
+    def report(self, result, elapsed):
+        if result is None or result.get("status") != "recovered":
+            why = result.get("reason") if result else "no result"
+            print(f"   FAILED: {why}", flush=True)
+            return False
+        p = result["pose"]
+        dist, ang = self.error((p["x"], p["y"], p["yaw"]))
+        print(f"   place {result['place']} (weight {result['weight']:.3f}, confidence "
+              f"{100 * result['confidence']:.1f} %), {result['objects_tested']} objects tested",
+              flush=True)
+        print(f"   /initialpose ({p['x']:.2f}, {p['y']:.2f}, {math.degrees(p['yaw']):.1f}°): "
+              f"error {dist:.3f} m, {math.degrees(ang):.2f}°; {elapsed:.1f} s after the "
+              f"kidnap, {result['timings']['total']:.2f} s of computing", flush=True)
+        rospy.sleep(SETTLE)
+        if self.localizer_pose is not None:
+            ldist, lang = self.error(self.localizer_pose)
+            print(f"   localizer after {SETTLE:.0f} s: error {ldist:.3f} m, "
+                  f"{math.degrees(lang):.2f}°", flush=True)
+        return dist <= POSE_LIMIT[0] and ang <= POSE_LIMIT[1]
+
+
+def main():
+    rospy.init_node("kidnap_demo")
+    sys.exit(0 if Demo().run() else 1)

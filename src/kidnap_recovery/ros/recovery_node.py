@@ -1,0 +1,457 @@
+"""The recovery node: a thin rospy shell around the core's Recoverer.
+
+Subscribes: camera `image_raw` + `camera_info` (latest frame only), `scan`, the localizer's
+`amcl_pose`, `map` (latched; for the scan check). Publishes: `/initialpose`
+(PoseWithCovarianceStamped in `map`, stamped with the image's time), `~result` (std_msgs/String,
+JSON of RecoveryResult.to_dict()), `~status` (diagnostic_msgs/DiagnosticStatus, latched),
+`~debug_image`, `~places` (MarkerArray, latched), `cmd_vel` while searching. Service `~recover`
+(std_srvs/Trigger): runs a recovery and answers with its outcome. Optional map->odom TF
+(`~publish_tf`, off by default: amcl owns it, REP 105).
+
+It recovers at start-up (`~recover_on_start`), on `~recover`, and on its own when the robot looks
+kidnapped: the localizer's position covariance grows past `~kidnap_covariance`, or the scan stops
+agreeing with the map at the localizer's pose for `~kidnap_scans` scans in a row.
+"""
+import json
+import math
+import sys
+import threading
+
+import numpy as np
+import rospy
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped, Twist
+from nav_msgs.msg import OccupancyGrid
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
+from std_msgs.msg import String
+from std_srvs.srv import Trigger, TriggerResponse
+from visualization_msgs.msg import Marker, MarkerArray
+
+from ..camera import CameraModel, CameraMount
+from ..errors import InputError
+from ..gridmap import GridMap
+from ..library import Library
+from ..recognition import annotate
+from ..recovery import NO_TRIGGER, Recoverer, Scan
+from .conversions import (ImageError, bgr_to_image, image_to_bgr, pose_from_xy_yaw,
+                          pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
+                          xy_yaw_from_transform)
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+
+
+class NoFrame(Exception):
+    """No usable camera frame came in time."""
+
+
+def compose(a, b):
+    """SE(2) a ∘ b for (x, y, yaw) tuples."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
+
+
+def inverse(a):
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+def mount_from_transform(t):
+    """CameraMount from TF base_frame -> camera optical frame (translation + rotation)."""
+    q = t.rotation
+    x, y, z, w = q.x, q.y, q.z, q.w
+    rot = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    forward = rot[:, 2]  # the optical axis in the base frame
+    yaw = math.atan2(forward[1], forward[0])
+    pitch = math.atan2(-forward[2], math.hypot(forward[0], forward[1]))
+    tr = t.translation
+    return CameraMount(tr.x, tr.y, tr.z, yaw, pitch)
+
+
+class RecoveryNode:
+    def __init__(self):
+        p = lambda name, default: rospy.get_param("~" + name, default)  # noqa: E731
+        self.map_frame = p("map_frame", "map")
+        self.odom_frame = p("odom_frame", "odom")
+        self.base_frame = p("base_frame", "base_footprint")
+        self.pose_model = p("pose_model", "pnp")
+        self.min_confidence = float(p("min_confidence", 0.9))
+        self.min_scan_agreement = float(p("min_scan_agreement", 0.6))
+        self.vote_threshold = p("vote_threshold", None)
+        self.search_step = math.radians(float(p("search_step_deg", 40.0)))
+        self.search_speed = float(p("search_speed", 0.8))  # rad/s
+        self.settle_time = float(p("settle_time", 0.4))
+        self.frame_timeout = float(p("frame_timeout", 3.0))
+        self.attempts_per_view = int(p("attempts_per_view", 2))
+        self.kidnap_covariance = float(p("kidnap_covariance", 1.0))  # m², xx + yy
+        self.kidnap_scan_agreement = float(p("kidnap_scan_agreement", 0.35))
+        self.kidnap_scans = int(p("kidnap_scans", 5))
+        self.quiet_after_recovery = float(p("quiet_after_recovery", 5.0))
+        self.publish_tf = bool(p("publish_tf", False))
+        self.verify_period = float(p("verify_period", 2.0))
+        self.verify_distance = float(p("verify_distance", 1.0))
+        self.verify_angle = math.radians(float(p("verify_angle_deg", 15.0)))
+
+        self.library = self._load_library(p("library_dir", "."))
+        self.lock = threading.Lock()
+        self.image_msg = None
+        self.camera = None
+        self.scan_msg = None
+        self.gridmap = None
+        self.recoverer = None
+        self.request = threading.Event()
+        self.request_reason = ""
+        self.done = threading.Condition()
+        self.last_result = None
+        self.busy = False
+        self.quiet_until = rospy.Time(0)
+        self.bad_scans = 0
+        self.map_to_odom = None
+
+        self.tf = tf2_ros.Buffer(rospy.Duration(30))
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self.tf_broadcaster = tf2_ros.TransformBroadcaster()
+
+        self.pub_initialpose = rospy.Publisher("initialpose", PoseWithCovarianceStamped,
+                                               queue_size=1, latch=True)
+        self.pub_result = rospy.Publisher("~result", String, queue_size=5, latch=True)
+        self.pub_status = rospy.Publisher("~status", DiagnosticStatus, queue_size=5, latch=True)
+        self.pub_debug = rospy.Publisher("~debug_image", Image, queue_size=1)
+        self.pub_places = rospy.Publisher("~places", MarkerArray, queue_size=1, latch=True)
+        self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.pub_places.publish(self._place_markers())
+
+        rospy.Subscriber("image_raw", Image, self._on_image, queue_size=1, buff_size=2 ** 25)
+        rospy.Subscriber("camera_info", CameraInfo, self._on_camera_info, queue_size=1)
+        rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=1)
+        rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self._on_localizer_pose,
+                         queue_size=1)
+        rospy.Subscriber("map", OccupancyGrid, self._on_map, queue_size=1)
+        rospy.Service("~recover", Trigger, self._on_recover)
+        if self.publish_tf:
+            rospy.Timer(rospy.Duration(0.05), self._broadcast_map_to_odom)
+        if p("recover_on_start", True):
+            self._ask("start-up: no pose known yet")
+        self._status(OK, "waiting for a recovery request")
+
+    # -- set-up ------------------------------------------------------------------------------
+    def _load_library(self, library_dir):
+        source = rospy.resolve_name("~library")
+        data = rospy.get_param("~library", None)
+        try:
+            if data is None:
+                raise InputError(f"{source}: missing (load config/<building>/library.yaml "
+                                 "there with <rosparam command=\"load\" ns=\"library\">)")
+            return Library.from_dict(data, source=source, base_dir=library_dir)
+        except InputError as e:
+            rospy.logfatal(str(e))
+            sys.exit(2)
+
+    def _ensure_recoverer(self):
+        """The Recoverer needs the camera's intrinsics and mount: built on first use."""
+        if self.recoverer is not None:
+            return True
+        with self.lock:
+            camera, image = self.camera, self.image_msg
+        if camera is None or image is None:
+            self._status(WARN, "waiting for camera_info and image_raw")
+            return False
+        try:
+            t = self.tf.lookup_transform(self.base_frame, image.header.frame_id, rospy.Time(0),
+                                         rospy.Duration(1.0))
+        except tf2_ros.TransformException as e:
+            self._status(WARN, f"no TF {self.base_frame} -> {image.header.frame_id}: {e}")
+            return False
+        self.recoverer = Recoverer(self.library, camera, mount_from_transform(t.transform),
+                                   self.gridmap, pose_model=self.pose_model,
+                                   min_confidence=self.min_confidence,
+                                   min_scan_agreement=self.min_scan_agreement,
+                                   threshold=self.vote_threshold)
+        return True
+
+    # -- callbacks ---------------------------------------------------------------------------
+    def _on_image(self, msg):
+        with self.lock:
+            self.image_msg = msg
+
+    def _on_camera_info(self, msg):
+        try:
+            camera = CameraModel.from_camera_info(msg)
+        except InputError as e:
+            rospy.logwarn_throttle(10, f"camera_info refused: {e}")
+            return
+        with self.lock:
+            self.camera = camera
+
+    def _on_map(self, msg):
+        data = np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
+        o = msg.info.origin.position
+        self.gridmap = GridMap(data, msg.info.resolution, (o.x, o.y, 0.0), "/map")
+        self.recoverer = None  # rebuilt with the new map's scan check
+
+    def _on_scan(self, msg):
+        with self.lock:
+            self.scan_msg = msg
+        recoverer = self.recoverer
+        if (self.busy or recoverer is None or recoverer.scan_matcher is None
+                or msg.header.stamp < self.quiet_until):
+            return
+        try:
+            t = self.tf.lookup_transform(self.map_frame, self.base_frame, msg.header.stamp,
+                                         rospy.Duration(0.2))
+        except tf2_ros.TransformException:
+            return  # no localizer pose to check against
+        scan = self._scan(msg)
+        if scan is None:
+            return
+        agreement = recoverer.scan_matcher.agreement(xy_yaw_from_transform(t.transform), scan)
+        if agreement is None:
+            return
+        self.bad_scans = self.bad_scans + 1 if agreement < self.kidnap_scan_agreement else 0
+        if self.bad_scans >= self.kidnap_scans:
+            self.bad_scans = 0
+            self._ask(f"kidnapped? the scan agrees {100 * agreement:.0f} % with the map at the "
+                      "localizer's pose")
+
+    def _on_localizer_pose(self, msg):
+        cov = msg.pose.covariance
+        if self.busy or msg.header.stamp < self.quiet_until:
+            return
+        if cov[0] + cov[7] > self.kidnap_covariance:
+            self._ask(f"kidnapped? the localizer's covariance grew to {cov[0] + cov[7]:.2f} m²")
+
+    def _on_recover(self, _req):
+        with self.done:
+            before = self.last_result
+            self._ask("requested on ~recover")
+            ok = self.done.wait_for(lambda: self.last_result is not before,
+                                    timeout=float(rospy.get_param("~recover_timeout", 60.0)))
+            result = self.last_result if ok else None
+        if result is None:
+            return TriggerResponse(False, "recovery timed out")
+        return TriggerResponse(result.ok, result.reason)
+
+    def _ask(self, reason):
+        if not self.request.is_set():
+            rospy.loginfo(f"recovery: {reason}")
+        self.request_reason = reason
+        self.request.set()
+
+    # -- the recovery ------------------------------------------------------------------------
+    def spin(self):
+        next_verify = rospy.Time.now()
+        while not rospy.is_shutdown():
+            if not self.request.wait(0.2):
+                if self.verify_period > 0 and rospy.Time.now() >= next_verify:
+                    next_verify = rospy.Time.now() + rospy.Duration(self.verify_period)
+                    self._verify()
+                continue
+            try:
+                if not self._ensure_recoverer():
+                    rospy.sleep(0.5)
+                    continue
+                self.request.clear()
+                self.busy = True
+                result = self._recover()
+            except rospy.ROSTimeMovedBackwardsException:
+                rospy.logwarn("time moved backwards (bag restarted?): recovery restarted")
+                continue
+            except rospy.ROSInterruptException:
+                break
+            finally:
+                self.busy = False
+                self.pub_cmd.publish(Twist())
+            with self.done:
+                self.last_result = result
+                self.done.notify_all()
+
+    def _recover(self):
+        """Look, and turn by steps until a place is recognised or a full turn is done (§3.2)."""
+        turned, result = 0.0, None
+        while not rospy.is_shutdown():
+            for _ in range(self.attempts_per_view):
+                try:
+                    stamp, result = self._attempt()
+                except NoFrame as e:
+                    return self._fail(f"camera: {e}", None)
+                if result.ok:
+                    self._publish(stamp, result)
+                    return result
+                if result.status == NO_TRIGGER:
+                    break
+            if turned + 1e-6 >= 2 * math.pi:
+                return self._fail(f"no usable view after a full turn: {result.reason}", result)
+            self._status(WARN, f"searching: {result.reason}; turning "
+                               f"({math.degrees(turned):.0f}° of 360° so far)")
+            turned += self._turn(min(self.search_step, 2 * math.pi - turned))
+
+    def _verify(self):
+        """While localized, check the camera against the localizer: a trigger in sight whose
+        pose disagrees with the localizer's is a kidnap the scan alone can miss where hallways
+        look alike. Costs one ORB pass per period when no trigger is in sight."""
+        with self.lock:
+            msg, scan_msg = self.image_msg, self.scan_msg
+        if (self.recoverer is None or msg is None or msg.header.stamp < self.quiet_until
+                or (rospy.Time.now() - msg.header.stamp).to_sec() > 1.0):
+            return
+        try:
+            t = self.tf.lookup_transform(self.map_frame, self.base_frame, msg.header.stamp,
+                                         rospy.Duration(0.2))
+            image = image_to_bgr(msg)
+        except (tf2_ros.TransformException, ImageError):
+            return
+        result = self.recoverer.recover(image, self._scan(scan_msg) if scan_msg else None)
+        if not result.ok:
+            return
+        x, y, yaw = xy_yaw_from_transform(t.transform)
+        p = result.pose
+        off = math.hypot(p.x - x, p.y - y)
+        turn = abs((p.yaw - yaw + math.pi) % (2 * math.pi) - math.pi)
+        if off > self.verify_distance or turn > self.verify_angle:
+            self.request_reason = (f"kidnapped? the camera sees place {result.place} "
+                                   f"{off:.1f} m / {math.degrees(turn):.0f}° from the "
+                                   "localizer's pose")
+            rospy.loginfo(f"recovery: {self.request_reason}")
+            self._publish(msg.header.stamp, result)
+            self._publish_debug(image, result, msg)
+
+    def _attempt(self):
+        """One frame taken from now on through the Recoverer: (its stamp, the result)."""
+        since = rospy.Time.now()
+        deadline = since + rospy.Duration(self.frame_timeout)
+        while True:
+            with self.lock:
+                msg, scan_msg = self.image_msg, self.scan_msg
+            if msg is not None and msg.header.stamp >= since:
+                break
+            if rospy.is_shutdown() or rospy.Time.now() > deadline:
+                raise NoFrame(f"no fresh image for {self.frame_timeout:.1f} s")
+            rospy.sleep(0.02)
+        try:
+            image = image_to_bgr(msg)
+        except ImageError as e:
+            raise NoFrame(str(e)) from None
+        scan = self._scan(scan_msg) if scan_msg is not None else None
+        result = self.recoverer.recover(image, scan)
+        self._publish_debug(image, result, msg)
+        return msg.header.stamp, result
+
+    def _scan(self, msg):
+        try:
+            t = self.tf.lookup_transform(self.base_frame, msg.header.frame_id, rospy.Time(0),
+                                         rospy.Duration(0.2))
+        except tf2_ros.TransformException:
+            return None
+        n = len(msg.ranges)
+        angles = msg.angle_min + msg.angle_increment * np.arange(n)
+        return Scan(np.asarray(msg.ranges, dtype=float), angles, msg.range_min, msg.range_max,
+                    xy_yaw_from_transform(t.transform))
+
+    def _turn(self, angle):
+        """Turn in place by `angle` over cmd_vel; returns the angle turned (odometry if any)."""
+        start = self._odom_yaw()
+        rate = rospy.Rate(20)
+        t_end = rospy.Time.now() + rospy.Duration(angle / self.search_speed)
+        cmd = Twist()
+        cmd.angular.z = self.search_speed
+        while not rospy.is_shutdown() and rospy.Time.now() < t_end:
+            self.pub_cmd.publish(cmd)
+            rate.sleep()
+        self.pub_cmd.publish(Twist())
+        rospy.sleep(self.settle_time)
+        end = self._odom_yaw()
+        if start is None or end is None:
+            return angle
+        turned = (end - start) % (2 * math.pi)
+        return turned if turned > 1e-3 else angle
+
+    def _odom_yaw(self):
+        try:
+            t = self.tf.lookup_transform(self.odom_frame, self.base_frame, rospy.Time(0),
+                                         rospy.Duration(0.2))
+        except tf2_ros.TransformException:
+            return None
+        return xy_yaw_from_transform(t.transform)[2]
+
+    # -- outputs -----------------------------------------------------------------------------
+    def _publish(self, stamp, result):
+        p = result.pose
+        self.pub_initialpose.publish(pose_with_covariance(self.map_frame, stamp, p.x, p.y, p.yaw,
+                                                          p.covariance))
+        self.quiet_until = rospy.Time.now() + rospy.Duration(self.quiet_after_recovery)
+        self.bad_scans = 0
+        if self.publish_tf:
+            try:
+                t = self.tf.lookup_transform(self.odom_frame, self.base_frame, stamp,
+                                             rospy.Duration(0.5))
+                self.map_to_odom = compose((p.x, p.y, p.yaw),
+                                           inverse(xy_yaw_from_transform(t.transform)))
+            except tf2_ros.TransformException as e:
+                rospy.logwarn(f"publish_tf: no {self.odom_frame} -> {self.base_frame}: {e}")
+        d = result.to_dict()
+        self.pub_result.publish(String(json.dumps(d)))
+        rec = result.recognition
+        self._status(OK, f"recovered: place {d['place']} (confidence "
+                         f"{100 * rec.vote.confidence:.1f} %), pose ({p.x:.2f}, {p.y:.2f}, "
+                         f"{math.degrees(p.yaw):.1f}°) in {result.timings['total']:.2f} s",
+                     place=d["place"], x=p.x, y=p.y, yaw=p.yaw)
+        rospy.loginfo(f"recovery: {self.request_reason} -> place {d['place']}, "
+                      f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)")
+
+    def _fail(self, reason, result):
+        if result is not None:
+            self.pub_result.publish(String(json.dumps(result.to_dict())))
+        else:
+            self.pub_result.publish(String(json.dumps({"status": "failed", "reason": reason})))
+        self._status(ERROR, f"failed: {reason} (call ~recover to retry)")
+        rospy.logwarn(f"recovery failed: {reason}")
+        return result
+
+    def _publish_debug(self, image, result, msg):
+        if self.pub_debug.get_num_connections() == 0:
+            return
+        self.pub_debug.publish(bgr_to_image(annotate(image, result.recognition),
+                                            msg.header.stamp, msg.header.frame_id))
+
+    def _status(self, level, message, **values):
+        s = DiagnosticStatus(level=level, name=rospy.get_name(), message=message)
+        s.hardware_id = "camera+laser"
+        s.values = [KeyValue(k, str(v)) for k, v in values.items()]
+        self.pub_status.publish(s)
+
+    def _broadcast_map_to_odom(self, _event):
+        if self.map_to_odom is None:
+            return
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.now() + rospy.Duration(0.2)  # as amcl's transform_tolerance
+        t.header.frame_id, t.child_frame_id = self.map_frame, self.odom_frame
+        t.transform = transform_from_xy_yaw(*self.map_to_odom)
+        self.tf_broadcaster.sendTransform(t)
+
+    def _place_markers(self):
+        markers = MarkerArray()
+        for i, place in enumerate(self.library.places.values()):
+            m = place.marker
+            arrow = Marker(type=Marker.ARROW, action=Marker.ADD, id=2 * i, ns="places")
+            arrow.header.frame_id = self.map_frame
+            arrow.pose = pose_from_xy_yaw(m.x, m.y, m.yaw)
+            arrow.pose.position.z = m.z or 0.0
+            arrow.scale.x, arrow.scale.y, arrow.scale.z = 0.8, 0.12, 0.12
+            arrow.color.r, arrow.color.g, arrow.color.b, arrow.color.a = 1.0, 0.5, 0.0, 1.0
+            text = Marker(type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, id=2 * i + 1,
+                          ns="place_names", text=f"{place.id} ({place.kind})")
+            text.header.frame_id = self.map_frame
+            text.pose.position.x, text.pose.position.y = m.x, m.y
+            text.pose.position.z = (m.z or 0.0) + 0.6
+            text.pose.orientation = quaternion_from_yaw(0.0)
+            text.scale.z = 0.5
+            text.color.r = text.color.g = text.color.b = text.color.a = 1.0
+            markers.markers.extend([arrow, text])
+        return markers
+
+
+def main():
+    rospy.init_node("kidnap_recovery")
+    RecoveryNode().spin()
