@@ -12,11 +12,11 @@ debian_pkgs=(python3-rospy python3-roslaunch python3-rostest python3-rosunit pyt
   python3-std-srvs python3-visualization-msgs python3-rosgraph-msgs python3-tf2-msgs
   python3-diagnostic-msgs ros-std-msgs ros-sensor-msgs ros-geometry-msgs ros-nav-msgs
   ros-std-srvs ros-visualization-msgs ros-rosgraph-msgs ros-tf2-msgs ros-diagnostic-msgs
-  catkin librostest-dev rosbash rosout
+  catkin librostest-dev rosbash rosout rviz xvfb xauth
   python3-venv python3-yaml python3-numpy cmake make)
 noetic_pkgs=(ros-noetic-ros-base ros-noetic-rostest ros-noetic-tf2-ros ros-noetic-cv-bridge
   ros-noetic-sensor-msgs ros-noetic-geometry-msgs ros-noetic-nav-msgs ros-noetic-std-srvs
-  ros-noetic-visualization-msgs ros-noetic-diagnostic-msgs python3-venv python3-yaml python3-numpy)
+  ros-noetic-visualization-msgs ros-noetic-diagnostic-msgs ros-noetic-rviz xvfb xauth python3-venv python3-yaml python3-numpy)
 
 if [ -f /opt/ros/noetic/setup.bash ]; then pkgs=("${noetic_pkgs[@]}"); else pkgs=("${debian_pkgs[@]}"); fi
 
