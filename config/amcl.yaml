@@ -24,7 +24,7 @@ min_particles: 100
 max_particles: 5000
 kld_err: 0.01
 kld_z: 0.99
-update_min_d: 0.2
+update_min_d: 0.1
 update_min_a: 0.5236
 resample_interval: 2
 recovery_alpha_slow: 0.0

@@ -25,12 +25,13 @@ laser_likelihood_max_dist: 2.0
 laser_min_range: -1.0
 laser_max_range: -1.0
 
-# Filter: amcl's defaults.
+# Filter: amcl's defaults but update_min_d: updating every 0.1 m instead of 0.2 m keeps the heading
+# within 1 degree on the turns (bench/localizer.py).
 min_particles: 100
 max_particles: 5000
 kld_err: 0.01
 kld_z: 0.99
-update_min_d: 0.2
+update_min_d: 0.1
 update_min_a: 0.5236
 resample_interval: 2
 recovery_alpha_slow: 0.0

@@ -121,9 +121,11 @@ class LocalizerNode:
             return
         pose = xy_yaw_from_pose(msg.pose.pose)
         cov = np.asarray(msg.pose.covariance, dtype=float).reshape(6, 6)
-        if self.loc is None:
-            self.initial_pose, self.initial_cov = pose, cov[np.ix_([0, 1, 5], [0, 1, 5])]
-            return
+        with self.lock:  # on_map may be creating the filter from initial_pose right now
+            if self.loc is None:
+                self.initial_pose, self.initial_cov = pose, cov[np.ix_([0, 1, 5], [0, 1, 5])]
+                rospy.loginfo("localizer: initial pose %.3f %.3f %.3f kept for the map", *pose)
+                return
         odom_then = None
         if self.loc.odom is not None and not msg.header.stamp.is_zero():
             try:
@@ -215,7 +217,7 @@ def main():
     try:
         LocalizerNode()
     except InputError as e:
-        rospy.logfatal("localizer: %s", e)
+        rospy.logfatal(str(e))
         sys.exit(2)
     except rospy.ROSInterruptException:
         return
