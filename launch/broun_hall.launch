@@ -14,6 +14,9 @@
   <arg name="publish_tf" default="false" doc="the recovery node publishes map->odom (only without a localizer owning it)"/>
   <arg name="demo" default="false" doc="run the scripted kidnapping (start lost, recover, kidnap, recover) and exit"/>
   <arg name="seed" default="-1" doc="simulator seed (-1: a fresh one)"/>
+  <arg name="camera_rate" default="10" doc="simulated camera frames per second (sim:=true)"/>
+  <arg name="use_sim_time" default="false" doc="the simulator is the clock (/clock; sim:=true)"/>
+  <arg name="inputs_ns" default="" doc="prefix of every recovery node input (camera, scan, amcl_pose, /tf, /tf_static, /clock), e.g. 'faulty/' where a test injects faults"/>
   <arg name="camera_device" default="/dev/video0" doc="USB camera device (sim:=false)"/>
   <arg name="laser_port" default="/dev/ttyACM0" doc="Hokuyo serial port (sim:=false)"/>
   <arg name="camera_info_url" default="file://$(find kidnap_recovery)/config/broun_hall/camera.yaml" doc="camera calibration (sim:=false)"/>
@@ -23,6 +26,8 @@
       <arg name="world" value="$(arg world)"/>
       <arg name="map" value="$(arg map)"/>
       <arg name="seed" value="$(arg seed)"/>
+      <arg name="camera_rate" value="$(arg camera_rate)"/>
+      <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     </include>
   </group>
 
@@ -60,8 +65,13 @@
     <param name="library_dir" value="$(eval arg('library').rsplit('/', 1)[0])"/>
     <param name="pose_model" value="$(arg pose_model)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
-    <remap from="image_raw" to="camera/image_raw"/>
-    <remap from="camera_info" to="camera/camera_info"/>
+    <remap from="image_raw" to="$(arg inputs_ns)camera/image_raw"/>
+    <remap from="camera_info" to="$(arg inputs_ns)camera/camera_info"/>
+    <remap from="scan" to="$(arg inputs_ns)scan"/>
+    <remap from="amcl_pose" to="$(arg inputs_ns)amcl_pose"/>
+    <remap from="/tf" to="/$(arg inputs_ns)tf"/>
+    <remap from="/tf_static" to="/$(arg inputs_ns)tf_static"/>
+    <remap from="/clock" to="/$(arg inputs_ns)clock"/>
   </node>
 
   <node if="$(arg demo)" pkg="kidnap_recovery" type="kidnap_demo" name="kidnap_demo"

@@ -52,16 +52,24 @@ class ImageError(ValueError):
 _CHANNELS = {"bgr8": 3, "rgb8": 3, "bgra8": 4, "rgba8": 4, "mono8": 1, "mono16": 1,
              "8UC1": 1, "8UC3": 3, "16UC1": 1, "yuv422": 2, "uyvy": 2, "yuyv": 2,
              "yuv422_yuy2": 2}
-_BAYER = {"bayer_rggb8": "RG", "bayer_bggr8": "BG", "bayer_gbrg8": "GB", "bayer_grbg8": "GR"}
+# OpenCV names a Bayer pattern by its second row's pixels (as cv_bridge maps them)
+_BAYER = {"bayer_rggb8": "BG", "bayer_bggr8": "RG", "bayer_gbrg8": "GR", "bayer_grbg8": "GB"}
 
 
-def image_to_bgr(msg: Image):
-    """A BGR8 (or gray8) numpy image from any encoding a camera driver sends; ImageError if not."""
-    import cv2
+MIN_SIDE = 16  # px: nothing a trigger could be recognised in is smaller
+MAX_SIDE = 8192  # px: 8K; larger is a corrupt header, not a camera
 
-    enc = msg.encoding
-    if msg.width == 0 or msg.height == 0:
-        raise ImageError(f"empty image ({msg.width}x{msg.height})")
+
+def check_image(msg: Image):
+    """(channels, dtype, bytes per row) of a usable Image message, without converting it; ImageError if it is
+    empty, tiny, huge, truncated or of an encoding no camera driver sends."""
+    enc, w, h = msg.encoding, msg.width, msg.height
+    if w == 0 or h == 0:
+        raise ImageError(f"empty image ({w}x{h})")
+    if w < MIN_SIDE or h < MIN_SIDE:
+        raise ImageError(f"image too small ({w}x{h}, under {MIN_SIDE} px a side)")
+    if w > MAX_SIDE or h > MAX_SIDE:
+        raise ImageError(f"image too large ({w}x{h}, over {MAX_SIDE} px a side)")
     if enc in _BAYER:
         channels, depth = 1, np.uint8
     elif enc in _CHANNELS:
@@ -69,10 +77,21 @@ def image_to_bgr(msg: Image):
         depth = np.uint16 if enc in ("mono16", "16UC1") else np.uint8
     else:
         raise ImageError(f"unsupported image encoding '{enc}'")
-    row_bytes = msg.width * channels * np.dtype(depth).itemsize
-    if msg.step < row_bytes or len(msg.data) < msg.step * msg.height:
-        raise ImageError(f"truncated image: {len(msg.data)} bytes for {msg.width}x{msg.height} "
-                         f"{enc} with step {msg.step}")
+    if channels == 2 and w % 2:
+        raise ImageError(f"{enc} image of odd width {w} (two pixels share their chroma)")
+    row_bytes = w * channels * np.dtype(depth).itemsize
+    if msg.step < row_bytes or len(msg.data) < msg.step * h:
+        raise ImageError(f"truncated image: {len(msg.data)} bytes for {w}x{h} {enc} with step "
+                         f"{msg.step}")
+    return channels, depth, row_bytes
+
+
+def image_to_bgr(msg: Image):
+    """A BGR8 (or gray8) numpy image from any encoding a camera driver sends; ImageError if not."""
+    import cv2
+
+    enc = msg.encoding
+    channels, depth, row_bytes = check_image(msg)
     buf = np.frombuffer(msg.data, dtype=np.uint8, count=msg.step * msg.height)
     rows = buf.reshape(msg.height, msg.step)[:, :row_bytes]
     img = rows.copy().view(depth).reshape(msg.height, msg.width, channels)

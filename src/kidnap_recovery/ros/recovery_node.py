@@ -11,12 +11,20 @@ JSON of RecoveryResult.to_dict()), `~status` (diagnostic_msgs/DiagnosticStatus, 
 It recovers at start-up (`~recover_on_start`), on `~recover`, and on its own when the robot looks
 kidnapped: the localizer's position covariance grows past `~kidnap_covariance`, or the scan stops
 agreeing with the map at the localizer's pose for `~kidnap_scans` scans in a row.
+
+Faults: every `~health_period` s it checks its inputs (camera frames and their lag, camera_info,
+scan, the sensors' TF, the localizer) and says on ~status what is missing (one KeyValue per input:
+"ok" or the problem). A recovery waits while an input it needs is missing (answering ~recover with
+the problem), never uses a frame older than `~max_image_lag` or a scan taken more than
+`~max_scan_offset` from the frame, and resumes by itself when the input returns. Time moving
+backwards (a bag restarted) drops every message of the old timeline and starts a recovery.
 """
 import json
 import math
 import sys
 import threading
 
+import cv2
 import numpy as np
 import rospy
 import tf2_ros
@@ -33,16 +41,17 @@ from ..errors import InputError
 from ..gridmap import GridMap
 from ..library import Library
 from ..recognition import annotate
-from ..recovery import NO_TRIGGER, Recoverer, Scan
-from .conversions import (ImageError, bgr_to_image, image_to_bgr, pose_from_xy_yaw,
+from ..recovery import NO_TRIGGER, Recoverer, RecoveryResult, Scan
+from .conversions import (ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
                           xy_yaw_from_transform)
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+FAILED = "failed"  # a RecoveryResult status: an input the recovery needs was missing
 
 
-class NoFrame(Exception):
-    """No usable camera frame came in time."""
+class InputFault(Exception):
+    """An input the recovery needs (a fresh frame, a scan taken with it) is missing or unusable."""
 
 
 def compose(a, b):
@@ -54,6 +63,13 @@ def compose(a, b):
 def inverse(a):
     c, s = math.cos(a[2]), math.sin(a[2])
     return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
+
+
+def thumbnail(image):
+    """A 64x36 gray thumbnail less its mean: a view's signature, blind to exposure drift."""
+    gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+    small = cv2.resize(gray, (64, 36), interpolation=cv2.INTER_AREA).astype(np.float32)
+    return small - small.mean()
 
 
 def mount_from_transform(t):
@@ -93,12 +109,19 @@ class RecoveryNode:
         self.verify_period = float(p("verify_period", 2.0))
         self.verify_distance = float(p("verify_distance", 1.0))
         self.verify_angle = math.radians(float(p("verify_angle_deg", 15.0)))
+        self.verify_view_change = float(p("verify_view_change", 6.0))
+        self.health_period = float(p("health_period", 1.0))
+        self.input_timeout = float(p("input_timeout", 2.0))
+        self.max_image_lag = float(p("max_image_lag", 1.0))
+        self.max_scan_offset = float(p("max_scan_offset", 1.0))
 
         self.library = self._load_library(p("library_dir", "."))
         self.lock = threading.Lock()
-        self.image_msg = None
+        self.image_msg = self.scan_msg = None
+        self.image_rx = self.scan_rx = None  # when the latest arrived (ROS time)
         self.camera = None
-        self.scan_msg = None
+        self.camera_key = None  # the calibration of self.camera, to skip repeats cheaply
+        self.camera_info_error = None
         self.gridmap = None
         self.recoverer = None
         self.request = threading.Event()
@@ -109,6 +132,15 @@ class RecoveryNode:
         self.quiet_until = rospy.Time(0)
         self.bad_scans = 0
         self.map_to_odom = None
+        self.next_verify = rospy.Time(0)
+        self.verified = None  # (localizer pose, view thumbnail) of the last check that agreed
+        self.last_now = rospy.Time.now()
+        self.state = (OK, "starting", {})
+        self.health = {}
+        self.fault_reported = False  # the pending request's caller was told why it waits
+        self.blocked_since = None  # since when the pending request waits for its inputs
+        self.callers = 0  # ~recover calls waiting for an outcome
+        self.last_status = None
 
         self.tf = tf2_ros.Buffer(rospy.Duration(30))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
@@ -126,15 +158,18 @@ class RecoveryNode:
         rospy.Subscriber("image_raw", Image, self._on_image, queue_size=1, buff_size=2 ** 25)
         rospy.Subscriber("camera_info", CameraInfo, self._on_camera_info, queue_size=1)
         rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=1)
-        rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self._on_localizer_pose,
-                         queue_size=1)
+        self.sub_localizer = rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped,
+                                              self._on_localizer_pose, queue_size=1)
         rospy.Subscriber("map", OccupancyGrid, self._on_map, queue_size=1)
         rospy.Service("~recover", Trigger, self._on_recover)
+        # reset=True: a timer whose clock jumps back restarts instead of dying
         if self.publish_tf:
-            rospy.Timer(rospy.Duration(0.05), self._broadcast_map_to_odom)
+            rospy.Timer(rospy.Duration(0.05), self._broadcast_map_to_odom, reset=True)
         if p("recover_on_start", True):
             self._ask("start-up: no pose known yet")
         self._status(OK, "waiting for a recovery request")
+        if self.health_period > 0:
+            rospy.Timer(rospy.Duration(self.health_period), self._check_health, reset=True)
 
     # -- set-up ------------------------------------------------------------------------------
     def _load_library(self, library_dir):
@@ -150,20 +185,19 @@ class RecoveryNode:
             sys.exit(2)
 
     def _ensure_recoverer(self):
-        """The Recoverer needs the camera's intrinsics and mount: built on first use."""
-        if self.recoverer is not None:
-            return True
+        """The Recoverer needs the camera's intrinsics and mount: built on first use, and again
+        when the camera_info changes."""
         with self.lock:
             camera, image = self.camera, self.image_msg
+        if self.recoverer is not None and self.recoverer.camera is camera:
+            return True
         if camera is None or image is None:
-            self._status(WARN, "waiting for camera_info and image_raw")
             return False
         try:
             t = self.tf.lookup_transform(self.base_frame, image.header.frame_id, rospy.Time(0),
                                          rospy.Duration(1.0))
-        except tf2_ros.TransformException as e:
-            self._status(WARN, f"no TF {self.base_frame} -> {image.header.frame_id}: {e}")
-            return False
+        except tf2_ros.TransformException:
+            return False  # the health check says which
         self.recoverer = Recoverer(self.library, camera, mount_from_transform(t.transform),
                                    self.gridmap, pose_model=self.pose_model,
                                    min_confidence=self.min_confidence,
@@ -174,16 +208,21 @@ class RecoveryNode:
     # -- callbacks ---------------------------------------------------------------------------
     def _on_image(self, msg):
         with self.lock:
-            self.image_msg = msg
+            self.image_msg, self.image_rx = msg, rospy.Time.now()
 
     def _on_camera_info(self, msg):
+        key = (msg.width, msg.height, tuple(msg.K), tuple(msg.D))
+        if key == self.camera_key and self.camera_info_error is None:
+            return  # the same calibration as every frame's
         try:
             camera = CameraModel.from_camera_info(msg)
         except InputError as e:
-            rospy.logwarn_throttle(10, f"camera_info refused: {e}")
+            # a driver that lost its calibration: no pose from it until a good one returns
+            with self.lock:
+                self.camera, self.camera_info_error = None, f"refused: {e}"
             return
         with self.lock:
-            self.camera = camera
+            self.camera, self.camera_key, self.camera_info_error = camera, key, None
 
     def _on_map(self, msg):
         data = np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
@@ -193,7 +232,7 @@ class RecoveryNode:
 
     def _on_scan(self, msg):
         with self.lock:
-            self.scan_msg = msg
+            self.scan_msg, self.scan_rx = msg, rospy.Time.now()
         recoverer = self.recoverer
         if (self.busy or recoverer is None or recoverer.scan_matcher is None
                 or msg.header.stamp < self.quiet_until):
@@ -225,9 +264,12 @@ class RecoveryNode:
     def _on_recover(self, _req):
         with self.done:
             before = self.last_result
+            self.fault_reported = False  # this caller, too, is told what is missing
+            self.callers += 1
             self._ask("requested on ~recover")
             ok = self.done.wait_for(lambda: self.last_result is not before,
                                     timeout=float(rospy.get_param("~recover_timeout", 60.0)))
+            self.callers -= 1
             result = self.last_result if ok else None
         if result is None:
             return TriggerResponse(False, "recovery timed out")
@@ -241,31 +283,53 @@ class RecoveryNode:
 
     # -- the recovery ------------------------------------------------------------------------
     def spin(self):
-        next_verify = rospy.Time.now()
         while not rospy.is_shutdown():
-            if not self.request.wait(0.2):
-                if self.verify_period > 0 and rospy.Time.now() >= next_verify:
-                    next_verify = rospy.Time.now() + rospy.Duration(self.verify_period)
-                    self._verify()
-                continue
             try:
-                if not self._ensure_recoverer():
-                    rospy.sleep(0.5)
-                    continue
-                self.request.clear()
-                self.busy = True
-                result = self._recover()
+                self._step()
             except rospy.ROSTimeMovedBackwardsException:
-                rospy.logwarn("time moved backwards (bag restarted?): recovery restarted")
-                continue
+                self._time_jumped()
             except rospy.ROSInterruptException:
                 break
-            finally:
-                self.busy = False
-                self.pub_cmd.publish(Twist())
-            with self.done:
-                self.last_result = result
-                self.done.notify_all()
+
+    def _step(self):
+        if not self.request.wait(0.2):
+            if self.verify_period > 0 and rospy.Time.now() >= self.next_verify:
+                self.next_verify = rospy.Time.now() + rospy.Duration(self.verify_period)
+                self._verify()
+            return
+        faults = self._blocking_faults()
+        if faults or not self._ensure_recoverer():
+            if faults:
+                self._wait_for_inputs(faults)
+            rospy.sleep(0.5)
+            return
+        self.request.clear()
+        self.fault_reported, self.blocked_since = False, None
+        self.busy = True
+        try:
+            result = self._recover()
+        finally:
+            self.busy = False
+        self._finished(result)
+
+    def _finished(self, result):
+        with self.done:
+            self.last_result = result
+            self.done.notify_all()
+
+    def _wait_for_inputs(self, faults):
+        """A recovery is pending but an input it needs is missing: say so, report a failure
+        once (at once to a ~recover caller; otherwise after a start-up's grace, so that drivers
+        coming up late are no failure), and keep the request to resume when the input returns."""
+        now = rospy.Time.now()
+        self.blocked_since = self.blocked_since or now
+        waited = (now - self.blocked_since).to_sec()
+        if not self.fault_reported and (self.callers
+                                        or waited > self.input_timeout + self.frame_timeout):
+            self.fault_reported = True
+            self._finished(self._fail(f"waiting for {faults}", retry="resumes by itself"))
+        self._status(ERROR if self.fault_reported else WARN,
+                     "recovery waiting for its inputs (resumes when they return)")
 
     def _recover(self):
         """Look, and turn by steps until a place is recognised or a full turn is done (§3.2)."""
@@ -274,8 +338,10 @@ class RecoveryNode:
             for _ in range(self.attempts_per_view):
                 try:
                     stamp, result = self._attempt()
-                except NoFrame as e:
-                    return self._fail(f"camera: {e}", None)
+                except InputFault as e:
+                    self.request.set()  # resumed when the input returns
+                    self.fault_reported = True
+                    return self._fail(str(e), retry="resumes by itself")
                 if result.ok:
                     self._publish(stamp, result)
                     return result
@@ -290,26 +356,35 @@ class RecoveryNode:
     def _verify(self):
         """While localized, check the camera against the localizer: a trigger in sight whose
         pose disagrees with the localizer's is a kidnap the scan alone can miss where hallways
-        look alike. Costs one ORB pass per period when no trigger is in sight."""
+        look alike. Costs one ORB pass per period when no trigger is in sight, and next to
+        nothing while neither the view nor the localizer's pose has changed since the last
+        check that found no disagreement (a robot standing still)."""
         with self.lock:
-            msg, scan_msg = self.image_msg, self.scan_msg
-        if (self.recoverer is None or msg is None or msg.header.stamp < self.quiet_until
-                or (rospy.Time.now() - msg.header.stamp).to_sec() > 1.0):
+            msg, rx = self.image_msg, self.image_rx
+        now = rospy.Time.now()
+        if (msg is None or msg.header.stamp < self.quiet_until or rx > now
+                or (now - msg.header.stamp).to_sec() > self.max_image_lag
+                or not self._ensure_recoverer()):
             return
         try:
             t = self.tf.lookup_transform(self.map_frame, self.base_frame, msg.header.stamp,
                                          rospy.Duration(0.2))
             image = image_to_bgr(msg)
-        except (tf2_ros.TransformException, ImageError):
+            scan = self._fresh_scan(msg.header.stamp)
+        except (tf2_ros.TransformException, ImageError, InputFault):
+            return  # the health check reports it
+        x, y, yaw = pose = xy_yaw_from_transform(t.transform)
+        view = thumbnail(image)
+        if self.verified is not None and self._unchanged(pose, view):
             return
-        result = self.recoverer.recover(image, self._scan(scan_msg) if scan_msg else None)
-        if not result.ok:
-            return
-        x, y, yaw = xy_yaw_from_transform(t.transform)
+        self.verified = None
+        result = self.recoverer.recover(image, scan)
         p = result.pose
-        off = math.hypot(p.x - x, p.y - y)
-        turn = abs((p.yaw - yaw + math.pi) % (2 * math.pi) - math.pi)
-        if off > self.verify_distance or turn > self.verify_angle:
+        off = math.hypot(p.x - x, p.y - y) if result.ok else 0.0
+        turn = abs((p.yaw - yaw + math.pi) % (2 * math.pi) - math.pi) if result.ok else 0.0
+        if off <= self.verify_distance and turn <= self.verify_angle:
+            self.verified = (pose, view)  # agrees, or nothing to tell: stands till a change
+        else:
             self.request_reason = (f"kidnapped? the camera sees place {result.place} "
                                    f"{off:.1f} m / {math.degrees(turn):.0f}° from the "
                                    "localizer's pose")
@@ -317,26 +392,54 @@ class RecoveryNode:
             self._publish(msg.header.stamp, result)
             self._publish_debug(image, result, msg)
 
+    def _unchanged(self, pose, view):
+        (x, y, yaw), last_view = self.verified
+        return (math.hypot(pose[0] - x, pose[1] - y) < 0.1
+                and abs((pose[2] - yaw + math.pi) % (2 * math.pi) - math.pi) < math.radians(3)
+                and float(np.abs(view - last_view).mean()) < self.verify_view_change)
+
     def _attempt(self):
-        """One frame taken from now on through the Recoverer: (its stamp, the result)."""
+        """One frame taken from now on through the Recoverer: (its stamp, the result).
+        InputFault when no fresh, timely, convertible frame (or no scan taken with it) comes."""
         since = rospy.Time.now()
         deadline = since + rospy.Duration(self.frame_timeout)
+        late = 0.0
         while True:
             with self.lock:
-                msg, scan_msg = self.image_msg, self.scan_msg
-            if msg is not None and msg.header.stamp >= since:
-                break
-            if rospy.is_shutdown() or rospy.Time.now() > deadline:
-                raise NoFrame(f"no fresh image for {self.frame_timeout:.1f} s")
+                msg, rx = self.image_msg, self.image_rx
+            now = rospy.Time.now()
+            # rx <= now: not a frame of a timeline the clock has since jumped back from
+            if msg is not None and msg.header.stamp >= since and rx <= now:
+                late = (rx - msg.header.stamp).to_sec()
+                if late <= self.max_image_lag:
+                    break
+            if rospy.is_shutdown() or now > deadline:
+                if late > self.max_image_lag:
+                    raise InputFault(f"camera: frames arrive {late:.1f} s late (over "
+                                     f"~max_image_lag {self.max_image_lag:.1f} s)")
+                raise InputFault(f"camera: no fresh image for {self.frame_timeout:.1f} s")
             rospy.sleep(0.02)
         try:
             image = image_to_bgr(msg)
         except ImageError as e:
-            raise NoFrame(str(e)) from None
-        scan = self._scan(scan_msg) if scan_msg is not None else None
-        result = self.recoverer.recover(image, scan)
+            raise InputFault(f"camera: {e}") from None
+        result = self.recoverer.recover(image, self._fresh_scan(msg.header.stamp))
         self._publish_debug(image, result, msg)
         return msg.header.stamp, result
+
+    def _fresh_scan(self, stamp):
+        """The scan taken with the frame stamped `stamp` (None if there is no map to check a
+        pose against); InputFault if there is none: no pose goes out unchecked."""
+        if self.recoverer.scan_matcher is None:
+            return None
+        with self.lock:
+            msg = self.scan_msg
+        if msg is None or abs((msg.header.stamp - stamp).to_sec()) > self.max_scan_offset:
+            raise InputFault(f"laser: no scan within {self.max_scan_offset:.1f} s of the frame")
+        scan = self._scan(msg)
+        if scan is None:
+            raise InputFault(f"tf: no {self.base_frame} -> {msg.header.frame_id}")
+        return scan
 
     def _scan(self, msg):
         try:
@@ -349,6 +452,88 @@ class RecoveryNode:
         return Scan(np.asarray(msg.ranges, dtype=float), angles, msg.range_min, msg.range_max,
                     xy_yaw_from_transform(t.transform))
 
+    # -- faults ------------------------------------------------------------------------------
+    def _check_health(self, _event):
+        now = rospy.Time.now()
+        if now < self.last_now:
+            self._time_jumped()
+        self.last_now = now
+        before, self.health = self.health, self._inputs()
+        for name, problem in self.health.items():
+            if problem and not before.get(name):
+                rospy.logwarn(f"{name}: {problem}")
+            elif before.get(name) and not problem:
+                rospy.loginfo(f"{name}: ok again")
+        self._publish_status()
+
+    def _blocking_faults(self):
+        """The problems of the inputs a recovery needs, in one line ('' if none)."""
+        self.health = self._inputs()
+        needed = ["camera", "camera_info", "tf"] + (["laser"] if self.gridmap is not None else [])
+        return "; ".join(f"{k}: {self.health[k]}" for k in needed if self.health[k])
+
+    def _inputs(self):
+        """{input: its problem, or None when it is fine}."""
+        now = rospy.Time.now()
+        with self.lock:
+            img, img_rx, scan, scan_rx = self.image_msg, self.image_rx, self.scan_msg, self.scan_rx
+            camera, info_error = self.camera, self.camera_info_error
+        health = {"camera": self._stream_fault("image_raw", img, img_rx, now),
+                  "camera_info": info_error or (None if camera else "no camera_info yet"),
+                  "laser": self._stream_fault("scan", scan, scan_rx, now)}
+        if health["camera"] is None:
+            try:
+                check_image(img)
+                lag = (img_rx - img.header.stamp).to_sec()
+                if lag > self.max_image_lag:
+                    health["camera"] = f"frames arrive {lag:.1f} s late"
+                elif camera and (img.width, img.height) != (camera.width, camera.height):
+                    health["camera"] = (f"image {img.width}x{img.height} but camera_info "
+                                        f"{camera.width}x{camera.height}")
+            except ImageError as e:
+                health["camera"] = str(e)
+        mounts = {m.header.frame_id for m in (img, scan) if m is not None}
+        health["tf"] = "; ".join(f"no {self.base_frame} -> {f}" for f in sorted(mounts)
+                                 if not self.tf.can_transform(self.base_frame, f, rospy.Time(0)))
+        health["odometry"] = self._tf_fault(self.odom_frame, now)
+        health["localizer"] = self._tf_fault(self.map_frame, now)
+        if self.sub_localizer.get_num_connections() == 0:
+            health["localizer"] = (f"not running (no {rospy.resolve_name('amcl_pose')} "
+                                   "publisher): nothing refines a recovered pose")
+        return {k: v or None for k, v in health.items()}
+
+    def _stream_fault(self, topic, msg, rx, now):
+        name = rospy.resolve_name(topic)
+        if msg is None:
+            return f"no {name} yet"
+        age = (now - rx).to_sec()
+        return f"no {name} for {age:.1f} s" if age > self.input_timeout else None
+
+    def _tf_fault(self, parent, now):
+        """Whether TF parent -> base frame is there and recent."""
+        try:
+            t = self.tf.lookup_transform(parent, self.base_frame, rospy.Time(0))
+        except tf2_ros.TransformException:
+            return f"no TF {parent} -> {self.base_frame}"
+        age = (now - t.header.stamp).to_sec()
+        return f"TF {parent} -> {self.base_frame} {age:.1f} s old" if age > self.input_timeout \
+            else None
+
+    def _time_jumped(self):
+        """The clock went back (a bag restarted): what came before is of another timeline."""
+        with self.lock:
+            self.image_msg = self.scan_msg = self.image_rx = self.scan_rx = None
+        # the listener clears its buffer too, static transforms included: a new subscription
+        # gets the latched /tf_static again
+        self.tf_listener.unregister()
+        self.tf.clear()
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self.quiet_until = self.next_verify = rospy.Time(0)
+        self.bad_scans, self.blocked_since, self.verified = 0, None, None
+        self.last_now = rospy.Time.now()
+        rospy.logwarn("time moved backwards (a bag restarted?): old messages dropped")
+        self._ask("time moved backwards (a bag restarted?): the pose is unknown")
+
     def _turn(self, angle):
         """Turn in place by `angle` over cmd_vel; returns the angle turned (odometry if any)."""
         start = self._odom_yaw()
@@ -356,10 +541,12 @@ class RecoveryNode:
         t_end = rospy.Time.now() + rospy.Duration(angle / self.search_speed)
         cmd = Twist()
         cmd.angular.z = self.search_speed
-        while not rospy.is_shutdown() and rospy.Time.now() < t_end:
-            self.pub_cmd.publish(cmd)
-            rate.sleep()
-        self.pub_cmd.publish(Twist())
+        try:
+            while not rospy.is_shutdown() and rospy.Time.now() < t_end:
+                self.pub_cmd.publish(cmd)
+                rate.sleep()
+        finally:  # stopped even when the clock jumps mid-turn
+            self.pub_cmd.publish(Twist())
         rospy.sleep(self.settle_time)
         end = self._odom_yaw()
         if start is None or end is None:
@@ -400,12 +587,10 @@ class RecoveryNode:
         rospy.loginfo(f"recovery: {self.request_reason} -> place {d['place']}, "
                       f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)")
 
-    def _fail(self, reason, result):
-        if result is not None:
-            self.pub_result.publish(String(json.dumps(result.to_dict())))
-        else:
-            self.pub_result.publish(String(json.dumps({"status": "failed", "reason": reason})))
-        self._status(ERROR, f"failed: {reason} (call ~recover to retry)")
+    def _fail(self, reason, result=None, retry="call ~recover to retry"):
+        result = result or RecoveryResult(FAILED, reason)
+        self.pub_result.publish(String(json.dumps(result.to_dict())))
+        self._status(ERROR, f"failed: {reason} ({retry})")
         rospy.logwarn(f"recovery failed: {reason}")
         return result
 
@@ -416,10 +601,24 @@ class RecoveryNode:
                                             msg.header.stamp, msg.header.frame_id))
 
     def _status(self, level, message, **values):
+        """The node's state; ~status adds each input's health to it."""
+        self.state = (level, message, values)
+        self._publish_status()
+
+    def _publish_status(self):
+        level, message, values = self.state
+        problems = [f"{k}: {v}" for k, v in self.health.items() if v]
+        if problems:
+            level = max(level, WARN)
+            message = f"{message} | {'; '.join(problems)}"
         s = DiagnosticStatus(level=level, name=rospy.get_name(), message=message)
         s.hardware_id = "camera+laser"
-        s.values = [KeyValue(k, str(v)) for k, v in values.items()]
-        self.pub_status.publish(s)
+        s.values = ([KeyValue(k, str(v)) for k, v in values.items()]
+                    + [KeyValue(k, v or "ok") for k, v in self.health.items()])
+        key = (s.level, s.message, tuple((v.key, v.value) for v in s.values))
+        if key != self.last_status:  # latched: only changes go out
+            self.last_status = key
+            self.pub_status.publish(s)
 
     def _broadcast_map_to_odom(self, _event):
         if self.map_to_odom is None:

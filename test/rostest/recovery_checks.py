@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""End-to-end checks of the recovery node on the simulator (recovery.test): kidnap the robot
+in front of each place and to seeded random poses in a trigger's view, facing a wall, and where
+no trigger can be recognised; the pose must come back within limits of the simulator's truth,
+and no /initialpose may ever be far from the truth at its stamp."""
+import math
+import random
+import struct
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from sensor_msgs.msg import Image
+from visualization_msgs.msg import MarkerArray
+
+from kidnap_recovery.ros.conversions import xy_yaw_from_pose
+from sim_truth import POSE_LIMIT, Recorder, angle_diff, error, wait_for
+
+LOCALIZER_LIMIT = (0.15, math.radians(3.0))
+FIRST_POSE_WITHIN = 3.0  # s from the first frame showing the trigger to /initialpose
+LOCALIZER_WITHIN = 10.0  # s from /initialpose to the localizer within its limit
+# A kidnap pose in front of each place (facing its trigger marker)
+PLACES = {"A": (5.0, 1.5, math.pi), "B": (25.0, 1.5, 0.0), "C": (1.5, 15.0, math.pi / 2),
+          "D": (28.5, 15.0, math.pi / 2), "E": (15.0, 14.0, math.pi / 2),
+          "F": (24.0, 12.0, math.pi / 2)}
+HALLWAY_MARKERS = {"A": (0.0, 1.5, 0.0), "B": (30.0, 1.5, math.pi),
+                   "C": (1.5, 20.0, -math.pi / 2), "D": (28.5, 20.0, -math.pi / 2),
+                   "E": (15.0, 20.0, -math.pi / 2)}
+FACING_WALL = (28.5, 14.5, 0.0)  # east hallway, facing its east wall: no trigger in sight
+NOWHERE = (15.0, 1.5, math.pi / 2)  # mid south hallway: every trigger too far to recognise
+
+
+def random_views(n, seed=6):
+    """Seeded poses 3-6.5 m in front of a hallway trigger, off its axis by up to 0.6 m, facing
+    it within 15°: the trigger is in the camera's view (HFOV 62°)."""
+    rng = random.Random(seed)
+    for _ in range(n):
+        place = rng.choice(sorted(HALLWAY_MARKERS))
+        mx, my, myaw = HALLWAY_MARKERS[place]
+        d, side = rng.uniform(3.0, 6.5), rng.uniform(-0.6, 0.6)
+        x = mx + d * math.cos(myaw) - side * math.sin(myaw)
+        y = my + d * math.sin(myaw) + side * math.cos(myaw)
+        yaw = math.atan2(my - y, mx - x) + math.radians(rng.uniform(-15.0, 15.0))
+        yield place, (x, y, yaw)
+
+
+def header_stamp(raw):
+    """An Image's header stamp from its serialized bytes (seq, secs, nsecs lead), without
+    deserialising megabytes of pixels."""
+    secs, nsecs = struct.unpack_from("<II", raw._buff, 4)
+    return rospy.Time(secs, nsecs)
+
+
+class RecoveryChecks(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("recovery_checks")
+        cls.rec = Recorder()
+        cls.localizer = None
+        cls.frame_stamps = []
+        cls.frames = {}  # the last few camera frames, serialized, by stamp (ns)
+        rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, cls._on_localizer,
+                         queue_size=1)
+        # buff_size: room for the queue's frames, or rospy drops them before the queue
+        rospy.Subscriber("camera/image_raw", rospy.AnyMsg, cls._on_frame, queue_size=10,
+                         buff_size=2 ** 26)
+        wait_for(lambda: cls.localizer is not None, 60, "the localizer")
+        # the start-up recovery (place A in sight) must be over before kidnapping
+        wait_for(lambda: cls.rec.status and cls.rec.status.message.startswith("recovered"), 60,
+                 "the start-up recovery")
+
+    @classmethod
+    def _on_localizer(cls, msg):
+        cls.localizer = xy_yaw_from_pose(msg.pose.pose)
+
+    @classmethod
+    def _on_frame(cls, raw):
+        stamp = header_stamp(raw)
+        cls.frame_stamps.append(stamp)
+        cls.frames[stamp.to_nsec()] = raw._buff
+        if len(cls.frames) > 30:
+            del cls.frames[min(cls.frames)]
+
+    def check_recovery(self, label, pose, call=True, in_sight=True):
+        """Kidnap to `pose`, recover (asked on ~recover if `call`); check the first
+        /initialpose and the localizer against the truth and their deadlines (the pose's only
+        if a trigger is `in_sight` at `pose`)."""
+        kidnapped = self.rec.kidnap(pose)
+        wait_for(lambda: self.frame_stamps and self.frame_stamps[-1] >= kidnapped, 10,
+                      "a camera frame after the kidnap")
+        first_frame = min(s for s in self.frame_stamps if s >= kidnapped)
+        if call:
+            res = self.rec.recover()
+            self.assertTrue(res.success, f"{label}: ~recover failed: {res.message}")
+        # the service's answer can overtake the topic's message
+        wait_for(lambda: self.rec.poses_since(kidnapped), 2 if call else 20,
+                      f"{label}: /initialpose after the kidnap")
+        rx, stamp, p = self.rec.poses_since(kidnapped)[0]
+        dist, ang = error(p, self.rec.truth_at(stamp))
+        self.assertLessEqual(dist, POSE_LIMIT[0], f"{label}: /initialpose {p} off by {dist:.3f} m")
+        self.assertLessEqual(ang, POSE_LIMIT[1],
+                             f"{label}: /initialpose {p} off by {math.degrees(ang):.2f}°")
+        if call and in_sight:
+            late = (rx - first_frame).to_sec()
+            self.assertLessEqual(late, FIRST_POSE_WITHIN,
+                                 f"{label}: /initialpose {late:.2f} s after the first frame")
+        deadline = rx + rospy.Duration(LOCALIZER_WITHIN)
+        while True:
+            ldist, lang = error(self.localizer, self.rec.truth[-1])
+            if ldist <= LOCALIZER_LIMIT[0] and lang <= LOCALIZER_LIMIT[1]:
+                break
+            self.assertLess(rospy.Time.now(), deadline,
+                            f"{label}: localizer still off by {ldist:.3f} m, "
+                            f"{math.degrees(lang):.2f}° {LOCALIZER_WITHIN:.0f} s after the pose")
+            rospy.sleep(0.1)
+        rospy.loginfo(f"{label}: /initialpose error {dist:.3f} m {math.degrees(ang):.2f}°, "
+                      f"localizer {ldist:.3f} m {math.degrees(lang):.2f}°")
+        return stamp
+
+    # -- tests (run in name order) -----------------------------------------------------------
+    def test_a_places_are_published_from_the_library(self):
+        markers = rospy.wait_for_message("kidnap_recovery/places", MarkerArray, timeout=10)
+        places = rospy.get_param("kidnap_recovery/library/places")
+        arrows = {m.id: m for m in markers.markers if m.ns == "places"}
+        names = [m.text for m in markers.markers if m.ns == "place_names"]
+        self.assertEqual(len(arrows), len(places))
+        for pid, place in places.items():
+            self.assertIn(f"{pid} ({place['kind']})", names)
+            self.assertTrue(any(abs(a.pose.position.x - place["marker"]["x"]) < 1e-6
+                                and abs(a.pose.position.y - place["marker"]["y"]) < 1e-6
+                                for a in arrows.values()), f"no arrow at place {pid}")
+
+    def test_b_each_place(self):
+        for place, pose in PLACES.items():
+            before = len(self.rec.results)
+            self.check_recovery(f"place {place}", pose)
+            wait_for(lambda: len(self.rec.results) > before, 2, "~result")
+            self.assertEqual(self.rec.results[before]["place"], place)
+            wait_for(lambda: self.rec.status_values().get("place") == place, 2, "~status")
+            s = self.rec.status
+            self.assertEqual(s.level, DiagnosticStatus.OK, s.message)
+            values = self.rec.status_values()
+            for name in ("camera", "camera_info", "laser", "tf", "odometry", "localizer"):
+                self.assertEqual(values[name], "ok", f"{name}: {values[name]}")
+
+    def test_c_random_views_of_a_trigger(self):
+        for place, pose in random_views(3):
+            before = len(self.rec.results)
+            self.check_recovery(f"random view of {place} at "
+                                f"({pose[0]:.2f}, {pose[1]:.2f}, {math.degrees(pose[2]):.0f}°)",
+                                pose)
+            wait_for(lambda: len(self.rec.results) > before, 2, "~result")
+            self.assertEqual(self.rec.results[before]["place"], place)
+
+    def test_d_debug_image_when_subscribed(self):
+        debug = []
+        sub = rospy.Subscriber("kidnap_recovery/debug_image", Image, debug.append, queue_size=5,
+                               buff_size=2 ** 25)
+        try:
+            wait_for(lambda: sub.get_num_connections(), 10, "a debug_image connection")
+            stamp = self.check_recovery("place E, watched", PLACES["E"])
+            wait_for(lambda: any(m.header.stamp == stamp for m in debug), 5,
+                          "the debug image of the recovering frame")
+        finally:
+            sub.unregister()
+        img = next(m for m in debug if m.header.stamp == stamp)
+        raw = Image().deserialize(self.frames[stamp.to_nsec()])
+        self.assertEqual((img.width, img.height, img.encoding, img.header.frame_id),
+                         (raw.width, raw.height, "bgr8", raw.header.frame_id))
+        self.assertNotEqual(img.data, raw.data, "the debug image is not annotated")
+
+    def test_e_noticed_without_being_asked(self):
+        self.check_recovery("place B, unasked", PLACES["B"], call=False)
+
+    def test_f_facing_a_wall_it_turns_and_recovers(self):
+        yaw0 = FACING_WALL[2]
+        stamp = self.check_recovery("facing a wall", FACING_WALL, in_sight=False)
+        turned = abs(angle_diff(self.rec.truth_at(stamp)[2], yaw0))
+        self.assertGreater(turned, math.radians(20), "recovered without turning")
+
+    def test_g_nothing_recognisable_fails_without_a_pose(self):
+        before = len(self.rec.results)
+        kidnapped = self.rec.kidnap(NOWHERE)
+        res = self.rec.recover()
+        if res.success:  # a far trigger was recognised after all: its pose must be right
+            wait_for(lambda: self.rec.poses_since(kidnapped), 2, "/initialpose")
+            rx, stamp, p = self.rec.poses_since(kidnapped)[0]
+            dist, ang = error(p, self.rec.truth_at(stamp))
+            self.assertLessEqual(dist, POSE_LIMIT[0])
+            self.assertLessEqual(ang, POSE_LIMIT[1])
+            return
+        wait_for(lambda: len(self.rec.results) > before, 2, "the failure on ~result")
+        self.assertEqual(self.rec.poses_since(kidnapped), [], "a pose published by a failure")
+        result = self.rec.results[-1]
+        self.assertIn(result["status"], ("no_trigger", "not_recognised", "no_pose",
+                                         "scan_rejected"))
+        self.assertEqual(self.rec.status.level, DiagnosticStatus.ERROR, self.rec.status.message)
+        self.assertIn("full turn", self.rec.status.message)
+
+    def test_z_no_pose_was_ever_wrong(self):
+        self.assertGreaterEqual(len(self.rec.poses), len(PLACES) + 3)
+        self.assertEqual(self.rec.wrong_poses(), [])
+
+
+if __name__ == "__main__":
+    rostest.rosrun("kidnap_recovery", "recovery_checks", RecoveryChecks)
