@@ -115,7 +115,9 @@ def annotate(image, rec: Recognition):
     font = cv2.FONT_HERSHEY_SIMPLEX
 
     def label(s, org, color):
-        org = (int(org[0]), int(org[1]))
+        # kept inside the frame: an object touching the top edge must not lose its name
+        (w, h), _ = cv2.getTextSize(s, font, scale, 4)
+        org = (int(min(max(org[0], 0), out.shape[1] - w)), int(max(org[1], h + 2)))
         cv2.putText(out, s, org, font, scale, (0, 0, 0), 4, cv2.LINE_AA)
         cv2.putText(out, s, org, font, scale, color, 1, cv2.LINE_AA)
 

@@ -47,6 +47,7 @@ from .conversions import (ImageError, bgr_to_image, check_image, image_to_bgr, p
                           xy_yaw_from_transform)
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+STATUS_COLORS = {OK: (0.3, 1.0, 0.3), WARN: (1.0, 0.85, 0.0), ERROR: (1.0, 0.3, 0.3)}
 FAILED = "failed"  # a RecoveryResult status: an input the recovery needs was missing
 
 
@@ -150,6 +151,8 @@ class RecoveryNode:
                                                queue_size=1, latch=True)
         self.pub_result = rospy.Publisher("~result", String, queue_size=5, latch=True)
         self.pub_status = rospy.Publisher("~status", DiagnosticStatus, queue_size=5, latch=True)
+        self.pub_status_marker = rospy.Publisher("~status_marker", Marker, queue_size=1,
+                                                 latch=True)
         self.pub_debug = rospy.Publisher("~debug_image", Image, queue_size=1)
         self.pub_places = rospy.Publisher("~places", MarkerArray, queue_size=1, latch=True)
         self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
@@ -228,6 +231,8 @@ class RecoveryNode:
         data = np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
         o = msg.info.origin.position
         self.gridmap = GridMap(data, msg.info.resolution, (o.x, o.y, 0.0), "/map")
+        self.last_status = None  # the status marker moves above the new map
+        self._publish_status()
         self.recoverer = None  # rebuilt with the new map's scan check
 
     def _on_scan(self, msg):
@@ -619,6 +624,23 @@ class RecoveryNode:
         if key != self.last_status:  # latched: only changes go out
             self.last_status = key
             self.pub_status.publish(s)
+            self._publish_status_marker(s)
+
+    def _publish_status_marker(self, status):
+        """~status as text above the map, for rviz (which has no display for diagnostics)."""
+        gm = self.gridmap
+        marker = Marker(type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, id=0, ns="status",
+                        text=status.message)
+        marker.header.frame_id = self.map_frame
+        if gm is not None:
+            marker.pose.position.x = gm.origin[0] + gm.width * gm.resolution / 2
+            marker.pose.position.y = gm.origin[1] + gm.height * gm.resolution + 0.8
+        marker.pose.orientation = quaternion_from_yaw(0.0)
+        marker.scale.z = 0.6
+        marker.color.r, marker.color.g, marker.color.b = STATUS_COLORS.get(status.level,
+                                                                           (0.7, 0.7, 0.7))
+        marker.color.a = 1.0
+        self.pub_status_marker.publish(marker)
 
     def _broadcast_map_to_odom(self, _event):
         if self.map_to_odom is None:
@@ -642,11 +664,14 @@ class RecoveryNode:
             text = Marker(type=Marker.TEXT_VIEW_FACING, action=Marker.ADD, id=2 * i + 1,
                           ns="place_names", text=f"{place.id} ({place.kind})")
             text.header.frame_id = self.map_frame
-            text.pose.position.x, text.pose.position.y = m.x, m.y
+            # into the hallway, in dark letters: the floor is drawn white
+            text.pose.position.x = m.x + 0.7 * math.cos(m.yaw)
+            text.pose.position.y = m.y + 0.7 * math.sin(m.yaw)
             text.pose.position.z = (m.z or 0.0) + 0.6
             text.pose.orientation = quaternion_from_yaw(0.0)
             text.scale.z = 0.5
-            text.color.r = text.color.g = text.color.b = text.color.a = 1.0
+            text.color.r = text.color.g = text.color.b = 0.1
+            text.color.a = 1.0
             markers.markers.extend([arrow, text])
         return markers
 
