@@ -44,8 +44,15 @@ class Relay:
     def pump(self):
         while not self.hold and self.queue and self.queue[0][0] <= time.monotonic():
             msg = self.edit(self.queue.popleft()[1])
-            if msg is not None and self.pub is not None:
-                self.pub.publish(msg)
+            pub = self.pub
+            if msg is None or pub is None:
+                continue
+            try:
+                pub.publish(msg)
+            except rospy.ROSException:
+                # stop_advertising() closed it meanwhile: that message was to be dropped anyway,
+                # and the pump thread (which carries /clock) must live on
+                continue
 
     def stop_advertising(self):
         """As if the publishing node went away (not merely silent)."""
