@@ -25,7 +25,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import yaml
 
+from . import yamlfile
 from .errors import InputError
+from .yamlfile import is_number, shown
 
 THESIS_SIGMA_DISTANCE = 0.043376  # m, thesis §4.2
 COLUMNS = ("x_px", "p_cam_px", "marker_m", "distance_m", "angle_deg")
@@ -82,25 +84,44 @@ class ThesisCalibration:
 
     @classmethod
     def from_dict(cls, data, source="<calibration>"):
-        try:
-            return cls(float(data["r"]), tuple(float(c) for c in data["taylor"]["right"]),
-                       tuple(float(c) for c in data["taylor"]["left"]), int(data["image_width"]),
-                       float(data.get("sigma_distance", THESIS_SIGMA_DISTANCE)),
-                       float(data.get("sigma_bearing", math.radians(0.5))),
-                       float(data.get("outlier_ratio", 2.0)), dict(data.get("residuals", {})))
-        except (KeyError, TypeError, ValueError) as e:
-            raise CalibrationError(f"{source}: bad or missing field {e} (expected r, "
-                                   "image_width, taylor: {right, left})") from None
+        if not isinstance(data, dict) or not isinstance(data.get("taylor"), dict):
+            raise CalibrationError(f"{source}: expected a mapping with r, image_width, "
+                                   "taylor: {right, left}")
+        for key in data:  # a misspelt sigma would silently be the default
+            if key not in _FIELDS:
+                raise CalibrationError(f"{source}: {shown(key)}: unknown key (expected one of: "
+                                       f"{', '.join(_FIELDS)})")
+
+        def number(key, value, positive=True):
+            if not is_number(value) or (positive and value <= 0):
+                raise CalibrationError(f"{source}: {key}: expected a "
+                                       f"{'positive ' if positive else ''}number, "
+                                       f"got {shown(value)}")
+            return float(value)
+
+        def series(side):
+            coeffs = data["taylor"].get(side)
+            if not isinstance(coeffs, list) or not coeffs:
+                raise CalibrationError(f"{source}: taylor.{side}: expected a list of "
+                                       f"coefficients, got {shown(coeffs)}")
+            return tuple(number(f"taylor.{side}[{i}]", c, False) for i, c in enumerate(coeffs))
+
+        width = data.get("image_width")
+        if isinstance(width, bool) or not isinstance(width, int) or width <= 0:
+            raise CalibrationError(f"{source}: image_width: expected a positive integer, "
+                                   f"got {shown(width)}")
+        residuals = data.get("residuals", {})
+        if not isinstance(residuals, dict):
+            raise CalibrationError(f"{source}: residuals: expected a mapping, "
+                                   f"got {shown(residuals)}")
+        return cls(number("r", data.get("r")), series("right"), series("left"), width,
+                   number("sigma_distance", data.get("sigma_distance", THESIS_SIGMA_DISTANCE)),
+                   number("sigma_bearing", data.get("sigma_bearing", math.radians(0.5))),
+                   number("outlier_ratio", data.get("outlier_ratio", 2.0)), residuals)
 
     @classmethod
     def load(cls, path):
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f)
-        except OSError as e:
-            raise CalibrationError(f"{path}: cannot read: {e.strerror}") from None
-        except yaml.YAMLError:
-            raise CalibrationError(f"{path}: not valid YAML") from None
+        data = yamlfile.read(path, lambda message: CalibrationError(f"{path}: {message}"))
         return cls.from_dict(data, source=path)
 
     def save(self, path, comment=None):
@@ -108,6 +129,10 @@ class ThesisCalibration:
             if comment:
                 f.write("".join(f"# {line}\n" for line in comment.splitlines()))
             yaml.safe_dump(self.to_dict(), f, sort_keys=False)
+
+
+_FIELDS = ("model", "r", "image_width", "taylor", "sigma_distance", "sigma_bearing",
+           "outlier_ratio", "residuals")
 
 
 def fit_series(s, theta, degree):
@@ -123,6 +148,12 @@ def fit_series(s, theta, degree):
 
 def fit(samples, image_width, degree=3, outlier_ratio=2.0):
     """Fit r and the two-stage series from sample dicts (COLUMNS, NaN where absent)."""
+    for s in samples:  # far outside, the series' powers overflow and the fit fails obscurely
+        if not (s["x_px"] >= 0 and s["x_px"] <= image_width) and not math.isnan(s["x_px"]):
+            raise CalibrationError(f"x_px {s['x_px']:g} is outside the image (0..{image_width})")
+        if abs(s["angle_deg"]) >= 90:
+            raise CalibrationError(f"angle_deg {s['angle_deg']:g}: expected a bearing within "
+                                   "(-90, 90) degrees")
     half = image_width / 2.0
     ang = [(((x - half) / half), math.radians(a)) for x, a in
            ((s["x_px"], s["angle_deg"]) for s in samples) if not (math.isnan(x) or math.isnan(a))]
@@ -145,9 +176,13 @@ def fit(samples, image_width, degree=3, outlier_ratio=2.0):
                       else cal.bearing(s["x_px"]) for s in rows])
     d = np.array([s["distance_m"] for s in rows])
     q = np.array([s["marker_m"] / s["p_cam_px"] for s in rows]) / np.cos(theta)
-    cal.r = float(d @ q / (q @ q))  # least squares on the distance itself
-    err = d - cal.r * q
-    cal.sigma_distance = float(np.std(err, ddof=1))
+    with np.errstate(all="ignore"):  # samples beyond floating point are refused just below
+        cal.r = float(d @ q / (q @ q))  # least squares on the distance itself
+        err = d - cal.r * q
+        cal.sigma_distance = float(np.std(err, ddof=1))
+    if not (math.isfinite(cal.r) and cal.r > 0 and math.isfinite(cal.sigma_distance)):
+        raise CalibrationError(f"the distance samples give no usable r ({cal.r:g}): values "
+                               "beyond floating point?")
     cal.sigma_bearing = float(math.hypot(sig_r, sig_l) / math.sqrt(2))
     cal.residuals = {"angle_samples": len(ang), "distance_samples": len(rows),
                      "sigma_bearing_right": sig_r, "sigma_bearing_left": sig_l,
@@ -168,13 +203,20 @@ def read_samples(path):
             out = []
             for n, row in enumerate(reader, start=2):
                 try:
-                    out.append({c: float(row[c]) if (row[c] or "").strip() else math.nan
-                                for c in COLUMNS})
+                    sample = {c: float(row[c]) if (row[c] or "").strip() else math.nan
+                              for c in COLUMNS}
                 except ValueError:
                     raise CalibrationError(f"{path}: line {n}: not a number") from None
+                # 'inf' and 'nan' parse as floats; the fit would hang on them (LAPACK's SVD)
+                if any(math.isinf(v) or (math.isnan(v) and (row[c] or "").strip())
+                       for c, v in sample.items()):
+                    raise CalibrationError(f"{path}: line {n}: not a finite number")
+                out.append(sample)
             return out
     except OSError as e:
         raise CalibrationError(f"{path}: cannot read: {e.strerror}") from None
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise CalibrationError(f"{path}: not a CSV text file ({e})") from None
 
 
 def write_samples(path, samples):

@@ -10,7 +10,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import yaml
 
+from . import yamlfile
 from .errors import InputError
+from .yamlfile import is_number, shown
 
 
 class CameraError(InputError):
@@ -59,6 +61,8 @@ class CameraModel:
             raise CameraError(f"camera_info K must have 9 values, got {k.size}")
         if k[0] == 0 or k[4] == 0 or k[8] == 0:
             raise CameraError("camera_info K has zeros on its diagonal: the camera is uncalibrated")
+        if not np.isfinite(k).all():
+            raise CameraError("camera_info K has values that are not finite numbers")
         d = get("D", None)
         d = np.zeros(5) if d is None or len(d) == 0 else np.asarray(d, dtype=float)
         header = get("header", None)
@@ -72,19 +76,30 @@ class CameraModel:
     def load_yaml(cls, path, frame_id="camera_optical_frame"):
         """From a ROS camera_calibration YAML (image_width, camera_matrix: {data}, ...); its
         camera_name names the device, not a TF frame, so the frame is an argument."""
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f)
-        except OSError as e:
-            raise CameraError(f"{path}: cannot read: {e.strerror}") from None
-        except yaml.YAMLError:
-            raise CameraError(f"{path}: not valid YAML") from None
-        try:
-            info = {"K": data["camera_matrix"]["data"],
-                    "D": data.get("distortion_coefficients", {}).get("data", []),
-                    "width": data["image_width"], "height": data["image_height"]}
-        except (KeyError, TypeError) as e:
-            raise CameraError(f"{path}: missing {e} (expected a camera_calibration YAML)") from None
+        data = yamlfile.read(path, lambda message: CameraError(f"{path}: {message}"))
+        if not isinstance(data, dict):
+            raise CameraError(f"{path}: expected a camera_calibration YAML (a mapping with "
+                              "image_width, image_height, camera_matrix)")
+        info = {}
+        # OpenCV takes 4, 5, 8, 12 or 14 distortion coefficients; none means no distortion.
+        for key, name, sizes in (("camera_matrix", "K", (9,)),
+                                 ("distortion_coefficients", "D", (0, 4, 5, 8, 12, 14))):
+            block = data.get(key, {"data": []} if name == "D" else None)
+            if block is None:
+                raise CameraError(f"{path}: {key}: missing (expected a camera_calibration YAML)")
+            values = block.get("data") if isinstance(block, dict) else None
+            if (not isinstance(values, list) or len(values) not in sizes
+                    or not all(is_number(v) for v in values)):
+                raise CameraError(f"{path}: {key}.data: expected a list of "
+                                  f"{' or '.join(map(str, sizes))} numbers, got {shown(values)}")
+            info[name] = values
+        for key, name in (("image_width", "width"), ("image_height", "height")):
+            value = data.get(key)
+            if value is None:
+                raise CameraError(f"{path}: {key}: missing (expected a camera_calibration YAML)")
+            if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+                raise CameraError(f"{path}: {key}: expected a positive integer, got {shown(value)}")
+            info[name] = value
         try:
             return cls.from_camera_info(info, frame_id=frame_id)
         except CameraError as e:

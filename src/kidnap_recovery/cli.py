@@ -5,6 +5,7 @@ Exit codes: 0 success, 1 failure to recover/recognise, 2 bad input (one line on 
 """
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 
@@ -12,8 +13,15 @@ from . import commands
 from .errors import InputError
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line too (argparse prints the whole usage first); exit 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: {message} (see --help)\n")
+
+
 def build_parser():
-    parser = argparse.ArgumentParser(prog="kidnap_recovery", description=__doc__.split("\n")[0])
+    parser = _Parser(prog="kidnap_recovery", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", metavar="command")
     sub.required = True
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
@@ -31,6 +39,9 @@ def main(argv=None):
         return 2
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # `| head` has read enough: stop quietly, as cat would
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no error at exit
+        return 141
 
 
 if __name__ == "__main__":

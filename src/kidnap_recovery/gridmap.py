@@ -10,7 +10,9 @@ from dataclasses import dataclass
 import numpy as np
 import yaml
 
+from . import yamlfile
 from .errors import InputError
+from .yamlfile import is_number, shown
 
 UNKNOWN, FREE, OCCUPIED = -1, 0, 100
 
@@ -85,31 +87,31 @@ class GridMap:
         """Read a map_server map (trinary mode, negate, occupied/free thresholds)."""
         import cv2
 
-        try:
-            with open(yaml_path) as f:
-                meta = yaml.safe_load(f)
-        except OSError as e:
-            raise MapError(f"{yaml_path}: cannot read: {e.strerror}") from None
-        except yaml.YAMLError:
-            raise MapError(f"{yaml_path}: not valid YAML") from None
+        meta = yamlfile.read(yaml_path, lambda message: MapError(f"{yaml_path}: {message}"))
         if not isinstance(meta, dict):
             raise MapError(f"{yaml_path}: expected a mapping with image, resolution, origin")
         for key in ("image", "resolution", "origin"):
             if key not in meta:
                 raise MapError(f"{yaml_path}: {key}: missing")
         res = meta["resolution"]
-        if isinstance(res, bool) or not isinstance(res, (int, float)) or not res > 0:
-            raise MapError(f"{yaml_path}: resolution: expected a positive number, got {res!r}")
+        if not is_number(res) or not res > 0:
+            raise MapError(f"{yaml_path}: resolution: expected a positive number, got {shown(res)}")
         origin = meta["origin"]
-        if (not isinstance(origin, list) or len(origin) != 3
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in origin)):
-            raise MapError(f"{yaml_path}: origin: expected [x, y, yaw], got {origin!r}")
-        occ_th = float(meta.get("occupied_thresh", 0.65))
-        free_th = float(meta.get("free_thresh", 0.196))
-        negate = int(meta.get("negate", 0))
-        image = os.path.join(os.path.dirname(os.path.abspath(yaml_path)), str(meta["image"]))
-        img = cv2.imread(image, cv2.IMREAD_GRAYSCALE)
-        if img is None:
+        if not isinstance(origin, list) or len(origin) != 3 or not all(map(is_number, origin)):
+            raise MapError(f"{yaml_path}: origin: expected [x, y, yaw], got {shown(origin)}")
+        occ_th, free_th = meta.get("occupied_thresh", 0.65), meta.get("free_thresh", 0.196)
+        if not (is_number(occ_th) and is_number(free_th) and 0 <= free_th <= occ_th <= 1):
+            raise MapError(f"{yaml_path}: free_thresh, occupied_thresh: expected "
+                           f"0 <= free_thresh <= occupied_thresh <= 1, "
+                           f"got {shown(free_th)}, {shown(occ_th)}")
+        negate = meta.get("negate", 0)
+        if negate not in (0, 1):  # True and False are 1 and 0 too
+            raise MapError(f"{yaml_path}: negate: expected 0 or 1, got {shown(negate)}")
+        if not isinstance(meta["image"], str) or not meta["image"].strip():
+            raise MapError(f"{yaml_path}: image: expected a file name, got {shown(meta['image'])}")
+        image = os.path.join(os.path.dirname(os.path.abspath(yaml_path)), meta["image"])
+        img = cv2.imread(image, cv2.IMREAD_GRAYSCALE) if os.path.isfile(image) else None
+        if img is None or img.size == 0:
             raise MapError(f"{yaml_path}: image: cannot read {image}")
         p = img.astype(np.float32) / 255.0
         occ = p if negate else 1.0 - p

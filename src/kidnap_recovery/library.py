@@ -9,29 +9,19 @@ import os
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 
+import numpy as np
 import yaml
 
+from . import yamlfile
 from .errors import InputError
+from .gridmap import FREE, OCCUPIED
+from .yamlfile import shown
 
 PLACE_KINDS = ("hallway", "room")
-
-
-class DuplicateKeyError(yaml.YAMLError):
-    pass
-
-
-class UniqueKeyLoader(yaml.SafeLoader):
-    """yaml.SafeLoader that refuses duplicate keys (plain YAML keeps the last one silently)."""
-
-    def construct_mapping(self, node, deep=False):
-        seen = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if key in seen:
-                m = key_node.start_mark
-                raise DuplicateKeyError(f"duplicate key '{key}' at line {m.line + 1}")
-            seen.add(key)
-        return super().construct_mapping(node, deep=deep)
+# Marker centres may sit up to this many cells inside their own wall without blinding them.
+WALL_CLEARANCE_CELLS = 2
+# Metres in front of a marker that must be free (and no wall) for a camera to see it at all.
+FRONT_CLEARANCE = 0.5
 
 
 class LibraryError(InputError):
@@ -84,17 +74,7 @@ class Library:
     @classmethod
     def load(cls, path, check_images=True):
         """Load and validate a library YAML file; image paths are relative to it."""
-        try:
-            with open(path, "rb") as f:
-                data = yaml.load(f, Loader=UniqueKeyLoader)
-        except OSError as e:
-            raise LibraryError(path, "", f"cannot read: {e.strerror}") from None
-        except DuplicateKeyError as e:
-            raise LibraryError(path, "", str(e)) from None
-        except yaml.YAMLError as e:
-            mark = getattr(e, "problem_mark", None)
-            where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-            raise LibraryError(path, "", f"not valid YAML{where}") from None
+        data = yamlfile.read(path, lambda message: LibraryError(path, "", message))
         return cls.from_dict(data, source=path, base_dir=os.path.dirname(os.path.abspath(path)),
                              check_images=check_images)
 
@@ -121,6 +101,14 @@ class Library:
             v.fail("room_marker", "missing (the second marker's picture and size, used by rooms)")
         extra = {k: data[k] for k in ("marking",) if k in data}
         return cls(name, triggers, objects, places, room_marker, source, extra)
+
+    def check_against(self, grid):
+        """Every marker must lie on the map `grid` (a GridMap) and face free space: one off it
+        or facing a wall is a typo, a flipped yaw or the wrong map. Raises LibraryError."""
+        for p in self.places.values():
+            for key, pose in (("marker", p.marker), ("second_marker", p.second_marker)):
+                if pose is not None:
+                    check_marker(grid, pose, self.source, f"places.{p.id}.{key}")
 
     # -- saving ------------------------------------------------------------------------------
     def to_dict(self, base_dir=None):
@@ -194,6 +182,26 @@ class Library:
         if not d:
             return {"mean": None, "min": None}
         return {"mean": sum(d) / len(d), "min": min(d)}
+
+
+def check_marker(grid, pose, source, key, facing=True):
+    """Raise LibraryError(source, key, ...) unless the marker `pose` is on the map and (if
+    `facing`) the FRONT_CLEARANCE metres it faces past its own wall are mostly free and nowhere
+    occupied."""
+    x0, y0 = grid.origin[0], grid.origin[1]
+    x1, y1 = x0 + grid.width * grid.resolution, y0 + grid.height * grid.resolution
+    if not (x0 <= pose.x < x1 and y0 <= pose.y < y1):  # in metres: cells of 1e40 m overflow
+        raise LibraryError(source, key, f"({pose.x:g}, {pose.y:g}) is off the map {grid.source} "
+                                        f"(x {x0:g}..{x1:g}, y {y0:g}..{y1:g})")
+    if not facing:
+        return
+    wall = (WALL_CLEARANCE_CELLS + 1) * grid.resolution
+    t = np.arange(wall, wall + FRONT_CLEARANCE, grid.resolution / 2)
+    ahead = grid.value_at(pose.x + t * math.cos(pose.yaw), pose.y + t * math.sin(pose.yaw))
+    if (ahead == OCCUPIED).any() or not np.mean(ahead == FREE) >= 0.5:
+        raise LibraryError(source, key, f"faces no free space on the map {grid.source}: the "
+                                        f"{FRONT_CLEARANCE:g} m in front of it along yaw "
+                                        f"{pose.yaw:g} are wall or unknown (wrong yaw?)")
 
 
 def set_distance(a, b):
@@ -294,14 +302,14 @@ class _Validator:
                                         f"{', '.join(triggers)})")
         kind = value["kind"]
         if kind not in PLACE_KINDS:
-            self.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {kind!r}")
+            self.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {shown(kind)}")
         marker = self.pose(value["marker"], f"{key}.marker")
         objs = value["objects"]
         if not isinstance(objs, list) or not objs:
             self.fail(f"{key}.objects", f"expected a non-empty list of object ids, got {_kind(objs)}")
         for i, o in enumerate(objs):
             if not isinstance(o, str) or o not in objects:
-                self.fail(f"{key}.objects[{i}]", f"unknown object {o!r}")
+                self.fail(f"{key}.objects[{i}]", f"unknown object {shown(o)}")
             if o in objs[:i]:
                 self.fail(f"{key}.objects[{i}]", f"duplicate object '{o}'")
         second = value.get("second_marker")

@@ -23,12 +23,12 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
+from . import yamlfile
 from .errors import InputError
-from .library import (PLACE_KINDS, Library, LibraryError, MarkerPose, Pattern, Place,
-                      UniqueKeyLoader, _Validator, set_distance)
+from .library import (PLACE_KINDS, WALL_CLEARANCE_CELLS, Library, LibraryError, MarkerPose,
+                      Pattern, Place, _Validator, check_marker, set_distance)
+from .yamlfile import shown
 
-# Marker centres may sit up to this many cells inside their own wall without blinding them.
-WALL_CLEARANCE_CELLS = 2
 # Distances are ratios of small integers: compare with a tolerance so 0.6 passes 0.6.
 _EPS = 1e-9
 
@@ -84,18 +84,7 @@ class Candidates:
 
     @classmethod
     def load(cls, path, check_images=True):
-        import yaml
-
-        try:
-            with open(path, "rb") as f:
-                data = yaml.load(f, Loader=UniqueKeyLoader)
-        except OSError as e:
-            raise LibraryError(path, "", f"cannot read: {e.strerror}") from None
-        except yaml.YAMLError as e:
-            mark = getattr(e, "problem_mark", None)
-            where = f" at line {mark.line + 1}" if mark else ""
-            raise LibraryError(path, "", f"not valid YAML{where}: "
-                                         f"{getattr(e, 'problem', None) or e}") from None
+        data = yamlfile.read(path, lambda message: LibraryError(path, "", message))
         return cls.from_dict(data, path, os.path.dirname(os.path.abspath(path)), check_images)
 
     @classmethod
@@ -124,16 +113,13 @@ class Candidates:
                    room_marker, source)
 
     def check_on(self, grid):
-        """Every marker must lie on the map: a marker off it is a typo or the wrong map."""
+        """Every marker must lie on the map: a marker off it is a typo or the wrong map. One
+        facing its wall is no error here: the report names it as seen from no cell."""
         for c in self.candidates.values():
             for key, pose in (("marker", c.marker), ("second_marker", c.second_marker)):
-                if pose is not None and not grid.inside(*grid.world_to_cell(pose.x, pose.y)):
-                    x0, y0 = grid.origin[0], grid.origin[1]
-                    raise LibraryError(
-                        self.source, f"candidates.{c.id}.{key}",
-                        f"({pose.x:g}, {pose.y:g}) is off the map {grid.source} (x {x0:g}.."
-                        f"{x0 + grid.width * grid.resolution:g}, y {y0:g}.."
-                        f"{y0 + grid.height * grid.resolution:g})")
+                if pose is not None:
+                    check_marker(grid, pose, self.source, f"candidates.{c.id}.{key}",
+                                 facing=False)
 
 
 def _candidate(v, value, key, pools):
@@ -151,13 +137,14 @@ def _candidate(v, value, key, pools):
         v.fail(f"{key}.trigger", "missing (needed when the file declares several triggers)")
     kind = value["kind"]
     if kind not in PLACE_KINDS:
-        v.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {kind!r}")
+        v.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {shown(kind)}")
     objs = value["objects"]
     if not isinstance(objs, list):
         v.fail(f"{key}.objects", f"expected a list of object ids, got {type(objs).__name__}")
     for i, o in enumerate(objs):
         if not isinstance(o, str) or (o not in pools["objects"] and o not in pools["fiducials"]):
-            v.fail(f"{key}.objects[{i}]", f"unknown object {o!r} (not in objects or fiducials)")
+            v.fail(f"{key}.objects[{i}]",
+                   f"unknown object {shown(o)} (not in objects or fiducials)")
         if o in objs[:i]:
             v.fail(f"{key}.objects[{i}]", f"duplicate object '{o}'")
     second = value.get("second_marker")
@@ -167,12 +154,12 @@ def _candidate(v, value, key, pools):
         v.fail(f"{key}.second_marker", "only rooms have a second marker")
     room = value.get("room")
     if room is not None and (isinstance(room, bool) or not isinstance(room, (str, int))):
-        v.fail(f"{key}.room", f"expected a room name or number, got {room!r}")
+        v.fail(f"{key}.room", f"expected a room name or number, got {shown(room)}")
     room = None if room is None else str(room)
     fov = value.get("fov")
     if fov is not None:
         if not isinstance(fov, list) or len(fov) != 2:
-            v.fail(f"{key}.fov", f"expected [min, max] in metres, got {fov!r}")
+            v.fail(f"{key}.fov", f"expected [min, max] in metres, got {shown(fov)}")
         fov = (v.number(fov[0], f"{key}.fov[0]"), v.number(fov[1], f"{key}.fov[1]"))
         if not 0 <= fov[0] < fov[1]:
             v.fail(f"{key}.fov", f"expected 0 <= min < max, got {list(fov)}")

@@ -30,6 +30,7 @@ The geometric check: the good pairs must fit a homography (USAC MAGSAC) with at 
 a plausible size and aspect). Without it, any textured scene yields a dozen ratio-test survivors
 and "matched" would mean little; with it a detection also says where the object is.
 """
+import os
 from dataclasses import dataclass
 from typing import Dict, Iterable, List
 
@@ -47,22 +48,33 @@ class ImageError(InputError):
     """An image that cannot be read or used."""
 
 
+MIN_IMAGE_SIDE = 16  # px: nothing a trigger could be recognised in is smaller
+
+
 def read_gray(path):
-    img = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
-    if img is None:
+    img = cv2.imread(path, cv2.IMREAD_GRAYSCALE) if os.path.isfile(path) else None
+    if img is None or img.size == 0:
         raise ImageError(f"cannot read image: {path}")
-    return img
+    return to_gray(img)
 
 
 def to_gray(image):
+    """8-bit gray from a gray, BGR or BGRA image of 8 or 16 bits; ImageError for others."""
     image = np.asarray(image)
-    if image.ndim == 3 and image.shape[2] == 3:
-        return cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
-    if image.ndim == 3 and image.shape[2] == 4:
-        return cv2.cvtColor(image, cv2.COLOR_BGRA2GRAY)
+    if image.ndim == 3 and image.shape[2] == 1:
+        image = image[:, :, 0]
+    if image.ndim not in (2, 3) or (image.ndim == 3 and image.shape[2] not in (3, 4)):
+        raise ImageError(f"expected a gray or BGR image, got shape {image.shape}")
+    if min(image.shape[:2]) < MIN_IMAGE_SIDE:
+        raise ImageError(f"image too small ({image.shape[1]}x{image.shape[0]}, under "
+                         f"{MIN_IMAGE_SIDE} px a side)")
+    if image.dtype == np.uint16:  # stretched, not shifted: 10- and 12-bit cameras fill 16 bits
+        image = cv2.normalize(image, None, 0, 255, cv2.NORM_MINMAX, dtype=cv2.CV_8U)
+    elif image.dtype != np.uint8:
+        raise ImageError(f"expected an 8- or 16-bit image, got {image.dtype}")
     if image.ndim == 2:
         return image
-    raise ImageError(f"expected a gray or BGR image, got shape {image.shape}")
+    return cv2.cvtColor(image, cv2.COLOR_BGR2GRAY if image.shape[2] == 3 else cv2.COLOR_BGRA2GRAY)
 
 
 def pattern_outline(width, height):
@@ -308,6 +320,9 @@ class SceneFeatures:
             self.matcher = cv2.FlannBasedMatcher(dict(algorithm=1, trees=flann_trees),
                                                  dict(checks=flann_checks))
             self.matcher.add([desc])
+            # The randomised KD-trees draw on OpenCV's global RNG: seeded, a frame gets the same
+            # matches whatever ran before (else a borderline object flips between runs).
+            cv2.setRNGSeed(0)
             self.matcher.train()
 
     def knn(self, descriptors):

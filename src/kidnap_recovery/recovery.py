@@ -118,10 +118,15 @@ class ScanMatcher:
         self.samples, self.rounds = samples, rounds
         self.rng = np.random.default_rng(seed)
 
+    # float32 ranges at range_max read a hair under a float64 range_max: no-returns all the same
+    MAX_RANGE_TOLERANCE = 1e-4  # m
+
     def _beams(self, scan):
+        if not np.isfinite(np.asarray(scan.mount, dtype=float)).all():
+            return np.zeros(0), np.zeros(0)  # no laser pose (bad TF): nothing measured
         return select_beams(np.asarray(scan.ranges, dtype=float),
-                            np.asarray(scan.angles, dtype=float),
-                            scan.range_min, scan.range_max, self.max_beams)
+                            np.asarray(scan.angles, dtype=float), scan.range_min,
+                            scan.range_max - self.MAX_RANGE_TOLERANCE, self.max_beams)
 
     def _distances(self, poses, scan, beams):
         ranges, angles = beams
@@ -143,7 +148,9 @@ class ScanMatcher:
             return mean, cov3
         prior = np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2)
         prior_inv = np.linalg.inv(prior)
-        log_floor = np.log(self.field.z_rand / scan.range_max)
+        # z_rand's density over the laser's range; a scan without a finite one: as the localizer
+        norm = scan.range_max if np.isfinite(scan.range_max) else max(float(beams[0].max()), 1.0)
+        log_floor = np.log(self.field.z_rand / norm)
 
         def score(poses):
             d = self._distances(poses, scan, beams)

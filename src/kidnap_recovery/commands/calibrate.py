@@ -56,6 +56,8 @@ def samples_from_images(directory, library_path, trigger_id, outlier_ratio):
             rows = list(csv.DictReader(f))
     except OSError as e:
         raise InputError(f"{listing}: cannot read: {e.strerror}") from None
+    except (UnicodeDecodeError, csv.Error) as e:
+        raise InputError(f"{listing}: not a CSV text file ({e})") from None
     samples, width = [], None
     for n, row in enumerate(rows, start=2):
         try:
@@ -87,6 +89,10 @@ def run(args):
         raise InputError("give either SAMPLES.csv or --images DIR")
     if args.degree < 1:
         raise InputError("--degree must be at least 1")
+    if args.width < 2:
+        raise InputError(f"--width: expected the image width in pixels, got {args.width}")
+    if not args.outlier_ratio > 0 or not math.isfinite(args.outlier_ratio):
+        raise InputError(f"--outlier-ratio: expected a positive number, got {args.outlier_ratio}")
     if args.images:
         if not args.library:
             raise InputError("--images needs --library (the trigger's picture and size)")
@@ -95,7 +101,10 @@ def run(args):
         source = args.images
     else:
         samples, width, source = calib.read_samples(args.samples), args.width, args.samples
-    cal = calib.fit(samples, width, args.degree, args.outlier_ratio)
+    try:
+        cal = calib.fit(samples, width, args.degree, args.outlier_ratio)
+    except calib.CalibrationError as e:
+        raise calib.CalibrationError(f"{source}: {e}") from None
     if args.json:
         print(json.dumps(cal.to_dict()))
     else:
@@ -110,6 +119,9 @@ def run(args):
               f"{res['distance_samples']} samples (max {worst:.2f} %); "
               f"{res['angle_samples']} angle samples")
     if args.output:
-        cal.save(args.output, comment=f"thesis distance model fitted by `kidnap_recovery "
-                                      f"calibrate` from {os.path.basename(source)}")
+        try:
+            cal.save(args.output, comment=f"thesis distance model fitted by `kidnap_recovery "
+                                          f"calibrate` from {os.path.basename(source)}")
+        except OSError as e:
+            raise InputError(f"-o {args.output}: cannot write: {e.strerror}") from None
     return 0

@@ -2,6 +2,7 @@
 pairwise set distances with the library quality figure (§3.1.2)."""
 import json
 
+from ..gridmap import GridMap
 from ..library import Library
 
 
@@ -12,12 +13,16 @@ def add_parser(sub):
     show = lsub.add_parser("show", help="print the place x object matrix and set distances")
     show.add_argument("library", help="library YAML file")
     show.add_argument("--no-images", action="store_true", help="do not check the image files")
+    show.add_argument("--map", help="map_server YAML: check that every marker is on it and "
+                                    "faces free space")
     show.add_argument("--json", action="store_true", help="machine-readable output")
     show.set_defaults(func=show_library)
 
 
 def show_library(args):
     lib = Library.load(args.library, check_images=not args.no_images)
+    if args.map:
+        lib.check_against(GridMap.load(args.map))
     places = list(lib.places)
     matrix = lib.matrix()
     dist = lib.pairwise_distances()

@@ -1,4 +1,5 @@
 """`kidnap_recovery map`: the occupancy grid map (map_server's PGM + YAML) of a world file."""
+from ..errors import InputError
 
 
 def add_parser(subparsers):
@@ -20,7 +21,10 @@ def run(args):
     if not args.resolution > 0 or not args.wall_thickness > 0:
         raise WorldError(args.world, "", "--resolution and --wall-thickness must be positive")
     grid = world.to_gridmap(args.resolution, args.wall_thickness)
-    grid.save(args.output)
+    try:
+        grid.save(args.output)
+    except OSError as e:
+        raise InputError(f"-o {args.output}: cannot write: {e.strerror}") from None
     print(f"{args.output}: {grid.width}x{grid.height} cells at {grid.resolution} m, "
           f"origin {grid.origin[0]:.2f},{grid.origin[1]:.2f}")
     return 0

@@ -31,6 +31,9 @@ def run(args):
 
     if args.threshold is not None and not 0 < args.threshold <= 1:
         raise InputError(f"--threshold: expected a weight in (0, 1], got {args.threshold}")
+    if not 0 <= args.min_confidence <= 1:
+        raise InputError(f"--min-confidence: expected a confidence in [0, 1], got "
+                         f"{args.min_confidence}")
     image = cv2.imread(args.image, cv2.IMREAD_COLOR) if os.path.isfile(args.image) else None
     if image is None:
         raise InputError(f"cannot read image: {args.image}")

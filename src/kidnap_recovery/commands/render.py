@@ -1,5 +1,6 @@
 """`kidnap_recovery render`: the simulated camera's view (and optionally the scan) at a pose."""
 import argparse
+import math
 import os
 
 import cv2
@@ -33,6 +34,8 @@ def _pose(text):
         x, y, yaw = (float(v) for v in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected X,Y,YAW, got {text!r}") from None
+    if not all(map(math.isfinite, (x, y, yaw))):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
     return x, y, yaw
 
 
@@ -41,6 +44,8 @@ def _resolution(text):
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got {text!r}") from None
+    if w <= 0 or h <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive size, got {text!r}")
     return w, h
 
 

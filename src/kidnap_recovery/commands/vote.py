@@ -1,11 +1,11 @@
 """`kidnap_recovery vote LIB REPORTS`: replay a match-then-vote from a list of object reports."""
 import json
 
-import yaml
-
+from .. import yamlfile
 from ..errors import InputError
 from ..library import Library
 from ..voting import Report, match_then_vote
+from ..yamlfile import shown
 
 
 def add_parser(sub):
@@ -20,13 +20,7 @@ def add_parser(sub):
 
 
 def load_reports(path, lib):
-    try:
-        with open(path, "rb") as f:
-            data = yaml.safe_load(f)
-    except OSError as e:
-        raise InputError(f"{path}: cannot read: {e.strerror}") from None
-    except yaml.YAMLError:
-        raise InputError(f"{path}: not valid YAML") from None
+    data = yamlfile.read(path, lambda message: InputError(f"{path}: {message}"))
     if not isinstance(data, list):
         raise InputError(f"{path}: expected a list of reports")
     reports = {}
@@ -35,14 +29,14 @@ def load_reports(path, lib):
         if not isinstance(item, dict) or set(item) != {"object", "matched", "confidence"}:
             raise InputError(f"{key}: expected {{object, matched, confidence}}")
         obj, matched, r = item["object"], item["matched"], item["confidence"]
-        if obj not in lib.objects:
-            raise InputError(f"{key}.object: unknown object {obj!r}")
+        if not isinstance(obj, str) or obj not in lib.objects:
+            raise InputError(f"{key}.object: unknown object {shown(obj)}")
         if obj in reports:
             raise InputError(f"{key}.object: '{obj}' reported twice")
         if not isinstance(matched, bool):
-            raise InputError(f"{key}.matched: expected true or false, got {matched!r}")
+            raise InputError(f"{key}.matched: expected true or false, got {shown(matched)}")
         if isinstance(r, bool) or not isinstance(r, (int, float)) or not 0 <= r <= 1:
-            raise InputError(f"{key}.confidence: expected a number in [0, 1], got {r!r}")
+            raise InputError(f"{key}.confidence: expected a number in [0, 1], got {shown(r)}")
         reports[obj] = Report(obj, matched, float(r))
     return list(reports.values())
 

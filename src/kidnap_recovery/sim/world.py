@@ -9,17 +9,23 @@ from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
 import numpy as np
-import yaml
 
+from .. import yamlfile
 from ..camera import CameraModel, CameraMount, CameraError
 from ..errors import InputError
 from ..gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
+from ..yamlfile import shown
 from .effects import WebcamEffects
 from .geometry import point_segment_distance
 from .laser import Laser
 from .robot import OdometryNoise
 
 DEFAULT_WALL_RGB = (222, 214, 196)
+# Bounds that only a typo exceeds (a coordinate in mm, a step in degrees): past them the
+# simulator would try to allocate gigabytes rather than fail.
+MAX_GRID_CELLS = 50_000_000  # 350 x 350 m at 5 cm
+MAX_IMAGE_SIDE = 16384  # px
+MAX_BEAMS = 100_000
 
 
 class WorldError(InputError):
@@ -94,13 +100,7 @@ class World:
 
     @classmethod
     def load(cls, path):
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f)
-        except OSError as e:
-            raise WorldError(path, "", f"cannot read: {e.strerror}") from None
-        except yaml.YAMLError as e:
-            raise WorldError(path, "", f"not valid YAML ({str(e).splitlines()[0]})") from None
+        data = yamlfile.read(path, lambda message: WorldError(path, "", message))
         return _Parser(path).world(data)
 
     def object(self, object_id):
@@ -131,6 +131,10 @@ class World:
         import cv2
 
         xmin, ymin, xmax, ymax = self.bounds
+        cells = (xmax - xmin + 2 * margin) * (ymax - ymin + 2 * margin) / resolution ** 2
+        if not cells <= MAX_GRID_CELLS:  # in floats: an absurd span may overflow to inf
+            raise WorldError(self.source, "walls", f"span {xmax - xmin:g} x {ymax - ymin:g} m: "
+                             f"{cells:.3g} cells at {resolution:g} m, too many for a grid map")
         ox = math.floor((xmin - margin) / resolution) * resolution
         oy = math.floor((ymin - margin) / resolution) * resolution
         w = int(math.ceil((xmax + margin - ox) / resolution))
@@ -196,13 +200,13 @@ class _Parser:
 
     def point(self, value, key):
         if not isinstance(value, (list, tuple)) or len(value) != 2:
-            self.fail(key, f"expected [x, y], got {value!r}")
+            self.fail(key, f"expected [x, y], got {shown(value)}")
         return tuple(self.number(v, f"{key}[{i}]") for i, v in enumerate(value))
 
     def color(self, value, key):
         if (not isinstance(value, (list, tuple)) or len(value) != 3
                 or not all(isinstance(v, int) and 0 <= v <= 255 for v in value)):
-            self.fail(key, f"expected [r, g, b] with 0-255 integers, got {value!r}")
+            self.fail(key, f"expected [r, g, b] with 0-255 integers, got {shown(value)}")
         return (value[2], value[1], value[0])
 
     def fields(self, value, key, names):
@@ -233,6 +237,9 @@ class _Parser:
                              for k, v in laser_cfg.items()})
         except ValueError as e:
             self.fail("laser", str(e))
+        beams = (laser.angle_max - laser.angle_min) / laser.angle_increment
+        if not beams < MAX_BEAMS:
+            self.fail("laser.angle_increment", f"{beams:.3g} beams: expected at most {MAX_BEAMS}")
         extra = {}
         for k in ("floor_color", "ceiling_color"):
             if k in data:
@@ -272,8 +279,11 @@ class _Parser:
             key = f"objects[{i}]"
             o = self.mapping(o, key, required=("id", "x", "y", "z", "yaw", "width", "height"),
                              optional=("texture", "color", "label", "place"))
+            for k in ("id", "label", "place"):
+                if k in o and (isinstance(o[k], bool) or not isinstance(o[k], (str, int))):
+                    self.fail(f"{key}.{k}", f"expected a name, got {shown(o[k])}")
             if o["id"] in seen:
-                self.fail(f"{key}.id", f"duplicate id {o['id']!r}")
+                self.fail(f"{key}.id", f"duplicate id {shown(o['id'])}")
             seen.add(o["id"])
             if ("texture" in o) == ("color" in o):
                 self.fail(key, "expected exactly one of texture, color")
@@ -307,11 +317,12 @@ class _Parser:
                                                      "distortion", "rate", "mount", "effects"))
         sensor = cfg.get("sensor_mm", [4.80, 3.60])
         if not isinstance(sensor, list) or len(sensor) != 2:
-            self.fail("camera.sensor_mm", f"expected [width, height], got {sensor!r}")
+            self.fail("camera.sensor_mm", f"expected [width, height], got {shown(sensor)}")
         size = {k: cfg.get(k, d) for k, d in (("width", 1280), ("height", 720))}
         for k, v in size.items():
-            if not isinstance(v, int) or isinstance(v, bool) or v <= 0:
-                self.fail(f"camera.{k}", f"expected a positive integer, got {v!r}")
+            if not isinstance(v, int) or isinstance(v, bool) or not 0 < v <= MAX_IMAGE_SIDE:
+                self.fail(f"camera.{k}", f"expected a positive integer up to {MAX_IMAGE_SIDE}, "
+                                         f"got {shown(v)}")
         sensor = (self.number(cfg.get("focal_mm", 3.67), "camera.focal_mm", positive=True),
                   self.number(sensor[0], "camera.sensor_mm[0]", positive=True),
                   self.number(sensor[1], "camera.sensor_mm[1]", positive=True))
