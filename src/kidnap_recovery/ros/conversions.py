@@ -5,6 +5,9 @@ import numpy as np
 from geometry_msgs.msg import Pose, PoseWithCovarianceStamped, Quaternion, Transform
 from sensor_msgs.msg import Image
 
+from ..errors import InputError
+from ..gridmap import GridMap
+
 
 def quaternion_from_yaw(yaw):
     return Quaternion(0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
@@ -126,3 +129,15 @@ def bgr_to_image(img, stamp=None, frame_id=""):
     msg.step = msg.width * (1 if img.ndim == 2 else 3)
     msg.data = img.tobytes()
     return msg
+
+
+def gridmap_from_msg(msg):
+    """GridMap from a nav_msgs/OccupancyGrid; InputError when its size or resolution is bad."""
+    info = msg.info
+    data = np.asarray(msg.data, dtype=np.int8)
+    if data.size != info.width * info.height:
+        raise InputError(f"map: {data.size} cells for {info.width}x{info.height}")
+    if not info.resolution > 0:
+        raise InputError(f"map: resolution: expected a positive number, got {info.resolution}")
+    return GridMap(data.reshape(info.height, info.width), float(info.resolution),
+                   xy_yaw_from_pose(info.origin), "map")

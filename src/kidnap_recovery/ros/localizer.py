@@ -18,22 +18,10 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 
 from ..errors import InputError
-from ..gridmap import GridMap
 from ..localizer import (AMCL_PARAMS, DEFAULT_COV, Localizer, LocalizerConfig, compose,
                          inverse)
-from .conversions import (pose_from_xy_yaw, pose_with_covariance, transform_from_xy_yaw,
+from .conversions import (gridmap_from_msg, pose_from_xy_yaw, pose_with_covariance, transform_from_xy_yaw,
                           xy_yaw_from_pose, xy_yaw_from_transform)
-
-
-def gridmap_from_msg(msg):
-    info = msg.info
-    data = np.asarray(msg.data, dtype=np.int8)
-    if data.size != info.width * info.height:
-        raise InputError(f"map: {data.size} cells for {info.width}x{info.height}")
-    if not info.resolution > 0:
-        raise InputError(f"map: resolution: expected a positive number, got {info.resolution}")
-    return GridMap(data.reshape(info.height, info.width), float(info.resolution),
-                   xy_yaw_from_pose(info.origin), "map")
 
 
 def beam_directions(tf_base_laser, angles):

@@ -38,11 +38,10 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ..camera import CameraModel, CameraMount
 from ..errors import InputError
-from ..gridmap import GridMap
 from ..library import Library
 from ..recognition import annotate
 from ..recovery import NO_TRIGGER, Recoverer, RecoveryResult, Scan
-from .conversions import (ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
+from .conversions import (gridmap_from_msg, ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
                           xy_yaw_from_transform)
 
@@ -228,9 +227,15 @@ class RecoveryNode:
             self.camera, self.camera_key, self.camera_info_error = camera, key, None
 
     def _on_map(self, msg):
-        data = np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
-        o = msg.info.origin.position
-        self.gridmap = GridMap(data, msg.info.resolution, (o.x, o.y, 0.0), "/map")
+        try:
+            gridmap = gridmap_from_msg(msg)
+            # a marker off this map, or facing a wall, is a typo or the wrong map: refuse it
+            self.library.check_against(gridmap)
+        except InputError as e:
+            rospy.logfatal(f"{e} (map {rospy.resolve_name('map')})")
+            rospy.signal_shutdown("the library does not fit the map")
+            return
+        self.gridmap = gridmap
         self.last_status = None  # the status marker moves above the new map
         self._publish_status()
         self.recoverer = None  # rebuilt with the new map's scan check
