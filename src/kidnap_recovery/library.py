@@ -81,7 +81,7 @@ class Library:
     @classmethod
     def from_dict(cls, data, source="<library>", base_dir=".", check_images=True):
         """Validate a library dict (from a file or the parameter server)."""
-        v = _Validator(source, base_dir, check_images)
+        v = Validator(source, base_dir, check_images)
         data = v.mapping(data, "", required=("triggers", "objects", "places"),
                          optional=("name", "room_marker", "marking"))
         name = v.string(data.get("name", os.path.splitext(os.path.basename(source))[0]), "name")
@@ -218,25 +218,12 @@ def set_distance(a, b):
     return 1.0 - len(a & b) / union
 
 
-class _Validator:
+class Validator(yamlfile.Checker):
+    error = LibraryError
+
     def __init__(self, source, base_dir, check_images):
-        self.source, self.base_dir, self.check_images = source, base_dir, check_images
-
-    def fail(self, key, message):
-        raise LibraryError(self.source, key, message)
-
-    def mapping(self, value, key, required=(), optional=()):
-        if not isinstance(value, dict):
-            self.fail(key or "(top level)", f"expected a mapping, got {_kind(value)}")
-        for r in required:
-            if r not in value:
-                self.fail(_join(key, r), "missing")
-        allowed = set(required) | set(optional)
-        for k in value:
-            if k not in allowed:
-                self.fail(_join(key, str(k)),
-                          f"unknown key (expected one of: {', '.join(sorted(allowed))})")
-        return value
+        super().__init__(source)
+        self.base_dir, self.check_images = base_dir, check_images
 
     def ids(self, value, key, allow_empty=False):
         if value is None and allow_empty:
@@ -251,12 +238,12 @@ class _Validator:
 
     def string(self, value, key):
         if not isinstance(value, str) or not value.strip():
-            self.fail(key, f"expected a non-empty string, got {_kind(value)}")
+            self.fail(key, f"expected a non-empty string, got {yamlfile.kind(value)}")
         return value
 
     def number(self, value, key, positive=False):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            self.fail(key, f"expected a number, got {_kind(value)}")
+            self.fail(key, f"expected a number, got {yamlfile.kind(value)}")
         if positive and value <= 0:
             self.fail(key, f"expected a positive size in metres, got {value}")
         if positive and value > 100:
@@ -306,7 +293,7 @@ class _Validator:
         marker = self.pose(value["marker"], f"{key}.marker")
         objs = value["objects"]
         if not isinstance(objs, list) or not objs:
-            self.fail(f"{key}.objects", f"expected a non-empty list of object ids, got {_kind(objs)}")
+            self.fail(f"{key}.objects", f"expected a non-empty list of object ids, got {yamlfile.kind(objs)}")
         for i, o in enumerate(objs):
             if not isinstance(o, str) or o not in objects:
                 self.fail(f"{key}.objects[{i}]", f"unknown object {shown(o)}")
@@ -319,11 +306,3 @@ class _Validator:
             self.fail(f"{key}.second_marker", "only rooms have a second marker")
         second = None if second is None else self.pose(second, f"{key}.second_marker")
         return Place(key.split(".", 1)[1], trigger, kind, marker, tuple(objs), second)
-
-
-def _join(key, sub):
-    return f"{key}.{sub}" if key else sub
-
-
-def _kind(value):
-    return "nothing" if value is None else type(value).__name__

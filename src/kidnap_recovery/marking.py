@@ -26,7 +26,7 @@ import numpy as np
 from . import yamlfile
 from .errors import InputError
 from .library import (PLACE_KINDS, WALL_CLEARANCE_CELLS, Library, LibraryError, MarkerPose,
-                      Pattern, Place, _Validator, check_marker, set_distance)
+                      Pattern, Place, Validator, check_marker, set_distance)
 from .yamlfile import shown
 
 # Distances are ratios of small integers: compare with a tolerance so 0.6 passes 0.6.
@@ -89,7 +89,7 @@ class Candidates:
 
     @classmethod
     def from_dict(cls, data, source="<candidates>", base_dir=".", check_images=True):
-        v = _Validator(source, base_dir, check_images)
+        v = Validator(source, base_dir, check_images)
         data = v.mapping(data, "", required=("triggers", "objects", "candidates"),
                          optional=("name", "fiducials", "room_marker"))
         name = v.string(data.get("name", os.path.splitext(os.path.basename(source))[0]), "name")

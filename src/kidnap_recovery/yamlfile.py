@@ -64,3 +64,39 @@ def read(path, error):
         raise error(f"not valid YAML: {e}") from None
     except RecursionError:
         raise error("not valid YAML: nested too deeply") from None
+
+
+def join_key(key, sub):
+    """The key path of `sub` inside `key` ("places.A" + "objects" -> "places.A.objects")."""
+    return f"{key}.{sub}" if key else sub
+
+
+def kind(value):
+    """What a YAML value is, for messages ("got nothing", "got str")."""
+    return "nothing" if value is None else type(value).__name__
+
+
+class Checker:
+    """Base of the files' validators: `error(source, key, message)` is the InputError subclass
+    to raise; every message is `source: key.path: what was expected`."""
+
+    error = None
+
+    def __init__(self, source):
+        self.source = source
+
+    def fail(self, key, message):
+        raise self.error(self.source, key, message)
+
+    def mapping(self, value, key, required=(), optional=()):
+        if not isinstance(value, dict):
+            self.fail(key or "(top level)", f"expected a mapping, got {kind(value)}")
+        for r in required:
+            if r not in value:
+                self.fail(join_key(key, r), "missing")
+        allowed = set(required) | set(optional)
+        for k in value:
+            if k not in allowed:
+                self.fail(join_key(key, str(k)),
+                          f"unknown key (expected one of: {', '.join(sorted(allowed))})")
+        return value

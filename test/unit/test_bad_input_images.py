@@ -9,25 +9,13 @@ import pytest
 from conftest import REPO
 from kidnap_recovery import scenes
 from kidnap_recovery.cli import main
-from kidnap_recovery.library import Library
 from kidnap_recovery.localizer import Localizer
 from kidnap_recovery.matching import ImageError, read_gray
-from kidnap_recovery.recognition import Recognizer
 from kidnap_recovery.recovery import Scan, ScanMatcher
 from kidnap_recovery.sim.world import World
 
 CONFIG = os.path.join(REPO, "config", "broun_hall")
 LIB = os.path.join(CONFIG, "library.yaml")
-
-
-@pytest.fixture(scope="module")
-def lib():
-    return Library.load(LIB)
-
-
-@pytest.fixture(scope="module")
-def rec(lib):
-    return Recognizer(lib)
 
 
 @pytest.fixture(scope="module")

@@ -10,21 +10,10 @@ import pytest
 
 from conftest import REPO
 from kidnap_recovery import artwork, cli, scenes
-from kidnap_recovery.library import Library
 from kidnap_recovery.recognition import Recognizer, annotate
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 PLACES = "ABCDEF"
-
-
-@pytest.fixture(scope="module")
-def lib():
-    return Library.load(LIB)
-
-
-@pytest.fixture(scope="module")
-def rec(lib):
-    return Recognizer(lib)
 
 
 @pytest.mark.parametrize("place", PLACES)

@@ -167,31 +167,17 @@ class World:
         return grid
 
 
-class _Parser:
+class _Parser(yamlfile.Checker):
+    error = WorldError
+
     def __init__(self, source):
-        self.source = source
+        super().__init__(source)
         self.base = os.path.dirname(os.path.abspath(source))
-
-    def fail(self, key, message):
-        raise WorldError(self.source, key, message)
-
-    def mapping(self, value, key, required=(), optional=()):
-        if not isinstance(value, dict):
-            self.fail(key or "(top level)", f"expected a mapping, got {_kind(value)}")
-        for r in required:
-            if r not in value:
-                self.fail(_join(key, r), "missing")
-        allowed = set(required) | set(optional)
-        for k in value:
-            if k not in allowed:
-                self.fail(_join(key, str(k)), f"unknown key (expected one of: "
-                                              f"{', '.join(sorted(allowed))})")
-        return value
 
     def number(self, value, key, positive=False, minimum=None):
         if (isinstance(value, bool) or not isinstance(value, (int, float))
                 or not math.isfinite(value)):
-            self.fail(key, f"expected a number, got {_kind(value)}")
+            self.fail(key, f"expected a number, got {yamlfile.kind(value)}")
         if positive and value <= 0:
             self.fail(key, f"expected a positive number, got {value}")
         if minimum is not None and value < minimum:
@@ -273,7 +259,7 @@ class _Parser:
 
     def objects(self, objects):
         if not isinstance(objects, list):
-            self.fail("objects", f"expected a list, got {_kind(objects)}")
+            self.fail("objects", f"expected a list, got {yamlfile.kind(objects)}")
         out, seen = [], set()
         for i, o in enumerate(objects):
             key = f"objects[{i}]"
@@ -343,11 +329,3 @@ class _Parser:
         effects = WebcamEffects(**self.fields(cfg.get("effects"), "camera.effects",
                                               tuple(WebcamEffects.__dataclass_fields__)))
         return model, sensor, mount, rate, effects
-
-
-def _join(key, sub):
-    return f"{key}.{sub}" if key else sub
-
-
-def _kind(value):
-    return "nothing" if value is None else type(value).__name__
