@@ -22,8 +22,8 @@ import yaml
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
 
 from kidnap_recovery.gridmap import GridMap  # noqa: E402
-from kidnap_recovery.localizer import (  # noqa: E402
-    DEFAULT_COV, Localizer, LocalizerConfig, compose, inverse, wrap)
+from kidnap_recovery.localizer import DEFAULT_COV, Localizer, LocalizerConfig  # noqa: E402
+from kidnap_recovery.pose2d import compose, inverse, wrap  # noqa: E402
 from kidnap_recovery.sim.robot import Robot, random_free_pose  # noqa: E402
 from kidnap_recovery.sim.world import World  # noqa: E402
 

@@ -24,6 +24,7 @@ from typing import Optional
 import numpy as np
 
 from .calibration import ThesisCalibration
+from .pose2d import wrap
 
 MODELS = ("pnp", "thesis")
 DEFAULT_MODEL = "pnp"  # bench/pose_accuracy.py: see docs/pose_estimation.md
@@ -56,10 +57,6 @@ class SecondSighting:
     detection: object
     pattern: object
     rotation: Optional[float] = None
-
-
-def wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def covariance_6x6(cov3):

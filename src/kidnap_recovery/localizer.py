@@ -12,6 +12,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from .errors import InputError
+from .pose2d import wrap
 
 # amcl's KLD histogram and cluster bins: 0.5 m, 0.5 m, 10 degrees.
 BIN_XY = 0.5
@@ -20,23 +21,6 @@ N_YAW_BINS = 36
 
 # RViz's 2D Pose Estimate covariance, which is also amcl's initial_cov_* default.
 DEFAULT_COV = np.diag([0.25, 0.25, (math.pi / 12) ** 2])
-
-
-def wrap(a):
-    """Angles in [-pi, pi)."""
-    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
-
-
-def compose(a, b):
-    """Planar pose a (+) b: b given in a's frame, expressed in a's parent frame."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], float(wrap(a[2] + b[2])))
-
-
-def inverse(a):
-    """The planar pose that composes with a to the identity."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
 
 
 # amcl's parameter name -> LocalizerConfig field

@@ -25,6 +25,7 @@ import numpy as np
 
 from . import yamlfile
 from .errors import InputError
+from .pose2d import wrap
 from .library import (PLACE_KINDS, WALL_CLEARANCE_CELLS, Library, LibraryError, MarkerPose,
                       Pattern, Place, Validator, check_marker, set_distance)
 from .yamlfile import shown
@@ -187,7 +188,7 @@ def visible_cells(grid, pose, fov, free=None, blocked=None):
     # Bounding box of the sector: the apex, both edge rays and any axis direction between them.
     dirs = [pose.yaw - a, pose.yaw + a] + [
         k * math.pi / 2 for k in range(-4, 5)
-        if abs(_wrap(k * math.pi / 2 - pose.yaw)) <= a]
+        if abs(wrap(k * math.pi / 2 - pose.yaw)) <= a]
     xs = [pose.x] + [pose.x + rmax * math.cos(t) for t in dirs]
     ys = [pose.y] + [pose.y + rmax * math.sin(t) for t in dirs]
     r0, c0 = (int(v) for v in grid.world_to_cell(min(xs), min(ys)))
@@ -201,7 +202,7 @@ def visible_cells(grid, pose, fov, free=None, blocked=None):
     dx = (np.arange(c0, c1 + 1, dtype=np.float32) + 0.5 - mx) * np.float32(res)
     dy = (np.arange(r0, r1 + 1, dtype=np.float32) + 0.5 - my) * np.float32(res)
     dist = np.hypot(dx[None, :], dy[:, None])
-    bearing = _wrap(np.arctan2(dy[:, None], dx[None, :]) - np.float32(pose.yaw))
+    bearing = wrap(np.arctan2(dy[:, None], dx[None, :]) - np.float32(pose.yaw))
     sector = ((dist >= fov.min_range) & (dist <= rmax) & (np.abs(bearing) <= a)
               & free[r0:r1 + 1, c0:c1 + 1])
     if not sector.any():
@@ -248,12 +249,6 @@ def flood_order(grid, start_cell):
         wave = nb
     padded = np.concatenate(waves)
     return ((padded // pw - 1) * w + (padded % pw - 1)).astype(np.int32)
-
-
-def _wrap(a):
-    a = np.asarray(a)
-    pi = np.asarray(np.pi, dtype=a.dtype if a.dtype.kind == "f" else np.float64)
-    return (a + pi) % (2 * pi) - pi
 
 
 # -- the decision at one cell (§3.1.2), on plain sets --------------------------------------------

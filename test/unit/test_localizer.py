@@ -10,9 +10,9 @@ import yaml
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.localizer import (
-    AMCL_PARAMS, LikelihoodField, Localizer, LocalizerConfig, cluster_labels, compose, estimate,
-    inverse, kld_resample_size, kld_sample_count, low_variance_resample, sample_motion_diff, select_beams,
-    wrap)
+    AMCL_PARAMS, LikelihoodField, Localizer, LocalizerConfig, cluster_labels, estimate,
+    kld_resample_size, kld_sample_count, low_variance_resample, sample_motion_diff, select_beams)
+from kidnap_recovery.pose2d import compose, inverse, wrap
 from kidnap_recovery.sim.laser import Laser
 
 from conftest import REPO

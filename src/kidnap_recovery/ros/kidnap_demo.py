@@ -15,6 +15,7 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from ..pose2d import wrap
 from .conversions import pose_from_xy_yaw, xy_yaw_from_pose
 
 # (label, kidnap pose or None for the start pose)
@@ -25,10 +26,6 @@ SCENARIO = [
 ]
 POSE_LIMIT = (0.5, math.radians(5.0))  # what /initialpose must be within (m, rad)
 SETTLE = 8.0  # s the localizer gets to refine the pose
-
-
-def angle_diff(a, b):
-    return (a - b + math.pi) % (2 * math.pi) - math.pi
 
 
 class Demo:
@@ -51,7 +48,7 @@ class Demo:
 
     def error(self, pose):
         t = self.truth
-        return math.hypot(pose[0] - t[0], pose[1] - t[1]), abs(angle_diff(pose[2], t[2]))
+        return math.hypot(pose[0] - t[0], pose[1] - t[1]), abs(wrap(pose[2] - t[2]))
 
     def wait_result(self, since, timeout):
         deadline = rospy.Time.now() + rospy.Duration(timeout)

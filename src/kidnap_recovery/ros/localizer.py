@@ -18,8 +18,8 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 
 from ..errors import InputError
-from ..localizer import (AMCL_PARAMS, DEFAULT_COV, Localizer, LocalizerConfig, compose,
-                         inverse)
+from ..localizer import AMCL_PARAMS, DEFAULT_COV, Localizer, LocalizerConfig
+from ..pose2d import compose, inverse
 from .conversions import (gridmap_from_msg, pose_from_xy_yaw, pose_with_covariance, transform_from_xy_yaw,
                           xy_yaw_from_pose, xy_yaw_from_transform)
 

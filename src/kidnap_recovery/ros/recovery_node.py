@@ -40,6 +40,7 @@ from ..camera import CameraModel, CameraMount
 from ..errors import InputError
 from ..library import Library
 from ..recognition import annotate
+from ..pose2d import compose, inverse
 from ..recovery import NO_TRIGGER, Recoverer, RecoveryResult, Scan
 from .conversions import (gridmap_from_msg, ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
@@ -52,17 +53,6 @@ FAILED = "failed"  # a RecoveryResult status: an input the recovery needs was mi
 
 class InputFault(Exception):
     """An input the recovery needs (a fresh frame, a scan taken with it) is missing or unusable."""
-
-
-def compose(a, b):
-    """SE(2) a ∘ b for (x, y, yaw) tuples."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2])
-
-
-def inverse(a):
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], -a[2])
 
 
 def thumbnail(image):

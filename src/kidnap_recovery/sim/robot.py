@@ -11,10 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-def wrap(angle):
-    """Angle in [-pi, pi)."""
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+from ..pose2d import wrap
 
 
 def integrate(pose, ds, dtheta):
