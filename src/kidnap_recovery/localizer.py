@@ -157,6 +157,16 @@ def select_beams(ranges, angles, range_min, range_max, max_beams):
     return ranges[idx], angles[idx]
 
 
+def beam_endpoints(poses, ranges, angles, laser_pose):
+    """Map coordinates (each (n_poses, n_beams)) of the beams' endpoints from robot poses."""
+    cos_t, sin_t = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    lx = poses[:, 0] + cos_t * laser_pose[0] - sin_t * laser_pose[1]
+    ly = poses[:, 1] + sin_t * laser_pose[0] + cos_t * laser_pose[1]
+    beam_yaw = poses[:, 2:3] + laser_pose[2] + np.asarray(angles)[None, :]
+    return (lx[:, None] + ranges[None, :] * np.cos(beam_yaw),
+            ly[:, None] + ranges[None, :] * np.sin(beam_yaw))
+
+
 class LikelihoodField:
     """Distance-to-nearest-obstacle lookup scoring beam endpoints, as amcl's likelihood_field."""
 
@@ -178,13 +188,7 @@ class LikelihoodField:
         """Per-particle score 1 + sum over beams of pz^3, amcl's ad-hoc mix that stays less
         peaked than a product of per-beam likelihoods. ranges, angles: already selected beams;
         angles in the frame of laser_pose (x, y, yaw in the base frame)."""
-        cos_t, sin_t = np.cos(particles[:, 2]), np.sin(particles[:, 2])
-        lx = particles[:, 0] + cos_t * laser_pose[0] - sin_t * laser_pose[1]
-        ly = particles[:, 1] + sin_t * laser_pose[0] + cos_t * laser_pose[1]
-        beam_yaw = particles[:, 2:3] + laser_pose[2] + np.asarray(angles)[None, :]
-        hx = lx[:, None] + ranges[None, :] * np.cos(beam_yaw)
-        hy = ly[:, None] + ranges[None, :] * np.sin(beam_yaw)
-        z = self.distances(hx, hy)
+        z = self.distances(*beam_endpoints(particles, ranges, angles, laser_pose))
         pz = (self.z_hit * np.exp(-(z * z) / (2.0 * self.sigma_hit ** 2))
               + self.z_rand / range_max)
         return 1.0 + (pz ** 3).sum(axis=1)

@@ -17,7 +17,7 @@ from typing import Optional
 import numpy as np
 
 from .geometry import PoseError, PoseEstimate, covariance_6x6, estimate_pose
-from .localizer import LikelihoodField, select_beams
+from .localizer import LikelihoodField, beam_endpoints, select_beams
 from .recognition import Recognition, Recognizer
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
@@ -84,16 +84,6 @@ class RecoveryResult:
                            "distance": p.distance, "bearing": p.bearing,
                            "covariance": list(p.covariance)}
         return out
-
-
-def beam_endpoints(poses, ranges, angles, laser_pose):
-    """Map coordinates (each (n_poses, n_beams)) of the beams' endpoints from robot poses."""
-    cos_t, sin_t = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    lx = poses[:, 0] + cos_t * laser_pose[0] - sin_t * laser_pose[1]
-    ly = poses[:, 1] + sin_t * laser_pose[0] + cos_t * laser_pose[1]
-    beam_yaw = poses[:, 2:3] + laser_pose[2] + np.asarray(angles)[None, :]
-    return (lx[:, None] + ranges[None, :] * np.cos(beam_yaw),
-            ly[:, None] + ranges[None, :] * np.sin(beam_yaw))
 
 
 class ScanMatcher:
