@@ -5,7 +5,8 @@
     match-then-vote over the trigger's branch in voting order, one object at a time, early stop
     winner below min_confidence: no recognition (better unsure than confidently wrong)
     confirmation: the vote goes on over the winner's objects the early stop left untested;
-        the winner must still lead alone, else no recognition
+        the winner must still lead alone, and hold more of the objects found than any other
+        place, else no recognition
 
 Why the confirmation (not in the thesis): the vote stops as soon as one place leads alone, so a
 single missed object can crown a wrong place at full confidence. With Table 10, a frame of A
@@ -88,7 +89,8 @@ class Recognizer:
             place = self.library.places[vote.winner]
             if self.confirm:
                 confirmations = self._confirm(vote, scene)
-                if sole_leader(self._votes_after(places, vote, confirmations)) != vote.winner:
+                if (sole_leader(self._votes_after(places, vote, confirmations)) != vote.winner
+                        or not self._best_supported(places, vote, confirmations)):
                     place = None
         t4 = time.perf_counter()
         timings.update(describe=t2 - t1, vote=t3 - t2, confirm=t4 - t3, total=t4 - t0)
@@ -98,6 +100,17 @@ class Recognizer:
         tested = {r.object for r in vote.reports}
         winner = self.library.places[vote.winner]
         return [self.matcher.match(scene, oid) for oid in winner.objects if oid not in tested]
+
+    @staticmethod
+    def _best_supported(places, vote, confirmations):
+        """The winner must hold more of the objects found than any other place does. The vote
+        floors votes at zero (§3.2), so a place whose own object failed early forgets it: with
+        E's poster covered, "fiducial 1 failed, fire alarm found" leaves A leading alone, although
+        the one object found is A's, B's and E's alike."""
+        found = {r.object for r in list(vote.reports) + list(confirmations) if r.matched}
+        support = {p.id: len(found.intersection(p.objects)) for p in places}
+        best = support[vote.winner]
+        return all(n < best for pid, n in support.items() if pid != vote.winner)
 
     @staticmethod
     def _votes_after(places, vote, reports):

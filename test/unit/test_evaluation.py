@@ -1,0 +1,181 @@
+"""Evaluation campaigns: a small campaign's outputs are complete and deterministic, and the
+scores are right on cases whose answer is known."""
+import csv
+import json
+import math
+import os
+from types import SimpleNamespace
+
+import pytest
+
+from kidnap_recovery.cli import main
+from kidnap_recovery.evaluation import Evaluation, score, summarize
+from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
+from kidnap_recovery.evaluation.scoring import FAILURE, RECOVERED_OUTCOME, WRONG_PLACE
+from kidnap_recovery.evaluation.views import COVER_BGR, adversarial_cases, in_view, sees_case
+from kidnap_recovery.geometry import PoseEstimate
+from kidnap_recovery.library import Library
+from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, SCAN_REJECTED, RecoveryResult
+from kidnap_recovery.sim.world import World
+
+from conftest import REPO
+
+WORLD = os.path.join(REPO, "config/broun_hall/world.yaml")
+LIB = os.path.join(REPO, "config/broun_hall/library.yaml")
+SUMMARY_KEYS = {"trials", "recognition_rate", "wrong_place_rate", "position_error_m",
+                "heading_error_deg", "distance_error_pct", "latency_s", "per_place",
+                "per_stage_s", "goals", "campaigns"}
+
+
+@pytest.fixture(scope="module")
+def library():
+    return Library.load(LIB)
+
+
+@pytest.fixture(scope="module")
+def world():
+    return World.load(WORLD)
+
+
+def result(library, place, status=RECOVERED, pose=None):
+    rec = SimpleNamespace(place=library.places[place] if place else None)
+    return RecoveryResult(status, "test", rec, pose)
+
+
+def estimate(x, y, yaw, distance):
+    return PoseEstimate(x, y, yaw, [0.0] * 36, distance, 0.0, "pnp")
+
+
+def record(sc, true_place, latency=0.1, **kw):
+    return {**sc, "true_place": true_place, "latency_s": latency, "weight": 1.0,
+            "confidence": 1.0, **kw}
+
+
+# -- scoring ------------------------------------------------------------------------------------
+def test_a_perfect_estimate_scores_zero_error(library):
+    m = library.places["B"].marker  # (30, 1.5) facing -x
+    truth = (24.0, 1.5, math.pi)
+    camera = (23.9, 1.5)  # 0.1 m ahead of the base
+    d = math.hypot(m.x - camera[0], m.y - camera[1])
+    sc = score(result(library, "B", pose=estimate(*truth, d)), truth, {"B"}, camera, library)
+    assert sc["outcome"] == RECOVERED_OUTCOME and sc["published"]
+    assert sc["position_error_m"] == 0 and sc["heading_error_deg"] == 0
+    assert sc["distance_error_pct"] == 0 and sc["distance_true_m"] == pytest.approx(6.1)
+    assert sc["marker_position_error_m"] == 0 and sc["marker_heading_error_deg"] == 0
+
+
+def test_errors_are_measured_against_the_truth(library):
+    truth = (24.0, 1.5, math.pi)
+    est = estimate(24.03, 1.54, math.pi - math.radians(2), 6.1 * 1.01)
+    sc = score(result(library, "B", pose=est), truth, {"B"}, (23.9, 1.5), library)
+    assert sc["position_error_m"] == pytest.approx(0.05)
+    assert sc["heading_error_deg"] == pytest.approx(2.0)
+    assert sc["distance_error_pct"] == pytest.approx(1.0)
+    # the scan refined a marker estimate 0.3 m off: both are scored
+    est.details["marker_pose"] = {"x": 24.3, "y": 1.5, "yaw": math.pi}
+    sc = score(result(library, "B", pose=est), truth, {"B"}, (23.9, 1.5), library)
+    assert sc["marker_position_error_m"] == pytest.approx(0.3)
+    assert sc["position_error_m"] == pytest.approx(0.05)
+
+
+def test_a_wrong_place_counts_as_wrong_not_as_a_large_error(library):
+    truth = (24.0, 1.5, math.pi)
+    far_off = estimate(3.0, 1.5, 0.0, 3.0)  # where A's marker would put the robot
+    wrong = score(result(library, "A", pose=far_off), truth, {"B"}, (23.9, 1.5), library)
+    assert wrong["outcome"] == WRONG_PLACE and wrong["place"] == "A"
+    assert wrong["position_error_m"] is None and wrong["distance_error_pct"] is None
+    # caught by the scan check: still a wrong place (the recognizer named it), not published
+    caught = score(result(library, "A", SCAN_REJECTED, far_off), truth, {"B"}, (23.9, 1.5),
+                   library)
+    assert caught["outcome"] == WRONG_PLACE and not caught["published"]
+    good = score(result(library, "B", pose=estimate(*truth, 6.1)), truth, {"B"}, (23.9, 1.5),
+                 library)
+    failed = score(result(library, None, NOT_RECOGNISED), truth, {"B"}, (23.9, 1.5), library)
+    assert failed["outcome"] == FAILURE
+    s = summarize([record(good, "B"), record(wrong, "B"), record(caught, "B"),
+                   record(failed, "B")])
+    assert s["trials"] == 4 and s["wrong_places"] == 2 and s["wrong_places_published"] == 1
+    assert s["wrong_place_rate"] == 0.5 and s["recognition_rate"] == 0.25
+    assert s["position_error_m"]["n"] == 1 and s["position_error_m"]["max"] == 0
+    assert s["per_place"]["B"]["wrong_places"] == 2
+
+
+def test_the_right_place_with_a_rejected_pose_is_a_failure(library):
+    truth = (24.0, 1.5, math.pi)
+    sc = score(result(library, "B", SCAN_REJECTED, estimate(*truth, 6.1)), truth, {"B"},
+               (23.9, 1.5), library)
+    assert sc["outcome"] == FAILURE and sc["position_error_m"] == 0  # kept for the log
+    s = summarize([record(sc, "B")])
+    assert s["recognition_rate"] == 1.0 and s["recovery_rate"] == 0.0
+    assert s["position_error_m"]["mean"] is None  # only published poses are scored
+
+
+# -- campaigns ----------------------------------------------------------------------------------
+def test_small_campaign_writes_a_complete_report(tmp_path, capsys):
+    out = tmp_path / "eval"
+    assert main(["evaluate", "--world", WORLD, "--library", LIB, "--trials", "3", "--seed", "5",
+                 "--out", str(out), "--campaign", "random", "offcentre", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert set(summary) >= SUMMARY_KEYS
+    for key in ("position_error_m", "heading_error_deg", "distance_error_pct"):
+        assert set(summary[key]) >= {"mean", "median", "p95", "max"}
+    assert set(summary["latency_s"]) >= {"p50", "p95"}
+    assert summary["trials"] == 3 and set(summary["campaigns"]) == {"random", "offcentre"}
+    assert json.loads((out / "summary.json").read_text()) == summary
+    # the field of view: the sampler only kidnaps to poses that see a trigger and its objects
+    assert summary["recognition_rate"] > 0.6 and summary["wrong_place_rate"] == 0
+    rows = list(csv.DictReader((out / "trials.csv").open()))
+    assert len(rows) == 6 and {r["campaign"] for r in rows} == {"random", "offcentre"}
+    report = (out / "report.md").read_text()
+    for heading in ("## Goals", "as Table 11", "as Table 13", "## Plots"):
+        assert heading in report
+    assert "Table 11, §4.3.1" in report and "§4.3.3" in report  # the thesis, quoted
+    for png in ("error_vs_distance.png", "map.png"):
+        assert (out / png).stat().st_size > 1000
+
+
+def test_campaigns_are_deterministic_for_a_seed(world, library, tmp_path):
+    def run():
+        ev = Evaluation(world, library, seed=9, asset_dir=str(tmp_path))
+        return [{k: v for k, v in r.items() if not (k.startswith("t_") or k == "latency_s")}
+                for r in ev.run("random", 2)]
+    assert run() == run()
+
+
+def test_mcl_sees_the_random_campaigns_kidnaps(world, library, tmp_path):
+    ev = Evaluation(world, library, seed=4, asset_dir=str(tmp_path), mcl_time=1.0)
+    _, pose, ranges, _ = ev.kidnap("random", 0)
+    _, pose_mcl, ranges_mcl, _ = ev.kidnap("mcl", 0)
+    assert pose == pose_mcl and (ranges == ranges_mcl).all()
+    rec = ev.mcl_trial(0)
+    assert rec["mcl_outcome"] in ("true", "twin", "wrong", "none") and rec["mcl_updates"] >= 1
+
+
+def test_adversarial_cases_cover_strays_lookalikes_and_covered_objects(world, library,
+                                                                      tmp_path):
+    cases = adversarial_cases(world, library, str(tmp_path))
+    names = [c.name for c in cases]
+    assert sum(c.place is None for c in cases) >= 4  # stray triggers
+    assert any("look-alike" in n for n in names) and "B without door" in names
+    covered = next(c for c in cases if c.name == "B without door")
+    door = next(o for o in covered.world.objects if o.id == "B_door")
+    assert door.texture is None and door.color == COVER_BGR
+    assert next(o for o in world.objects if o.id == "B_door").texture is not None  # a copy
+    ev = Evaluation(world, library, seed=1, asset_dir=str(tmp_path))
+    stray = next(c for c in cases if c.place is None)
+    sim = ev.sim(stray.world, "adversarial")
+    _, pose, _, _ = ev.kidnap("adversarial", names.index(stray.name))
+    assert sees_case(sim.renderer, stray, pose)
+    assert in_view(sim.renderer, stray.world.segments, (pose[0], pose[1], pose[2] + math.pi),
+                   stray.target) == 0.0  # turned away
+
+
+def test_evaluate_refuses_bad_input(tmp_path, capsys):
+    args = ["evaluate", "--library", LIB, "--trials", "1", "--seed", "0", "--out", str(tmp_path)]
+    assert main(args + ["--world", str(tmp_path / "missing.yaml")]) == 2
+    assert "missing.yaml" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        main(["evaluate", "--world", WORLD, "--library", LIB, "--trials", "0", "--seed", "0",
+              "--out", str(tmp_path)])
+    assert e.value.code == 2
+    assert set(CAMPAIGNS) == {"random", "offcentre", "covered", "adversarial", "mcl"}
