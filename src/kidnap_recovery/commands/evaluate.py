@@ -4,7 +4,7 @@ import json
 import os
 
 from ..errors import InputError
-from .render import _resolution  # the same WxH video mode argument as `render --resolution`
+from .render import resolution_arg  # the same WxH video mode as `render --resolution`
 
 
 class OutputError(InputError):
@@ -23,7 +23,7 @@ def add_parser(subparsers):
     p.add_argument("--trials", required=True, type=_positive, help="kidnaps per campaign")
     p.add_argument("--seed", required=True, type=int, help="random seed")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    p.add_argument("--resolution", type=_resolution, metavar="WxH",
+    p.add_argument("--resolution", type=resolution_arg, metavar="WxH",
                    help="camera video mode (default: the world's camera, 1280x720)")
     p.add_argument("--pose-model", choices=("thesis", "pnp"), default="pnp",
                    help="pose from the trigger: PnP (default) or the thesis's distance/arc model")

@@ -21,7 +21,7 @@ def add_parser(subparsers):
                    help="base_footprint pose in the map: metres, metres, radians")
     p.add_argument("-o", "--output", required=True, help="image file to write (PNG, JPEG)")
     p.add_argument("--scan", metavar="PNG", help="also write a top-down picture of the scan")
-    p.add_argument("--resolution", type=_resolution, metavar="WxH",
+    p.add_argument("--resolution", type=resolution_arg, metavar="WxH",
                    help="video mode, e.g. 1920x1080 (default: the world's camera)")
     p.add_argument("--clean", action="store_true",
                    help="no webcam effects (noise, blur, exposure, vignetting, JPEG)")
@@ -39,7 +39,7 @@ def _pose(text):
     return x, y, yaw
 
 
-def _resolution(text):
+def resolution_arg(text):
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
