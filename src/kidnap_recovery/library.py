@@ -280,6 +280,25 @@ class Validator(yamlfile.Checker):
                           self.number(value["yaw"], f"{key}.yaw"),
                           None if z is None else self.number(z, f"{key}.z"))
 
+    def object_ids(self, objs, key, known, allow_empty=False, unknown_hint=""):
+        """A list of distinct ids of `known` objects."""
+        if not isinstance(objs, list) or (not objs and not allow_empty):
+            self.fail(key, f"expected a {'' if allow_empty else 'non-empty '}list of object ids, "
+                           f"got {yamlfile.kind(objs)}")
+        for i, o in enumerate(objs):
+            if not isinstance(o, str) or o not in known:
+                self.fail(f"{key}[{i}]", f"unknown object {shown(o)}{unknown_hint}")
+            if o in objs[:i]:
+                self.fail(f"{key}[{i}]", f"duplicate object '{o}'")
+        return objs
+
+    def second_marker_fits(self, kind, second, key):
+        """Rooms have a second marker (§3.1.4, §3.3.3), hallways none."""
+        if kind == "room" and second is None:
+            self.fail(key, "missing (a room needs a second marker, §3.1.4, §3.3.3)")
+        if kind == "hallway" and second is not None:
+            self.fail(key, "only rooms have a second marker")
+
     def place(self, value, key, triggers, objects):
         value = self.mapping(value, key, required=("trigger", "kind", "marker", "objects"),
                              optional=("second_marker",))
@@ -292,17 +311,8 @@ class Validator(yamlfile.Checker):
             self.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {shown(kind)}")
         marker = self.pose(value["marker"], f"{key}.marker")
         objs = value["objects"]
-        if not isinstance(objs, list) or not objs:
-            self.fail(f"{key}.objects", f"expected a non-empty list of object ids, got {yamlfile.kind(objs)}")
-        for i, o in enumerate(objs):
-            if not isinstance(o, str) or o not in objects:
-                self.fail(f"{key}.objects[{i}]", f"unknown object {shown(o)}")
-            if o in objs[:i]:
-                self.fail(f"{key}.objects[{i}]", f"duplicate object '{o}'")
+        self.object_ids(objs, f"{key}.objects", objects)
         second = value.get("second_marker")
-        if kind == "room" and second is None:
-            self.fail(f"{key}.second_marker", "missing (a room needs a second marker, §3.3.3)")
-        if kind == "hallway" and second is not None:
-            self.fail(f"{key}.second_marker", "only rooms have a second marker")
+        self.second_marker_fits(kind, second, f"{key}.second_marker")
         second = None if second is None else self.pose(second, f"{key}.second_marker")
         return Place(key.split(".", 1)[1], trigger, kind, marker, tuple(objs), second)

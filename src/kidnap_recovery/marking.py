@@ -140,19 +140,10 @@ def _candidate(v, value, key, pools):
     if kind not in PLACE_KINDS:
         v.fail(f"{key}.kind", f"expected one of {', '.join(PLACE_KINDS)}, got {shown(kind)}")
     objs = value["objects"]
-    if not isinstance(objs, list):
-        v.fail(f"{key}.objects", f"expected a list of object ids, got {type(objs).__name__}")
-    for i, o in enumerate(objs):
-        if not isinstance(o, str) or (o not in pools["objects"] and o not in pools["fiducials"]):
-            v.fail(f"{key}.objects[{i}]",
-                   f"unknown object {shown(o)} (not in objects or fiducials)")
-        if o in objs[:i]:
-            v.fail(f"{key}.objects[{i}]", f"duplicate object '{o}'")
+    v.object_ids(objs, f"{key}.objects", set(pools["objects"]) | set(pools["fiducials"]),
+                 allow_empty=True, unknown_hint=" (not in objects or fiducials)")
     second = value.get("second_marker")
-    if kind == "room" and second is None:
-        v.fail(f"{key}.second_marker", "missing (a room needs a second marker, §3.1.4)")
-    if kind == "hallway" and second is not None:
-        v.fail(f"{key}.second_marker", "only rooms have a second marker")
+    v.second_marker_fits(kind, second, f"{key}.second_marker")
     room = value.get("room")
     if room is not None and (isinstance(room, bool) or not isinstance(room, (str, int))):
         v.fail(f"{key}.room", f"expected a room name or number, got {shown(room)}")
