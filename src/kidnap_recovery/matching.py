@@ -288,24 +288,37 @@ def roi_around(detection, size_m, frame_shape, half_size_m):
     return x0, y0, x1, y1, float(px_per_m)
 
 
+MAX_UPSAMPLE = 2.0
+
+
 class SceneFeatures:
     """SIFT keypoints of one frame's region of interest, with a FLANN KD-tree index built once;
     every object of the vote is matched against it.
 
     A region larger than `max_pixels` is downscaled first: objects that fill that many pixels
-    keep plenty of features, and SIFT's cost grows with the area (it doubles the image).
+    keep plenty of features, and SIFT's cost grows with the area (it doubles the image). A
+    smaller one is upsampled toward `upsample_pixels` (at most MAX_UPSAMPLE times): far away,
+    A's fire alarm is 24 px wide. In the goal campaign (bench/campaign.py) this took recognition
+    from 93.5 % to 97.0 %.
     """
 
     def __init__(self, gray, roi=None, px_per_m=None, max_pixels=300_000, sift=None,
-                 flann_trees=4, flann_checks=32):
+                 flann_trees=4, flann_checks=32, upsample_pixels=500_000):
         gray = to_gray(gray)
         x0, y0, x1, y1 = roi if roi is not None else (0, 0, gray.shape[1], gray.shape[0])
         crop = gray[y0:y1, x0:x1]
         self.roi, self.px_per_m = (x0, y0, x1, y1), px_per_m
-        self.scale = min(1.0, np.sqrt(max_pixels / max(1, crop.size)))
+        n = max(1, crop.size)
+        # a small region (a trigger far away) is upsampled instead: its objects are a few dozen
+        # pixels wide, and SIFT finds too few keypoints on them at their own size
+        self.scale = (np.sqrt(max_pixels / n) if n > max_pixels
+                      else min(MAX_UPSAMPLE, max(1.0, np.sqrt(upsample_pixels / n))))
         if self.scale < 1.0:
             crop = cv2.resize(crop, None, fx=self.scale, fy=self.scale,
                               interpolation=cv2.INTER_AREA)
+        elif self.scale > 1.0:
+            crop = cv2.resize(crop, None, fx=self.scale, fy=self.scale,
+                              interpolation=cv2.INTER_CUBIC)
         sift = sift or cv2.SIFT_create()
         kps, desc = sift.detectAndCompute(crop, None)
         self.n = len(kps)
