@@ -110,3 +110,20 @@ def test_cli_recognize(lib, tmp_path, capsys):
 
     assert cli.main(["recognize", str(tmp_path / "missing.png"), "--library", LIB]) == 2
     assert "missing.png" in capsys.readouterr().err
+
+
+def test_a_winner_must_hold_more_of_the_objects_found_than_any_other_place(lib):
+    """E's poster covered: fiducial 1 fails, the fire alarm (A's, B's and E's) is found, the rest
+    fail. The floored vote leaves A leading alone; the recognizer must not name it."""
+    from kidnap_recovery.voting import Report, match_then_vote
+
+    places = lib.branch("trigger")
+    seen = {"fire_alarm"}
+    vote = match_then_vote(places, lib.voting_order(places),
+                           lambda o: Report(o, o in seen, 0.95))
+    assert vote.winner == "A"  # the thesis's vote alone is fooled
+    assert not Recognizer._best_supported(places, vote, [])
+    seen = {"fiducial_1", "fire_alarm"}  # A itself
+    vote = match_then_vote(places, lib.voting_order(places),
+                           lambda o: Report(o, o in seen, 0.95))
+    assert vote.winner == "A" and Recognizer._best_supported(places, vote, [])
