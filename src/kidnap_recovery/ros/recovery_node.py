@@ -105,6 +105,7 @@ class RecoveryNode:
         self.max_image_lag = float(p("max_image_lag", 1.0))
         self.max_scan_offset = float(p("max_scan_offset", 1.0))
 
+        self.refused = False  # set when the library does not fit the map: exit code 2
         self.library = self._load_library(p("library_dir", "."))
         self.lock = threading.Lock()
         self.image_msg = self.scan_msg = None
@@ -223,6 +224,7 @@ class RecoveryNode:
             self.library.check_against(gridmap)
         except InputError as e:
             rospy.logfatal(f"{e} (map {rospy.resolve_name('map')})")
+            self.refused = True
             rospy.signal_shutdown("the library does not fit the map")
             return
         self.gridmap = gridmap
@@ -673,4 +675,6 @@ class RecoveryNode:
 
 def main():
     rospy.init_node("kidnap_recovery")
-    RecoveryNode().spin()
+    node = RecoveryNode()
+    node.spin()
+    sys.exit(2 if node.refused else 0)

@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Starts the real recovery node against this master with libraries it must refuse."""
+import copy
+import os
+import subprocess
+import unittest
+
+import rospy
+import rostest
+import yaml
+
+NODE = "refused_recovery"
+
+
+class RefusalChecks(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("recovery_refusal_checks")
+        with open(rospy.get_param("~library_file")) as f:
+            cls.library = yaml.safe_load(f)
+        cls.library_dir = os.path.dirname(rospy.get_param("~library_file"))
+
+    def run_node(self, library, timeout=60):
+        """The node's exit code and what it logged, with `library` on the parameter server."""
+        rospy.set_param(f"/{NODE}/library", library)
+        rospy.set_param(f"/{NODE}/library_dir", self.library_dir)
+        proc = subprocess.run(["rosrun", "kidnap_recovery", "recovery_node", f"__name:={NODE}"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              timeout=timeout)
+        return proc.returncode, proc.stdout
+
+    def test_unknown_object_is_refused_with_its_key_path(self):
+        lib = copy.deepcopy(self.library)
+        lib["places"]["B"]["objects"][1] = "piano"
+        code, out = self.run_node(lib)
+        self.assertEqual(code, 2, out)
+        fatal = [line for line in out.splitlines() if "[FATAL]" in line]
+        self.assertEqual(len(fatal), 1, out)
+        self.assertIn(f"/{NODE}/library: places.B.objects[1]: unknown object 'piano'", fatal[0])
+        self.assertNotIn("Traceback", out)
+
+    def test_marker_facing_a_wall_is_refused_once_the_map_is_in(self):
+        lib = copy.deepcopy(self.library)
+        lib["places"]["A"]["marker"]["yaw"] = 3.14159265  # A's marker turned to face its wall
+        code, out = self.run_node(lib)  # returns: the node shut itself down
+        self.assertEqual(code, 2, out)
+        fatal = [line for line in out.splitlines() if "[FATAL]" in line]
+        self.assertEqual(len(fatal), 1, out)
+        self.assertIn(f"/{NODE}/library: places.A.marker: faces no free space", fatal[0])
+        self.assertNotIn("Traceback", out)
+
+    def test_the_shipped_library_is_accepted(self):
+        # the control: the same launch with the shipped library keeps running
+        rospy.set_param(f"/{NODE}/library", self.library)
+        rospy.set_param(f"/{NODE}/library_dir", self.library_dir)
+        proc = subprocess.Popen(["rosrun", "kidnap_recovery", "recovery_node", f"__name:={NODE}"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            with self.assertRaises(subprocess.TimeoutExpired):
+                proc.wait(timeout=8)
+        finally:
+            proc.terminate()
+            proc.wait(timeout=20)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("kidnap_recovery", "recovery_refusals", RefusalChecks)
