@@ -7,7 +7,8 @@ if [ -f /opt/ros/noetic/setup.bash ]; then
   export ROS_PACKAGE_PATH="$_kr_root:$ROS_PACKAGE_PATH"
 else
   # Debian's ROS 1 lives in /usr; its message and tool packages are in /usr/share
-  export ROS_DISTRO=noetic ROS_VERSION=1 ROS_PYTHON_VERSION=3 ROS_ETC_DIR=/etc/ros
+  # (ROS_DISTRO stays unset: Debian's catkin_make fails when it is anything but "Debian")
+  export ROS_VERSION=1 ROS_PYTHON_VERSION=3 ROS_ETC_DIR=/etc/ros
   export ROS_PACKAGE_PATH="$_kr_root:/usr/share"
   export ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
 fi
