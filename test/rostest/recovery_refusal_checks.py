@@ -29,25 +29,25 @@ class RefusalChecks(unittest.TestCase):
                               timeout=timeout)
         return proc.returncode, proc.stdout
 
-    def test_unknown_object_is_refused_with_its_key_path(self):
-        lib = copy.deepcopy(self.library)
-        lib["places"]["B"]["objects"][1] = "piano"
-        code, out = self.run_node(lib)
+    def assert_refused(self, library, message):
+        """The node exits 2 with one fatal line naming the key path, and no traceback."""
+        code, out = self.run_node(library)
         self.assertEqual(code, 2, out)
         fatal = [line for line in out.splitlines() if "[FATAL]" in line]
         self.assertEqual(len(fatal), 1, out)
-        self.assertIn(f"/{NODE}/library: places.B.objects[1]: unknown object 'piano'", fatal[0])
+        self.assertIn(f"/{NODE}/library: {message}", fatal[0])
         self.assertNotIn("Traceback", out)
+
+    def test_unknown_object_is_refused_with_its_key_path(self):
+        lib = copy.deepcopy(self.library)
+        lib["places"]["B"]["objects"][1] = "piano"
+        self.assert_refused(lib, "places.B.objects[1]: unknown object 'piano'")
 
     def test_marker_facing_a_wall_is_refused_once_the_map_is_in(self):
         lib = copy.deepcopy(self.library)
         lib["places"]["A"]["marker"]["yaw"] = 3.14159265  # A's marker turned to face its wall
-        code, out = self.run_node(lib)  # returns: the node shut itself down
-        self.assertEqual(code, 2, out)
-        fatal = [line for line in out.splitlines() if "[FATAL]" in line]
-        self.assertEqual(len(fatal), 1, out)
-        self.assertIn(f"/{NODE}/library: places.A.marker: faces no free space", fatal[0])
-        self.assertNotIn("Traceback", out)
+        # the node returns: it shut itself down once the map came in
+        self.assert_refused(lib, "places.A.marker: faces no free space")
 
     def test_the_shipped_library_is_accepted(self):
         # the control: the same launch with the shipped library keeps running
