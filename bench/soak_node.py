@@ -41,10 +41,13 @@ def cpu_s(pid):
     return (int(fields[11]) + int(fields[12])) / TICK  # utime + stime
 
 
-def cpu_percent(pid, seconds):
-    c0, t0 = cpu_s(pid), time.monotonic()
-    time.sleep(seconds)
-    return 100.0 * (cpu_s(pid) - c0) / (time.monotonic() - t0)
+def stream(pid, seconds, samples=10):
+    """Idle for `seconds`: (CPU % of one core over it, RSS at each tenth of it)."""
+    c0, t0, rss = cpu_s(pid), time.monotonic(), []
+    for _ in range(samples):
+        time.sleep(seconds / samples)
+        rss.append(rss_mb(pid))
+    return 100.0 * (cpu_s(pid) - c0) / (time.monotonic() - t0), rss
 
 
 class Soak:
@@ -115,8 +118,8 @@ def main():
         rec_time = time.monotonic() - t0
         time.sleep(6.0)  # past quiet_after_recovery: idle, localized, frames coming at 10 Hz
         rss1 = rss_mb(soak.pid)
-        idle_cpu = cpu_percent(soak.pid, args.stream)  # what is left: the camera checks
-        rss2 = rss_mb(soak.pid)
+        idle_cpu, rss_stream = stream(soak.pid, args.stream)  # what is left: camera checks
+        rss2 = rss_stream[-1]
     finally:
         launch.terminate()
         launch.wait(timeout=60)
@@ -141,6 +144,8 @@ def main():
     for name, value, goal in rows:
         print(f"| {name} | {value} | {goal} |")
     print(f"\nRSS every 10 recoveries (MB): {' '.join(f'{r:.1f}' for r in rss_warm + rss_rec)}")
+    print(f"RSS every {args.stream / 10:.0f} s of streaming (MB): "
+          f"{' '.join(f'{r:.1f}' for r in rss_stream)}")
     return 0 if failures == 0 else 1
 
 

@@ -21,7 +21,9 @@ verify_period: 2.0         # s between checks of the camera against the localize
 verify_distance: 1.0       # m: a trigger's pose this far from the localizer's is a kidnap
 verify_angle_deg: 15.0     # degrees, likewise
 verify_view_change: 6.0    # mean gray change (of 255) of the view under which, the localizer's
-                           # pose unchanged too, the last agreeing check stands (idle CPU)
+                           # pose and the scan unchanged too, the last agreeing check stands
+verify_idle_period: 10.0   # s: while the localizer's pose and the scan stay unchanged, the
+                           # camera is looked at only this often (idle CPU: no frames taken)
 health_period: 1.0         # s between checks of the inputs, reported on ~status (0: off)
 input_timeout: 2.0         # s without an image_raw / scan (or TF this old) before it is reported
 max_image_lag: 1.0         # s: a frame that arrives later than this after its stamp is not used

@@ -39,6 +39,19 @@ class Scan:
     mount: tuple = (0.0, 0.0, 0.0)
 
 
+def scans_alike(a, b, tolerance=0.1, fraction=0.1):
+    """Whether two scans of one laser see the same: fewer than `fraction` of the beams moved by
+    more than `tolerance` m or came or went out of range. Range noise and a passer-by are no
+    change; being carried elsewhere is."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape or a.size == 0:
+        return False
+    fa, fb = np.isfinite(a), np.isfinite(b)
+    with np.errstate(invalid="ignore"):
+        moved = np.where(fa & fb, np.abs(a - b) > tolerance, fa != fb)
+    return float(moved.mean()) < fraction
+
+
 @dataclass
 class RecoveryResult:
     status: str

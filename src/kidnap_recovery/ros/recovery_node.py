@@ -1,7 +1,8 @@
 """The recovery node: a thin rospy shell around the core's Recoverer.
 
-Subscribes: camera `image_raw` + `camera_info` (latest frame only), `scan`, the localizer's
-`amcl_pose`, `map` (latched; for the scan check). Publishes: `/initialpose`
+Subscribes: camera `image_raw` (latest frame only, and only while frames are needed: see
+camera_feed.py) + `camera_info`, `scan`, the localizer's `amcl_pose`, `map` (latched; for the
+scan check). Publishes: `/initialpose`
 (PoseWithCovarianceStamped in `map`, stamped with the image's time), `~result` (std_msgs/String,
 JSON of RecoveryResult.to_dict()), `~status` (diagnostic_msgs/DiagnosticStatus, latched),
 `~debug_image`, `~places` (MarkerArray, latched), `cmd_vel` while searching. Service `~recover`
@@ -19,6 +20,8 @@ the problem), never uses a frame older than `~max_image_lag` or a scan taken mor
 `~max_scan_offset` from the frame, and resumes by itself when the input returns. Time moving
 backwards (a bag restarted) drops every message of the old timeline and starts a recovery.
 """
+import ctypes
+import ctypes.util
 import json
 import math
 import sys
@@ -41,13 +44,15 @@ from ..errors import InputError
 from ..library import Library
 from ..recognition import annotate
 from ..pose2d import compose, inverse
-from ..recovery import NO_TRIGGER, Recoverer, RecoveryResult, Scan
+from ..recovery import NO_TRIGGER, Recoverer, RecoveryResult, Scan, scans_alike
+from .camera_feed import CameraFeed
 from .conversions import (gridmap_from_msg, ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
                           xy_yaw_from_transform)
 
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 STATUS_COLORS = {OK: (0.3, 1.0, 0.3), WARN: (1.0, 0.85, 0.0), ERROR: (1.0, 0.3, 0.3)}
+M_MMAP_THRESHOLD = -3  # glibc's mallopt parameter (malloc.h)
 FAILED = "failed"  # a RecoveryResult status: an input the recovery needs was missing
 
 
@@ -100,6 +105,7 @@ class RecoveryNode:
         self.verify_distance = float(p("verify_distance", 1.0))
         self.verify_angle = math.radians(float(p("verify_angle_deg", 15.0)))
         self.verify_view_change = float(p("verify_view_change", 6.0))
+        self.verify_idle_period = float(p("verify_idle_period", 10.0))
         self.health_period = float(p("health_period", 1.0))
         self.input_timeout = float(p("input_timeout", 2.0))
         self.max_image_lag = float(p("max_image_lag", 1.0))
@@ -108,9 +114,11 @@ class RecoveryNode:
         self.refused = False  # set when the library does not fit the map: exit code 2
         self.library = self._load_library(p("library_dir", "."))
         self.lock = threading.Lock()
-        self.image_msg = self.scan_msg = None
-        self.image_rx = self.scan_rx = None  # when the latest arrived (ROS time)
+        self.scan_msg = self.scan_rx = None  # the latest scan, when it arrived (ROS time)
+        self.feed = CameraFeed("image_raw")
+        self.camera_verdict = f"no {self.feed.name} yet"  # of the frames the feed last took
         self.camera = None
+        self.camera_frame = self.info_rx = None  # camera_info's frame, when the latest came
         self.camera_key = None  # the calibration of self.camera, to skip repeats cheaply
         self.camera_info_error = None
         self.gridmap = None
@@ -124,7 +132,9 @@ class RecoveryNode:
         self.bad_scans = 0
         self.map_to_odom = None
         self.next_verify = rospy.Time(0)
-        self.verified = None  # (localizer pose, view thumbnail) of the last check that agreed
+        self.verify_since = None  # a camera check waits for a frame taken since then
+        # (localizer pose, scan ranges, view thumbnail, when) of the last check that agreed
+        self.verified = None
         self.last_now = rospy.Time.now()
         self.state = (OK, "starting", {})
         self.health = {}
@@ -148,7 +158,7 @@ class RecoveryNode:
         self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.pub_places.publish(self._place_markers())
 
-        rospy.Subscriber("image_raw", Image, self._on_image, queue_size=1, buff_size=2 ** 25)
+        self.feed.open()  # the camera is checked at start-up, then taken only when needed
         rospy.Subscriber("camera_info", CameraInfo, self._on_camera_info, queue_size=1)
         rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=1)
         self.sub_localizer = rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped,
@@ -181,13 +191,13 @@ class RecoveryNode:
         """The Recoverer needs the camera's intrinsics and mount: built on first use, and again
         when the camera_info changes."""
         with self.lock:
-            camera, image = self.camera, self.image_msg
+            camera, camera_frame = self.camera, self.camera_frame
         if self.recoverer is not None and self.recoverer.camera is camera:
             return True
-        if camera is None or image is None:
+        if camera is None:
             return False
         try:
-            t = self.tf.lookup_transform(self.base_frame, image.header.frame_id, rospy.Time(0),
+            t = self.tf.lookup_transform(self.base_frame, camera_frame, rospy.Time(0),
                                          rospy.Duration(1.0))
         except tf2_ros.TransformException:
             return False  # the health check says which
@@ -199,11 +209,9 @@ class RecoveryNode:
         return True
 
     # -- callbacks ---------------------------------------------------------------------------
-    def _on_image(self, msg):
-        with self.lock:
-            self.image_msg, self.image_rx = msg, rospy.Time.now()
-
     def _on_camera_info(self, msg):
+        with self.lock:
+            self.camera_frame, self.info_rx = msg.header.frame_id, rospy.Time.now()
         key = (msg.width, msg.height, tuple(msg.K), tuple(msg.D))
         if key == self.camera_key and self.camera_info_error is None:
             return  # the same calibration as every frame's
@@ -282,6 +290,7 @@ class RecoveryNode:
             rospy.loginfo(f"recovery: {reason}")
         self.request_reason = reason
         self.request.set()
+        self.feed.open()  # the first frame is on its way while the recovery gets ready
 
     # -- the recovery ------------------------------------------------------------------------
     def spin(self):
@@ -295,9 +304,7 @@ class RecoveryNode:
 
     def _step(self):
         if not self.request.wait(0.2):
-            if self.verify_period > 0 and rospy.Time.now() >= self.next_verify:
-                self.next_verify = rospy.Time.now() + rospy.Duration(self.verify_period)
-                self._verify()
+            self._watch()
             return
         faults = self._blocking_faults()
         if faults or not self._ensure_recoverer():
@@ -336,6 +343,7 @@ class RecoveryNode:
     def _recover(self):
         """Look, and turn by steps until a place is recognised or a full turn is done (§3.2)."""
         turned, result = 0.0, None
+        self.feed.open()
         while not rospy.is_shutdown():
             for _ in range(self.attempts_per_view):
                 try:
@@ -355,19 +363,49 @@ class RecoveryNode:
                                f"({math.degrees(turned):.0f}° of 360° so far)")
             turned += self._turn(min(self.search_step, 2 * math.pi - turned))
 
-    def _verify(self):
+    def _watch(self):
+        """Between recoveries: the periodic camera check, and the camera feed closed while
+        nothing needs it (a frame coming in costs CPU even when it is not looked at)."""
+        now = rospy.Time.now()
+        if self.verify_since is not None:
+            msg = self.feed.fresh()
+            if msg is not None and msg.header.stamp >= self.verify_since:
+                self.verify_since = None
+                self._verify(msg, now)
+            elif (now - self.verify_since).to_sec() > self.frame_timeout:
+                self.verify_since = None  # no frame: the health check says so
+        elif self.verify_period > 0 and now >= self.next_verify and now >= self.quiet_until:
+            self.next_verify = now + rospy.Duration(self.verify_period)
+            if not self._settled(now):
+                self.verify_since = now
+                self.feed.open()
+        if (self.verify_since is None and self.feed.is_open and not self.request.is_set()
+                and self.feed.fresh() is not None and self._camera_fault(now) is None):
+            self.feed.close()
+
+    def _settled(self, now):
+        """Whether the last check that agreed still stands without a frame: the localizer's
+        pose and the scan are as they were then (a robot standing still), and it was less than
+        ~verify_idle_period ago (a kidnap the scan cannot tell, into a twin pose, still shows)."""
+        if self.verified is None or (now - self.verified[3]).to_sec() >= self.verify_idle_period:
+            return False
+        try:
+            t = self.tf.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0))
+        except tf2_ros.TransformException:
+            return False
+        with self.lock:
+            scan = self.scan_msg
+        return scan is not None and self._unchanged(xy_yaw_from_transform(t.transform),
+                                                    np.asarray(scan.ranges, dtype=float))
+
+    def _verify(self, msg, now):
         """While localized, check the camera against the localizer: a trigger in sight whose
         pose disagrees with the localizer's is a kidnap the scan alone can miss where hallways
-        look alike. Costs one ORB pass per period when no trigger is in sight, and next to
-        nothing while neither the view nor the localizer's pose has changed since the last
-        check that found no disagreement (a robot standing still)."""
-        with self.lock:
-            msg, rx = self.image_msg, self.image_rx
-        now = rospy.Time.now()
-        if (msg is None or msg.header.stamp < self.quiet_until or rx > now
-                or (now - msg.header.stamp).to_sec() > self.max_image_lag
+        look alike. Costs one ORB pass when no trigger is in sight, and next to nothing while
+        the view, the scan and the localizer's pose are those of the last check that agreed."""
+        if ((now - msg.header.stamp).to_sec() > self.max_image_lag
                 or not self._ensure_recoverer()):
-            return
+            return  # the health check reports a late frame
         try:
             t = self.tf.lookup_transform(self.map_frame, self.base_frame, msg.header.stamp,
                                          rospy.Duration(0.2))
@@ -376,8 +414,10 @@ class RecoveryNode:
         except (tf2_ros.TransformException, ImageError, InputFault):
             return  # the health check reports it
         x, y, yaw = pose = xy_yaw_from_transform(t.transform)
+        ranges = None if scan is None else scan.ranges
         view = thumbnail(image)
-        if self.verified is not None and self._unchanged(pose, view):
+        if self.verified is not None and self._unchanged(pose, ranges, view):
+            self.verified = self.verified[:3] + (now,)
             return
         self.verified = None
         result = self.recoverer.recover(image, scan)
@@ -385,7 +425,7 @@ class RecoveryNode:
         off = math.hypot(p.x - x, p.y - y) if result.ok else 0.0
         turn = abs((p.yaw - yaw + math.pi) % (2 * math.pi) - math.pi) if result.ok else 0.0
         if off <= self.verify_distance and turn <= self.verify_angle:
-            self.verified = (pose, view)  # agrees, or nothing to tell: stands till a change
+            self.verified = (pose, ranges, view, now)  # agrees, or nothing to tell
         else:
             self.request_reason = (f"kidnapped? the camera sees place {result.place} "
                                    f"{off:.1f} m / {math.degrees(turn):.0f}° from the "
@@ -394,11 +434,15 @@ class RecoveryNode:
             self._publish(msg.header.stamp, result)
             self._publish_debug(image, result, msg)
 
-    def _unchanged(self, pose, view):
-        (x, y, yaw), last_view = self.verified
+    def _unchanged(self, pose, ranges, view=None):
+        """Whether the localizer's pose, the scan and (when given) the view are those of the
+        last check that agreed."""
+        (x, y, yaw), last_ranges, last_view, _ = self.verified
         return (math.hypot(pose[0] - x, pose[1] - y) < 0.1
                 and abs((pose[2] - yaw + math.pi) % (2 * math.pi) - math.pi) < math.radians(3)
-                and float(np.abs(view - last_view).mean()) < self.verify_view_change)
+                and (ranges is None or last_ranges is None or scans_alike(ranges, last_ranges))
+                and (view is None or float(np.abs(view - last_view).mean())
+                     < self.verify_view_change))
 
     def _attempt(self):
         """One frame taken from now on through the Recoverer: (its stamp, the result).
@@ -407,8 +451,7 @@ class RecoveryNode:
         deadline = since + rospy.Duration(self.frame_timeout)
         late = 0.0
         while True:
-            with self.lock:
-                msg, rx = self.image_msg, self.image_rx
+            msg, rx = self.feed.latest()
             now = rospy.Time.now()
             # rx <= now: not a frame of a timeline the clock has since jumped back from
             if msg is not None and msg.header.stamp >= since and rx <= now:
@@ -478,23 +521,12 @@ class RecoveryNode:
         """{input: its problem, or None when it is fine}."""
         now = rospy.Time.now()
         with self.lock:
-            img, img_rx, scan, scan_rx = self.image_msg, self.image_rx, self.scan_msg, self.scan_rx
-            camera, info_error = self.camera, self.camera_info_error
-        health = {"camera": self._stream_fault("image_raw", img, img_rx, now),
-                  "camera_info": info_error or (None if camera else "no camera_info yet"),
-                  "laser": self._stream_fault("scan", scan, scan_rx, now)}
-        if health["camera"] is None:
-            try:
-                check_image(img)
-                lag = (img_rx - img.header.stamp).to_sec()
-                if lag > self.max_image_lag:
-                    health["camera"] = f"frames arrive {lag:.1f} s late"
-                elif camera and (img.width, img.height) != (camera.width, camera.height):
-                    health["camera"] = (f"image {img.width}x{img.height} but camera_info "
-                                        f"{camera.width}x{camera.height}")
-            except ImageError as e:
-                health["camera"] = str(e)
-        mounts = {m.header.frame_id for m in (img, scan) if m is not None}
+            scan, scan_rx, info_rx = self.scan_msg, self.scan_rx, self.info_rx
+            camera_frame, info_error = self.camera_frame, self.camera_info_error
+        health = {"camera": self._camera_fault(now),
+                  "camera_info": info_error or self._stream_fault("camera_info", info_rx, now),
+                  "laser": self._stream_fault("scan", scan_rx, now)}
+        mounts = {f for f in (camera_frame, scan and scan.header.frame_id) if f}
         health["tf"] = "; ".join(f"no {self.base_frame} -> {f}" for f in sorted(mounts)
                                  if not self.tf.can_transform(self.base_frame, f, rospy.Time(0)))
         health["odometry"] = self._tf_fault(self.odom_frame, now)
@@ -504,9 +536,36 @@ class RecoveryNode:
                                    "publisher): nothing refines a recovered pose")
         return {k: v or None for k, v in health.items()}
 
-    def _stream_fault(self, topic, msg, rx, now):
+    def _camera_fault(self, now):
+        """The camera's problem, judged on the frames that came since the feed was opened; while
+        it is closed, the verdict on the last ones stands (and camera_info says the driver is
+        still there)."""
+        feed = self.feed
+        if not feed.is_open:
+            return self.camera_verdict
+        img, rx = feed.fresh(), feed.rx
+        age = (now - (feed.opened if img is None else rx)).to_sec()
+        if age > self.input_timeout:
+            self.camera_verdict = f"no {feed.name} for {age:.1f} s"
+        elif img is not None:
+            self.camera_verdict = None
+            with self.lock:
+                camera = self.camera
+            try:
+                check_image(img)
+                lag = (rx - img.header.stamp).to_sec()
+                if lag > self.max_image_lag:
+                    self.camera_verdict = f"frames arrive {lag:.1f} s late"
+                elif camera and (img.width, img.height) != (camera.width, camera.height):
+                    self.camera_verdict = (f"image {img.width}x{img.height} but camera_info "
+                                           f"{camera.width}x{camera.height}")
+            except ImageError as e:
+                self.camera_verdict = str(e)
+        return self.camera_verdict
+
+    def _stream_fault(self, topic, rx, now):
         name = rospy.resolve_name(topic)
-        if msg is None:
+        if rx is None:
             return f"no {name} yet"
         age = (now - rx).to_sec()
         return f"no {name} for {age:.1f} s" if age > self.input_timeout else None
@@ -524,7 +583,9 @@ class RecoveryNode:
     def _time_jumped(self):
         """The clock went back (a bag restarted): what came before is of another timeline."""
         with self.lock:
-            self.image_msg = self.scan_msg = self.image_rx = self.scan_rx = None
+            self.scan_msg = self.scan_rx = self.info_rx = None
+        self.feed.clear()
+        self.verify_since = None
         # the listener clears its buffer too, static transforms included: a new subscription
         # gets the latched /tf_static again
         self.tf_listener.unregister()
@@ -673,7 +734,18 @@ class RecoveryNode:
         return markers
 
 
+def hand_frames_back():
+    """Frames (2.7 MB at 1280x720) allocated from mmap, not the heap: glibc otherwise serves
+    them from the arena of each connection's thread and keeps the memory after they are freed,
+    so RSS grew some 20 MB over five idle minutes of camera feeds opened and closed
+    (bench/soak_node.py); with this it stays flat."""
+    libc = ctypes.util.find_library("c")
+    if libc and hasattr(ctypes.CDLL(libc), "mallopt"):
+        ctypes.CDLL(libc).mallopt(M_MMAP_THRESHOLD, 1 << 20)
+
+
 def main():
+    hand_frames_back()
     rospy.init_node("kidnap_recovery")
     node = RecoveryNode()
     node.spin()

@@ -2,7 +2,8 @@
 
 Publishes (relative names, so a namespace or remaps place it):
   scan                 sensor_msgs/LaserScan, frame `laser`, ~scan_rate (10 Hz)
-  camera/image_raw     sensor_msgs/Image bgr8, frame `camera_optical_frame`, ~camera_rate (10 Hz)
+  camera/image_raw     sensor_msgs/Image bgr8, frame `camera_optical_frame`, ~camera_rate (10 Hz),
+                       rendered only while subscribed
   camera/camera_info   sensor_msgs/CameraInfo, same stamp and frame
   odom                 nav_msgs/Odometry odom -> base_footprint (drifting), ~odom_rate (50 Hz)
   /tf                  odom -> base_footprint;  /tf_static: base_footprint -> laser,
@@ -205,8 +206,9 @@ class SimulatorNode:
                 stamp, pose, dt, yaw_rate = self.frames_q.get(timeout=0.5)
             except queue.Empty:
                 continue
-            img = self.sim.image(pose=pose, dt=dt, yaw_rate=yaw_rate)
-            self.pub_image.publish(bgr_to_image(img, stamp, self.frames["optical"]))
+            if self.pub_image.get_num_connections():  # rendered only when someone looks
+                img = self.sim.image(pose=pose, dt=dt, yaw_rate=yaw_rate)
+                self.pub_image.publish(bgr_to_image(img, stamp, self.frames["optical"]))
             self.camera_info.header.stamp = stamp
             self.pub_info.publish(self.camera_info)
 
