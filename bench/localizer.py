@@ -24,7 +24,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from kidnap_recovery.gridmap import GridMap  # noqa: E402
 from kidnap_recovery.localizer import DEFAULT_COV, Localizer, LocalizerConfig  # noqa: E402
 from kidnap_recovery.pose2d import compose, inverse, wrap  # noqa: E402
-from kidnap_recovery.sim.robot import Robot, random_free_pose  # noqa: E402
+from kidnap_recovery.evaluation.scoring import mcl_outcome  # noqa: E402
+from kidnap_recovery.sim.robot import Robot, random_free_pose, wander  # noqa: E402
 from kidnap_recovery.sim.world import World  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -56,10 +57,13 @@ class Run:
         self.compute += time.perf_counter() - t0
         return est
 
+    def now(self, est):
+        """The localizer's pose of the robot now (map -> odom -> base, as TF reads)."""
+        return compose(compose(est.pose, inverse(self.loc.odom)), self.robot.odom)
+
     def error(self, est):
-        """Position and heading error of the current pose (map -> odom -> base, as TF reads)."""
-        now = compose(compose(est.pose, inverse(self.loc.odom)), self.robot.odom)
-        truth = self.robot.pose
+        """Position and heading error of the current pose."""
+        now, truth = self.now(est), self.robot.pose
         return math.hypot(now[0] - truth[0], now[1] - truth[1]), abs(float(wrap(now[2] - truth[2])))
 
 
@@ -82,20 +86,8 @@ def tracking(world, gridmap, config, runs, distance=5.0, v=0.3):
     return np.array(errs)
 
 
-def wander(run):
-    """Forward, turning away from whatever is close in front."""
-    r = np.where(np.isfinite(run.ranges) & (run.ranges > 0), run.ranges, run.laser.range_max)
-    a = run.laser.angles
-    front = r[np.abs(a) < 0.35].min()
-    if front < 0.8:
-        return 0.0, 1.2 if r[a > 0].mean() > r[a < 0].mean() else -1.2
-    return 0.5, 0.0
-
-
 def global_localization(world, gridmap, config, runs, max_time=90.0, settle=3):
     """Per run: outcome (true, twin, wrong, none), sim time to settle, updates, compute."""
-    xmin, ymin, xmax, ymax = world.bounds
-    centre = ((xmin + xmax) / 2, (ymin + ymax) / 2)
     rows = []
     for seed in range(runs):
         start = random_free_pose(gridmap, np.random.default_rng(100 + seed), clearance=0.5)
@@ -104,28 +96,17 @@ def global_localization(world, gridmap, config, runs, max_time=90.0, settle=3):
         t, streak, last, settled_at = 0.0, 0, None, None
         run.step(0.0, 0.0)
         while t < max_time:
-            est = run.step(*wander(run))
+            est = run.step(*wander(run.ranges, run.laser))
             t += run.dt
             if est is None:
                 continue
-            last, cov = est, est.covariance
-            settled = (est.cluster_weight > 0.9 and cov[0, 0] + cov[1, 1] < 0.1
-                       and cov[5, 5] < 0.05)
-            streak = streak + 1 if settled else 0
+            last = est
+            streak = streak + 1 if est.settled else 0
             if streak >= settle:
                 settled_at = t
                 break
-        d, a = run.error(last)
-        # the building looks the same turned by a half turn about its centre (world.yaml)
-        truth = run.robot.pose
-        run.robot.pose = (2 * centre[0] - truth[0], 2 * centre[1] - truth[1], truth[2] + math.pi)
-        twin_d, twin_a = run.error(last)
-        if settled_at is None:
-            outcome = "none"
-        elif d < 0.5 and a < 0.2:
-            outcome = "true"
-        else:
-            outcome = "twin" if twin_d < 0.5 and twin_a < 0.2 else "wrong"
+        outcome = ("none" if settled_at is None
+                   else mcl_outcome(run.now(last), run.robot.pose, world.bounds))
         rows.append((outcome, settled_at or t, run.loc.updates, run.compute))
     return rows
 

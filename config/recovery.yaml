@@ -2,7 +2,8 @@
 map_frame: map
 odom_frame: odom
 base_frame: base_footprint
-pose_model: pnp            # pnp (default: see bench/pose_accuracy.py) | thesis
+pose_model: pnp            # pnp (default: see bench/pose_accuracy.py) | thesis (rooms: turns to
+                           # the second marker for a second sighting, §3.4.2)
 min_confidence: 0.9        # place confidence under which no pose is published
 min_scan_agreement: 0.6    # fraction of beams on mapped obstacles under which a pose is rejected
 search_step_deg: 40.0      # active search: turn by this much when no trigger is in sight (§3.2)

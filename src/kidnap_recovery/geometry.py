@@ -249,6 +249,17 @@ def room_pose(m1, d1, th1, m2, d2, th2, rotation, mount, slack=0.0):
     return min(cands, key=lambda kc: abs(wrap(kc[1][2] - kc[1][3] - rotation)))
 
 
+def room_turn(place, detection, pattern, camera, mount, calibration=None):
+    """The turn (rad, CCW > 0) that brings the room's second marker into view after its first
+    sighting: from where the robot would stand on the first marker's normal line at the measured
+    range. A hint (the robot may be off that line), so the caller searches on if it misses."""
+    cal = calibration if calibration is not None else ThesisCalibration.from_camera(camera)
+    d, theta, _ = thesis_sighting(detection, pattern, cal)
+    x, y, yaw = hallway_pose(place.marker, d, theta, mount)
+    m2 = place.second_marker
+    return wrap(math.atan2(m2.y - y, m2.x - x) - yaw - mount.yaw)
+
+
 def _propagate(f, params, sigmas):
     """Covariance of f(params) = (x, y, yaw) from independent parameter σ (central differences)."""
     params = np.asarray(params, float)

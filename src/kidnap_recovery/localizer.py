@@ -297,6 +297,13 @@ class Estimate:
     n_clusters: int
     cluster_weight: float  # weight of the heaviest cluster in [0, 1]
 
+    @property
+    def settled(self):
+        """The filter has decided: one cluster holds over 90 % of the weight and the set is
+        tight (sd(x, y) under 0.22 m, sd(yaw) under 13°)."""
+        cov = self.covariance
+        return self.cluster_weight > 0.9 and cov[0, 0] + cov[1, 1] < 0.1 and cov[5, 5] < 0.05
+
 
 def estimate(particles, weights):
     """amcl's published estimate: the heaviest cluster's mean and the whole set's covariance."""

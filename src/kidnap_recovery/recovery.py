@@ -10,14 +10,17 @@ The thesis publishes the pose and lets amcl filter it; we check first, so that a
 never published: a place confidence under `min_confidence` or a scan that contradicts the map is
 a failure the caller can retry (turn, take another frame), not a pose.
 """
+import math
 import time
 from dataclasses import dataclass, field, replace
 from typing import Optional
 
 import numpy as np
 
-from .geometry import PoseError, PoseEstimate, covariance_6x6, estimate_pose
+from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
+                       room_turn)
 from .localizer import LikelihoodField, beam_endpoints, select_beams
+from .matching import TriggerDetector, to_gray
 from .recognition import Recognition, Recognizer
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
@@ -26,6 +29,8 @@ NO_TRIGGER = "no_trigger"
 NOT_RECOGNISED = "not_recognised"
 NO_POSE = "no_pose"
 SCAN_REJECTED = "scan_rejected"
+# the thesis's room model (§3.4.2): turn by `turn` and call recover_second with a new frame
+NEEDS_SECOND = "needs_second_marker"
 
 
 @dataclass
@@ -60,6 +65,7 @@ class RecoveryResult:
     pose: Optional[PoseEstimate] = None  # also kept when rejected, for the log; publish if ok
     scan_agreement: Optional[float] = None  # fraction of beams ending on a mapped obstacle
     timings: dict = field(default_factory=dict)
+    turn: Optional[float] = None  # NEEDS_SECOND: the turn toward the second marker (rad, CCW)
 
     @property
     def ok(self):
@@ -193,6 +199,10 @@ class Recoverer:
                                                    **recognizer_args)
         self.scan_matcher = ScanMatcher(gridmap) if gridmap is not None else None
         self.refine = refine
+        # the thesis's room model takes the room marker from a second frame (§3.4.2)
+        self.room_detector = (TriggerDetector([library.room_marker])
+                              if pose_model == "thesis" and library.room_marker is not None
+                              else None)
 
     def recover(self, image, scan: Optional[Scan] = None) -> RecoveryResult:
         t0 = time.perf_counter()
@@ -206,11 +216,43 @@ class Recoverer:
             why = ("no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
             return self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0)
+        if self.room_detector is not None and rec.place.kind == "room":
+            try:
+                turn = room_turn(rec.place, rec.trigger, self.library.triggers[rec.trigger.id],
+                                 self.camera, self.mount, self.calibration)
+            except PoseError as e:
+                return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None,
+                                  timings, t0)
+            return replace(self._done(NEEDS_SECOND, f"place {rec.place.id} is a room: its "
+                                      f"second marker is needed (turn {math.degrees(turn):.0f}°)",
+                                      rec, None, None, timings, t0), turn=turn)
+        return self._posed(rec, None, scan, timings, t0)
+
+    def recover_second(self, first: RecoveryResult, image, rotation,
+                       scan: Optional[Scan] = None) -> RecoveryResult:
+        """The thesis's room model (§3.4.2): `first` is recover()'s NEEDS_SECOND result, `image`
+        a frame taken after the robot turned in place by `rotation` (rad, CCW > 0, odometry),
+        `scan` one taken with it. NEEDS_SECOND again (without a turn) if the room marker is not
+        in this frame either."""
+        t0 = time.perf_counter()
+        rec = first.recognition
+        found = self.room_detector.detect(to_gray(image))
+        timings = {"room_marker": time.perf_counter() - t0}
+        if not found:
+            return self._done(NEEDS_SECOND, f"place {rec.place.id}: the room marker is not in "
+                              "sight", rec, None, None, timings, t0)
+        second = SecondSighting(found[0], self.library.room_marker, rotation)
+        return self._posed(rec, second, scan, timings, t0)
+
+    def _posed(self, rec, second, scan, timings, t0):
+        """The recognised place's pose from its marker (and the room's second sighting), refined
+        with the scan and checked against it."""
         t1 = time.perf_counter()
         pattern = self.library.triggers[rec.trigger.id]
         try:
             pose = estimate_pose(rec.place, rec.trigger, pattern, self.camera, self.mount,
-                                 model=self.pose_model, calibration=self.calibration)
+                                 model=self.pose_model, calibration=self.calibration,
+                                 second=second)
         except PoseError as e:
             timings["pose"] = time.perf_counter() - t1
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)

@@ -179,3 +179,15 @@ def test_evaluate_refuses_bad_input(tmp_path, capsys):
               "--out", str(tmp_path)])
     assert e.value.code == 2
     assert set(CAMPAIGNS) == {"random", "offcentre", "covered", "adversarial", "mcl"}
+
+
+def test_the_thesis_room_model_turns_to_the_second_marker(world, library, tmp_path):
+    ev = Evaluation(world, library, seed=1, asset_dir=str(tmp_path), pose_model="thesis")
+    rec = ev.recoverer()
+    f = list(library.places).index("F")
+    records = [ev.trial("random", f + 6 * k, rec) for k in range(3)]
+    assert all(r["true_place"] == "F" for r in records)
+    recovered = [r for r in records if r["outcome"] == "recovered"]
+    assert len(recovered) >= 2, [r["reason"] for r in records]
+    for r in recovered:  # scored where the second frame was taken, after the turn
+        assert r["position_error_m"] < 0.5 and r["heading_error_deg"] < 3.5  # the thesis: 0.31 m

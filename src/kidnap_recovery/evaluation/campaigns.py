@@ -21,10 +21,10 @@ import numpy as np
 from .. import yamlfile
 from ..localizer import Localizer, LocalizerConfig
 from ..pose2d import wrap
-from ..recovery import Recoverer, Scan
-from ..sim.robot import random_free_pose
+from ..recovery import NEEDS_SECOND, Recoverer, Scan
+from ..sim.robot import random_free_pose, wander
 from ..sim.simulation import ROBOT_RADIUS, Simulation
-from .scoring import STAGES, angle_deg, score
+from .scoring import STAGES, angle_deg, mcl_outcome, score
 from .views import (Case, EvaluationError, adversarial_cases, covered_cases, place_case,
                     sample_in_view, sees_case, triggers_in_view)
 
@@ -35,7 +35,6 @@ SETTLE_S = 0.4
 OFFCENTRE = {"place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
              "rotation_deg": (5.7, 8.2)}  # Table 13's offsets (212, 543, 1035 mm) and rotations
 MCL_TIME_S = 60.0  # simulated seconds of driving before MCL is said not to have converged
-MCL_TRUE = (0.5, math.radians(11))  # amcl-style cluster bins: "at the true pose" within these
 
 
 # the package's tuned amcl parameters (config/localizer.yaml, in a checkout or the catkin share)
@@ -163,6 +162,10 @@ class Evaluation:
             in_view = in_view or self._in_view(sim, case, seen, truth)
             result = recoverer.recover(sim.image(), self.scan(ranges))
             latency += result.timings["total"]
+            if result.status == NEEDS_SECOND:
+                result, room_latency = self._second_sighting(sim, recoverer, result)
+                latency += room_latency
+                truth = sim.robot.pose  # where the second frame was taken
             if result.ok or not anywhere or turned + 1e-6 >= 2 * math.pi:
                 break
             # the node retries a view with a trigger; one frame here, then turn a step
@@ -207,11 +210,27 @@ class Evaluation:
         return any(sees_case(sim.renderer, place_case(case.world, o.place), pose,
                              self.distance[1]) for o in seen if o.place)
 
+    def _second_sighting(self, sim, recoverer, first):
+        """The thesis's room model, as the node runs it: turn toward the room's second marker,
+        then on by search steps until it is seen or a full turn is done; the rotation between
+        the sightings from odometry. (result, latency)."""
+        latency, rotation, step, result = 0.0, 0.0, first.turn, first
+        while abs(rotation) + 1e-6 < 2 * math.pi and result.status == NEEDS_SECOND:
+            yaw0 = sim.robot.odom[2]
+            self._turn(sim, step)
+            rotation += wrap(sim.robot.odom[2] - yaw0)
+            result = recoverer.recover_second(first, sim.image(), rotation,
+                                              self.scan(sim.scan()))
+            latency += result.timings["total"]
+            step = math.copysign(SEARCH_STEP, first.turn)
+        return result, latency
+
     @staticmethod
     def _turn(sim, angle, dt=0.05):
-        t = angle / SEARCH_SPEED
+        """Turn in place by `angle` (CCW > 0) at the node's search speed."""
+        t, w = abs(angle) / SEARCH_SPEED, math.copysign(SEARCH_SPEED, angle)
         while t > 1e-9:
-            sim.step(0.0, SEARCH_SPEED, min(dt, t))
+            sim.step(0.0, w, min(dt, t))
             t -= dt
         sim.step(0.0, 0.0, SETTLE_S)  # stopped, as the node waits: no motion blur in the frame
 
@@ -234,33 +253,19 @@ class Evaluation:
                                  laser.range_max)
             if updated:
                 est = loc.estimate()
-                cov = est.covariance
-                # settled: one cluster holds the weight and the set is tight (bench/localizer.py)
-                settled = (est.cluster_weight > 0.9 and cov[0, 0] + cov[1, 1] < 0.1
-                           and cov[5, 5] < 0.05)
-                streak = streak + 1 if settled else 0
+                streak = streak + 1 if est.settled else 0
             compute += time.perf_counter() - c0
             if streak >= 3:
                 settled_at = t
                 break
             if t >= self.mcl_time:
                 break
-            sim.step(*self._wander(ranges, laser), laser.scan_time)
+            sim.step(*wander(ranges, laser), laser.scan_time)
             t += laser.scan_time
             ranges = sim.scan()
         truth = sim.robot.pose
-        xmin, ymin, xmax, ymax = self.world.bounds
-        twin = (xmin + xmax - truth[0], ymin + ymax - truth[1], truth[2] + math.pi)
-
-        def near(a, b):
-            return (math.hypot(a[0] - b[0], a[1] - b[1]) < MCL_TRUE[0]
-                    and abs(wrap(a[2] - b[2])) < MCL_TRUE[1])
-        if settled_at is None:
-            outcome = "none"
-        elif near(est.pose, truth):
-            outcome = "true"
-        else:  # the ring of hallways looks the same turned by a half turn (world.yaml)
-            outcome = "twin" if near(est.pose, twin) else "wrong"
+        outcome = ("none" if settled_at is None
+                   else mcl_outcome(est.pose, truth, self.world.bounds))
         return {"campaign": "mcl", "trial": i, "case": case.name, "true_place": case.place or "",
                 "true_x": pose[0], "true_y": pose[1], "true_yaw": pose[2],
                 "mcl_outcome": outcome, "mcl_time_s": settled_at if settled_at is not None else t,
@@ -269,11 +274,3 @@ class Evaluation:
                 if est is not None else None,
                 "mcl_heading_error_deg": (angle_deg(est.pose[2] - truth[2])
                                           if est is not None else None)}
-
-    @staticmethod
-    def _wander(ranges, laser):
-        r = np.where(np.isfinite(ranges) & (ranges > 0), ranges, laser.range_max)
-        a = laser.angles
-        if r[np.abs(a) < 0.35].min() < 0.8:
-            return 0.0, 1.2 if r[a > 0].mean() > r[a < 0].mean() else -1.2
-        return 0.5, 0.0

@@ -63,6 +63,21 @@ def score(result, truth, true_places, camera_xy, library):
     return out
 
 
+MCL_TRUE = (0.5, math.radians(11))  # amcl-style cluster bins: "at the true pose" within these
+
+
+def mcl_outcome(pose, truth, bounds):
+    """A settled global localization's pose: "true", "twin" (the truth turned by a half turn
+    about the building's centre, which the ring of hallways looks the same as: world.yaml) or
+    "wrong"."""
+    def near(a, b):
+        return (math.hypot(a[0] - b[0], a[1] - b[1]) < MCL_TRUE[0]
+                and abs(wrap(a[2] - b[2])) < MCL_TRUE[1])
+    xmin, ymin, xmax, ymax = bounds
+    twin = (xmin + xmax - truth[0], ymin + ymax - truth[1], truth[2] + math.pi)
+    return "true" if near(pose, truth) else "twin" if near(pose, twin) else "wrong"
+
+
 def angle_deg(a):
     """|a| in degrees, wrapped."""
     return math.degrees(abs(float(wrap(a))))

@@ -43,8 +43,8 @@ from ..camera import CameraModel, CameraMount
 from ..errors import InputError
 from ..library import Library
 from ..recognition import annotate
-from ..pose2d import compose, inverse
-from ..recovery import NO_TRIGGER, Recoverer, RecoveryResult, Scan, scans_alike
+from ..pose2d import compose, inverse, wrap
+from ..recovery import NEEDS_SECOND, NO_TRIGGER, Recoverer, RecoveryResult, Scan, scans_alike
 from .camera_feed import CameraFeed
 from .conversions import (gridmap_from_msg, ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
@@ -348,6 +348,9 @@ class RecoveryNode:
             for _ in range(self.attempts_per_view):
                 try:
                     stamp, result = self._attempt()
+                    room = result.status == NEEDS_SECOND
+                    if room:
+                        stamp, result = self._second_sighting(result)
                 except InputFault as e:
                     self.request.set()  # resumed when the input returns
                     self.fault_reported = True
@@ -355,6 +358,9 @@ class RecoveryNode:
                 if result.ok:
                     self._publish(stamp, result)
                     return result
+                if room:  # a full turn is done already
+                    return self._fail(f"{result.reason} (the thesis's room model needs it)",
+                                      result)
                 if result.status == NO_TRIGGER:
                     break
             if turned + 1e-6 >= 2 * math.pi:
@@ -444,9 +450,27 @@ class RecoveryNode:
                 and (view is None or float(np.abs(view - last_view).mean())
                      < self.verify_view_change))
 
-    def _attempt(self):
-        """One frame taken from now on through the Recoverer: (its stamp, the result).
-        InputFault when no fresh, timely, convertible frame (or no scan taken with it) comes."""
+    def _second_sighting(self, first):
+        """The thesis's room model (§3.4.2): turn toward the room's second marker, then on by
+        search steps until a frame shows it or a full turn is done; the rotation between the
+        sightings from odometry. (stamp, result) of the last frame."""
+        rotation, step, stamp, result = 0.0, first.turn, None, first
+        while abs(rotation) + 1e-6 < 2 * math.pi and not rospy.is_shutdown():
+            self._status(WARN, f"place {first.place} is a room: turning "
+                               f"{math.degrees(step):.0f}° to its second marker")
+            rotation += self._turn(step)
+            for _ in range(self.attempts_per_view):
+                stamp, result = self._attempt(
+                    lambda image, scan: self.recoverer.recover_second(first, image, rotation, scan))
+                if result.status != NEEDS_SECOND:
+                    return stamp, result
+            step = math.copysign(self.search_step, first.turn)
+        return stamp, result
+
+    def _attempt(self, recover=None):
+        """One frame taken from now on through the Recoverer (or `recover(image, scan)`): (its
+        stamp, the result). InputFault when no fresh, timely, convertible frame (or no scan
+        taken with it) comes."""
         since = rospy.Time.now()
         deadline = since + rospy.Duration(self.frame_timeout)
         late = 0.0
@@ -468,7 +492,7 @@ class RecoveryNode:
             image = image_to_bgr(msg)
         except ImageError as e:
             raise InputFault(f"camera: {e}") from None
-        result = self.recoverer.recover(image, self._fresh_scan(msg.header.stamp))
+        result = (recover or self.recoverer.recover)(image, self._fresh_scan(msg.header.stamp))
         self._publish_debug(image, result, msg)
         return msg.header.stamp, result
 
@@ -598,12 +622,13 @@ class RecoveryNode:
         self._ask("time moved backwards (a bag restarted?): the pose is unknown")
 
     def _turn(self, angle):
-        """Turn in place by `angle` over cmd_vel; returns the angle turned (odometry if any)."""
+        """Turn in place by `angle` (CCW > 0, under half a turn) over cmd_vel; returns the angle
+        turned (odometry if any)."""
         start = self._odom_yaw()
         rate = rospy.Rate(20)
-        t_end = rospy.Time.now() + rospy.Duration(angle / self.search_speed)
+        t_end = rospy.Time.now() + rospy.Duration(abs(angle) / self.search_speed)
         cmd = Twist()
-        cmd.angular.z = self.search_speed
+        cmd.angular.z = math.copysign(self.search_speed, angle)
         try:
             while not rospy.is_shutdown() and rospy.Time.now() < t_end:
                 self.pub_cmd.publish(cmd)
@@ -614,8 +639,8 @@ class RecoveryNode:
         end = self._odom_yaw()
         if start is None or end is None:
             return angle
-        turned = (end - start) % (2 * math.pi)
-        return turned if turned > 1e-3 else angle
+        turned = wrap(end - start)
+        return turned if abs(turned) > 1e-3 else angle
 
     def _odom_yaw(self):
         try:

@@ -70,6 +70,16 @@ class Robot:
         self.v = self.w = self.odom_v = self.odom_w = 0.0
 
 
+def wander(ranges, laser):
+    """(v, w) of a robot left to roam so that a global localization can converge: forward,
+    turning away from whatever is close in front."""
+    r = np.where(np.isfinite(ranges) & (ranges > 0), ranges, laser.range_max)
+    a = laser.angles
+    if r[np.abs(a) < 0.35].min() < 0.8:
+        return 0.0, 1.2 if r[a > 0].mean() > r[a < 0].mean() else -1.2
+    return 0.5, 0.0
+
+
 def random_free_pose(gridmap, rng, clearance=0.35):
     """A pose uniformly drawn over free cells at least `clearance` metres from any obstacle."""
     dist = gridmap.distance_to_obstacle()

@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""The thesis's pose model in the node (recovery_thesis.test): in a hallway one frame gives the
+pose; in room F the node turns to the room marker and the pose comes from both sightings."""
+import math
+import unittest
+
+import rospy
+import rostest
+
+from sim_truth import FACING_B, POSE_LIMIT, Recorder, angle_diff, error, wait_for
+
+IN_ROOM_F = (23.0, 11.0, math.pi / 2 - 0.3)  # facing F's trigger; its room marker to the left
+
+
+class ThesisChecks(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("recovery_thesis_checks")
+        cls.rec = Recorder()
+
+    def recover_at(self, pose):
+        kidnapped = self.rec.kidnap(pose)
+        res = self.rec.recover()
+        self.assertTrue(res.success, res.message)
+        wait_for(lambda: self.rec.poses_since(kidnapped), 2, "/initialpose")
+        _, stamp, p = self.rec.poses_since(kidnapped)[0]
+        truth = self.rec.truth_at(stamp)
+        dist, ang = error(p, truth)
+        self.assertLessEqual(dist, POSE_LIMIT[0], f"{p} against the truth {truth}")
+        self.assertLessEqual(ang, POSE_LIMIT[1], f"{p} against the truth {truth}")
+        self.assertEqual(self.rec.results[-1]["pose"]["model"], "thesis+scan")
+        return truth
+
+    def test_a_hallway_from_the_trigger_alone(self):
+        truth = self.recover_at(FACING_B)
+        self.assertLess(abs(angle_diff(truth[2], FACING_B[2])), math.radians(5), "it turned")
+
+    def test_b_room_from_both_markers(self):
+        truth = self.recover_at(IN_ROOM_F)
+        self.assertEqual(self.rec.results[-1]["place"], "F")
+        turned = angle_diff(truth[2], IN_ROOM_F[2])
+        self.assertGreater(turned, math.radians(45), "the pose came without the second marker")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("kidnap_recovery", "recovery_thesis_checks", ThesisChecks)
