@@ -141,7 +141,9 @@ class FaultChecks(unittest.TestCase):
         res = self.rec.recover()
         self.assertFalse(res.success, f"{fault}: recovered anyway: {res.message}")
         self.assertIn(key, res.message)
-        self.assertEqual(self.rec.results[-1]["status"], "failed")
+        # ~result goes out before the service answers, but may arrive after
+        wait_for(lambda: self.rec.results and self.rec.results[-1]["status"] == "failed", 2,
+                 f"the failure on ~result (last: {self.rec.results[-1:]})")
         wait_for(lambda: self.rec.status.level == DiagnosticStatus.ERROR, 2, "an ERROR status")
         rospy.sleep(1.0)
         self.assertEqual(self.rec.poses_since(since), [], f"a pose with {fault}")

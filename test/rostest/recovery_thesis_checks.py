@@ -18,7 +18,8 @@ class ThesisChecks(unittest.TestCase):
         rospy.init_node("recovery_thesis_checks")
         cls.rec = Recorder()
 
-    def recover_at(self, pose):
+    def recover_at(self, pose, place):
+        before = len(self.rec.results)
         kidnapped = self.rec.kidnap(pose)
         res = self.rec.recover()
         self.assertTrue(res.success, res.message)
@@ -28,16 +29,18 @@ class ThesisChecks(unittest.TestCase):
         dist, ang = error(p, truth)
         self.assertLessEqual(dist, POSE_LIMIT[0], f"{p} against the truth {truth}")
         self.assertLessEqual(ang, POSE_LIMIT[1], f"{p} against the truth {truth}")
-        self.assertEqual(self.rec.results[-1]["pose"]["model"], "thesis+scan")
+        wait_for(lambda: any(r["place"] == place for r in self.rec.results[before:]), 2,
+                 f"~result of place {place}")
+        result = next(r for r in self.rec.results[before:] if r["place"] == place)
+        self.assertEqual(result["pose"]["model"], "thesis+scan")
         return truth
 
     def test_a_hallway_from_the_trigger_alone(self):
-        truth = self.recover_at(FACING_B)
+        truth = self.recover_at(FACING_B, "B")
         self.assertLess(abs(angle_diff(truth[2], FACING_B[2])), math.radians(5), "it turned")
 
     def test_b_room_from_both_markers(self):
-        truth = self.recover_at(IN_ROOM_F)
-        self.assertEqual(self.rec.results[-1]["place"], "F")
+        truth = self.recover_at(IN_ROOM_F, "F")
         turned = angle_diff(truth[2], IN_ROOM_F[2])
         self.assertGreater(turned, math.radians(45), "the pose came without the second marker")
 
