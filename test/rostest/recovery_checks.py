@@ -199,6 +199,28 @@ class RecoveryChecks(unittest.TestCase):
         self.assertEqual(self.rec.status.level, DiagnosticStatus.ERROR, self.rec.status.message)
         self.assertIn("full turn", self.rec.status.message)
 
+    def test_h_idle_it_takes_no_camera_frames(self):
+        """Localized and standing still, the node unsubscribes from the camera (idle CPU) and
+        subscribes again for a recovery."""
+        import rosgraph
+
+        master = rosgraph.Master(rospy.get_name())
+        image = rospy.resolve_name("camera/image_raw")
+
+        def subscribed():
+            _, subs, _ = master.getSystemState()
+            return "/kidnap_recovery" in next((nodes for topic, nodes in subs if topic == image),
+                                              [])
+        self.check_recovery("place C, then idle", PLACES["C"])
+        wait_for(lambda: not subscribed(), 15, f"the node to leave {image} while idle")
+        samples = []
+        for _ in range(10):  # the camera check opens it for a frame every ~verify_idle_period s
+            samples.append(subscribed())
+            rospy.sleep(0.5)
+        self.assertLessEqual(sum(samples), 2, f"on {image} in {sum(samples)} of 10 samples "
+                                              "over 5 s of idling")
+        self.check_recovery("place A, from idle", PLACES["A"])
+
     def test_z_no_pose_was_ever_wrong(self):
         self.assertGreaterEqual(len(self.rec.poses), len(PLACES) + 3)
         self.assertEqual(self.rec.wrong_poses(), [])

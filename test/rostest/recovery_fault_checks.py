@@ -190,6 +190,14 @@ class FaultChecks(unittest.TestCase):
         self.relays["image"].on = True
         self.assert_resumes("camera", since, "the camera came back")
 
+    def test_cc_camera_driver_dies_and_comes_back(self):
+        self.relays["image"].on = self.relays["info"].on = False
+        self.wait_status("camera_info", "no /faulty/camera/camera_info for")
+        since = self.assert_refused("camera", "no /faulty/camera/image_raw for", "no driver")
+        self.relays["image"].on = self.relays["info"].on = True
+        self.assert_resumes("camera", since, "the driver came back")
+        self.wait_status("camera_info", "ok")
+
     def test_d_camera_lags(self):
         self.relays["image"].delay = 2.5
         since = self.assert_refused("camera", "late", "a lagging camera")

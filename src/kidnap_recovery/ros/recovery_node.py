@@ -385,8 +385,10 @@ class RecoveryNode:
             if not self._settled(now):
                 self.verify_since = now
                 self.feed.open()
-        if (self.verify_since is None and self.feed.is_open and not self.request.is_set()
-                and self.feed.fresh() is not None and self._camera_fault(now) is None):
+        if self.health.get("camera_info"):
+            self.feed.open()  # the camera itself may be gone: its frames tell
+        elif (self.verify_since is None and self.feed.is_open and not self.request.is_set()
+              and self.feed.fresh() is not None and self._camera_fault(now) is None):
             self.feed.close()
 
     def _settled(self, now):
