@@ -15,6 +15,8 @@
   <arg name="demo" default="false" doc="run the scripted kidnapping (start lost, recover, kidnap, recover) and exit"/>
   <arg name="seed" default="-1" doc="simulator seed (-1: a fresh one)"/>
   <arg name="camera_rate" default="10" doc="simulated camera frames per second (sim:=true)"/>
+  <arg name="image_width" default="1280" doc="camera video mode width; 1920 (with image_height 1080) recognises more from beyond 9 m (README); sim:=false needs a camera_info_url calibrated in that mode"/>
+  <arg name="image_height" default="720" doc="camera video mode height"/>
   <arg name="use_sim_time" default="false" doc="the simulator is the clock (/clock; sim:=true)"/>
   <arg name="inputs_ns" default="" doc="prefix of every recovery node input (camera, scan, amcl_pose, /tf, /tf_static, /clock), e.g. 'faulty/' where a test injects faults"/>
   <arg name="camera_device" default="/dev/video0" doc="USB camera device (sim:=false)"/>
@@ -27,6 +29,8 @@
       <arg name="map" value="$(arg map)"/>
       <arg name="seed" value="$(arg seed)"/>
       <arg name="camera_rate" value="$(arg camera_rate)"/>
+      <arg name="image_width" value="$(arg image_width)"/>
+      <arg name="image_height" value="$(arg image_height)"/>
       <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     </include>
   </group>
@@ -41,8 +45,8 @@
     </node>
     <node pkg="usb_cam" type="usb_cam_node" name="camera" output="screen">
       <param name="video_device" value="$(arg camera_device)"/>
-      <param name="image_width" value="1280"/>
-      <param name="image_height" value="720"/>
+      <param name="image_width" value="$(arg image_width)"/>
+      <param name="image_height" value="$(arg image_height)"/>
       <param name="pixel_format" value="yuyv"/>
       <param name="camera_frame_id" value="camera_optical_frame"/>
       <param name="camera_info_url" value="$(arg camera_info_url)"/>
