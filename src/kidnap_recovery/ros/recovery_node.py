@@ -130,6 +130,9 @@ class RecoveryNode:
         self.busy = False
         self.quiet_until = rospy.Time(0)
         self.bad_scans = 0
+        # (ranges, agreement, when, recoverer) of the last scan checked against the map
+        self.scan_checked = None
+        self.localizer_rx = rospy.Time(0)  # when the localizer's pose last changed
         self.map_to_odom = None
         self.next_verify = rospy.Time(0)
         self.verify_since = None  # a camera check waits for a frame taken since then
@@ -247,17 +250,25 @@ class RecoveryNode:
         if (self.busy or recoverer is None or recoverer.scan_matcher is None
                 or msg.header.stamp < self.quiet_until):
             return
-        try:
-            t = self.tf.lookup_transform(self.map_frame, self.base_frame, msg.header.stamp,
-                                         rospy.Duration(0.2))
-        except tf2_ros.TransformException:
-            return  # no localizer pose to check against
-        scan = self._scan(msg)
-        if scan is None:
-            return
-        agreement = recoverer.scan_matcher.agreement(xy_yaw_from_transform(t.transform), scan)
-        if agreement is None:
-            return
+        ranges = np.asarray(msg.ranges, dtype=float)
+        last = self.scan_checked
+        if (last is not None and last[2] >= self.localizer_rx and last[3] is recoverer
+                and scans_alike(ranges, last[0])):
+            agreement = last[1]  # neither the scan nor the localizer moved: as last time
+        else:
+            try:
+                t = self.tf.lookup_transform(self.map_frame, self.base_frame, msg.header.stamp,
+                                             rospy.Duration(0.2))
+            except tf2_ros.TransformException:
+                return  # no localizer pose to check against
+            scan = self._scan(msg)
+            if scan is None:
+                return
+            agreement = recoverer.scan_matcher.agreement(xy_yaw_from_transform(t.transform),
+                                                         scan)
+            if agreement is None:
+                return
+            self.scan_checked = (ranges, agreement, rospy.Time.now(), recoverer)
         self.bad_scans = self.bad_scans + 1 if agreement < self.kidnap_scan_agreement else 0
         if self.bad_scans >= self.kidnap_scans:
             self.bad_scans = 0
@@ -265,6 +276,7 @@ class RecoveryNode:
                       "localizer's pose")
 
     def _on_localizer_pose(self, msg):
+        self.localizer_rx = rospy.Time.now()
         cov = msg.pose.covariance
         if self.busy or msg.header.stamp < self.quiet_until:
             return
@@ -619,6 +631,7 @@ class RecoveryNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf)
         self.quiet_until = self.next_verify = rospy.Time(0)
         self.bad_scans, self.blocked_since, self.verified = 0, None, None
+        self.scan_checked = None
         self.last_now = rospy.Time.now()
         rospy.logwarn("time moved backwards (a bag restarted?): old messages dropped")
         self._ask("time moved backwards (a bag restarted?): the pose is unknown")
