@@ -17,6 +17,9 @@ class ThesisChecks(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("recovery_thesis_checks")
         cls.rec = Recorder()
+        # the start-up recovery (place A in sight) must be over before kidnapping
+        wait_for(lambda: cls.rec.status and cls.rec.status.message.startswith("recovered"), 90,
+                 "the start-up recovery")
 
     def recover_at(self, pose, place):
         before = len(self.rec.results)
