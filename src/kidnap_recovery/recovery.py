@@ -21,6 +21,7 @@ from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, 
                        room_turn)
 from .localizer import LikelihoodField, beam_endpoints, select_beams
 from .matching import TriggerDetector, to_gray
+from .pose2d import wrap
 from .recognition import Recognition, Recognizer
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
@@ -166,7 +167,7 @@ class ScanMatcher:
             pz = self.field.z_hit * np.exp(-d * d / (2 * self.SIGMA_HIT ** 2))
             log_lik = np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1)
             dev = poses - pose
-            dev[:, 2] = (dev[:, 2] + np.pi) % (2 * np.pi) - np.pi
+            dev[:, 2] = wrap(dev[:, 2])
             return log_lik - 0.5 * np.einsum("ni,ij,nj->n", dev, prior_inv, dev)
 
         spread = prior * 2.0  # look a little wider than the marker's own estimate
@@ -182,7 +183,7 @@ class ScanMatcher:
             mean = best
             spread = np.cov(elite.T) + np.diag(self.MIN_SIGMA ** 2)
         best = best.copy()
-        best[2] = (best[2] + np.pi) % (2 * np.pi) - np.pi
+        best[2] = wrap(best[2])
         return best, spread
 
 

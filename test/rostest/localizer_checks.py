@@ -15,6 +15,7 @@ from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Empty
 
+from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.ros.conversions import (pose_with_covariance, xy_yaw_from_pose,
                                              xy_yaw_from_transform)
 
@@ -25,10 +26,6 @@ TOLERANCE_M = 0.15
 TOLERANCE_RAD = math.radians(3)
 RVIZ_COV = [0.0] * 36
 RVIZ_COV[0], RVIZ_COV[7], RVIZ_COV[35] = 0.25, 0.25, (math.pi / 12) ** 2
-
-
-def angle(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 class LocalizerChecks(unittest.TestCase):
@@ -115,10 +112,10 @@ class LocalizerChecks(unittest.TestCase):
         tx, ty, tyaw = self.truth_at(last.header.stamp.to_sec())
         rospy.loginfo("localizer_checks: amcl_pose %.3f %.3f %.3f, truth %.3f %.3f %.3f: off by "
                       "%.3f m, %.2f deg", ex, ey, eyaw, tx, ty, tyaw, math.hypot(ex - tx, ey - ty),
-                      math.degrees(abs(angle(eyaw - tyaw))))
+                      math.degrees(abs(wrap(eyaw - tyaw))))
         self.assertEqual(last.header.frame_id, "map")
         self.assertLess(math.hypot(ex - tx, ey - ty), TOLERANCE_M, "amcl_pose position")
-        self.assertLess(abs(angle(eyaw - tyaw)), TOLERANCE_RAD, "amcl_pose heading")
+        self.assertLess(abs(wrap(eyaw - tyaw)), TOLERANCE_RAD, "amcl_pose heading")
         cov = np.array(last.pose.covariance).reshape(6, 6)
         # from RViz's 0.25 + 0.25 m²; along the hallway the set stays wider than across it
         self.assertLess(cov[0, 0] + cov[1, 1], 0.25, "covariance shrinks as it converges")
@@ -130,7 +127,7 @@ class LocalizerChecks(unittest.TestCase):
         bx, by, byaw = xy_yaw_from_transform(tf.transform)
         tx, ty, tyaw = self.truth_at(tf.header.stamp.to_sec())
         self.assertLess(math.hypot(bx - tx, by - ty), TOLERANCE_M, "map -> base_footprint position")
-        self.assertLess(abs(angle(byaw - tyaw)), TOLERANCE_RAD, "map -> base_footprint heading")
+        self.assertLess(abs(wrap(byaw - tyaw)), TOLERANCE_RAD, "map -> base_footprint heading")
         odom = self.tf.lookup_transform("map", "odom", rospy.Time(0)).header.stamp
         self.assertGreater(odom, rospy.Time.now() - rospy.Duration(1.0), "map -> odom is fresh")
 

@@ -30,6 +30,7 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.ros.conversions import pose_from_xy_yaw, xy_yaw_from_pose
 
 PKG = rospkg.RosPack().get_path("kidnap_recovery")
@@ -45,7 +46,7 @@ FREE_RGB, UNKNOWN_RGB = (255, 255, 255), (112, 137, 134)
 
 
 def angle_diff(a, b):
-    return (a - b + math.pi) % (2 * math.pi) - math.pi
+    return wrap(a - b)
 
 
 def read_xwd(path):

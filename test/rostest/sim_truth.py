@@ -13,6 +13,7 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.ros.conversions import pose_from_xy_yaw, xy_yaw_from_pose
 
 POSE_LIMIT = (0.5, math.radians(5.0))  # /initialpose against the truth (m, rad)
@@ -21,7 +22,7 @@ FACING_B = (25.0, 1.5, 0.0)
 
 
 def angle_diff(a, b):
-    return (a - b + math.pi) % (2 * math.pi) - math.pi
+    return wrap(a - b)
 
 
 def error(pose, truth):

@@ -443,7 +443,7 @@ class RecoveryNode:
         result = self.recoverer.recover(image, scan)
         p = result.pose
         off = math.hypot(p.x - x, p.y - y) if result.ok else 0.0
-        turn = abs((p.yaw - yaw + math.pi) % (2 * math.pi) - math.pi) if result.ok else 0.0
+        turn = abs(wrap(p.yaw - yaw)) if result.ok else 0.0
         if off <= self.verify_distance and turn <= self.verify_angle:
             self.verified = (pose, ranges, view, now)  # agrees, or nothing to tell
         else:
@@ -459,7 +459,7 @@ class RecoveryNode:
         last check that agreed."""
         (x, y, yaw), last_ranges, last_view, _ = self.verified
         return (math.hypot(pose[0] - x, pose[1] - y) < 0.1
-                and abs((pose[2] - yaw + math.pi) % (2 * math.pi) - math.pi) < math.radians(3)
+                and abs(wrap(pose[2] - yaw)) < math.radians(3)
                 and (ranges is None or last_ranges is None or scans_alike(ranges, last_ranges))
                 and (view is None or float(np.abs(view - last_view).mean())
                      < self.verify_view_change))
@@ -779,9 +779,10 @@ def hand_frames_back():
     them from the arena of each connection's thread and keeps the memory after they are freed,
     so RSS grew some 20 MB over five idle minutes of camera feeds opened and closed
     (bench/soak_node.py); with this it stays flat."""
-    libc = ctypes.util.find_library("c")
-    if libc and hasattr(ctypes.CDLL(libc), "mallopt"):
-        ctypes.CDLL(libc).mallopt(M_MMAP_THRESHOLD, 1 << 20)
+    name = ctypes.util.find_library("c")
+    libc = ctypes.CDLL(name) if name else None
+    if libc is not None and hasattr(libc, "mallopt"):  # glibc (musl has none)
+        libc.mallopt(M_MMAP_THRESHOLD, 1 << 20)
 
 
 def main():
