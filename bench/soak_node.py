@@ -42,12 +42,15 @@ def cpu_s(pid):
 
 
 def stream(pid, seconds, samples=10):
-    """Idle for `seconds`: (CPU % of one core over it, RSS at each tenth of it)."""
-    c0, t0, rss = cpu_s(pid), time.monotonic(), []
+    """Idle for `seconds`: (CPU % of one core over it, RSS at each tenth of it, CPU % in each
+    tenth)."""
+    c0, t0, rss, cpu = cpu_s(pid), time.monotonic(), [], []
     for _ in range(samples):
+        c, t = cpu_s(pid), time.monotonic()
         time.sleep(seconds / samples)
         rss.append(rss_mb(pid))
-    return 100.0 * (cpu_s(pid) - c0) / (time.monotonic() - t0), rss
+        cpu.append(100.0 * (cpu_s(pid) - c) / (time.monotonic() - t))
+    return 100.0 * (cpu_s(pid) - c0) / (time.monotonic() - t0), rss, cpu
 
 
 class Soak:
@@ -118,7 +121,7 @@ def main():
         rec_time = time.monotonic() - t0
         time.sleep(6.0)  # past quiet_after_recovery: idle, localized, frames coming at 10 Hz
         rss1 = rss_mb(soak.pid)
-        idle_cpu, rss_stream = stream(soak.pid, args.stream)  # what is left: camera checks
+        idle_cpu, rss_stream, cpu_stream = stream(soak.pid, args.stream)  # camera checks etc.
         rss2 = rss_stream[-1]
     finally:
         launch.terminate()
@@ -146,6 +149,8 @@ def main():
     print(f"\nRSS every 10 recoveries (MB): {' '.join(f'{r:.1f}' for r in rss_warm + rss_rec)}")
     print(f"RSS every {args.stream / 10:.0f} s of streaming (MB): "
           f"{' '.join(f'{r:.1f}' for r in rss_stream)}")
+    print(f"CPU in each {args.stream / 10:.0f} s of streaming (% of one core): "
+          f"{' '.join(f'{c:.2f}' for c in cpu_stream)}")
     return 0 if failures == 0 else 1
 
 
