@@ -61,12 +61,19 @@ class Laser:
         c, s = math.cos(yaw), math.sin(yaw)
         return x + c * self.x - s * self.y, y + s * self.x + c * self.y, yaw + self.yaw
 
+    @property
+    def reach(self):
+        """Farthest wall a reading can come from: range_max plus a 10 sigma noise margin."""
+        return self.range_max + 10 * self.noise_sigma
+
     def true_ranges(self, segments, pose):
-        """Noise-free distance along every beam to the nearest wall (inf where none)."""
+        """Noise-free distance along every beam to the nearest wall (inf where none within
+        `reach`: walls beyond it read as no return anyway, so they are not ray-cast)."""
         ox, oy, heading = self.origin(pose)
         a = self.angles + heading
-        t, _, _ = cast_rays((ox, oy), np.column_stack([np.cos(a), np.sin(a)]), segments)
-        return t
+        t, _, _ = cast_rays((ox, oy), np.column_stack([np.cos(a), np.sin(a)]), segments,
+                            reach=self.reach)
+        return np.where(t <= self.reach, t, np.inf)
 
     def scan(self, segments, pose, rng=None):
         """One scan (float32 ranges, laser frame) with noise and the no-return convention above.
