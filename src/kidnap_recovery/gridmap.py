@@ -15,6 +15,10 @@ from .errors import InputError
 from .yamlfile import is_number, shown
 
 UNKNOWN, FREE, OCCUPIED = -1, 0, 100
+# Bounds only a typo exceeds (millimetres for metres, a UTM easting): past them the map's
+# coordinates lose their precision or overflow.
+RESOLUTION_RANGE = (1e-4, 100.0)  # metres per cell
+MAX_ORIGIN = 1e6  # metres
 
 
 class MapError(InputError):
@@ -96,9 +100,15 @@ class GridMap:
         res = meta["resolution"]
         if not is_number(res) or not res > 0:
             raise MapError(f"{yaml_path}: resolution: expected a positive number, got {shown(res)}")
+        if not RESOLUTION_RANGE[0] <= res <= RESOLUTION_RANGE[1]:
+            raise MapError(f"{yaml_path}: resolution: expected {RESOLUTION_RANGE[0]:g} to "
+                           f"{RESOLUTION_RANGE[1]:g} metres per cell, got {shown(res)}")
         origin = meta["origin"]
         if not isinstance(origin, list) or len(origin) != 3 or not all(map(is_number, origin)):
             raise MapError(f"{yaml_path}: origin: expected [x, y, yaw], got {shown(origin)}")
+        if not all(abs(v) <= MAX_ORIGIN for v in origin):
+            raise MapError(f"{yaml_path}: origin: expected coordinates within {MAX_ORIGIN:g} m "
+                           f"(and a finite yaw), got {shown(origin)}")
         occ_th, free_th = meta.get("occupied_thresh", 0.65), meta.get("free_thresh", 0.196)
         if not (is_number(occ_th) and is_number(free_th) and 0 <= free_th <= occ_th <= 1):
             raise MapError(f"{yaml_path}: free_thresh, occupied_thresh: expected "

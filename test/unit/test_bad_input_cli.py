@@ -56,6 +56,14 @@ def bad(tmp_path_factory):
     os.symlink(os.path.join(CONFIG, "images"), d / "images")
     (d / "flipped.yaml").write_text(yaml.safe_dump(data))
     (d / "bad_map.yaml").write_text("image: map.pgm\nresolution: -1\norigin: [0, 0, 0]\n")
+    (d / "text_map.yaml").write_text("image: text.png\nresolution: 0.05\norigin: [0, 0, 0]\n")
+    (d / "far_map.yaml").write_text(f"image: {CONFIG}/map.pgm\nresolution: 0.05\n"
+                                    "origin: [1e300, 0, 0]\n")
+    cv2.imwrite(str(d / "solid.pgm"), np.zeros((40, 40), np.uint8))
+    (d / "solid_map.yaml").write_text("image: solid.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n")
+    data = parsed(LIB)
+    data["places"]["A"]["marker"]["x"] = 5.0  # in the middle of the hallway
+    (d / "floating.yaml").write_text(yaml.safe_dump(data))
     return d
 
 
@@ -116,6 +124,14 @@ CASES = [
       "100000x100000"], "does not fit"),
     (["render", "--world", WORLD, "--pose", "2,1.5,0", "-o", "{bad}/r.xyz", "--resolution",
       "64x36"], "cannot write"),
+    (["world", "--map", "{bad}/text_map.yaml", "-o", "{bad}/w.yaml"], "image: cannot read"),
+    (["world", "--map", "{bad}/bad_map.yaml", "-o", "{bad}/w.yaml"], "resolution: expected"),
+    (["world", "--map", "{bad}/far_map.yaml", "-o", "{bad}/w.yaml"], "origin: expected"),
+    (["world", "--map", "{bad}/solid_map.yaml", "-o", "{bad}/w.yaml"], "no free space"),
+    (["world", "--map", MAP, "--library", "{bad}/floating.yaml", "-o", "{bad}/w.yaml"],
+     "floating.yaml: places.A.marker: no wall within"),
+    (["world", "--map", MAP, "--start", "0,0", "-o", "{bad}/w.yaml"], "--start"),
+    (["world", "--map", MAP, "-o", "{bad}/no/w.yaml"], "does not exist"),
     (["mark", "--map", "{bad}/absent.yaml", "--candidates", CANDS, "--fov", "2,14", "--angle",
       "60", "--start", "2.2,1.5", "-o", "{bad}/lib.yaml"], "cannot read"),
     (["mark", "--map", MAP, "--candidates", "{bad}/invalid.yaml", "--fov", "2,14", "--angle",

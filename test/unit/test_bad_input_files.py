@@ -4,6 +4,7 @@ import math
 import os
 import re
 import shutil
+import tempfile
 
 import cv2
 import numpy as np
@@ -63,11 +64,29 @@ def _calibrate(path):
     args = build_parser().parse_args(["calibrate", path, "--json"])
     args.func(args)
 
+_WORLD_OUT = tempfile.mkdtemp(prefix="kr_fuzz_world_")
+
+
+def _world_command(map_path, library_path=None):
+    """`kidnap_recovery world` on a map (and a library), writing to a scratch folder."""
+    out = os.path.join(_WORLD_OUT, "world.yaml")
+    argv = ["world", "--map", map_path, "-o", out] + (
+        ["--library", library_path] if library_path else [])
+    args = build_parser().parse_args(argv)
+    args.func(args)
+
+
+def _library_hung(path):
+    _world_command(os.path.join(CONFIG, "map.yaml"), path)
+
+
 # file, the shipped original, how its users load it, variants (the world file is slow to parse)
 FILES = [
     ("library.yaml", LIB, _library_on_map, 400),
     ("world.yaml", os.path.join(CONFIG, "world.yaml"), _world, 200),
     ("map.yaml", os.path.join(CONFIG, "map.yaml"), GridMap.load, 400),
+    ("world_map.yaml", os.path.join(CONFIG, "map.yaml"), _world_command, 80),
+    ("world_library.yaml", LIB, _library_hung, 80),
     ("camera.yaml", os.path.join(CONFIG, "camera.yaml"), CameraModel.load_yaml, 400),
     ("calibration.yaml", os.path.join(CONFIG, "calibration.yaml"), ThesisCalibration.load, 400),
     ("candidates.yaml", os.path.join(CONFIG, "candidates.yaml"), Candidates.load, 300),

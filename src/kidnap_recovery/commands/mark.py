@@ -19,13 +19,13 @@ def add_parser(subparsers):
                     "a trigger are at least the threshold apart. See docs/marking.md.")
     p.add_argument("--map", required=True, help="map_server YAML")
     p.add_argument("--candidates", required=True, help="candidates YAML (docs/marking.md)")
-    p.add_argument("--fov", required=True, type=_pair, metavar="MIN,MAX",
+    p.add_argument("--fov", required=True, type=pair_arg, metavar="MIN,MAX",
                    help="distances (m) at which the camera recognises a marked place")
     p.add_argument("--angle", required=True, type=float, metavar="DEG",
                    help="largest angle between a marker's facing direction and the view")
     p.add_argument("--threshold", type=float, default=0.6, metavar="T",
                    help="smallest set distance between two places of a trigger (default 0.6)")
-    p.add_argument("--start", required=True, type=_pair, metavar="X,Y",
+    p.add_argument("--start", required=True, type=pair_arg, metavar="X,Y",
                    help="flood start point in the map frame (a corner is best, §3.1.2)")
     p.add_argument("--max-fiducials", type=int, default=3, metavar="N",
                    help="most fiducial markers added to one place (default 3)")
@@ -35,7 +35,7 @@ def add_parser(subparsers):
     p.set_defaults(func=run)
 
 
-def _pair(text):
+def pair_arg(text):
     try:
         a, b = (float(v) for v in text.split(","))
     except ValueError:

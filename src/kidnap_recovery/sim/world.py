@@ -50,6 +50,7 @@ class WallObject:
     color: Optional[Tuple[int, int, int]] = None  # BGR, for panels without a picture
     label: Optional[str] = None  # what it is: a library object/trigger id (evaluation only)
     place: Optional[str] = None  # the library place it belongs to, if any
+    generated: bool = False  # its picture was drawn by `kidnap_recovery world`, not supplied
 
     @property
     def normal(self):
@@ -264,7 +265,7 @@ class _Parser(yamlfile.Checker):
         for i, o in enumerate(objects):
             key = f"objects[{i}]"
             o = self.mapping(o, key, required=("id", "x", "y", "z", "yaw", "width", "height"),
-                             optional=("texture", "color", "label", "place"))
+                             optional=("texture", "color", "label", "place", "generated"))
             for k in ("id", "label", "place"):
                 if k in o and (isinstance(o[k], bool) or not isinstance(o[k], (str, int))):
                     self.fail(f"{key}.{k}", f"expected a name, got {shown(o[k])}")
@@ -279,10 +280,14 @@ class _Parser(yamlfile.Checker):
                 if not os.path.isfile(texture):
                     self.fail(f"{key}.texture", f"image not found: {texture}")
             color = self.color(o["color"], f"{key}.color") if "color" in o else None
+            generated = o.get("generated", False)
+            if not isinstance(generated, bool):
+                self.fail(f"{key}.generated", f"expected true or false, got {shown(generated)}")
             nums = {k: self.number(o[k], f"{key}.{k}", positive=k in ("width", "height"))
                     for k in ("x", "y", "z", "yaw", "width", "height")}
             out.append(WallObject(id=str(o["id"]), texture=texture, color=color,
-                                  label=o.get("label"), place=o.get("place"), **nums))
+                                  label=o.get("label"), place=o.get("place"),
+                                  generated=generated, **nums))
         return out
 
     def rooms(self, rooms):

@@ -1,0 +1,404 @@
+"""A simulated building from the user's own map: walls traced from a map_server occupancy grid,
+rooms from its free space, and a library's markers and objects hung on those walls.
+
+The walls (`trace_walls`), in this order, each step for a defect SLAM maps have:
+1. dotted walls: occupied cells are closed (dilate, then erode) with a square of GAP_M, so
+   gaps up to GAP_M between wall dots are bridged;
+2. speckle: occupied blobs under SPECK_M2 after closing, and unknown blobs under SPECK_M2,
+   are free space (a dust speck, a cell the scan never hit in the middle of a room);
+3. unknown regions larger than a speck are solid (an unmapped room, the space behind a wall);
+4. laser streaks: free structures thinner than STREAK_M (rays through a window or an open door
+   into unknown space) are removed by an opening of the free space, and free islands under
+   ISLAND_M2 go too;
+5. the boundary of what is left free is traced (OpenCV's findContours, on the free mask
+   upsampled twice so the traced line is a quarter cell inside the free boundary rather than
+   half a cell) and simplified to polylines (approxPolyDP, SIMPLIFY_M).
+
+Objects (`hang`): each marker's pose is projected onto the nearest wall segment within
+WALL_TOLERANCE_M whose direction is within WALL_ANGLE_DEG of square to the marker's yaw; the
+picture then faces out of that wall. A place's objects go beside its trigger along the same
+wall (`layout_along_wall`), unless the place has a `layout` (object id -> map pose), which is
+used as given (still snapped to the wall). Pictures the library lacks are drawn (artwork.py).
+"""
+import dataclasses
+import math
+import os
+import re
+import zlib
+from dataclasses import dataclass
+from typing import List, Optional
+
+import cv2
+import numpy as np
+
+from . import artwork
+from .errors import InputError
+from .gridmap import OCCUPIED, UNKNOWN
+
+GAP_M = 0.15  # widest gap in a dotted wall that is closed
+SPECK_M2 = 0.05  # blobs (occupied or unknown) smaller than this are noise
+STREAK_M = 0.20  # free structures thinner than this are laser streaks, not floor
+ISLAND_M2 = 0.5  # free regions smaller than this are not floor either
+SIMPLIFY_M = 0.05  # largest distance of a traced wall from its simplified polyline
+UPSAMPLE = 2
+ROOM_MIN_M2 = 2.0  # free components smaller than this get no room of their own
+WALL_TOLERANCE_M = 0.30  # a marker this far from a wall is still hung on it
+WALL_ANGLE_DEG = 30.0
+OBJECT_GAP_M = 0.10  # between neighbouring pictures on a wall
+WALL_END_MARGIN_M = 0.05  # kept clear at either end of a wall
+COLLINEAR_M = 0.05  # segments this close to a wall's line continue the wall
+FLOOR_STANDING_M = 1.6  # pictures at least this tall (doors) stand on the floor
+DEFAULT_MARKER_Z = 1.2
+LONG_SIDE_PX = 480
+
+
+class MapWorldError(InputError):
+    def __init__(self, source, key, message):
+        super().__init__(f"{source}: {key}: {message}" if key else f"{source}: {message}")
+
+
+@dataclass
+class Walls:
+    polylines: List[np.ndarray]  # each (k, 2) map points; closed ones repeat their first point
+    traced_points: int  # boundary points before simplification (one segment each)
+    free: np.ndarray  # bool (h, w): the cleaned free space the walls enclose
+
+    @property
+    def segments(self):
+        segs = [np.hstack([p[:-1], p[1:]]) for p in self.polylines if len(p) > 1]
+        return np.vstack(segs) if segs else np.empty((0, 4))
+
+
+def _cells(area_m2, resolution):
+    return max(1, int(round(area_m2 / resolution ** 2)))
+
+
+def _drop_small(mask, min_cells):
+    """`mask` without its 8-connected components of fewer than min_cells cells."""
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+    keep = stats[:, cv2.CC_STAT_AREA] >= min_cells
+    keep[0] = False
+    return keep[labels]
+
+
+def _square(size_m, resolution):
+    """An odd square kernel about size_m wide (an even one would shift the mask by a cell)."""
+    k = 2 * int(round(size_m / resolution / 2)) + 1
+    return cv2.getStructuringElement(cv2.MORPH_RECT, (k, k))
+
+
+def clean_free_space(grid):
+    """The floor of the building: steps 1-4 of the module's rule, as a bool (h, w) mask."""
+    res = grid.resolution
+    occupied = grid.data == OCCUPIED
+    closed = cv2.morphologyEx(occupied.astype(np.uint8), cv2.MORPH_CLOSE,
+                              _square(GAP_M, res)).astype(bool)
+    speck = _cells(SPECK_M2, res)
+    solid = _drop_small(closed, speck)
+    unknown = (grid.data == UNKNOWN) & ~closed
+    solid |= _drop_small(unknown, speck)
+    free = ~solid
+    free = cv2.morphologyEx(free.astype(np.uint8), cv2.MORPH_OPEN,
+                            _square(STREAK_M, res)).astype(bool)
+    # the opening may not give back floor the map has as solid (it only removes)
+    return _drop_small(free & ~solid, _cells(ISLAND_M2, res))
+
+
+def trace_walls(grid):
+    """Walls (polylines in the map frame) around the cleaned free space of `grid`."""
+    free = clean_free_space(grid)
+    if not free.any():
+        raise MapWorldError(grid.source, "", "no free space left after cleaning the map "
+                            f"(free regions under {ISLAND_M2} m² and streaks under "
+                            f"{STREAK_M} m wide are not floor)")
+    up = cv2.resize(free.astype(np.uint8), None, fx=UPSAMPLE, fy=UPSAMPLE,
+                    interpolation=cv2.INTER_NEAREST)
+    contours, _ = cv2.findContours(up, cv2.RETR_LIST, cv2.CHAIN_APPROX_NONE)
+    res = grid.resolution
+    eps = SIMPLIFY_M / res * UPSAMPLE
+    polylines, traced = [], 0
+    for c in contours:
+        traced += len(c)
+        simple = cv2.approxPolyDP(c, eps, closed=True).reshape(-1, 2).astype(float)
+        if len(simple) < 2:
+            continue
+        simple = np.vstack([simple, simple[:1]])
+        xy = np.column_stack([grid.origin[0] + (simple[:, 0] + 0.5) / UPSAMPLE * res,
+                              grid.origin[1] + (simple[:, 1] + 0.5) / UPSAMPLE * res])
+        polylines.append(xy)
+    return Walls(polylines, traced, free)
+
+
+def rooms_from(grid, free):
+    """One room per free component of at least ROOM_MIN_M2: {id: (x, y) seed}, the seed the
+    point farthest from its walls."""
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4)
+    clearance = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, 5)
+    order = sorted(range(1, n), key=lambda k: -stats[k, cv2.CC_STAT_AREA])
+    rooms = {}
+    for k in order:
+        if stats[k, cv2.CC_STAT_AREA] < _cells(ROOM_MIN_M2, grid.resolution):
+            continue
+        inside = np.where(labels == k, clearance, -1)
+        r, c = np.unravel_index(int(np.argmax(inside)), inside.shape)
+        x, y = grid.cell_to_world(r, c)
+        rooms[f"area_{len(rooms) + 1}"] = (round(float(x), 3), round(float(y), 3))
+    return rooms
+
+
+# -- hanging pictures ----------------------------------------------------------------------------
+@dataclass
+class Wall:
+    """Where a marker hangs: its point on the wall, the wall's outward normal (yaw), and the
+    extent of the straight wall around it along `right` (metres left and right of the point)."""
+
+    x: float
+    y: float
+    yaw: float
+    left: float
+    right: float
+
+    @property
+    def along(self):
+        return np.array([-math.sin(self.yaw), math.cos(self.yaw)])
+
+
+def wall_at(segments, x, y, yaw, source, key):
+    """The Wall a marker at (x, y) facing `yaw` hangs on, or MapWorldError naming `key`."""
+    if len(segments) == 0:
+        raise MapWorldError(source, key, "the map has no walls")
+    d = _distance(segments, x, y)
+    e = segments[:, 2:] - segments[:, :2]
+    length = np.hypot(e[:, 0], e[:, 1])
+    facing = np.array([math.cos(yaw), math.sin(yaw)])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        square = np.abs(e @ facing) / length <= math.sin(math.radians(WALL_ANGLE_DEG))
+    ok = square & (d <= WALL_TOLERANCE_M) & (length > 0)
+    if not ok.any():
+        near = np.flatnonzero(square & (length > 0))
+        nearest = f"{d[near].min():.2f} m" if near.size else "none"
+        raise MapWorldError(source, key, f"no wall within {WALL_TOLERANCE_M} m of "
+                            f"({x:.2f}, {y:.2f}) facing yaw {yaw:.2f} (nearest such wall: "
+                            f"{nearest})")
+    i = int(np.flatnonzero(ok)[np.argmin(d[ok])])
+    p, u = segments[i, :2], e[i] / length[i]
+    s = float(np.clip((np.array([x, y]) - p) @ u, 0.0, length[i]))
+    foot = p + s * u
+    normal = np.array([-u[1], u[0]])
+    if normal @ facing < 0:
+        normal = -normal
+    wall_yaw = math.atan2(normal[1], normal[0])
+    along = np.array([-normal[1], normal[0]])  # a picture's `right`, as WallObject's
+    lo, hi = _collinear_extent(segments, foot, along, normal)
+    return Wall(float(foot[0]), float(foot[1]), wall_yaw, -lo, hi)
+
+
+def _distance(segments, x, y):
+    from .sim.geometry import point_segment_distance
+
+    return point_segment_distance(x, y, segments.T)
+
+
+def _collinear_extent(segments, foot, along, normal):
+    """(lo, hi) along `along` from `foot` of the straight wall through it: segments within
+    COLLINEAR_M of its line, chained outward while they overlap or nearly touch."""
+    rel0, rel1 = segments[:, :2] - foot, segments[:, 2:] - foot
+    on_line = (np.abs(rel0 @ normal) <= COLLINEAR_M) & (np.abs(rel1 @ normal) <= COLLINEAR_M)
+    a, b = rel0 @ along, rel1 @ along
+    lo_s, hi_s = np.minimum(a, b)[on_line], np.maximum(a, b)[on_line]
+    lo = hi = 0.0
+    grown = True
+    while grown:
+        touch = (lo_s <= hi + COLLINEAR_M) & (hi_s >= lo - COLLINEAR_M)
+        new_lo, new_hi = min(lo, lo_s[touch].min()), max(hi, hi_s[touch].max())
+        grown = (new_lo, new_hi) != (lo, hi)
+        lo, hi = new_lo, new_hi
+    return lo, hi
+
+
+def layout_along_wall(wall, trigger_width, widths):
+    """Offsets (m along the wall from the marker, + to the right) of pictures of `widths` beside
+    a trigger of trigger_width: alternately right and left, OBJECT_GAP_M apart, the nearer side
+    first, staying WALL_END_MARGIN_M from the wall's ends. None if they do not fit."""
+    room = {1: wall.right - WALL_END_MARGIN_M, -1: wall.left - WALL_END_MARGIN_M}
+    if min(room.values()) < trigger_width / 2:
+        return None
+    used = {1: trigger_width / 2, -1: trigger_width / 2}
+    offsets = []
+    for w in widths:
+        fits = [s for s in (1, -1) if used[s] + OBJECT_GAP_M + w <= room[s]]
+        if not fits:
+            return None
+        side = min(fits, key=lambda s: (used[s], -s))
+        offsets.append(side * (used[side] + OBJECT_GAP_M + w / 2))
+        used[side] += OBJECT_GAP_M + w
+    return offsets
+
+
+def needed_length(trigger_width, widths):
+    return trigger_width + sum(OBJECT_GAP_M + w for w in widths) + 2 * WALL_END_MARGIN_M
+
+
+@dataclass
+class Hung:
+    id: str
+    label: str
+    place: str
+    x: float
+    y: float
+    z: float
+    yaw: float
+    width: float
+    height: float
+    texture: str
+    generated: bool
+
+    def to_dict(self, base_dir):
+        d = {"id": self.id, "label": self.label, "place": self.place,
+             "texture": os.path.relpath(self.texture, base_dir)}
+        d.update({k: round(float(getattr(self, k)), 4)
+                  for k in ("x", "y", "z", "yaw", "width", "height")})
+        if self.generated:
+            d["generated"] = True
+        return d
+
+
+def _height(pattern, z):
+    if pattern.height >= FLOOR_STANDING_M:
+        return pattern.height / 2
+    return DEFAULT_MARKER_Z if z is None else z
+
+
+class Pictures:
+    """The texture of each library pattern: textures/<id>.png beside its image's folder (the
+    true appearance, as shipped libraries have), else its image, else one drawn and written to
+    `out_dir` (and a library photo of it, so the library can describe it)."""
+
+    def __init__(self, out_dir):
+        self.out_dir = out_dir
+        self.generated = {}  # pattern id -> (texture path, photo path)
+
+    def texture(self, pid, pattern):
+        if pattern.image is not None:
+            from .scenes import texture_path
+
+            return texture_path(dataclasses.replace(pattern, id=pid)), False
+        if pid not in self.generated:
+            w, h = artwork.pixel_size(pattern.width, pattern.height, LONG_SIDE_PX)
+            img = _draw(pid, w, h)
+            paths = []
+            for sub, picture in (("textures", img),
+                                 ("images", artwork.photograph(img, _rng(pid),
+                                                               pid not in artwork.PRINTED))):
+                d = os.path.join(self.out_dir, sub)
+                os.makedirs(d, exist_ok=True)
+                paths.append(os.path.join(d, f"{pid}.png"))
+                if not cv2.imwrite(paths[-1], picture):
+                    raise InputError(f"{paths[-1]}: cannot write the generated picture")
+            self.generated[pid] = tuple(paths)
+        return self.generated[pid][0], True
+
+
+def _rng(pid):
+    return np.random.default_rng(zlib.crc32(pid.encode()))
+
+
+def _draw(pid, w, h):
+    fiducial = re.fullmatch(r"fiducial_(\d+)", pid)
+    if fiducial and int(fiducial.group(1)) < 50:
+        return artwork.fiducial(w, h, int(fiducial.group(1)))
+    if pid in artwork.BROUN_HALL:
+        return artwork.BROUN_HALL[pid](w, h)
+    return artwork.poster(w, h, zlib.crc32(pid.encode()), title=pid.replace("_", " ").upper())
+
+
+def hang(library, segments, pictures):
+    """Every place's trigger, second marker and objects as Hung pictures on the walls."""
+    out = []
+    src = library.source
+    for p in library.places.values():
+        key = f"places.{p.id}"
+        m = p.marker
+        trig = library.triggers[p.trigger]
+        wall = wall_at(segments, m.x, m.y, m.yaw, src, f"{key}.marker")
+        layout = getattr(p, "layout", None) or {}
+        pats = [(o, library.objects[o]) for o in p.objects]
+        free = [(o, pat) for o, pat in pats if o not in layout]
+        offsets = layout_along_wall(wall, trig.width, [pat.width for _, pat in free])
+        if offsets is None:
+            raise MapWorldError(src, key, f"its trigger and {len(free)} objects need "
+                                f"{needed_length(trig.width, [q.width for _, q in free]):.2f} m "
+                                f"along the wall at ({wall.x:.2f}, {wall.y:.2f}); the wall "
+                                f"there is {wall.left + wall.right:.2f} m long")
+        tex, gen = pictures.texture(p.trigger, trig)
+        out.append(Hung(f"{p.id}_trigger", "trigger", p.id, wall.x, wall.y,
+                        _height(trig, m.z), wall.yaw, trig.width, trig.height, tex, gen))
+        if p.second_marker is not None:
+            s = p.second_marker
+            w2 = wall_at(segments, s.x, s.y, s.yaw, src, f"{key}.second_marker")
+            tex, gen = pictures.texture("room_marker", library.room_marker)
+            out.append(Hung(f"{p.id}_room_marker", "room_marker", p.id, w2.x, w2.y,
+                            _height(library.room_marker, s.z), w2.yaw, library.room_marker.width,
+                            library.room_marker.height, tex, gen))
+        for (oid, pat), off in zip(free, offsets):
+            x, y = np.array([wall.x, wall.y]) + off * wall.along
+            tex, gen = pictures.texture(oid, pat)
+            out.append(Hung(f"{p.id}_{oid}", oid, p.id, float(x), float(y), _height(pat, m.z),
+                            wall.yaw, pat.width, pat.height, tex, gen))
+        for oid, pose in layout.items():
+            pat = library.objects[oid]
+            w3 = wall_at(segments, pose.x, pose.y, pose.yaw, src, f"{key}.layout.{oid}")
+            tex, gen = pictures.texture(oid, pat)
+            out.append(Hung(f"{p.id}_{oid}", oid, p.id, w3.x, w3.y, _height(pat, pose.z),
+                            w3.yaw, pat.width, pat.height, tex, gen))
+    return out
+
+
+def with_generated_images(library, pictures):
+    """The library with the photos of the pictures drawn for it (None if none were drawn)."""
+    if not pictures.generated:
+        return None
+
+    def fill(pid, pattern):
+        if pattern is None or pattern.image is not None or pid not in pictures.generated:
+            return pattern
+        return dataclasses.replace(pattern, image=pictures.generated[pid][1])
+
+    return dataclasses.replace(
+        library, triggers={k: fill(k, v) for k, v in library.triggers.items()},
+        objects={k: fill(k, v) for k, v in library.objects.items()},
+        room_marker=fill("room_marker", library.room_marker))
+
+
+@dataclass
+class MapWorld:
+    data: dict  # the world file's content
+    walls: Walls
+    hung: List[Hung]
+    library: Optional[object]  # the library with generated photos filled in, if any
+
+
+def build(grid, library=None, out_dir=".", name=None, start=None):
+    """The world file's content for `grid` (and `library`'s places), pictures under out_dir."""
+    walls = trace_walls(grid)
+    rooms = rooms_from(grid, walls.free)
+    if not rooms:
+        raise MapWorldError(grid.source, "", f"no free region of at least {ROOM_MIN_M2} m²")
+    segments = walls.segments
+    pictures = Pictures(out_dir)
+    hung = hang(library, segments, pictures) if library is not None else []
+    if start is None:
+        sx, sy = next(iter(rooms.values()))
+        start = (sx, sy, 0.0)
+    data = {
+        "name": name or os.path.splitext(os.path.basename(grid.source))[0],
+        "walls": [{"points": [[round(float(x), 4), round(float(y), 4)] for x, y in p]}
+                  for p in walls.polylines],
+        "rooms": {k: {"seed": list(v)} for k, v in rooms.items()},
+        "objects": [h.to_dict(out_dir) for h in hung],
+        "robot": {"start": {"x": float(start[0]), "y": float(start[1]),
+                            "yaw": float(start[2])}},
+    }
+    lib = with_generated_images(library, pictures) if library is not None else None
+    return MapWorld(data, walls, hung, lib)
+

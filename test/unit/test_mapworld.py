@@ -1,0 +1,106 @@
+"""Walls, rooms and hung pictures from a SLAM-like map (kidnap_recovery.mapworld)."""
+import math
+
+import numpy as np
+import pytest
+
+from kidnap_recovery.library import Library
+from kidnap_recovery.mapworld import (MapWorldError, build, layout_along_wall, trace_walls,
+                                      wall_at)
+from kidnap_recovery.sim.geometry import point_segment_distance
+from slam_map import BLOCK, CORRIDOR, DOOR_X, ROOM, SPECK, STREAK_Y, WALL_GAPS, slam_map
+
+
+def rectangle(x0, y0, x1, y1):
+    return np.array([[x0, y0, x1, y0], [x1, y0, x1, y1], [x1, y1, x0, y1], [x0, y1, x0, y0]])
+
+
+def samples(segments, step=0.1):
+    pts = []
+    for x0, y0, x1, y1 in segments:
+        n = max(2, int(math.hypot(x1 - x0, y1 - y0) / step))
+        u = np.linspace(0, 1, n)[:, None]
+        pts.append(np.array([x0, y0]) * (1 - u) + np.array([x1, y1]) * u)
+    return np.vstack(pts)
+
+
+def nearest(points, segments):
+    return np.array([point_segment_distance(x, y, segments.T).min() for x, y in points])
+
+
+@pytest.fixture(scope="module")
+def walls():
+    return trace_walls(slam_map())
+
+
+def test_walls_follow_the_room_the_block_and_bridge_the_dotted_wall(walls):
+    segs = walls.segments
+    x0, y0, x1, y1 = ROOM
+    c0, top = CORRIDOR[1], CORRIDOR[3]
+    expected = np.vstack([rectangle(x0, y0, x1, y1)[[0, 1, 3]],  # the room: S, E, W
+                          rectangle(x0, c0, x1, top)[[1, 2, 3]],  # the corridor: E, N, W
+                          [[x0, y1, DOOR_X[0], y1], [DOOR_X[1], y1, x1, y1],  # the partition
+                           [x0, c0, DOOR_X[0], c0], [DOOR_X[1], c0, x1, c0],
+                           [DOOR_X[0], y1, DOOR_X[0], c0], [DOOR_X[1], y1, DOOR_X[1], c0]],
+                          rectangle(*BLOCK)])  # the unknown block is solid
+    # every expected wall is traced (within a cell and a half), and nothing else is
+    assert nearest(samples(expected), segs).max() < 0.08
+    assert nearest(samples(segs), expected).max() < 0.08
+    # the gaps the laser saw through are closed, the speck and the streak left no wall
+    for x, n in WALL_GAPS:
+        row_col = slam_map().world_to_cell(x + n * 0.025, (y1 + CORRIDOR[1]) / 2)
+        assert not walls.free[row_col]
+    assert nearest([SPECK], segs)[0] > 1.0
+    assert segs[:, [0, 2]].max() < x1 + 0.1
+    assert not walls.free[slam_map().world_to_cell(x1 + 1.0, STREAK_Y)]
+    assert walls.traced_points > 10 * len(segs)  # simplification happened
+
+
+def library(tmp_path, places, objects=None):
+    import yaml
+
+    data = {"triggers": {"trigger": {"width": 0.3, "height": 0.6}},
+            "objects": objects or {"poster": {"width": 0.6, "height": 0.8},
+                                   "door": {"width": 0.9, "height": 2.0}},
+            "places": places}
+    path = tmp_path / "lib.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return Library.load(str(path), check_images=False)
+
+
+def test_markers_and_objects_are_hung_on_the_nearest_wall(tmp_path):
+    lib = library(tmp_path, {"W": {"trigger": "trigger", "kind": "hallway",
+                                   "marker": {"x": 0.1, "y": 3.0, "yaw": 0.05},
+                                   "objects": ["poster", "door"]}})
+    mw = build(slam_map(), lib, str(tmp_path))
+    hung = {h.label: h for h in mw.hung}
+    assert set(hung) == {"trigger", "poster", "door"}
+    for h in hung.values():
+        assert abs(h.x - ROOM[0]) < 0.05 and abs(h.yaw) < 1e-6  # on the west wall, facing east
+        assert h.generated  # the library has no pictures: drawn
+    ys = sorted((h.y - h.width / 2, h.y + h.width / 2) for h in hung.values())
+    assert all(a[1] < b[0] for a, b in zip(ys, ys[1:]))  # side by side, not overlapping
+    assert hung["door"].z == pytest.approx(1.0)  # a door stands on the floor
+    assert mw.library.objects["poster"].image.endswith("images/poster.png")
+    assert mw.data["rooms"] and all(h["generated"] for h in mw.data["objects"])
+
+
+def test_a_marker_with_no_wall_near_it_is_named(tmp_path):
+    lib = library(tmp_path, {"mid": {"trigger": "trigger", "kind": "hallway",
+                                     "marker": {"x": 3.0, "y": 3.0, "yaw": 0.0},
+                                     "objects": ["poster"]}})
+    with pytest.raises(MapWorldError, match=r"lib.yaml: places.mid.marker: no wall within"):
+        build(slam_map(), lib, str(tmp_path))
+
+
+def test_objects_that_do_not_fit_on_their_wall_are_named(tmp_path, walls):
+    wide = {f"p{i}": {"width": 1.0, "height": 0.8} for i in range(3)}
+    # the block's west face is 1.5 m long: a trigger and three 1 m posters do not fit
+    lib = library(tmp_path, {"B": {"trigger": "trigger", "kind": "hallway",
+                                   "marker": {"x": BLOCK[0], "y": 1.75, "yaw": math.pi},
+                                   "objects": list(wide)}}, objects=wide)
+    with pytest.raises(MapWorldError, match=r"places.B: its trigger and 3 objects need 3.70 m"):
+        build(slam_map(), lib, str(tmp_path))
+    wall = wall_at(walls.segments, BLOCK[0], 1.75, math.pi, "m", "k")
+    assert wall.left + wall.right == pytest.approx(BLOCK[3] - BLOCK[1], abs=0.1)
+    assert layout_along_wall(wall, 0.3, [0.3, 0.3]) is not None
