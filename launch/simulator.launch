@@ -23,6 +23,7 @@
 
   <node pkg="kidnap_recovery" type="simulator" name="simulator" output="screen" required="true">
     <param name="world" value="$(arg world)"/>
+    <param name="map" value="$(arg map)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="image_width" value="$(arg image_width)"/>
     <param name="image_height" value="$(arg image_height)"/>

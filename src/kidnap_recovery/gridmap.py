@@ -73,6 +73,16 @@ class GridMap:
         out[ok] = self.data[row[ok], col[ok]]
         return out
 
+    def restricted_to(self, other):
+        """A copy with every cell whose centre is not free in `other` (another map of the same
+        place, any resolution) occupied: where both maps have floor, e.g. to kidnap a robot
+        where its map and its simulated world agree there is room."""
+        rows, cols = np.mgrid[0:self.height, 0:self.width]
+        x, y = self.cell_to_world(rows, cols)
+        data = self.data.copy()
+        data[other.value_at(x, y) != FREE] = OCCUPIED
+        return GridMap(data, self.resolution, self.origin, self.source)
+
     def distance_to_obstacle(self, max_distance=None):
         """Euclidean distance (metres) from every cell to the nearest occupied cell."""
         import cv2

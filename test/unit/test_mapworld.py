@@ -104,3 +104,26 @@ def test_objects_that_do_not_fit_on_their_wall_are_named(tmp_path, walls):
     wall = wall_at(walls.segments, BLOCK[0], 1.75, math.pi, "m", "k")
     assert wall.left + wall.right == pytest.approx(BLOCK[3] - BLOCK[1], abs=0.1)
     assert layout_along_wall(wall, 0.3, [0.3, 0.3]) is not None
+
+
+def test_kidnaps_land_where_both_the_map_and_the_world_have_floor(tmp_path):
+    from kidnap_recovery.gridmap import FREE
+    from kidnap_recovery.sim.simulation import Simulation
+    from kidnap_recovery.sim.world import World
+
+    grid = slam_map()
+    path = tmp_path / "w.yaml"
+    import yaml
+
+    path.write_text(yaml.safe_dump(build(grid).data))
+    world = World.load(str(path))
+    sim = Simulation(world, seed=0, gridmap=grid)
+    floor = sim.gridmap
+    # the streak and the speck are free in the map; only the speck is floor in the world
+    assert grid.value_at(ROOM[2] + 1.0, STREAK_Y) == FREE
+    assert floor.value_at(ROOM[2] + 1.0, STREAK_Y) != FREE
+    assert floor.value_at(2.0, 2.0) == FREE
+    for _ in range(20):
+        x, y, _ = sim.kidnap()
+        assert ROOM[0] < x < ROOM[2] and ROOM[1] < y < CORRIDOR[3]
+        assert not (BLOCK[0] - 0.1 < x < BLOCK[2] + 0.1 and BLOCK[1] - 0.1 < y < BLOCK[3] + 0.1)

@@ -20,6 +20,10 @@ def add_parser(subparsers):
         "offline (no ROS master) and deterministic for a seed.")
     p.add_argument("--world", required=True, help="world file (config/<building>/world.yaml)")
     p.add_argument("--library", required=True, help="library file (config/<building>/library.yaml)")
+    p.add_argument("--map", help="map_server YAML the robot localizes against (scan check, "
+                                 "refinement, MCL) and kidnaps land in, e.g. the SLAM map "
+                                 "`kidnap_recovery world` made the world from (default: the "
+                                 "world's own map)")
     p.add_argument("--trials", required=True, type=_positive, help="kidnaps per campaign")
     p.add_argument("--seed", required=True, type=int, help="random seed")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
@@ -57,7 +61,8 @@ def run(args):
             from None
     summary = evaluate(args.world, args.library, args.trials, args.seed, args.out,
                        resolution=args.resolution, pose_model=args.pose_model,
-                       anywhere=args.anywhere, campaigns=list(dict.fromkeys(args.campaign)))
+                       anywhere=args.anywhere, campaigns=list(dict.fromkeys(args.campaign)),
+                       map_path=args.map)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

@@ -57,13 +57,18 @@ class Evaluation:
     """Runs campaigns in one world with one library; trial records are flat dicts."""
 
     def __init__(self, world, library, seed=0, camera=None, pose_model="pnp", asset_dir=".",
-                 mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0)):
+                 mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0), gridmap=None):
+        """gridmap: the map the robot localizes against (scan check, refinement, MCL) and
+        kidnaps land in; default the world's own, else the user's map the world was made from,
+        so that the difference between the building and its map is part of what is measured."""
         self.world, self.library, self.seed = world, library, int(seed)
         self.camera = camera or world.camera
         self.pose_model, self.asset_dir = pose_model, asset_dir
         self.mcl_config = mcl_config or mcl_params()[0]
         self.mcl_time, self.distance = mcl_time, distance
-        self.gridmap = world.to_gridmap()
+        own = world.to_gridmap()
+        self.gridmap = own if gridmap is None else gridmap
+        self.floor = own if gridmap is None else gridmap.restricted_to(own)  # kidnaps land here
         self._recognizer = None
         self._sims, self._cases = {}, {}
 
@@ -115,7 +120,7 @@ class Evaluation:
         """(case, pose, scan ranges, extra record fields) of trial i; deterministic."""
         rng = self.rng("random" if campaign == "mcl" else campaign, i)
         if anywhere and campaign in ("random", "mcl"):
-            pose = random_free_pose(self.gridmap, rng, clearance=ROBOT_RADIUS + 0.1)
+            pose = random_free_pose(self.floor, rng, clearance=ROBOT_RADIUS + 0.1)
             case, extra = Case("anywhere", self.world, None, None, []), {}
         else:
             if campaign not in self._cases:

@@ -13,7 +13,8 @@ Publishes (relative names, so a namespace or remaps place it):
   /clock               when /use_sim_time is true (the node is then the clock, ~time_factor)
 Subscribes: cmd_vel (geometry_msgs/Twist; the robot stops ~cmd_vel_timeout s after the last),
   ~kidnap_to (geometry_msgs/PoseStamped in `map`: teleport there).
-Service: ~kidnap_random (std_srvs/Trigger: teleport to a random free pose; message "x y yaw").
+Service: ~kidnap_random (std_srvs/Trigger: teleport to a random free pose; message "x y yaw"),
+  free in ~map (a map_server YAML; default the world's own map) and clear of the world's walls.
 Odometry is never told about a kidnap.
 """
 import math
@@ -32,6 +33,7 @@ from sensor_msgs.msg import CameraInfo, Image, LaserScan
 from std_srvs.srv import Trigger, TriggerResponse
 
 from ..errors import InputError
+from ..gridmap import GridMap
 from ..sim.simulation import Simulation
 from ..sim.world import World
 from .conversions import bgr_to_image, pose_from_xy_yaw, quaternion_from_yaw, xy_yaw_from_pose
@@ -61,6 +63,10 @@ class SimulatorNode:
     def __init__(self):
         try:
             world = World.load(rospy.get_param("~world", None) or _default_world())
+            # the map kidnaps land in: the one the robot localizes against (~map, e.g. the SLAM
+            # map the world was made from), else the world's own
+            map_path = rospy.get_param("~map", "")
+            gridmap = GridMap.load(map_path) if map_path else None
         except InputError as e:
             rospy.logfatal(str(e))
             sys.exit(2)
@@ -72,7 +78,7 @@ class SimulatorNode:
             rospy.logfatal(f"~image_width/~image_height: {e}")
             sys.exit(2)
         self.sim = Simulation(world, seed=None if seed < 0 else seed, camera=camera,
-                              effects=rospy.get_param("~effects", True))
+                              effects=rospy.get_param("~effects", True), gridmap=gridmap)
         start = rospy.get_param("~start", None)  # [x, y, yaw] instead of the world's start
         if start is not None:
             self.sim.robot.kidnap(start)

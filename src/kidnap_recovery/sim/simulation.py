@@ -15,7 +15,9 @@ ROBOT_RADIUS = 0.18  # m, a Kobuki base
 
 
 class Simulation:
-    def __init__(self, world, seed=None, camera=None, effects=True):
+    def __init__(self, world, seed=None, camera=None, effects=True, gridmap=None):
+        """gridmap: the map random kidnaps land in (free there and clear of the world's walls);
+        default the world's own (World.to_gridmap), else e.g. the SLAM map it was made from."""
         self.world = world
         # the camera renders in its own thread in the node: it gets its own random stream
         motion_seed, camera_seed = np.random.SeedSequence(seed).spawn(2)
@@ -27,6 +29,7 @@ class Simulation:
         self.renderer = Renderer(world, camera=camera, effects=effects_cfg,
                                  rng=np.random.default_rng(camera_seed))
         self.bumped = False
+        self._map = gridmap
         self._gridmap = None
 
     @property
@@ -35,8 +38,11 @@ class Simulation:
 
     @property
     def gridmap(self):
+        """Where random kidnaps land: the world's own map, or the given map where the world
+        has floor too."""
         if self._gridmap is None:
-            self._gridmap = self.world.to_gridmap()
+            own = self.world.to_gridmap()
+            self._gridmap = own if self._map is None else self._map.restricted_to(own)
         return self._gridmap
 
     def clearance(self, x, y):
