@@ -87,8 +87,9 @@ def _square(size_m, resolution):
     return cv2.getStructuringElement(cv2.MORPH_RECT, (k, k))
 
 
-def clean_free_space(grid):
-    """The floor of the building: steps 1-4 of the module's rule, as a bool (h, w) mask."""
+def solid_mask(grid):
+    """What walls are made of, and what blocks sight: steps 1-3 of the module's rule, as a
+    bool (h, w) mask (closed occupied cells and unknown regions, specks of either left out)."""
     res = grid.resolution
     occupied = grid.data == OCCUPIED
     closed = cv2.morphologyEx(occupied.astype(np.uint8), cv2.MORPH_CLOSE,
@@ -96,12 +97,22 @@ def clean_free_space(grid):
     speck = _cells(SPECK_M2, res)
     solid = _drop_small(closed, speck)
     unknown = (grid.data == UNKNOWN) & ~closed
-    solid |= _drop_small(unknown, speck)
+    return solid | _drop_small(unknown, speck)
+
+
+def clean_free_space(grid):
+    """The floor of the building: steps 1-4 of the module's rule, as a bool (h, w) mask."""
+    solid = solid_mask(grid)
     free = ~solid
-    free = cv2.morphologyEx(free.astype(np.uint8), cv2.MORPH_OPEN,
-                            _square(STREAK_M, res)).astype(bool)
-    # the opening may not give back floor the map has as solid (it only removes)
-    return _drop_small(free & ~solid, _cells(ISLAND_M2, res))
+    free = thicker_than(free, STREAK_M, grid.resolution)
+    return _drop_small(free, _cells(ISLAND_M2, grid.resolution))
+
+
+def thicker_than(mask, width_m, resolution):
+    """`mask` without its parts thinner than width_m: an opening by a disc that wide."""
+    k = 2 * int(round(width_m / resolution / 2)) + 1
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+    return cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_OPEN, disc).astype(bool) & mask
 
 
 def trace_walls(grid):

@@ -14,6 +14,13 @@ Decisions that differ from the thesis's text (docs/marking.md has the reasoning)
 - the set distance excludes the trigger (library.set_distance), so Table 9's printed figures
   are not reproduced, only its decisions;
 - a room place covers only the cells that see both its markers (the room pose needs both).
+
+On a map SLAM made (docs/marking.md, "Real maps"): what blocks sight is what
+`kidnap_recovery world` makes walls of (mapworld.solid_mask: occupied cells with dotted gaps
+closed, and unknown regions larger than a speck); the floor to cover is the free space outside
+those, without the parts thinner than the robot, reachable from the start. A candidate whose
+trigger and objects do not fit beside its marker on its wall (mapworld's layout rule) is not
+chosen, and the report says why.
 """
 import itertools
 import math
@@ -23,7 +30,7 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from . import yamlfile
+from . import mapworld, yamlfile
 from .errors import InputError
 from .pose2d import wrap
 from .library import (PLACE_KINDS, WALL_CLEARANCE_CELLS, Library, LibraryError, MarkerPose,
@@ -35,9 +42,13 @@ _EPS = 1e-9
 
 NO_CANDIDATE = "no candidate visible"
 ALL_FAILED = "all candidates failed the distance test"
+UNFIT = "only candidates that cannot hold their objects see it"
+REASONS = (NO_CANDIDATE, ALL_FAILED, UNFIT)  # Marking.status codes 0-2 of floor cells not covered
+# free cells that are not floor to cover, and why
 UNREACHABLE = "not reachable from the start"
-REASONS = (UNREACHABLE, NO_CANDIDATE, ALL_FAILED)  # Marking.status codes 0, 1, 2
-COVERED, NOT_FREE = -1, -2
+THIN = "thinner than the robot or behind a wall"
+COVERED, NOT_FREE, NOT_FLOOR = -1, -2, -3
+ROBOT_WIDTH_M = 0.36  # a Kobuki base (sim.simulation.ROBOT_RADIUS): narrower free space is no floor
 
 
 class MarkingError(InputError):
@@ -167,8 +178,10 @@ def visible_cells(grid, pose, fov, free=None, blocked=None):
     Vectorised per marker: rays fanned over the angle limit, spaced so that neighbouring rays
     are at most half a cell apart at the far range, find how far each is free; a cell in the
     sector is visible when its distance is within the free range of the ray along its bearing.
-    Occupied cells and the map's edge block the view; unknown cells do not (SLAM maps leave
-    unknown specks inside free space). `free`/`blocked`: the grid's masks, if already made.
+    `blocked` cells and the map's edge block the view (default: the occupied cells; plan()
+    passes mapworld.solid_mask, so unknown regions block too); `free`: the cells that count
+    as seen (default: the free cells). A ray stops at the first of its samples, half a cell
+    apart, that lands in a blocked cell, so a blocked region of one cell stops it.
     """
     res = grid.resolution
     h, w = grid.data.shape
@@ -218,13 +231,15 @@ def visible_cells(grid, pose, fov, free=None, blocked=None):
     return ((rr + r0) * w + (cc + c0)).astype(np.int32)
 
 
-def flood_order(grid, start_cell):
-    """Free cells in breadth-first (4-neighbour) order from start_cell=(row, col), as flat
-    indices; within one wave by index, so the order is reproducible."""
+def flood_order(grid, start_cell, free=None):
+    """Free cells (or those of the mask `free`) in breadth-first (4-neighbour) order from
+    start_cell=(row, col), as flat indices; within one wave by index, so the order is
+    reproducible."""
     h, w = grid.data.shape
     pw = w + 2
+    inside = grid.free if free is None else free
     free = np.zeros((h + 2, pw), dtype=bool)  # a blocked border spares bounds checks
-    free[1:-1, 1:-1] = grid.free
+    free[1:-1, 1:-1] = inside
     free = free.ravel()
     seen = np.zeros_like(free)
     start = (start_cell[0] + 1) * pw + start_cell[1] + 1
@@ -330,7 +345,7 @@ class PlaceReport:
 class MarkingReport:
     places: List[PlaceReport]
     fiducials_used: List[str]  # in the library, in first-use order
-    free_cells: int
+    free_cells: int  # the floor to cover: reachable, free, not thinner than the robot
     covered_cells: int
     min_distance: Optional[float]  # smallest pairwise distance within a trigger branch
     mean_distance: Optional[float]  # the thesis's library figure: the mean of those pairs
@@ -339,6 +354,9 @@ class MarkingReport:
     failed_candidates: List[str]  # failed the distance test even with fiducials
     unseen_candidates: List[str]  # no reachable free cell sees them: misplaced or facing a wall
     rooms: Dict[str, List[str]] = field(default_factory=dict)  # room -> places chosen in it
+    not_floor: Dict[str, int] = field(default_factory=dict)  # why -> free cells not counted
+    unfit_candidates: Dict[str, str] = field(default_factory=dict)  # id -> why its objects
+    # cannot hang beside its marker
 
     @property
     def coverage(self):
@@ -364,6 +382,8 @@ class MarkingReport:
             "failed_candidates": list(self.failed_candidates),
             "unseen_candidates": list(self.unseen_candidates),
             "rooms": {k: list(v) for k, v in self.rooms.items()},
+            "not_floor": dict(self.not_floor),
+            "unfit_candidates": dict(self.unfit_candidates),
         }
 
 
@@ -373,7 +393,8 @@ class Marking:
     report: MarkingReport
     order: np.ndarray  # flat cell indices in flood order
     owner: np.ndarray  # (h, w) int32: index into report.places of the first place covering it
-    status: np.ndarray  # (h, w) int8: COVERED, NOT_FREE, or the index of the reason in REASONS
+    status: np.ndarray  # (h, w) int8: COVERED, NOT_FREE, NOT_FLOOR or the index in REASONS
+    floor: np.ndarray  # (h, w) bool: the cells to cover
     visible: Dict[str, np.ndarray]  # candidate id -> flat indices of the cells that see it
 
 
@@ -392,30 +413,76 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3):
         what = "occupied (in a wall)" if grid.occupied[srow, scol] else "unknown"
         raise MarkingError(f"start ({start[0]:g}, {start[1]:g}): cell is {what} on "
                            f"{grid.source}; pick a free cell")
+    solid = mapworld.solid_mask(grid)
+    walkable = mapworld.thicker_than(grid.free & ~solid, ROBOT_WIDTH_M, grid.resolution)
+    if not walkable[srow, scol]:
+        raise MarkingError(f"start ({start[0]:g}, {start[1]:g}): in a space thinner than the "
+                           f"robot ({ROBOT_WIDTH_M} m) or inside a wall on {grid.source}; pick "
+                           "a free cell in the open")
 
     h, w = grid.data.shape
     cands = list(candidates.candidates.values())
-    masks = grid.free, grid.occupied
-    vis = [_coverage_of(grid, c, fov, masks) for c in cands]
-    order = flood_order(grid, (srow, scol))
+    order = flood_order(grid, (srow, scol), walkable)
+    floor = np.zeros(h * w, dtype=bool)
+    floor[order] = True
+    floor = floor.reshape(h, w)
+    vis = [_coverage_of(grid, c, fov, (floor, solid)) for c in cands]
     seen_by = np.zeros(h * w, dtype=np.int32)
     for v in vis:
         seen_by[v] += 1
-    chosen, reports, used, covered, owner, dead = _flood_mark(
-        grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials)
+    unfit = _unfit_candidates(grid, candidates)
+    chosen, reports, used, covered, owner, dead, misfits = _flood_mark(
+        grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit)
 
     library = _library(candidates, [cands[k] for k in chosen], [r.objects for r in reports])
     report, status = _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen,
-                             reports, used)
+                             reports, used, walkable, misfits)
     library.extra["marking"] = {
         "fov": [fov.min_range, fov.max_range], "angle_deg": round(math.degrees(fov.angle_limit), 6),
         "threshold": threshold, "start": [float(start[0]), float(start[1])],
         **report.to_dict()}
-    return Marking(library, report, order, owner.reshape(h, w), status.reshape(h, w),
+    return Marking(library, report, order, owner.reshape(h, w), status.reshape(h, w), floor,
                    {c.id: v for c, v in zip(cands, vis)})
 
 
-def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials):
+def _unfit_candidates(grid, candidates):
+    """A function (candidate, objects) -> None if the trigger and those objects hang beside the
+    candidate's marker on its wall (and its second marker on a wall), else why not; the walls
+    are those `kidnap_recovery world` traces from this map."""
+    try:
+        segments = mapworld.trace_walls(grid).segments
+    except mapworld.MapWorldError:
+        segments = np.empty((0, 4))
+    pool = {**candidates.objects, **candidates.fiducials}
+    walls = {}
+
+    def why(c, objects):
+        try:
+            if c.id not in walls:
+                walls[c.id] = mapworld.wall_at(segments, c.marker.x, c.marker.y, c.marker.yaw,
+                                               candidates.source, f"candidates.{c.id}.marker")
+                if c.second_marker is not None:
+                    s = c.second_marker
+                    mapworld.wall_at(segments, s.x, s.y, s.yaw, candidates.source,
+                                     f"candidates.{c.id}.second_marker")
+        except mapworld.MapWorldError as e:
+            walls[c.id] = str(e).split(": ", 2)[-1]
+        wall = walls[c.id]
+        if isinstance(wall, str):
+            return wall
+        trigger = candidates.triggers[c.trigger].width
+        widths = [pool[o].width for o in objects]
+        if mapworld.layout_along_wall(wall, trigger, widths) is None:
+            return (f"its trigger and {len(widths)} objects need "
+                    f"{mapworld.needed_length(trigger, widths):.2f} m along the wall at "
+                    f"({wall.x:.2f}, {wall.y:.2f}); the wall there is "
+                    f"{wall.left + wall.right:.2f} m long")
+        return None
+
+    return why
+
+
+def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit):
     """The §3.1.2 sequence over the flood order: a decision at each cell not yet in view."""
     w = grid.width
     alive = seen_by.copy()  # candidates not given up that see each cell
@@ -429,6 +496,13 @@ def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fid
     covered = np.zeros(grid.data.size, dtype=bool)
     owner = np.full(grid.data.size, -1, dtype=np.int32)
     dead = np.zeros(len(cands), dtype=bool)
+    misfits = {}  # candidate id -> why its objects do not fit beside its marker
+    for k, c in enumerate(cands):  # those that cannot hold their own objects are never chosen
+        why = unfit(c, c.objects)
+        if why is not None:
+            misfits[c.id] = why
+            dead[k] = True
+            alive[vis[k]] -= 1
     chosen, reports, used = [], [], []
     branches = {t: [] for t in candidates.triggers}  # the object sets chosen, per trigger
     i, chunk = 0, 4096
@@ -457,6 +531,12 @@ def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fid
         k = here[ch.option]
         c = cands[k]
         objs = c.objects + tuple(ch.fiducials)
+        why = unfit(c, objs)
+        if why is not None:  # the fiducials it needs do not fit: decide the cell again
+            misfits[c.id] = f"with {', '.join(ch.fiducials)}: {why}"
+            dead[k] = True
+            alive[vis[k]] -= 1
+            continue
         used.extend(o for o in objs if o in candidates.fiducials and o not in used)
         v = vis[k]
         owner[v[owner[v] < 0]] = len(chosen)
@@ -465,22 +545,32 @@ def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fid
         branches[c.trigger].append(objs)
         reports.append(PlaceReport(c.id, c.kind, objs, tuple(ch.fiducials), (cx, cy),
                                    ch.minimum, ch.total, int(v.size)))
-    return chosen, reports, used, covered, owner, dead
+    return chosen, reports, used, covered, owner, dead, misfits
 
 
-def _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen, reports, used):
-    """The report, and each cell's status (COVERED, NOT_FREE or its index in REASONS)."""
+def _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen, reports, used,
+            walkable, misfits):
+    """The report, and each cell's status (COVERED, NOT_FREE, NOT_FLOOR or its index in
+    REASONS)."""
     w = grid.width
     reached = np.zeros(grid.data.size, dtype=bool)
     reached[order] = True
     free = grid.free.ravel()
     status = np.full(grid.data.size, NOT_FREE, dtype=np.int8)
-    status[free] = COVERED
-    status[free & ~reached & ~covered] = REASONS.index(UNREACHABLE)
+    status[free] = NOT_FLOOR
+    status[reached] = COVERED
     status[reached & (seen_by == 0)] = REASONS.index(NO_CANDIDATE)
     status[reached & (seen_by > 0) & ~covered] = REASONS.index(ALL_FAILED)
+    seen_by_fit = np.zeros(grid.data.size, dtype=np.int32)
+    for c, v in zip(cands, vis):
+        if c.id not in misfits:
+            seen_by_fit[v] += 1
+    status[reached & (seen_by > 0) & (seen_by_fit == 0) & ~covered] = REASONS.index(UNFIT)
     rank = np.full(grid.data.size, np.iinfo(np.int32).max, dtype=np.int32)
     rank[order] = np.arange(len(order), dtype=np.int32)
+    walkable = walkable.ravel()
+    not_floor = {why: int(n) for why, n in ((UNREACHABLE, (walkable & ~reached).sum()),
+                                            (THIN, (free & ~walkable).sum())) if n}
     uncovered, examples = {}, {}
     for code, why in enumerate(REASONS):
         idx = np.flatnonzero(status == code)
@@ -496,14 +586,14 @@ def _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen, re
         if cands[k].room is not None:
             rooms[cands[k].room].append(cands[k].id)
     report = MarkingReport(
-        places=reports, fiducials_used=used, free_cells=int(free.sum()),
-        covered_cells=int((covered & free).sum()),
+        places=reports, fiducials_used=used, free_cells=int(reached.sum()),
+        covered_cells=int((covered & reached).sum()),
         min_distance=min(pairs) if pairs else None,
         mean_distance=sum(pairs) / len(pairs) if pairs else None,
         uncovered=uncovered, uncovered_examples=examples,
-        failed_candidates=[c.id for c, d in zip(cands, dead) if d],
+        failed_candidates=[c.id for c, d in zip(cands, dead) if d and c.id not in misfits],
         unseen_candidates=[c.id for c, v in zip(cands, vis) if not reached[v].any()],
-        rooms=rooms)
+        rooms=rooms, not_floor=not_floor, unfit_candidates=misfits)
     return report, status
 
 

@@ -1,7 +1,8 @@
 """A small map with the defects SLAM leaves (for the map -> world tests): a 10 x 6 m room whose
-walls are dotted (one- and two-cell gaps), gaps the laser saw through in the wall between them, an unmapped 1.5 m block inside it, an unknown speck
-in the middle, a laser streak out through the east wall into unknown space, and a corridor
-2 m wide on the north side joined to it by a door."""
+walls are dotted (one- and two-cell gaps), gaps the laser saw through in the wall between it
+and a corridor 2 m wide on its north side (joined by a door), an unmapped 1.5 m block inside
+it, an unknown speck in the middle, and a laser streak out through the east wall into unknown
+space."""
 import numpy as np
 
 from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap

@@ -4,6 +4,7 @@ The thesis's walk-through (Tables 7-10) is checked on abstract sets as far as it
 the planner's properties are checked on generated buildings (a straight corridor, a symmetric
 loop, a corridor with rooms).
 """
+import dataclasses
 import json
 import math
 import os
@@ -17,8 +18,8 @@ from kidnap_recovery import cli
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.gridmap import GridMap
 from kidnap_recovery.library import Library, MarkerPose, set_distance
-from kidnap_recovery.marking import (ALL_FAILED, COVERED, NO_CANDIDATE, Candidates, FieldOfView,
-                                     choose_place, flood_order, plan, visible_cells)
+from kidnap_recovery.marking import (ALL_FAILED, COVERED, NO_CANDIDATE, THIN, UNFIT, Candidates,
+                                     FieldOfView, choose_place, flood_order, plan, visible_cells)
 
 from conftest import REPO
 
@@ -210,13 +211,14 @@ def rooms():
 def check_properties(grid, c, m, threshold=0.6):
     """Every cell that sees any candidate sees a chosen place; every pair passes the threshold."""
     seen = np.zeros(grid.data.size, bool)
-    for v in m.visible.values():
-        seen[v] = True
+    for cid, v in m.visible.items():
+        seen[v] |= cid not in m.report.unfit_candidates
     chosen = np.zeros(grid.data.size, bool)
     for pid in m.library.places:
         chosen[m.visible[pid]] = True
     assert not (seen & ~chosen).any(), "cells see a candidate but no chosen place"
-    assert ((m.status.ravel() == COVERED) == (chosen & grid.free.ravel())).all()
+    assert ((m.status.ravel() == COVERED) == (chosen & m.floor.ravel())).all()
+    assert not (m.floor & ~grid.free).any()
     d = m.library.pairwise_distances()
     assert all(v >= threshold - 1e-9 for v in d.values()), d
     if d:
@@ -303,7 +305,7 @@ def test_rooms_get_second_markers_and_are_covered():
     room_fov = FieldOfView(1, 14, FOV.angle_limit)
     both = np.intersect1d(visible_cells(grid, c.candidates["R1"].marker, room_fov),
                           visible_cells(grid, c.candidates["R1"].second_marker, room_fov))
-    assert np.array_equal(m.visible["R1"], both)
+    assert np.array_equal(m.visible["R1"], np.intersect1d(both, np.flatnonzero(m.floor)))
     Library.from_dict(lib.to_dict(), check_images=False)  # valid as the node loads it
 
 
@@ -531,7 +533,9 @@ def test_broun_hall_candidates_mark_the_simulated_floor(tmp_path):
     m = plan(grid, c, FOV, 0.6, (2.2, 1.5))  # §4.1's position 1: A is the first place
     check_properties(grid, c, m)
     assert m.report.places[0].id == "A"
-    assert set(m.report.uncovered) == {NO_CANDIDATE} and m.report.coverage > 0.95
+    # M1-M3 face the office blocks' short walls: a door does not fit beside the trigger there
+    assert set(m.report.unfit_candidates) == {"M1", "M2", "M3"}
+    assert set(m.report.uncovered) == {NO_CANDIDATE, UNFIT} and m.report.coverage > 0.95
     assert m.report.rooms == {"368": ["F2", "F"]}
     out = tmp_path / "marked.yaml"
     m.library.save(str(out))
@@ -568,3 +572,62 @@ def test_each_trigger_is_its_own_branch():
         del data["candidates"]["HW"]["trigger"]
         Candidates.from_dict(data, source="two.yaml")
     assert "candidates.HW.trigger: missing" in one_line(e)
+
+
+def test_unknown_regions_block_sight_and_streaks_are_not_floor():
+    """A SLAM map (slam_map.py): the planner does not see through the unmapped block, nor
+    count the laser streak or the unreachable as floor; an unknown speck does not block."""
+    from slam_map import BLOCK, ROOM, SPECK, STREAK_Y, slam_map
+
+    grid = slam_map()
+    spec = {"W": (ROOM[0], 1.75, E, ["a", "b"])}  # looks east straight at the block
+    m = plan(grid, cands(spec), FieldOfView(0.5, 14.0, math.radians(20)), 0.6, (1.0, 4.0))
+    x, y = grid.cell_to_world(*np.divmod(m.visible["W"], grid.width))
+    assert ((x > BLOCK[0] - 0.2) & (x < BLOCK[0])).any()  # up to the block
+    assert not ((x > BLOCK[2]) & (y > BLOCK[1] + 0.2) & (y < BLOCK[3] - 0.2)).any()  # not behind
+    # the speck (a 0.1 m unknown square) hides nothing: cells just behind it are seen
+    spec = {"S": (ROOM[0], SPECK[1] + 0.05, E, ["a", "b"])}
+    m = plan(grid, cands(spec), FieldOfView(0.5, 14.0, math.radians(5)), 0.6, (1.0, 4.0))
+    behind = np.ravel_multi_index(grid.world_to_cell(SPECK[0] + 0.5, SPECK[1] + 0.05),
+                                  grid.data.shape)
+    assert behind in set(m.visible["S"].tolist())
+    streak = grid.world_to_cell(ROOM[2] + 1.0, STREAK_Y)
+    assert grid.free[streak] and not m.floor[streak]
+    assert m.report.free_cells == m.floor.sum() < grid.free.sum()
+    assert set(m.report.not_floor) == {THIN}
+
+
+def test_a_place_whose_objects_do_not_fit_on_its_wall_is_named(tmp_path):
+    from slam_map import BLOCK, slam_map
+
+    grid = slam_map()
+    spec = {"B": (BLOCK[0], 1.75, W, ["wide_1", "wide_2"]),  # the block's 1.5 m west face
+            "R": (0.0, 3.0, E, ["wide_1", "wide_2"])}  # the room's 6 m west wall
+    c = cands(spec)
+    c.objects.update({k: dataclasses.replace(v, width=1.0) for k, v in c.objects.items()})
+    m = plan(grid, c, FOV, 0.6, (1.0, 4.0))
+    assert list(m.library.places) == ["R"]
+    assert "2.60 m along the wall" in m.report.unfit_candidates["B"]
+
+
+def test_plot_labels_do_not_overlap_with_many_places():
+    from kidnap_recovery.commands.mark import _Labels
+
+    panel = np.full((600, 900, 3), 255, np.uint8)
+    rng = np.random.default_rng(0)  # 48 places along the walls of a floor, some close together
+    points = [(int(x), int(y)) for x, y in rng.uniform((20, 20), (880, 580), (48, 2))]
+    labels = _Labels(panel, points)
+    boxes = [labels.put(f"P{k}+fiducial_{k % 7}", p, 0.45, (0, 0, 0))
+             for k, p in enumerate(points)]
+    assert all(b is not None for b in boxes)  # every chosen place is labelled
+    clear = [b for b in boxes if sum(_area(b, p) for p in boxes if p is not b) == 0]
+    assert len(clear) == len(boxes), len(clear)
+    # an optional label goes where there is room, or not at all
+    for k, p in enumerate(points):
+        box = labels.put(f"candidate_{k}", p, 0.35, (0, 0, 0), required=False)
+        assert box is None or sum(_area(box, b) for b in boxes) == 0
+        boxes.append(box or (0, 0, 0, 0))
+
+
+def _area(a, b):
+    return max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))

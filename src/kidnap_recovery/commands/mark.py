@@ -7,8 +7,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..gridmap import GridMap
-from ..marking import (ALL_FAILED, NO_CANDIDATE, REASONS, UNREACHABLE, Candidates, FieldOfView,
-                       plan)
+from ..marking import (ALL_FAILED, NO_CANDIDATE, NOT_FLOOR, REASONS, UNFIT, Candidates,
+                       FieldOfView, plan)
 
 
 def add_parser(subparsers):
@@ -69,8 +69,10 @@ def run(args):
           f"{', '.join(r.fiducials_used) or 'none'}")
     dist = ("n/a" if r.min_distance is None
             else f"min {r.min_distance:.3f}, mean {r.mean_distance:.3f}")
-    print(f"coverage {100 * r.coverage:.1f}% of {r.free_cells} free cells; "
+    print(f"coverage {100 * r.coverage:.1f}% of {r.free_cells} floor cells; "
           f"pairwise distance {dist}")
+    for why, n in r.not_floor.items():
+        print(f"not floor to cover: {n} free cells, {why}")
     for why, n in r.uncovered.items():
         x, y = r.uncovered_examples[why][0]
         print(f"uncovered: {n} cells, {why} (first at {x:.2f}, {y:.2f})")
@@ -78,6 +80,8 @@ def run(args):
                       ("seen from no reachable cell", r.unseen_candidates)):
         if ids:
             print(f"candidates {what}: {', '.join(ids)}")
+    for cid, why in r.unfit_candidates.items():
+        print(f"candidate {cid} cannot hold its objects: {why}")
     for room, ids in r.rooms.items():
         if not ids:
             print(f"room {room}: no place chosen")
@@ -91,7 +95,8 @@ def _label(place):
 
 # -- the plot ------------------------------------------------------------------------------------
 # Saturated, darker than any place colour: the eye should land on what is not covered.
-_UNCOVERED_BGR = {UNREACHABLE: (80, 80, 80), NO_CANDIDATE: (30, 30, 200), ALL_FAILED: (200, 0, 200)}
+_UNCOVERED_BGR = {NO_CANDIDATE: (30, 30, 200), ALL_FAILED: (200, 0, 200), UNFIT: (0, 140, 255)}
+_NOT_FLOOR_BGR = (80, 80, 80)
 
 
 def render(grid, cands, m, panel_px=900):
@@ -119,6 +124,7 @@ def render(grid, cands, m, panel_px=900):
     cover[owned] = palette[m.owner[owned]]
     for code, why in enumerate(REASONS):
         cover[m.status == code] = _UNCOVERED_BGR[why]
+    cover[m.status == NOT_FLOOR] = _NOT_FLOOR_BGR
 
     scale = panel_px / max(h, w)
     size = (max(1, round(w * scale)), max(1, round(h * scale)))
@@ -132,15 +138,17 @@ def render(grid, cands, m, panel_px=900):
 
     font, arrow = cv2.FONT_HERSHEY_SIMPLEX, max(12, panel_px // 40)
     chosen = {p.id: i for i, p in enumerate(m.report.places)}
+    # chosen places first: they are always labelled; an unchosen candidate only where room is
+    order = sorted(cands.candidates.values(), key=lambda c: c.id not in chosen)
     for panel in panels:
         start = m.library.extra["marking"]["start"]
         cv2.drawMarker(panel, px(*start), (0, 0, 255), cv2.MARKER_STAR, 18, 2)
-        for c in cands.candidates.values():
+        labels = _Labels(panel, [px(c.marker.x, c.marker.y) for c in order])
+        for c in order:
             p0 = px(c.marker.x, c.marker.y)
             if c.id not in chosen:
                 cv2.circle(panel, p0, 4, (120, 120, 120), 1, cv2.LINE_AA)
-                cv2.putText(panel, c.id, (p0[0] + 5, p0[1] - 5), font, 0.35, (120, 120, 120), 1,
-                            cv2.LINE_AA)
+                labels.put(c.id, p0, 0.35, (120, 120, 120), required=False)
                 continue
             col = tuple(int(v) for v in palette[chosen[c.id]] // 2)
             tip = (int(p0[0] + arrow * math.cos(c.marker.yaw)),
@@ -150,24 +158,72 @@ def render(grid, cands, m, panel_px=900):
             if c.second_marker is not None:
                 q = px(c.second_marker.x, c.second_marker.y)
                 cv2.rectangle(panel, (q[0] - 4, q[1] - 4), (q[0] + 4, q[1] + 4), col, -1)
-            label = _label(m.report.places[chosen[c.id]])
-            (tw, _), _ = cv2.getTextSize(label, font, 0.45, 1)
-            x = p0[0] + 6 if p0[0] + 6 + tw < panel.shape[1] else p0[0] - 6 - tw  # stay inside
-            cv2.putText(panel, label, (x, min(p0[1] + 14, panel.shape[0] - 4)), font, 0.45,
-                        (0, 0, 0), 1, cv2.LINE_AA)
+            labels.put(_label(m.report.places[chosen[c.id]]), p0, 0.45, (0, 0, 0))
     r = m.report
     dist = "" if r.min_distance is None else f"{r.min_distance:.2f}"
-    captions = ["flood order (dark = early), start *",
-                f"coverage {100 * r.coverage:.1f}%  places {len(r.places)}  fiducials "
-                f"{len(r.fiducials_used)}  min dist {dist}"
-                "  red: sees no candidate  magenta: all failed  grey: unreachable"]
+    captions = [["flood order (dark = early), start *"],
+                [f"coverage {100 * r.coverage:.1f}%  places {len(r.places)}  fiducials "
+                 f"{len(r.fiducials_used)}  min dist {dist}",
+                 "red: sees no candidate  magenta: all failed  orange: objects do not fit  "
+                 "grey: not floor"]]
     out = []
-    for panel, text in zip(panels, captions):
-        bar = np.full((28, panel.shape[1], 3), 255, np.uint8)
-        cv2.putText(bar, text, (6, 19), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    for panel, lines in zip(panels, captions):
+        bar = np.full((8 + 20 * len(captions[-1]), panel.shape[1], 3), 255, np.uint8)
+        for k, text in enumerate(lines):
+            cv2.putText(bar, text, (6, 19 + 20 * k), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
         out.append(np.vstack([panel, bar]))
     gap = np.full((out[0].shape[0], 8, 3), 255, np.uint8)
     return np.hstack([out[0], gap, out[1]])
+
+
+class _Labels:
+    """Labels that do not overlap: each goes to the first spot around its point (right, left,
+    above, below, the diagonals; then farther out, up to ten times as far) that is inside the
+    panel and clear of the labels and points placed before; a required label with no clear spot takes
+    the least crowded one, joined to its point by a line, and an optional one is left out."""
+
+    DIRECTIONS = ((1, 0), (-1, 0), (0, -1), (0, 1), (1, -1), (-1, -1), (1, 1), (-1, 1))
+
+    def __init__(self, panel, points):
+        self.panel = panel
+        self.boxes = [(x - 5, y - 5, x + 5, y + 5) for x, y in points]
+
+    def put(self, text, point, scale, colour, required=True):
+        """Draw `text` near `point`; returns its box (x0, y0, x1, y1), None if left out."""
+        import cv2
+
+        font = cv2.FONT_HERSHEY_SIMPLEX
+        (tw, th), base = cv2.getTextSize(text, font, scale, 1)
+        h, w = self.panel.shape[:2]
+        best = None
+        for gap in (6, 18, 30, 45, 60):
+            for dx, dy in self.DIRECTIONS:
+                x = point[0] + (gap if dx > 0 else -gap - tw if dx < 0 else -tw // 2)
+                y = point[1] + (gap + th if dy > 0 else -gap if dy < 0 else th // 2)  # baseline
+                box = (x - 1, y - th - 1, x + tw + 1, y + base + 1)
+                if box[0] < 0 or box[1] < 0 or box[2] >= w or box[3] >= h:
+                    continue
+                crowd = sum(_overlap(box, other) for other in self.boxes)
+                if best is None or crowd < best[0]:
+                    best = (crowd, x, y, box, gap)
+                if crowd == 0:
+                    break
+            if best is not None and best[0] == 0:
+                break
+        if best is None or (best[0] > 0 and not required):
+            return None
+        crowd, x, y, box, gap = best
+        if crowd > 0 or gap > 6:
+            cv2.line(self.panel, point, (min(max(point[0], box[0]), box[2]),
+                                         min(max(point[1], box[1]), box[3])), colour, 1,
+                     cv2.LINE_AA)
+        cv2.putText(self.panel, text, (x, y), font, scale, colour, 1, cv2.LINE_AA)
+        self.boxes.append(box)
+        return box
+
+
+def _overlap(a, b):
+    return max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))
 
 
 def _palette(n):

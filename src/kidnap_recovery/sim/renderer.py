@@ -1,6 +1,8 @@
 """The camera's view of the world: a pinhole camera (camera.CameraModel) on the robot.
 
-How: one ray per image column against the wall segments gives each column's wall depth; with a
+How: one ray per image column against the wall segments gives each column's wall depth (the
+caster, sim/geometry.py, tests each wall only against the columns it spans: walls outside the
+field of view cost a few comparisons, so a frame's cost follows what is in view); with a
 level camera every wall then spans one interval of rows of its column, so the frame is a colour
 per row (floor, ceiling) or per column (wall): cheap, and exact for vertical walls on a flat
 floor. Each picture on a wall is drawn with its own homography (the true perspective of a
