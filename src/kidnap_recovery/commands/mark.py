@@ -179,8 +179,9 @@ def render(grid, cands, m, panel_px=900):
 class _Labels:
     """Labels that do not overlap: each goes to the first spot around its point (right, left,
     above, below, the diagonals; then farther out, up to ten times as far) that is inside the
-    panel and clear of the labels and points placed before; a required label with no clear spot takes
-    the least crowded one, joined to its point by a line, and an optional one is left out."""
+    panel and clear of the labels and points placed before; a required label with no clear
+    spot takes the least crowded one, joined to its point by a line, and an optional one is
+    left out."""
 
     DIRECTIONS = ((1, 0), (-1, 0), (0, -1), (0, 1), (1, -1), (-1, -1), (1, 1), (-1, 1))
 
