@@ -34,6 +34,7 @@ import numpy as np
 from . import artwork
 from .errors import InputError
 from .gridmap import OCCUPIED, UNKNOWN
+from .sim.world import WorldError
 
 GAP_M = 0.15  # widest gap in a dotted wall that is closed
 SPECK_M2 = 0.05  # blobs (occupied or unknown) smaller than this are noise
@@ -52,9 +53,8 @@ DEFAULT_MARKER_Z = 1.2
 LONG_SIDE_PX = 480
 
 
-class MapWorldError(InputError):
-    def __init__(self, source, key, message):
-        super().__init__(f"{source}: {key}: {message}" if key else f"{source}: {message}")
+class MapWorldError(WorldError):
+    """A map or library the world cannot be made from; str() names the file and the key."""
 
 
 @dataclass
@@ -295,8 +295,7 @@ class Pictures:
 
             return texture_path(dataclasses.replace(pattern, id=pid)), False
         if pid not in self.generated:
-            w, h = artwork.pixel_size(pattern.width, pattern.height, LONG_SIDE_PX)
-            img = _draw(pid, w, h)
+            img = _draw(pid, pattern)
             paths = []
             for sub, picture in (("textures", img),
                                  ("images", artwork.photograph(img, _rng(pid),
@@ -314,13 +313,22 @@ def _rng(pid):
     return np.random.default_rng(zlib.crc32(pid.encode()))
 
 
-def _draw(pid, w, h):
+def _draw(pid, pattern):
+    """A picture for a pattern the library has no image of: a fiducial for fiducial_N, Broun
+    Hall's drawing for its ids, else a picture of its own: a mottled ground and bold random
+    shapes, seeded by its id. No text: SIFT matches shared glyphs across pictures ("POSTER A"
+    and "POSTER B" look alike to it, as posters from one generator do)."""
+    w, h = artwork.pixel_size(pattern.width, pattern.height, LONG_SIDE_PX)
     fiducial = re.fullmatch(r"fiducial_(\d+)", pid)
     if fiducial and int(fiducial.group(1)) < 50:
         return artwork.fiducial(w, h, int(fiducial.group(1)))
     if pid in artwork.BROUN_HALL:
         return artwork.BROUN_HALL[pid](w, h)
-    return artwork.poster(w, h, zlib.crc32(pid.encode()), title=pid.replace("_", " ").upper())
+    rng = np.random.default_rng(zlib.crc32(pid.encode()))
+    light = [tuple(int(v) for v in rng.integers(170, 256, 3)) for _ in range(2)]
+    dark = [tuple(int(v) for v in rng.integers(0, 140, 3)) for _ in range(4)]
+    img = artwork.texture(rng, w, h, light, scale=max(4, w // 16))
+    return artwork.shapes(img, rng, 50, (0, 0, w, h), dark)
 
 
 def hang(library, segments, pictures):
