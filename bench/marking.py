@@ -58,7 +58,8 @@ def thesis_floor():
 
 def big_floor():
     """200 m x 200 m: 2.5 m corridors every 20 m, a 14 m room with a door in every block;
-    four candidates at every crossing (facing along each corridor), one per room."""
+    four candidates by every crossing (on the corridors' walls, facing across them), one per
+    room."""
     size, pitch, wide = 200.0, 20.0, 2.5
     n = round(size / RES)
     g = np.full((n, n), 100, np.int8)
@@ -69,11 +70,13 @@ def big_floor():
     spec = {}
     for i, px in enumerate(lines):
         for j, py in enumerate(lines):
-            lo, hi = 0.1, wide  # the corridor's walls around the crossing at (px, py)
-            spec[f"c{i}_{j}e"] = (px + lo, py + 1.2, E, {})
-            spec[f"c{i}_{j}n"] = (px + 1.2, py + lo, N, {})
-            spec[f"c{i}_{j}w"] = (px + hi, py + 1.4, W, {})
-            spec[f"c{i}_{j}s"] = (px + 1.4, py + hi, S, {})
+            # on the corridors' walls just past the crossing at (px, py): a marker hangs on a
+            # wall, not in the crossing's open sides
+            lo, hi = 0.1, wide
+            spec[f"c{i}_{j}e"] = (px + lo, py + hi + 1.0, E, {})
+            spec[f"c{i}_{j}n"] = (px + hi + 1.0, py + lo, N, {})
+            spec[f"c{i}_{j}w"] = (px + hi, py + hi + 1.4, W, {})
+            spec[f"c{i}_{j}s"] = (px + hi + 1.4, py + hi, S, {})
             rx, ry = px + wide + 2.0, py + wide + 2.0  # room: 14 m square, door on the west
             carve(g, rx, ry, rx + 14.0, ry + 14.0)
             carve(g, px + wide, ry + 6.0, rx, ry + 7.0)
