@@ -127,3 +127,27 @@ def test_kidnaps_land_where_both_the_map_and_the_world_have_floor(tmp_path):
         x, y, _ = sim.kidnap()
         assert ROOM[0] < x < ROOM[2] and ROOM[1] < y < CORRIDOR[3]
         assert not (BLOCK[0] - 0.1 < x < BLOCK[2] + 0.1 and BLOCK[1] - 0.1 < y < BLOCK[3] + 0.1)
+
+
+def test_a_place_layout_puts_its_objects_where_it_says(tmp_path):
+    """A library place may carry `layout` (object id -> map pose, as its marker): used as
+    given, snapped onto the wall."""
+    import types
+
+    from kidnap_recovery.library import MarkerPose
+    from kidnap_recovery.mapworld import Pictures, hang
+
+    lib = library(tmp_path, {"W": {"trigger": "trigger", "kind": "hallway",
+                                   "marker": {"x": 0.0, "y": 3.0, "yaw": 0.0},
+                                   "objects": ["poster", "door"]}})
+    place = lib.places["W"]
+    laid = types.SimpleNamespace(**{k: getattr(place, k) for k in
+                                    ("id", "trigger", "kind", "marker", "objects",
+                                     "second_marker")},
+                                 layout={"poster": MarkerPose(0.05, 5.0, 0.0, 1.5)})
+    lib.places["W"] = laid
+    hung = {h.label: h for h in hang(lib, trace_walls(slam_map()).segments,
+                                     Pictures(str(tmp_path)))}
+    assert hung["poster"].y == pytest.approx(5.0) and hung["poster"].z == pytest.approx(1.5)
+    assert abs(hung["poster"].x - ROOM[0]) < 0.05  # snapped onto the west wall
+    assert abs(hung["door"].y - 3.0) < 1.0  # the rest beside the trigger
