@@ -2,8 +2,8 @@
 rooms from its free space, and a library's markers and objects hung on those walls.
 
 The walls (`trace_walls`), in this order, each step for a defect SLAM maps have:
-1. dotted walls: occupied cells are closed (dilate, then erode) with a square of GAP_M, so
-   gaps up to GAP_M between wall dots are bridged;
+1. dotted walls: occupied cells are closed (dilate, then erode) with a square about GAP_M
+   wide (3 cells at 0.05 m), so gaps of up to 2 cells between wall dots are bridged;
 2. speckle: occupied blobs under SPECK_M2 after closing, and unknown blobs under SPECK_M2,
    are free space (a dust speck, a cell the scan never hit in the middle of a room);
 3. unknown regions larger than a speck are solid (an unmapped room, the space behind a wall);
@@ -34,6 +34,7 @@ import numpy as np
 from . import artwork
 from .errors import InputError
 from .gridmap import OCCUPIED, UNKNOWN
+from .sim.geometry import point_segment_distance
 from .sim.world import WorldError
 
 GAP_M = 0.15  # widest gap in a dotted wall that is closed
@@ -81,10 +82,10 @@ def _drop_small(mask, min_cells):
     return keep[labels]
 
 
-def _square(size_m, resolution):
-    """An odd square kernel about size_m wide (an even one would shift the mask by a cell)."""
+def _kernel(shape, size_m, resolution):
+    """An odd kernel about size_m wide (an even one would shift the mask by a cell)."""
     k = 2 * int(round(size_m / resolution / 2)) + 1
-    return cv2.getStructuringElement(cv2.MORPH_RECT, (k, k))
+    return cv2.getStructuringElement(shape, (k, k))
 
 
 def solid_mask(grid):
@@ -93,7 +94,7 @@ def solid_mask(grid):
     res = grid.resolution
     occupied = grid.data == OCCUPIED
     closed = cv2.morphologyEx(occupied.astype(np.uint8), cv2.MORPH_CLOSE,
-                              _square(GAP_M, res)).astype(bool)
+                              _kernel(cv2.MORPH_RECT, GAP_M, res)).astype(bool)
     speck = _cells(SPECK_M2, res)
     solid = _drop_small(closed, speck)
     unknown = (grid.data == UNKNOWN) & ~closed
@@ -110,8 +111,7 @@ def clean_free_space(grid):
 
 def thicker_than(mask, width_m, resolution):
     """`mask` without its parts thinner than width_m: an opening by a disc that wide."""
-    k = 2 * int(round(width_m / resolution / 2)) + 1
-    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+    disc = _kernel(cv2.MORPH_ELLIPSE, width_m, resolution)
     return cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_OPEN, disc).astype(bool) & mask
 
 
@@ -178,7 +178,7 @@ def wall_at(segments, x, y, yaw, source, key):
     """The Wall a marker at (x, y) facing `yaw` hangs on, or MapWorldError naming `key`."""
     if len(segments) == 0:
         raise MapWorldError(source, key, "the map has no walls")
-    d = _distance(segments, x, y)
+    d = point_segment_distance(x, y, segments.T)
     e = segments[:, 2:] - segments[:, :2]
     length = np.hypot(e[:, 0], e[:, 1])
     facing = np.array([math.cos(yaw), math.sin(yaw)])
@@ -204,12 +204,6 @@ def wall_at(segments, x, y, yaw, source, key):
     return Wall(float(foot[0]), float(foot[1]), wall_yaw, -lo, hi)
 
 
-def _distance(segments, x, y):
-    from .sim.geometry import point_segment_distance
-
-    return point_segment_distance(x, y, segments.T)
-
-
 def _collinear_extent(segments, foot, along, normal):
     """(lo, hi) along `along` from `foot` of the straight wall through it: segments within
     COLLINEAR_M of its line, chained outward while they overlap or nearly touch."""
@@ -229,8 +223,9 @@ def _collinear_extent(segments, foot, along, normal):
 
 def layout_along_wall(wall, trigger_width, widths):
     """Offsets (m along the wall from the marker, + to the right) of pictures of `widths` beside
-    a trigger of trigger_width: alternately right and left, OBJECT_GAP_M apart, the nearer side
-    first, staying WALL_END_MARGIN_M from the wall's ends. None if they do not fit."""
+    a trigger of trigger_width, OBJECT_GAP_M apart, each on the side with more wall left (so
+    alternately on a wall centred on the marker; right on a tie), staying WALL_END_MARGIN_M
+    from the wall's ends. None if they do not fit."""
     room = {1: wall.right - WALL_END_MARGIN_M, -1: wall.left - WALL_END_MARGIN_M}
     if min(room.values()) < trigger_width / 2:
         return None
@@ -240,7 +235,7 @@ def layout_along_wall(wall, trigger_width, widths):
         fits = [s for s in (1, -1) if used[s] + OBJECT_GAP_M + w <= room[s]]
         if not fits:
             return None
-        side = min(fits, key=lambda s: (used[s], -s))
+        side = max(fits, key=lambda s: (room[s] - used[s], s))
         offsets.append(side * (used[side] + OBJECT_GAP_M + w / 2))
         used[side] += OBJECT_GAP_M + w
     return offsets

@@ -17,10 +17,10 @@ Decisions that differ from the thesis's text (docs/marking.md has the reasoning)
 
 On a map SLAM made (docs/marking.md, "Real maps"): what blocks sight is what
 `kidnap_recovery world` makes walls of (mapworld.solid_mask: occupied cells with dotted gaps
-closed, and unknown regions larger than a speck); the floor to cover is the free space outside
-those, without the parts thinner than the robot, reachable from the start. A candidate whose
-trigger and objects do not fit beside its marker on its wall (mapworld's layout rule) is not
-chosen, and the report says why.
+closed, and unknown regions larger than a speck); the floor to cover is the free cells where
+the robot's centre can be (at least its radius from those), reachable from the start. A
+candidate whose trigger and objects do not fit beside its marker on its wall (mapworld's
+layout rule) is not chosen, and the report says why.
 """
 import itertools
 import math
@@ -33,6 +33,7 @@ import numpy as np
 from . import mapworld, yamlfile
 from .errors import InputError
 from .pose2d import wrap
+from .sim.simulation import ROBOT_RADIUS
 from .library import (PLACE_KINDS, WALL_CLEARANCE_CELLS, Library, LibraryError, MarkerPose,
                       Pattern, Place, Validator, check_marker, set_distance)
 from .yamlfile import shown
@@ -46,9 +47,8 @@ UNFIT = "only candidates that cannot hold their objects see it"
 REASONS = (NO_CANDIDATE, ALL_FAILED, UNFIT)  # Marking.status codes 0-2 of floor cells not covered
 # free cells that are not floor to cover, and why
 UNREACHABLE = "not reachable from the start"
-THIN = "thinner than the robot or behind a wall"
+THIN = "closer than the robot's radius to a wall or an unmapped region"
 COVERED, NOT_FREE, NOT_FLOOR = -1, -2, -3
-ROBOT_WIDTH_M = 0.36  # a Kobuki base (sim.simulation.ROBOT_RADIUS): narrower free space is no floor
 
 
 class MarkingError(InputError):
@@ -414,11 +414,11 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3):
         raise MarkingError(f"start ({start[0]:g}, {start[1]:g}): cell is {what} on "
                            f"{grid.source}; pick a free cell")
     solid = mapworld.solid_mask(grid)
-    walkable = mapworld.thicker_than(grid.free & ~solid, ROBOT_WIDTH_M, grid.resolution)
+    walkable = _walkable(grid, solid)
     if not walkable[srow, scol]:
-        raise MarkingError(f"start ({start[0]:g}, {start[1]:g}): in a space thinner than the "
-                           f"robot ({ROBOT_WIDTH_M} m) or inside a wall on {grid.source}; pick "
-                           "a free cell in the open")
+        raise MarkingError(f"start ({start[0]:g}, {start[1]:g}): closer than the robot's "
+                           f"radius ({ROBOT_RADIUS} m) to a wall or an unmapped region on "
+                           f"{grid.source}; pick a free cell in the open")
 
     h, w = grid.data.shape
     cands = list(candidates.candidates.values())
@@ -443,6 +443,15 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3):
         **report.to_dict()}
     return Marking(library, report, order, owner.reshape(h, w), status.reshape(h, w), floor,
                    {c.id: v for c, v in zip(cands, vis)})
+
+
+def _walkable(grid, solid):
+    """Free cells where the robot's centre can be: at least ROBOT_RADIUS from every solid cell
+    (so free structures thinner than the robot, laser streaks among them, are no floor)."""
+    import cv2
+
+    clearance = cv2.distanceTransform((~solid).astype(np.uint8), cv2.DIST_L2, 5)
+    return grid.free & ~solid & (clearance * grid.resolution >= ROBOT_RADIUS)
 
 
 def _unfit_candidates(grid, candidates):
