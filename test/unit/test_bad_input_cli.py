@@ -132,6 +132,8 @@ CASES = [
      "floating.yaml: places.A.marker: no wall within"),
     (["world", "--map", MAP, "--start", "0,0", "-o", "{bad}/w.yaml"], "--start"),
     (["world", "--map", MAP, "-o", "{bad}/no/w.yaml"], "does not exist"),
+    (["evaluate", "--world", WORLD, "--library", LIB, "--map", "{bad}/bad_map.yaml", "--trials",
+      "1", "--seed", "0", "--out", "{bad}/ev"], "bad_map.yaml: resolution: expected"),
     (["mark", "--map", "{bad}/absent.yaml", "--candidates", CANDS, "--fov", "2,14", "--angle",
       "60", "--start", "2.2,1.5", "-o", "{bad}/lib.yaml"], "cannot read"),
     (["mark", "--map", MAP, "--candidates", "{bad}/invalid.yaml", "--fov", "2,14", "--angle",
