@@ -1,5 +1,6 @@
 """Bad files get one clear line, never a traceback: hundreds of seeded corruptions of every
 shipped file a user gives the CLI (fuzz.py), and the cases a fuzzer is unlikely to hit."""
+import atexit
 import math
 import os
 import re
@@ -65,6 +66,7 @@ def _calibrate(path):
     args.func(args)
 
 _WORLD_OUT = tempfile.mkdtemp(prefix="kr_fuzz_world_")
+atexit.register(shutil.rmtree, _WORLD_OUT, True)
 
 
 def _world_command(map_path, library_path=None):
