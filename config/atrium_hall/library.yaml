@@ -1,0 +1,65 @@
+# Atrium Hall: an open atrium with four pillars, four corridors and room 201 (world.yaml).
+# Units: metres, radians, map frame (REP 103). Object order is the voting order.
+# marker: the trigger's centre on its wall; yaw: the direction the marker faces; z: height of
+# its centre above the floor. The objects are prints of photographs from scikit-image's sample
+# images; images/ are photos of those prints (made by tools/make_atrium_hall.py), not the prints.
+# Places share objects, as the thesis's do: a place is told by its SET of objects. moon and
+# retina have little texture (about 100-200 SIFT keypoints in their photos).
+name: atrium_hall
+triggers:
+  trigger: {image: images/trigger.png, width: 0.30, height: 0.60}
+room_marker: {image: images/room_marker.png, width: 0.30, height: 0.30}
+objects:
+  astronaut: {image: images/astronaut.jpg, width: 0.60, height: 0.60}
+  coffee: {image: images/coffee.jpg, width: 0.75, height: 0.50}
+  chelsea: {image: images/chelsea.jpg, width: 0.60, height: 0.40}
+  rocket: {image: images/rocket.jpg, width: 0.75, height: 0.50}
+  coins: {image: images/coins.jpg, width: 0.50, height: 0.40}
+  hubble_deep_field: {image: images/hubble_deep_field.jpg, width: 0.60, height: 0.52}
+  cameraman: {image: images/cameraman.jpg, width: 0.50, height: 0.50}
+  immunohistochemistry: {image: images/immunohistochemistry.jpg, width: 0.50, height: 0.50}
+  page: {image: images/page.jpg, width: 0.60, height: 0.30}
+  moon: {image: images/moon.jpg, width: 0.60, height: 0.60}
+  retina: {image: images/retina.jpg, width: 0.50, height: 0.50}
+places:
+  south_wall_west:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 4.0, y: 0.0, z: 1.2, yaw: 1.57079633}
+    objects: [astronaut, coins]
+  north_wall_east:  # south_wall_west turned a half turn: astronaut where it has it, then moon
+    trigger: trigger
+    kind: hallway
+    marker: {x: 16.0, y: 20.0, z: 1.2, yaw: -1.57079633}
+    objects: [astronaut, moon]
+  west_corridor_end:
+    trigger: trigger
+    kind: hallway
+    marker: {x: -8.0, y: 10.0, z: 1.2, yaw: 0.0}
+    objects: [coffee, rocket]
+  south_corridor_end:  # west_corridor_end turned a quarter turn: coffee, then moon
+    trigger: trigger
+    kind: hallway
+    marker: {x: 10.0, y: -8.0, z: 1.2, yaw: 1.57079633}
+    objects: [coffee, moon]
+  north_corridor_end:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 10.0, y: 28.0, z: 1.2, yaw: -1.57079633}
+    objects: [rocket, retina]
+  east_wall_south:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 20.0, y: 4.0, z: 1.2, yaw: 3.14159265}
+    objects: [chelsea, retina, coins]
+  west_wall_north:  # east_wall_south turned a half turn: chelsea, then the Hubble deep field
+    trigger: trigger
+    kind: hallway
+    marker: {x: 0.0, y: 16.0, z: 1.2, yaw: 0.0}
+    objects: [chelsea, hubble_deep_field]
+  room_201:
+    trigger: trigger
+    kind: room
+    marker: {x: 25.0, y: 17.5, z: 1.2, yaw: -1.57079633}
+    second_marker: {x: 22.0, y: 14.5, z: 1.2, yaw: 0.0}
+    objects: [cameraman, immunohistochemistry, page]
