@@ -15,7 +15,7 @@ from ..sim.world import World
 from .campaigns import CAMPAIGNS, MCL_TIME_S, Evaluation, mcl_params
 from .report import write_all
 from .scoring import goals, score, summarize
-from .views import EvaluationError
+from .views import EvaluationError, is_thesis_library
 
 __all__ = ["CAMPAIGNS", "Evaluation", "EvaluationError", "command_line", "evaluate", "goals",
            "mcl_params", "score", "summarize"]
@@ -55,7 +55,7 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
                 "seed": seed, "resolution": f"{camera.width}x{camera.height}",
                 "pose_model": pose_model, "anywhere": anywhere, "campaigns": list(campaigns),
                 "trials": counts, "distance": list(ev.distance), "mcl_time": ev.mcl_time,
-                "mcl_params": mcl_source,
+                "mcl_params": mcl_source, "thesis_building": is_thesis_library(library),
                 "command": command_line(world_path, library_path, trials, seed, out_dir,
                                         resolution, pose_model, anywhere, campaigns)}
     return write_all(out_dir, by_campaign, settings, ev.gridmap)

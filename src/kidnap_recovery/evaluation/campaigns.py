@@ -3,9 +3,11 @@
 random       poses facing a place's trigger within the field of view (Table 11), places in turn;
              with anywhere=True any free pose, and the robot turns by 40° steps as the recovery
              node does (§3.2) until it recovers or has turned a full turn
-offcentre    Table 13: place B at 8 m, 0, 0.2, 0.5, 1 m off the centre line, rotated 0 or 5.7-8.2°
+offcentre    Table 13: 8 m from the trigger, 0, 0.2, 0.5, 1 m off the centre line, rotated 0 or
+             5.7-8.2°; at place B as the thesis in its building, elsewhere at every place with a
+             free line there
 covered      §4.3.2: each place with one object covered by white paper, every object in turn
-adversarial  the covered cases, stray triggers on bare walls and look-alike posters (issue 10)
+adversarial  the covered cases, stray triggers on bare walls and look-alike pictures (issue 10)
 mcl          the random campaign's kidnap poses and scans given to MCL global localization
 
 Every trial draws its pose (and the scan taken there) from its own generator seeded with
@@ -25,14 +27,15 @@ from ..recovery import NEEDS_SECOND, Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
 from ..sim.simulation import ROBOT_RADIUS, Simulation
 from .scoring import STAGES, angle_deg, mcl_outcome, score
-from .views import (Case, EvaluationError, adversarial_cases, covered_cases, place_case,
-                    sample_in_view, sees_case, triggers_in_view)
+from .views import (Case, EvaluationError, adversarial_cases, covered_cases,
+                    is_thesis_library, offcentre_places, place_case, sample_in_view, sees_case,
+                    triggers_in_view)
 
 CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl")
 SEARCH_STEP = math.radians(40)  # the recovery node's search_step_deg, search_speed, settle_time
 SEARCH_SPEED = 0.8
 SETTLE_S = 0.4
-OFFCENTRE = {"place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
+OFFCENTRE = {"thesis_place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
              "rotation_deg": (5.7, 8.2)}  # Table 13's offsets (212, 543, 1035 mm) and rotations
 MCL_TIME_S = 60.0  # simulated seconds of driving before MCL is said not to have converged
 
@@ -104,12 +107,16 @@ class Evaluation:
 
     # -- kidnap poses -------------------------------------------------------------------------
     def cases(self, campaign):
-        if campaign in ("random", "mcl", "offcentre"):
-            ids = [OFFCENTRE["place"]] if campaign == "offcentre" else list(self.library.places)
+        if campaign == "offcentre":
+            ids = ([OFFCENTRE["thesis_place"]] if is_thesis_library(self.library) else
+                   offcentre_places(self.world, self.library, self.gridmap,
+                                    OFFCENTRE["distance"], OFFCENTRE["offsets"]))
             return [place_case(self.world, pid) for pid in ids]
+        if campaign in ("random", "mcl"):
+            return [place_case(self.world, pid) for pid in self.library.places]
         if campaign == "covered":
             return covered_cases(self.world, self.library)
-        return adversarial_cases(self.world, self.library, self.asset_dir)
+        return adversarial_cases(self.world, self.library, self.asset_dir, self.gridmap)
 
     def kidnap(self, campaign, i, anywhere=False):
         """(case, pose, scan ranges, extra record fields) of trial i; deterministic."""

@@ -1,7 +1,8 @@
 """The outputs of an evaluation: summary.json, trials.csv, report.md and the PNG plots (cv2).
 
 report.md lays its tables out as the thesis's (Table 11 per place, Table 13 off the centre line,
-§4.3.2 covered objects) and quotes the thesis's own figures with their source.
+§4.3.2 covered objects) and, in the thesis's building (settings["thesis_building"]), quotes the
+thesis's own figures with their source beside them.
 """
 import csv
 import json
@@ -146,15 +147,17 @@ def report_md(summary, by_campaign, settings, plots):
            f"{settings['seed']}. Latency is the recovery's own compute time per trial (all "
            "views), on this machine.\n"]
     camps = summary["campaigns"]
+    thesis = settings.get("thesis_building", False)
     if summary.get("goals"):
         out.append(f"## Goals ({summary['campaign']} campaign, {summary['trials']} trials)\n")
-        out.append("| measure | this run | goal | met | thesis (source) |\n|---|---:|---:|---|---|")
+        out.append("| measure | this run | goal | met |" + (" thesis (source) |" if thesis else "")
+                   + "\n|---|---:|---:|---|" + ("---|" if thesis else ""))
         for name, g in summary["goals"].items():
             v = g["value"]
             shown = _pct(v) if GOALS[name][0].endswith("_rate") else _f(v)
             out.append(f"| {name} | {shown} | {g['goal']} | "
-                       f"{'–' if g['met'] is None else ('yes' if g['met'] else '**no**')} | "
-                       f"{THESIS[name]} |")
+                       f"{'–' if g['met'] is None else ('yes' if g['met'] else '**no**')} |"
+                       + (f" {THESIS[name]} |" if thesis else ""))
         s = summary
         out.append(f"\nPosition error (m): mean {_f(s['position_error_m']['mean'])}, median "
                    f"{_f(s['position_error_m']['median'])}, p95 {_f(s['position_error_m']['p95'])}"
@@ -176,9 +179,9 @@ def report_md(summary, by_campaign, settings, plots):
         if c in ("random",):
             out += _random_section(camps[c], recs, settings)
         elif c == "offcentre":
-            out += _offcentre_section(recs)
+            out += _offcentre_section(recs, thesis)
         elif c in ("covered", "adversarial"):
-            out += _cases_section(c, camps[c], recs)
+            out += _cases_section(c, camps[c], recs, thesis)
         elif c == "mcl":
             out += _mcl_section(camps[c], by_campaign.get("random"), settings)
     if plots:
@@ -192,25 +195,28 @@ def _random_section(s, recs, settings):
            if settings.get("anywhere") else
            f"facing a trigger within the field of view, "
            f"{settings['distance'][0]:g}-{settings['distance'][1]:g} m away, places in turn")
+    in_thesis = settings.get("thesis_building", False)
     out = [f"## Random recovery test (as Table 11): {s['trials']} kidnaps, {how}\n",
            "| Place | Trials | Recognised | Wrong place | Vote weighting | Confidence | "
            "Distance/mm | Distance measured/mm | Distance error % | Angle error/degree | "
-           "Coordinate error/mm | Thesis: recognised, distance error %, angle error, "
-           "coordinate error/mm |",
-           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+           "Coordinate error/mm |" + (" Thesis: recognised, distance error %, angle error, "
+                                       "coordinate error/mm |" if in_thesis else ""),
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|" + ("---|" if in_thesis
+                                                                        else "")]
     for pid, p in s["per_place"].items():
         th = [r for r in THESIS_TABLE_11 if r[0] == pid]
-        thesis = (f"{len(th)}/{THESIS_TRIALS_11[pid]}, "
+        thesis = ("" if not in_thesis else
+                  f" {len(th)}/{THESIS_TRIALS_11[pid]}, "
                   f"{np.mean([abs(r[3] - r[4]) / r[4] * 100 for r in th]):.2f}, "
-                  f"{np.mean([r[5] for r in th]):.2f}, {np.mean([r[6] for r in th]):.0f}"
-                  if th else "–")
+                  f"{np.mean([r[5] for r in th]):.2f}, {np.mean([r[6] for r in th]):.0f} |"
+                  if th else " – |")
         out.append(f"| {pid} | {p['trials']} | {p['recognised']} | {p['wrong_places']} | "
                    f"{_f(p['weight'], '{:.4f}')} | {_pct(p['confidence'])} | "
                    f"{_f(_mm(p['distance_est_m']), '{:.0f}')} | "
                    f"{_f(_mm(p['distance_true_m']), '{:.0f}')} | "
                    f"{_f(p['distance_error_pct'], '{:.2f}')} | "
                    f"{_f(p['heading_error_deg'], '{:.2f}')} | "
-                   f"{_f(_mm(p['position_error_m']), '{:.0f}')} | {thesis} |")
+                   f"{_f(_mm(p['position_error_m']), '{:.0f}')} |{thesis}")
     out.append("\nThe first trials of each place, row by row as in Table 11 (coordinates in "
                "metres, not the thesis's 0.05 m map pixels):\n")
     out.append("| Place | Vote weighting | Confidence | Distance/mm | Distance measured/mm | "
@@ -277,33 +283,41 @@ def _mm(v):
     return None if v is None else 1000 * v
 
 
-def _offcentre_section(recs):
+def _offcentre_section(recs, in_thesis):
+    places = ", ".join(dict.fromkeys(r["true_place"] for r in recs))
     out = ["## Off the hallway's centre line (as Table 13)\n",
-           "Place B, 8 m from its wall, off the centre line by the offset, heading rotated from "
-           "the hallway's axis by the rotation (0, or 5.7-8.2° either way). Means per cell; the "
-           "thesis's row for the same cell beside it.\n",
+           f"Place {places}: 8 m from the wall, off the centre line by the offset, heading "
+           "rotated from the hallway's axis by the rotation (0, or 5.7-8.2° either way). Means "
+           "per cell" + ("; the thesis's row for the same cell beside it.\n" if in_thesis
+                         else ".\n"),
            "| Place | Distance to the arc center/mm | Rotation | Trials | Recovered | "
-           "Distance/mm | Distance measured/mm | Angle Error/degree | Coordinate error/mm | "
-           "Thesis: distance error/mm, angle error, coordinate error/mm |",
-           "|---|---:|---|---:|---:|---:|---:|---:|---:|---|"]
+           "Distance/mm | Distance measured/mm | Angle Error/degree | Coordinate error/mm |"
+           + (" Thesis: distance error/mm, angle error, coordinate error/mm |" if in_thesis
+              else ""),
+           "|---|---:|---|---:|---:|---:|---:|---:|---:|" + ("---|" if in_thesis else "")]
     cells = {}
     for r in recs:
-        cells.setdefault((r["offset_m"], r["rotation_deg"] != 0.0), []).append(r)
-    for (off, rotated), rows in sorted(cells.items()):
+        cells.setdefault((r["true_place"], r["offset_m"], r["rotation_deg"] != 0.0),
+                         []).append(r)
+    for (pid, off, rotated), rows in sorted(cells.items()):
         ok = [r for r in rows if r["outcome"] == RECOVERED_OUTCOME]
         th = [t for t in THESIS_TABLE_13 if abs(t[0] - 1000 * off) < 150
               and (t[1] != 0.0) == rotated]
-        thesis = (f"{abs(th[0][2] - th[0][3]):.0f}, {th[0][4]:.2f}, {1000 * th[0][5]:.0f}"
-                  if th else "–")
+        thesis = ("" if not in_thesis else
+                  f" {abs(th[0][2] - th[0][3]):.0f}, {th[0][4]:.2f}, {1000 * th[0][5]:.0f} |"
+                  if th else " – |")
         rot = (f"{np.mean([abs(r['rotation_deg']) for r in rows]):.1f}° (±)" if rotated
                else "0 degree")
-        out.append(f"| B | {1000 * off:.0f} | {rot} | {len(rows)} | {len(ok)} | "
+        out.append(f"| {pid} | {1000 * off:.0f} | {rot} | {len(rows)} | {len(ok)} | "
                    f"{_f(_mean(ok, 'distance_est_m', 1000), '{:.1f}')} | "
                    f"{_f(_mean(ok, 'distance_true_m', 1000), '{:.1f}')} | "
                    f"{_f(_mean(ok, 'heading_error_deg'), '{:.2f}')} | "
-                   f"{_f(_mean(ok, 'position_error_m', 1000), '{:.0f}')} | {thesis} |")
-    out.append("\nThesis (§4.3.2): the further off the centre line, the larger the error, because "
-               "its arc model puts the robot on the centre line; PnP measures the offset.\n")
+                   f"{_f(_mean(ok, 'position_error_m', 1000), '{:.0f}')} |{thesis}")
+    if in_thesis:
+        out.append("\nThesis (§4.3.2): the further off the centre line, the larger the error, "
+                   "because its arc model puts the robot on the centre line; PnP measures the "
+                   "offset.")
+    out.append("")
     return out
 
 
@@ -312,9 +326,9 @@ def _mean(rows, key, scale=1.0):
     return scale * float(np.mean(v)) if v else None
 
 
-def _cases_section(campaign, s, recs):
+def _cases_section(campaign, s, recs, in_thesis):
     title = ("One object covered (as §4.3.2)" if campaign == "covered" else
-             "Adversarial: covered objects, stray triggers, look-alike posters (issue 10)")
+             "Adversarial: covered objects, stray triggers, look-alike pictures (issue 10)")
     out = [f"## {title}\n",
            f"{s['trials']} trials; wrong places: **{s['wrong_places']}** (published "
            f"{s['wrong_places_published']}); the goal is none.\n",
@@ -328,7 +342,7 @@ def _cases_section(campaign, s, recs):
                    f"{sum(bool(r['place']) and r['place'] == r['true_place'] for r in rows)} | "
                    f"{sum(r['outcome'] == FAILURE for r in rows)} | "
                    f"{_wrong(rows)} |")
-    if campaign == "covered":
+    if campaign == "covered" and in_thesis:
         out.append("\nThesis (§4.3.2): with one object covered by white paper, among A-E only B "
                    "(the one place with a redundant object) was still recognised; a place "
                    "without a redundant object fails for sure. Here F (four objects) and the "
@@ -411,8 +425,9 @@ def _panel(img, rect, xmax, ymax, xlabel, ylabel):
 def plot_errors(records):
     """Position and heading error against the true distance to the marker, one colour a place."""
     ok = [r for r in records if r["outcome"] == RECOVERED_OUTCOME and r["distance_true_m"]]
-    img = np.full((760, 900, 3), 255, np.uint8)
+    img = np.full((740, 900, 3), 255, np.uint8)
     places = sorted({r["true_place"] for r in records if r["true_place"]})
+    colors = place_colors(len(places))
     dmax = max([r["distance_true_m"] for r in ok] + [1.0])
     for i, (key, label) in enumerate((("position_error_m", "position error (m)"),
                                       ("heading_error_deg", "heading error (deg)"))):
@@ -421,12 +436,39 @@ def plot_errors(records):
         to_px = _panel(img, (90, top, 860, top + 270), dmax, ymax,
                        "distance to the trigger (m)", label)
         for r in ok:
-            color = PLACE_BGR[places.index(r["true_place"]) % len(PLACE_BGR)]
+            color = colors[places.index(r["true_place"])]
             cv2.circle(img, to_px(r["distance_true_m"], r[key]), 3, color, -1, cv2.LINE_AA)
-    for k, p in enumerate(places):
-        cv2.circle(img, (700 + 25 * k, 20), 5, PLACE_BGR[k % len(PLACE_BGR)], -1)
-        cv2.putText(img, p, (708 + 25 * k, 25), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1)
-    return img
+    return np.vstack([img, legend(img.shape[1], places, colors)])
+
+
+def place_colors(n):
+    """n BGR colours, one a place: the fixed palette, then evenly spaced hues."""
+    if n <= len(PLACE_BGR):
+        return PLACE_BGR[:n]
+    hsv = np.uint8([[[int(180 * k / n), 220, 190] for k in range(n)]])
+    return [tuple(int(c) for c in bgr) for bgr in cv2.cvtColor(hsv, cv2.COLOR_HSV2BGR)[0]]
+
+
+def legend(width, labels, colors, font_scale=0.45, margin=12):
+    """A strip `width` px wide: a dot and its label per entry, wrapped into as many rows as the
+    labels need (any number of places, ids of any length)."""
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    rows, x, row_h = [[]], margin, 22
+    for label, color in zip(labels, colors):
+        w = 14 + cv2.getTextSize(label, font, font_scale, 1)[0][0] + 18
+        if x + w > width - margin and rows[-1]:
+            rows.append([])
+            x = margin
+        rows[-1].append((x, label, color))
+        x += w
+    strip = np.full((row_h * len(rows) + 8, width, 3), 255, np.uint8)
+    for k, row in enumerate(rows):
+        y = 4 + row_h * k + row_h // 2
+        for x, label, color in row:
+            cv2.circle(strip, (x + 5, y), 5, color, -1, cv2.LINE_AA)
+            cv2.putText(strip, label, (x + 14, y + 5), font, font_scale, (0, 0, 0), 1,
+                        cv2.LINE_AA)
+    return strip
 
 
 def plot_map(gridmap, records, scale=2):

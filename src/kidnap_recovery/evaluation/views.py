@@ -16,7 +16,7 @@ from .. import artwork
 from ..errors import InputError
 from ..gridmap import FREE
 from ..pose2d import wrap
-from ..sim.geometry import cast_rays
+from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.simulation import ROBOT_RADIUS
 
 OBJECT_IN_VIEW = 0.5  # share of a place's object that must be in the frame for "in view"
@@ -124,6 +124,43 @@ def place_case(world, place_id, name=None):
     return Case(name or place_id, world, trig[0], place_id, others)
 
 
+# Thesis Table 10: the places of the thesis's building (Broun Hall) and their objects
+THESIS_TABLE_10 = {"A": {"fiducial_1", "fire_alarm"}, "B": {"fire_alarm", "fire_extinguisher",
+                                                            "door"},
+                   "C": {"fiducial_1", "door"}, "D": {"door", "poster_1"},
+                   "E": {"fire_alarm", "poster_2"},
+                   "F": {"door", "road_block", "chair_2", "turtlebot"}}
+
+
+def is_thesis_library(library):
+    """True for the thesis's own library (Table 10's places and objects): only there are the
+    thesis's tables a comparison."""
+    return {pid: set(p.objects) for pid, p in library.places.items()} == THESIS_TABLE_10
+
+
+def offcentre_places(world, library, gridmap, distance, offsets):
+    """The places with a clear line across their hallway `distance` in front of the trigger:
+    at every offset either side the robot fits and sees the trigger past every wall."""
+    clearance = gridmap.distance_to_obstacle()
+    out = []
+    for pid in library.places:
+        t = place_case(world, pid).target
+        ok = True
+        for off in sorted({o * side for o in offsets for side in (-1, 1)}):
+            x, y = np.array([t.x, t.y]) + distance * t.normal + off * t.right
+            row, col = gridmap.world_to_cell(x, y)
+            hit, _, _ = cast_rays((x, y), [[t.x - x, t.y - y]], world.segments)
+            ok = ok and (bool(gridmap.inside(row, col)) and gridmap.data[row, col] == FREE
+                         and clearance[row, col] >= ROBOT_RADIUS + 0.05
+                         and hit[0] >= 1.0 - 0.02 / distance)
+        if ok:
+            out.append(pid)
+    if not out:
+        raise EvaluationError(f"{library.source}: no place has a free line {distance:g} m in "
+                              f"front of its trigger, {max(offsets):g} m either side")
+    return out
+
+
 def covered(world, object_ids):
     """The world with the given pictures covered by white paper of the same size."""
     objs = [dataclasses.replace(o, texture=None, color=COVER_BGR, label=None)
@@ -150,57 +187,230 @@ def covered_cases(world, library):
     return cases
 
 
-def _picture(like, id, x, y, yaw, texture=None, label=None, z=None, width=None, height=None):
+def _picture(like, id, x, y, yaw, texture=None, label=None):
     return dataclasses.replace(like, id=id, x=x, y=y, yaw=yaw, texture=texture or like.texture,
-                               label=label or like.label, place=None,
-                               z=like.z if z is None else z,
-                               width=like.width if width is None else width,
-                               height=like.height if height is None else height)
+                               label=label or like.label, place=None)
 
 
-def lookalike_texture(asset_dir, object_id, like_path, seed):
-    """A poster in the style (and with the title) of a library poster, its content different."""
-    titles = {"poster_1": "ROBOT SEMINAR", "poster_2": "CAREER FAIR"}
-    h, w = cv2.imread(like_path).shape[:2]
-    path = os.path.join(asset_dir, f"lookalike_{object_id}_{seed}.png")
+POSTER_TITLES = {"poster_1": "ROBOT SEMINAR", "poster_2": "CAREER FAIR"}  # artwork.BROUN_HALL's
+
+
+def lookalike_texture(asset_dir, obj, seed):
+    """A picture a person would take for `obj`'s but SIFT should not: a poster in the style (and
+    with the title) of a generated poster, its content different; any other picture mirrored
+    left to right (the same subject, colours and layout; SIFT's descriptors do not match a
+    mirror image)."""
+    img = cv2.imread(obj.texture)
+    path = os.path.join(asset_dir, f"lookalike_{obj.label}_{seed}.png")
     os.makedirs(asset_dir, exist_ok=True)
-    cv2.imwrite(path, artwork.poster(w, h, seed, titles.get(object_id)))
+    if obj.label in POSTER_TITLES:
+        h, w = img.shape[:2]
+        img = artwork.poster(w, h, seed, POSTER_TITLES[obj.label])
+    else:
+        img = cv2.flip(img, 1)
+    cv2.imwrite(path, img)
     return path
 
 
-def adversarial_cases(world, library, asset_dir):
-    """Covered objects (§4.3.2), stray triggers and look-alike posters (issue 10). A stray
-    trigger stands on a bare wall at the south end of a hallway, where C, D or E's wall would be
-    turned by a half turn (the building looks the same turned about its centre)."""
+# -- where a stray trigger goes ------------------------------------------------------------------
+TWIN_RADIUS = 5.6  # m: how far the LIDAR (URG-04LX) sees; a twin looks the same within it
+TWIN_AGREEMENT = 0.9  # share of the free space around a place that its twin has too
+BARE_RADIUS = 1.5  # m: no picture this near a stray trigger on its side of the wall
+ON_WALL = 0.05  # m: a picture this near a wall line hangs on it
+ROOM_IN_FRONT = 4.0  # m of free floor a stray trigger needs in front (poses 2-8 m away)
+
+
+@dataclasses.dataclass
+class Site:
+    """A bare wall spot where a stray trigger is hung, and the place it stands in for: its
+    objects are hung at the same offsets from it as at that place."""
+
+    place: str
+    x: float
+    y: float
+    yaw: float
+    why: str  # "twin" (the place's image under a symmetry of the floor) or "bare wall"
+
+    @property
+    def right(self):
+        return np.array([-math.sin(self.yaw), math.cos(self.yaw)])
+
+
+def floor_symmetries(world):
+    """The isometries the floor might have, about the walls' bounding box centre: (name, 2x2
+    matrix, centre). The half turn first, then the mirrors; the quarter turns and the diagonal
+    mirrors too when the box is square."""
+    x0, y0, x1, y1 = world.bounds
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    ops = [("half turn", [[-1, 0], [0, -1]]), ("mirror", [[-1, 0], [0, 1]]),
+           ("mirror", [[1, 0], [0, -1]])]
+    if abs((x1 - x0) - (y1 - y0)) < 0.1:
+        ops += [("quarter turn", [[0, -1], [1, 0]]), ("quarter turn", [[0, 1], [-1, 0]]),
+                ("mirror", [[0, 1], [1, 0]]), ("mirror", [[0, -1], [-1, 0]])]
+    return [(name, np.array(m, float), centre) for name, m in ops]
+
+
+def _looks_alike(gridmap, at, matrix, centre):
+    """True when the free space within TWIN_RADIUS of point `at` maps onto free space under the
+    isometry (matrix, centre): the LIDAR cannot tell the two spots apart."""
+    step = 2 * gridmap.resolution
+    u = np.arange(-TWIN_RADIUS, TWIN_RADIUS + step / 2, step)
+    dx, dy = [a.ravel() for a in np.meshgrid(u, u)]
+    keep = dx * dx + dy * dy <= TWIN_RADIUS ** 2
+    pts = np.column_stack([dx[keep], dy[keep]]) + at
+    image = (pts - centre) @ matrix.T + centre
+    a = gridmap.value_at(pts[:, 0], pts[:, 1]) == FREE
+    b = gridmap.value_at(image[:, 0], image[:, 1]) == FREE
+    union = np.count_nonzero(a | b)
+    return union > 0 and np.count_nonzero(a & b) / union >= TWIN_AGREEMENT
+
+
+def _place_pictures(world, library, pid):
+    """(trigger, objects in the library's voting order) of place `pid`'s pictures in `world`."""
+    case = place_case(world, pid)
+    order = {label: k for k, label in enumerate(library.places[pid].objects)}
+    return case.target, sorted(case.objects, key=lambda o: order.get(o.label, len(order)))
+
+
+def _fits(world, gridmap, site, trigger, objects):
+    """The site hangs the trigger and the objects at their offsets on a wall, bare of pictures
+    on its side, with free floor in front."""
+    n = np.array([math.cos(site.yaw), math.sin(site.yaw)])
+    offsets = [0.0] + [float((np.array([o.x, o.y]) - [trigger.x, trigger.y]) @ trigger.right)
+                       for o in objects]
+    pts = np.array([site.x, site.y]) + np.outer(offsets, site.right)
+    on_wall = point_segment_distance(pts[:, 0:1], pts[:, 1:2], world.segments.T).min(axis=1)
+    if not np.all(on_wall <= ON_WALL):
+        return False
+    t = np.arange(0.3, ROOM_IN_FRONT, gridmap.resolution)
+    if not np.all(gridmap.value_at(site.x + t * n[0], site.y + t * n[1]) == FREE):
+        return False
+    return not any(math.hypot(o.x - site.x, o.y - site.y) < BARE_RADIUS
+                   and abs(wrap(o.yaw - site.yaw)) < 0.1 for o in world.objects)
+
+
+def _snapped(yaw):
+    """A yaw within 1e-6 rad of a multiple of 45 degrees made exact (a file's 1.57079633 is
+    pi/2): walls along the axes stay along them."""
+    k = round(yaw / (math.pi / 4))
+    return k * math.pi / 4 if abs(yaw - k * math.pi / 4) < 1e-6 else yaw
+
+
+def stray_sites(world, library, gridmap, count=3):
+    """Up to `count` bare wall spots for stray triggers. First the places' twins: a place's
+    marker under a symmetry of the floor, where the LIDAR sees what it sees at the place (the
+    symmetries in turn, the places from the last: in Broun Hall the half turn gives E's, D's
+    and C's twins, the cases of issue 10); then, in a building with too few, bare walls, those
+    farthest from any picture first."""
+    sites = []
+
+    def add(site, trigger, objects):
+        if (len(sites) < count and _fits(world, gridmap, site, trigger, objects)
+                and all(math.hypot(s.x - site.x, s.y - site.y) > BARE_RADIUS for s in sites)):
+            sites.append(site)
+
+    places = list(reversed(library.places))
+    pictures = {pid: _place_pictures(world, library, pid) for pid in places}
+    for _, matrix, centre in floor_symmetries(world):
+        for pid in places:
+            trig, objs = pictures[pid]
+            at = np.array([trig.x, trig.y])
+            x, y = (at - centre) @ matrix.T + centre
+            if math.hypot(x - at[0], y - at[1]) < BARE_RADIUS:
+                continue  # on the symmetry's axis: its twin is itself
+            nx, ny = matrix @ trig.normal
+            if _looks_alike(gridmap, at, matrix, centre):
+                add(Site(pid, x, y, _snapped(math.atan2(ny, nx)), "twin"), trig, objs)
+    # bare walls: points every metre along each wall, both faces, far from pictures first
+    spots = []
+    for x1, y1, x2, y2 in world.segments:
+        length = math.hypot(x2 - x1, y2 - y1)
+        for u in np.arange(0.5, length - 0.49, 1.0):
+            x, y = x1 + (x2 - x1) * u / length, y1 + (y2 - y1) * u / length
+            far = min([math.hypot(o.x - x, o.y - y) for o in world.objects] + [math.inf])
+            for side in (1, -1):
+                spots.append((-far, x, y, math.atan2(side * (x2 - x1), -side * (y2 - y1))))
+    for k, (_, x, y, yaw) in enumerate(sorted(spots)):
+        if len(sites) >= count:
+            break
+        pid = places[k % len(places)]
+        add(Site(pid, x, y, yaw, "bare wall"), *pictures[pid])
+    return sites
+
+
+def _names(objects):
+    return " and ".join(o.label or f"a look-alike of {o.id.split('lookalike_', 1)[-1]}"
+                        for o in objects)
+
+
+def adversarial_cases(world, library, asset_dir, gridmap=None):
+    """Covered objects (§4.3.2), stray triggers and look-alike pictures (issue 10), from the
+    building's own places and walls. Stray triggers stand at stray_sites(): the first alone,
+    with the first object of its place and with that and a look-alike of the place's last
+    object; the second with its place's first object; the third with its place's first object
+    and, where the last would be, the second's last object (no place's set). Then the second's
+    place with its last object replaced by a look-alike: it is still that place, or nothing."""
+    gridmap = gridmap if gridmap is not None else world.to_gridmap()
     cases = covered_cases(world, library)
-    trig = next(o for o in world.objects if o.label == "trigger")
-    lab = {o.label: o for o in world.objects if o.place and o.label}
-    north = math.pi / 2
+    sites = stray_sites(world, library, gridmap)
+    pictures = {s.place: _place_pictures(world, library, s.place) for s in sites}
 
-    def stray(name, x, objects):
-        t = _picture(trig, f"stray_trigger_{name}", x, 0.0, north)
-        w = with_objects(world, [t] + objects)
-        return Case(f"stray trigger {name}", w, t, None, objects)
+    def stray(k, objects, note=""):
+        """Site k's stray trigger with `objects`: (picture, offset from the trigger) pairs."""
+        site = sites[k]
+        trig = pictures[site.place][0]
+        t = _picture(trig, f"stray_trigger_{k}", site.x, site.y, site.yaw)
+        hung = []
+        for o, offset in objects:
+            x, y = np.array([site.x, site.y]) + offset * site.right
+            hung.append(_picture(o, f"stray_{k}_{o.id}", float(x), float(y), site.yaw))
+        what = f"with {_names(hung)}" if hung else "alone"
+        name = f"stray trigger {what} ({site.place}'s {site.why}{note})"
+        return Case(name, with_objects(world, [t] + hung), t, None, hung)
 
-    def at(label, x, texture=None):
-        return _picture(lab[label], f"stray_{label}_{x}", x, 0.0, north, texture=texture)
+    def offset(pid, o):
+        trig = pictures[pid][0]
+        return float((np.array([o.x, o.y]) - [trig.x, trig.y]) @ trig.right)
 
-    poster_2 = next(o for o in world.objects if o.label == "poster_2")
-    fake_2 = lookalike_texture(asset_dir, "poster_2", poster_2.texture, 1032)
-    cases += [
-        stray("alone (E's twin)", 15.0, []),
-        stray("with a fire alarm (E's twin, no poster)", 15.0, [at("fire_alarm", 15.8)]),
-        stray("with a fire alarm and a look-alike of poster 2 (E's twin)", 15.0,
-              [at("fire_alarm", 15.8), at("poster_2", 14.15, fake_2)]),
-        stray("with a door (D's twin, no poster)", 1.5, [at("door", 2.4)]),
-        stray("with fiducial 1 and poster 1 (C's twin, no place's set)", 28.5,
-              [at("fiducial_1", 29.3), at("poster_1", 27.6)]),
-    ]
-    # a real place whose poster was replaced by a look-alike: it is still D, or nothing
-    poster_1 = next(o for o in world.objects if o.label == "poster_1")
-    fake_1 = lookalike_texture(asset_dir, "poster_1", poster_1.texture, 1031)
-    fake = dataclasses.replace(poster_1, id="lookalike_poster_1", texture=fake_1, label=None)
-    w = with_objects(world, [fake], replace_ids={poster_1.id})
-    d = place_case(w, "D")
-    cases.append(Case("D with a look-alike of poster 1", w, d.target, "D", d.objects + [fake]))
+    def lookalike(o, seed):
+        return dataclasses.replace(o, id=f"lookalike_{o.label}", label=None,
+                                   texture=lookalike_texture(asset_dir, o, seed))
+
+    if sites:
+        p0 = sites[0].place
+        objs = pictures[p0][1]
+        cases.append(stray(0, []))
+        if objs:
+            rest = f", without {_names(objs[1:])}" if len(objs) > 1 else ""
+            cases.append(stray(0, [(objs[0], offset(p0, objs[0]))], rest))
+        if len(objs) > 1:
+            fake = lookalike(objs[-1], 1032)
+            cases.append(stray(0, [(objs[0], offset(p0, objs[0])),
+                                   (fake, offset(p0, objs[-1]))]))
+    if len(sites) > 1:
+        p1 = sites[1].place
+        objs = pictures[p1][1]
+        if objs:
+            rest = f", without {_names(objs[1:])}" if len(objs) > 1 else ""
+            cases.append(stray(1, [(objs[0], offset(p1, objs[0]))], rest))
+    if len(sites) > 2:
+        p1, p2 = sites[1].place, sites[2].place
+        objs = pictures[p2][1]
+        sets = [set(p.objects) for p in library.places.values()]
+        others = [p1] + [pid for pid in library.places if pid not in (p1, p2)]
+        foreign = [o for pid in others for o in reversed(_place_pictures(world, library, pid)[1])
+                   if o.label not in {x.label for x in objs}
+                   and not any(s <= {objs[0].label, o.label} for s in sets)]
+        if len(objs) > 1 and foreign:
+            cases.append(stray(2, [(objs[0], offset(p2, objs[0])),
+                                   (foreign[0], offset(p2, objs[-1]))], ", no place's set"))
+    if len(sites) > 1 and pictures[sites[1].place][1]:
+        # a real place whose last object was replaced by a look-alike: it is still it, or nothing
+        pid = sites[1].place
+        real = pictures[pid][1][-1]
+        fake = lookalike(real, 1031)
+        w = with_objects(world, [fake], replace_ids={real.id})
+        c = place_case(w, pid)
+        cases.append(Case(f"{pid} with a look-alike of {real.label}", w, c.target, pid,
+                          c.objects))  # the look-alike among them: it keeps the place
     return cases

@@ -1,0 +1,118 @@
+"""Campaign cases from any building: stray triggers on its own bare walls, off-centre lines in
+front of its own places, the thesis's tables only in the thesis's building."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+from kidnap_recovery.evaluation import EvaluationError
+from kidnap_recovery.evaluation import views
+from kidnap_recovery.evaluation.report import legend
+from kidnap_recovery.gridmap import FREE
+from kidnap_recovery.library import Library
+from kidnap_recovery.sim.geometry import point_segment_distance
+from kidnap_recovery.sim.world import World
+
+from conftest import REPO
+
+BUILDINGS = ("broun_hall", "atrium_hall")
+
+
+@pytest.fixture(scope="module", params=BUILDINGS)
+def building(request):
+    base = os.path.join(REPO, "config", request.param)
+    world = World.load(os.path.join(base, "world.yaml"))
+    return world, Library.load(os.path.join(base, "library.yaml")), world.to_gridmap()
+
+
+def strays(cases):
+    return [c for c in cases if c.place is None]
+
+
+def test_stray_triggers_hang_on_bare_walls_of_the_building(building, tmp_path):
+    world, library, grid = building
+    cases = views.adversarial_cases(world, library, str(tmp_path), grid)
+    assert len(strays(cases)) == 5
+    sets = [set(p.objects) for p in library.places.values()]
+    for c in strays(cases):
+        for o in [c.target] + c.objects:  # on a wall line of this world
+            assert point_segment_distance(o.x, o.y, world.segments.T).min() <= views.ON_WALL
+        ahead = np.arange(0.3, views.ROOM_IN_FRONT, 0.05)
+        n = c.target.normal
+        assert np.all(grid.value_at(c.target.x + ahead * n[0], c.target.y + ahead * n[1]) == FREE)
+        # nothing of the building's own hangs there
+        assert all(math.hypot(o.x - c.target.x, o.y - c.target.y) >= views.BARE_RADIUS
+                   or abs(o.yaw - c.target.yaw) > 0.1 for o in world.objects)
+        labels = {o.label for o in c.objects if o.label}
+        assert not any(s <= labels for s in sets), c.name  # never a whole place's set
+    lookalikes = [c for c in cases if c.place is not None and "look-alike" in c.name]
+    assert len(lookalikes) == 1
+
+
+def test_twins_are_places_under_a_symmetry_of_the_floor(building):
+    world, library, grid = building
+    sites = views.stray_sites(world, library, grid)
+    assert len(sites) == 3 and all(s.why == "twin" for s in sites)
+    for s in sites:
+        m = library.places[s.place].marker
+        images = [(c + mat @ (np.array([m.x, m.y]) - c)) for _, mat, c in
+                  views.floor_symmetries(world)]
+        assert min(math.hypot(*(p - [s.x, s.y])) for p in images) < 1e-6
+
+
+def test_broun_hall_keeps_the_issue_10_cases(tmp_path):
+    base = os.path.join(REPO, "config", "broun_hall")
+    world = World.load(os.path.join(base, "world.yaml"))
+    library = Library.load(os.path.join(base, "library.yaml"))
+    cases = strays(views.adversarial_cases(world, library, str(tmp_path)))
+    where = [(c.target.x, c.target.y, sorted(round(o.x, 2) for o in c.objects)) for c in cases]
+    assert where == [(15.0, 0.0, []), (15.0, 0.0, [15.8]), (15.0, 0.0, [14.15, 15.8]),
+                     (1.5, 0.0, [2.4]), (28.5, 0.0, [27.6, 29.3])]
+    assert all(c.target.yaw == math.pi / 2 for c in cases)
+
+
+def test_without_twins_strays_go_to_the_barest_walls(monkeypatch, tmp_path):
+    base = os.path.join(REPO, "config", "atrium_hall")
+    world = World.load(os.path.join(base, "world.yaml"))
+    library = Library.load(os.path.join(base, "library.yaml"))
+    monkeypatch.setattr(views, "floor_symmetries", lambda w: [])  # a building with no symmetry
+    grid = world.to_gridmap()
+    sites = views.stray_sites(world, library, grid)
+    assert len(sites) == 3 and all(s.why == "bare wall" for s in sites)
+    for a in sites:
+        assert min(math.hypot(o.x - a.x, o.y - a.y) for o in world.objects) >= 2.0
+    assert len(strays(views.adversarial_cases(world, library, str(tmp_path), grid))) == 5
+
+
+def test_lookalike_of_a_photograph_is_its_mirror_image(tmp_path):
+    import cv2
+
+    world = World.load(os.path.join(REPO, "config", "atrium_hall", "world.yaml"))
+    moon = next(o for o in world.objects if o.label == "moon")
+    fake = cv2.imread(views.lookalike_texture(str(tmp_path), moon, 1))
+    assert np.array_equal(fake, cv2.flip(cv2.imread(moon.texture), 1))
+
+
+def test_offcentre_lines_in_front_of_the_buildings_places(building):
+    world, library, grid = building
+    ids = views.offcentre_places(world, library, grid, 8.0, (0.0, 0.2, 0.5, 1.0))
+    if views.is_thesis_library(library):
+        assert "B" in ids and "F" not in ids  # room 368 is 6 m deep
+    else:
+        assert "room_201" not in ids and len(ids) >= 6
+    with pytest.raises(EvaluationError, match="no place has a free line 40 m"):
+        views.offcentre_places(world, library, grid, 40.0, (0.0, 1.0))
+
+
+def test_only_the_thesis_library_is_the_thesis_building(building):
+    world, library, _ = building
+    assert views.is_thesis_library(library) == (world.name == "broun_hall_west_wing_3f")
+
+
+def test_the_plot_legend_wraps_many_long_place_ids():
+    labels = [f"hallway_{k}_by_the_long_wall" for k in range(40)]
+    strip = legend(900, labels, [(0, 0, 0)] * 40)
+    assert strip.shape[1] == 900 and strip.shape[0] > 8 * 22  # many rows
+    ink = np.where((strip < 200).any(axis=2).any(axis=0))[0]
+    assert ink.max() < 900 - 6  # nothing runs off the right edge
