@@ -1,0 +1,74 @@
+"""A person's photo of a picture on a wall, taken with the simulated camera (issue 17).
+
+For a library photo a person stands 1-3 m in front of the picture (further when it would not
+fit the frame), a few degrees off its normal, holds the camera at about the picture's height,
+level give or take a few degrees, and takes one frame: the world's walls, light and the
+camera's effects (exposure, blur, noise, vignetting) are in it. Then they rectify it by
+clicking its four corners (a pixel or so off) and crop it to the picture. The photo keeps the
+pixels the picture had in the frame: a far or small picture gives a small photo.
+"""
+import math
+
+import cv2
+import numpy as np
+
+from ..camera import CameraMount
+from ..errors import InputError
+from .geometry import point_segment_distance
+from .renderer import Renderer
+
+DISTANCE_M = (1.0, 3.0)
+OFF_AXIS_DEG = (2.0, 8.0)
+HEIGHT_M = 0.1  # the camera within this of the picture's centre height
+PITCH_DEG = 3.0  # and tilted up or down by at most this
+AIM_DEG = 1.5  # aimed at the picture's centre give or take this
+FILL = 0.8  # the picture spans at most this share of the frame's width and height
+CLICK_PX = 1.0  # sd of each corner clicked when rectifying
+STAND_OFF_M = 0.25  # the photographer's distance to any wall
+
+
+def distance_range(obj, camera):
+    """(near, far) distances: DISTANCE_M, pushed out until the picture fits in FILL of the frame."""
+    fit = max(obj.width * camera.fx / (FILL * camera.width),
+              obj.height * camera.fy / (FILL * camera.height))
+    return max(DISTANCE_M[0], fit), max(DISTANCE_M[1], fit)
+
+
+def take(world, obj, rng, camera=None, tries=50):
+    """(photo BGR, camera position (x, y, z), distance m, off-axis deg) of wall picture `obj`."""
+    from ..evaluation.views import in_view  # what the camera sees, as the campaigns judge it
+
+    cam = camera or world.camera
+    near, far = distance_range(obj, cam)
+    centre, n, right = np.array([obj.x, obj.y]), obj.normal, obj.right
+    for _ in range(tries):
+        d = rng.uniform(near, far)
+        off = math.radians(rng.uniform(*OFF_AXIS_DEG)) * rng.choice((-1.0, 1.0))
+        x, y = centre + d * (math.cos(off) * n + math.sin(off) * right)
+        if point_segment_distance(x, y, world.segments.T).min() < STAND_OFF_M:
+            continue
+        yaw = math.atan2(obj.y - y, obj.x - x) + math.radians(rng.uniform(-AIM_DEG, AIM_DEG))
+        z = obj.z + rng.uniform(-HEIGHT_M, HEIGHT_M)
+        pitch = math.atan2(z - obj.z, d) + math.radians(rng.uniform(-PITCH_DEG, PITCH_DEG))
+        renderer = Renderer(world, camera=cam, mount=CameraMount(0.0, 0.0, z, 0.0, pitch),
+                            rng=rng)
+        pose = (float(x), float(y), yaw)
+        if in_view(renderer, world.segments, pose, obj) < 0.999:
+            continue
+        frame = renderer.render(pose)
+        corners = renderer.project(pose, obj.corners()) + rng.normal(0, CLICK_PX, (4, 2))
+        sides = np.hypot(*(np.roll(corners, -1, axis=0) - corners).T)
+        w_px = max(sides[0], sides[2])  # the picture's pixels in the frame, no more
+        h_px = max(sides[1], sides[3])
+        if obj.width / obj.height >= w_px / h_px:
+            size = (int(round(w_px)), int(round(w_px * obj.height / obj.width)))
+        else:
+            size = (int(round(h_px * obj.width / obj.height)), int(round(h_px)))
+        w, h = size
+        hom = cv2.getPerspectiveTransform(np.float32(corners),
+                                          np.float32([[0, 0], [w, 0], [w, h], [0, h]]))
+        photo = cv2.warpPerspective(frame, hom, size, flags=cv2.INTER_LINEAR,
+                                    borderMode=cv2.BORDER_REPLICATE)
+        return photo, (float(x), float(y), z), float(d), math.degrees(off)
+    raise InputError(f"{world.source}: objects[{world.objects.index(obj)}] ({obj.id}): no pose "
+                     f"{near:.1f}-{far:.1f} m in front of it sees it whole (tried {tries})")

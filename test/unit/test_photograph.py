@@ -1,0 +1,89 @@
+"""`kidnap_recovery photograph`: library photos taken with the simulated camera are photos of
+the world's pictures (found by SIFT, the picture's aspect ratio), reproducible for a seed."""
+import os
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+
+from kidnap_recovery.cli import main
+from kidnap_recovery.errors import InputError
+from kidnap_recovery.sim.photograph import DISTANCE_M, distance_range, take
+from kidnap_recovery.sim.world import World
+
+from conftest import REPO
+
+WORLD = os.path.join(REPO, "config", "atrium_hall", "world.yaml")
+OBJECTS = {"astronaut": (0.6, 0.6), "page": (0.6, 0.3)}
+
+
+def small_library(tmp_path, objects=OBJECTS):
+    lib = {"triggers": {"trigger": {"image": "t.png", "width": 0.3, "height": 0.6}},
+           "objects": {k: {"image": f"images/{k}.png", "width": w, "height": h}
+                       for k, (w, h) in objects.items()},
+           "places": {"p": {"trigger": "trigger", "kind": "hallway",
+                            "marker": {"x": 4.0, "y": 0.0, "yaw": 1.5708},
+                            "objects": list(objects)}}}
+    path = tmp_path / "library.yaml"
+    path.write_text(yaml.safe_dump(lib))
+    return str(path)
+
+
+def test_photos_are_of_the_worlds_pictures_and_reproducible(tmp_path, capsys):
+    lib = small_library(tmp_path)
+    args = ["photograph", "--world", WORLD, "--library", lib, "--seed", "4"]
+    assert main(args + ["--out", str(tmp_path / "a")]) == 0
+    assert main(args + ["--out", str(tmp_path / "b")]) == 0
+    assert "SIFT keypoints" in capsys.readouterr().out
+    world = World.load(WORLD)
+    sift = cv2.SIFT_create()
+    for oid, (w, h) in OBJECTS.items():
+        a = cv2.imread(str(tmp_path / "a" / f"{oid}.png"))
+        assert np.array_equal(a, cv2.imread(str(tmp_path / "b" / f"{oid}.png")))
+        assert a.shape[1] / a.shape[0] == pytest.approx(w / h, rel=0.02)
+        tex = cv2.imread(next(o.texture for o in world.objects if o.label == oid), 0)
+        kp_t, des_t = sift.detectAndCompute(tex, None)
+        kp_p, des_p = sift.detectAndCompute(cv2.cvtColor(a, cv2.COLOR_BGR2GRAY), None)
+        good = [m for m, n in cv2.BFMatcher().knnMatch(des_p, des_t, k=2)
+                if m.distance < 0.75 * n.distance]
+        src = np.float32([kp_p[m.queryIdx].pt for m in good])
+        dst = np.float32([kp_t[m.trainIdx].pt for m in good]) * a.shape[1] / tex.shape[1]
+        hom, inliers = cv2.findHomography(src, dst, cv2.RANSAC, 3.0)
+        assert inliers.sum() >= 20
+        # rectified and cropped: the photo's corners land near the picture's
+        corners = np.float32([[0, 0], [a.shape[1], 0], [a.shape[1], a.shape[0]],
+                              [0, a.shape[0]]]).reshape(-1, 1, 2)
+        moved = cv2.perspectiveTransform(corners, hom).reshape(-1, 2) - corners.reshape(-1, 2)
+        assert np.abs(moved).max() < 0.05 * max(a.shape[:2])
+
+
+def test_photos_go_over_the_library_images_by_default(tmp_path):
+    lib = small_library(tmp_path, {"page": (0.6, 0.3)})
+    os.makedirs(tmp_path / "images")
+    assert main(["photograph", "--world", WORLD, "--library", lib]) == 0
+    assert cv2.imread(str(tmp_path / "images" / "page.png")) is not None
+
+
+def test_a_person_steps_back_from_a_picture_that_would_not_fit():
+    world = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+    door = next(o for o in world.objects if o.id == "B_door")  # 0.9 x 2.0 m, down a hallway
+    near, far = distance_range(door, world.camera)
+    assert near > DISTANCE_M[1] and far == near
+    photo, (x, y, z), d, _ = take(world, door, np.random.default_rng(0))
+    assert d == pytest.approx(near) and abs(z - door.z) <= 0.1 + 1e-9
+    assert photo.shape[0] > photo.shape[1]
+
+
+def test_no_room_to_step_back_is_one_clear_error():
+    world = World.load(WORLD)
+    door = next(o for o in world.objects if o.id == "door_w_s")  # across a 3 m corridor
+    with pytest.raises(InputError, match=r"objects\[\d+\] \(door_w_s\): no pose 3.4-3.4 m"):
+        take(world, door, np.random.default_rng(0), tries=5)
+
+
+def test_an_object_the_world_does_not_hang_is_refused(tmp_path, capsys):
+    lib = small_library(tmp_path, {"unicorn": (0.5, 0.5)})
+    assert main(["photograph", "--world", WORLD, "--library", lib, "--out",
+                 str(tmp_path)]) == 2
+    assert "objects.unicorn: no picture labelled 'unicorn'" in capsys.readouterr().err
