@@ -87,3 +87,11 @@ def test_an_object_the_world_does_not_hang_is_refused(tmp_path, capsys):
     assert main(["photograph", "--world", WORLD, "--library", lib, "--out",
                  str(tmp_path)]) == 2
     assert "objects.unicorn: no picture labelled 'unicorn'" in capsys.readouterr().err
+
+
+def test_an_output_that_cannot_be_written_is_one_clear_error(tmp_path, capsys):
+    lib = small_library(tmp_path, {"page": (0.6, 0.3)})
+    (tmp_path / "file").write_text("")
+    assert main(["photograph", "--world", WORLD, "--library", lib, "--out",
+                 str(tmp_path / "file" / "sub")]) == 2
+    assert "cannot create the directory" in capsys.readouterr().err

@@ -48,7 +48,11 @@ def run(args):
                              "--out DIR)")
         pictures[oid] = (obj, pattern)
     if args.out:
-        os.makedirs(args.out, exist_ok=True)
+        try:
+            os.makedirs(args.out, exist_ok=True)
+        except OSError as e:
+            raise InputError(f"--out {args.out}: cannot create the directory ({e.strerror})") \
+                from None
     sift = cv2.SIFT_create()
     for k, (oid, (obj, pattern)) in enumerate(pictures.items()):
         photo, (x, y, z), d, off = take(world, obj, np.random.default_rng([args.seed, k]), camera)
