@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Random and adversarial campaigns in a shipped building over several seeds: mean and min-max.
+
+    python3 bench/buildings.py [--building atrium_hall] [--seeds 1 2 3] [--trials 60]
+        [--out /tmp/kidnap_buildings]
+
+Each seed's run is one `kidnap_recovery evaluate` command (printed), into --out/<building>/s<seed>.
+"""
+import argparse
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "src"))
+
+from kidnap_recovery.evaluation import command_line, evaluate  # noqa: E402
+
+CAMPAIGNS = ("random", "adversarial")
+ROWS = (  # label, figure of a campaign's summary, format
+    ("recognition", lambda s: s["recognition_rate"], "{:.1%}"),
+    ("wrong places", lambda s: s["wrong_places"], "{:.0f}"),
+    ("wrong places published", lambda s: s["wrong_places_published"], "{:.0f}"),
+    ("recovered poses > 1 m off", lambda s: s["gross_errors"], "{:.0f}"),
+    ("position error mean (m)", lambda s: s["position_error_m"]["mean"], "{:.3f}"),
+    ("heading error mean (°)", lambda s: s["heading_error_deg"]["mean"], "{:.2f}"),
+    ("latency p50 (s)", lambda s: s["latency_s"]["p50"], "{:.3f}"),
+    ("latency p95 (s)", lambda s: s["latency_s"]["p95"], "{:.3f}"),
+)
+
+
+def spread(values, fmt):
+    v = [x for x in values if x is not None]
+    if not v:
+        return "–"
+    return f"{fmt.format(sum(v) / len(v))} ({fmt.format(min(v))}–{fmt.format(max(v))})"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--building", default="atrium_hall", help="a folder of config/")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--trials", type=int, default=60, help="kidnaps per campaign and seed")
+    ap.add_argument("--out", default="/tmp/kidnap_buildings")
+    args = ap.parse_args()
+    base = os.path.relpath(os.path.join(HERE, "..", "config", args.building))
+    world, lib = os.path.join(base, "world.yaml"), os.path.join(base, "library.yaml")
+    runs = []
+    print("Commands:")
+    for seed in args.seeds:
+        out = os.path.join(args.out, args.building, f"s{seed}")
+        print("  " + command_line(world, lib, args.trials, seed, out, campaigns=CAMPAIGNS),
+              flush=True)
+        runs.append(evaluate(world, lib, args.trials, seed, out, campaigns=CAMPAIGNS))
+    seeds = ", ".join(map(str, args.seeds))
+    print(f"\n### {args.building}, 1280x720: {args.trials} trials per campaign, seeds {seeds}; "
+          "mean (min–max over seeds)\n")
+    print("| measure | " + " | ".join(CAMPAIGNS) + " |")
+    print("|---|" + "---:|" * len(CAMPAIGNS))
+    for label, get, fmt in ROWS:
+        cells = [spread([get(r["campaigns"][c]) for r in runs], fmt) for c in CAMPAIGNS]
+        print(f"| {label} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
