@@ -29,3 +29,14 @@ health_period: 1.0         # s between checks of the inputs, reported on ~status
 input_timeout: 2.0         # s without an image_raw / scan (or TF this old) before it is reported
 max_image_lag: 1.0         # s: a frame that arrives later than this after its stamp is not used
 max_scan_offset: 1.0       # s: the scan checking a pose must be stamped this close to its frame
+# After each /initialpose: request_nomotion_update once per scan until the localizer's amcl_pose
+# stops moving (amcl refines nothing while the robot stands still), then report its pose next
+# to the recovered one in ~result "refinement" (src/kidnap_recovery/policy/convergence.py).
+converge_timeout: 5.0      # s after publishing to give up (0: no refinement)
+converge_first_pose_timeout: 2.0  # s without any amcl_pose: no localizer
+converge_window: 5         # settled: the last this many amcl_pose ...
+converge_settle_distance: 0.02  # ... within this many m ...
+converge_settle_angle_deg: 0.5  # ... and degrees of each other ...
+converge_max_covariance: 0.05   # ... the last with xx + yy (m²) under this
+converge_agree_distance: 0.3    # m: the localizer this close to the recovered pose agrees
+converge_agree_angle_deg: 5.0   # degrees, likewise

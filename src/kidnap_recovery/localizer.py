@@ -332,7 +332,8 @@ class Localizer:
         self.rng = rng if rng is not None else np.random.default_rng()
         self.set_map(gridmap)
         self.odom = None  # odometry pose of the last filter update
-        self.updates = 0
+        self.updates = 0  # filter updates since the start
+        self.resampled = False  # whether the last update resampled
         self.set_pose(pose, cov)
 
     def set_map(self, gridmap):
@@ -383,6 +384,7 @@ class Localizer:
         self.weights = np.full(len(particles), 1.0 / len(particles))
         self.w_slow = self.w_fast = 0.0
         self.force = True
+        self.resample_count = 0  # updates since the reset: amcl resamples every resample_interval
 
     def update(self, odom_pose, ranges, angles, laser_pose=(0.0, 0.0, 0.0), range_min=0.0,
                range_max=float("inf")):
@@ -402,6 +404,8 @@ class Localizer:
         self.odom = odom_pose
         self.force = False
         self.updates += 1
+        self.resample_count += 1
+        self.resampled = False
         rmin = c.laser_min_range if c.laser_min_range >= 0 else range_min
         rmax = c.laser_max_range if c.laser_max_range > 0 else range_max
         r, a = select_beams(ranges, angles, rmin, rmax, c.max_beams)
@@ -417,8 +421,9 @@ class Localizer:
         if c.recovery_alpha_slow > 0 and total > 0:
             self.w_slow += c.recovery_alpha_slow * (total - self.w_slow)
             self.w_fast += c.recovery_alpha_fast * (total - self.w_fast)
-        if self.updates % c.resample_interval == 0:
+        if self.resample_count % c.resample_interval == 0:
             self._resample()
+            self.resampled = True
         return True
 
     def _resample(self):

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Checks on the running built-in localizer with the simulator and the map server: an
-/initialpose 0.3 m and 5 degrees off converges, in amcl_pose and in the map -> odom TF, to the
-simulator's ground truth while the robot drives; the services answer as amcl's do."""
+"""Checks on the running localizer (the built-in one, or amcl: localizer.test localizer:=amcl)
+with the simulator and the map server: an /initialpose 0.3 m and 5 degrees off converges, in
+amcl_pose and in the map -> odom TF, to the simulator's ground truth while the robot drives;
+standing still, amcl_pose comes only from request_nomotion_update, one per resample; global
+localization spreads the particles; a stamped /initialpose is carried over the motion since."""
 import math
 import threading
 import time
@@ -36,6 +38,8 @@ class LocalizerChecks(unittest.TestCase):
         cls.truth = []  # (stamp, x, y, yaw)
         cls.poses = []  # amcl_pose messages
         cls.clouds = []
+        cls.cloud_count = 0
+        cls.localizer = rospy.get_param("~localizer", "/localizer")  # the node's name
         rospy.Subscriber("simulator/ground_truth", Odometry, cls.on_truth, queue_size=50)
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, cls.on_pose, queue_size=10)
         rospy.Subscriber("particlecloud", PoseArray, cls.on_cloud, queue_size=2)
@@ -60,6 +64,7 @@ class LocalizerChecks(unittest.TestCase):
     def on_cloud(cls, msg):
         with cls.lock:
             cls.clouds.append(msg)
+            cls.cloud_count += 1
             del cls.clouds[:-2]
 
     def truth_at(self, stamp):
@@ -107,7 +112,8 @@ class LocalizerChecks(unittest.TestCase):
         time.sleep(1.0)
         with self.lock:
             last = self.poses[-1]
-            self.assertGreater(len(self.poses) - n, 5, "amcl_pose once per filter update")
+            # a pose every resample_interval (2) updates, an update every 0.1 m of the 3 m
+            self.assertGreater(len(self.poses) - n, 5, "amcl_pose while driving")
         ex, ey, eyaw = xy_yaw_from_pose(last.pose.pose)
         tx, ty, tyaw = self.truth_at(last.header.stamp.to_sec())
         rospy.loginfo("localizer_checks: amcl_pose %.3f %.3f %.3f, truth %.3f %.3f %.3f: off by "
@@ -139,12 +145,29 @@ class LocalizerChecks(unittest.TestCase):
         # KLD sampling shrank the set from the 5000 of the reset as it converged
         self.assertTrue(100 <= len(xy) < 5000, len(xy))
 
-    def test_2_nomotion_update_publishes_without_driving(self):
+    def test_2_standing_still_amcl_pose_comes_from_nomotion_updates_when_resampling(self):
+        # amcl updates only after update_min_d / update_min_a of motion or when asked with
+        # request_nomotion_update, and publishes amcl_pose only when it resamples (every
+        # resample_interval updates): six updates, three poses (real amcl: 1, 0, 1, 0, 1, 0).
         rospy.wait_for_service("request_nomotion_update", timeout=TIMEOUT)
+        interval = rospy.get_param(self.localizer + "/resample_interval")
+        time.sleep(1.0)  # the last update of the drive is out
         with self.lock:
             n = len(self.poses)
-        rospy.ServiceProxy("request_nomotion_update", Empty)()
-        self.wait_for(lambda: len(self.poses) > n, "amcl_pose after request_nomotion_update", 5.0)
+        time.sleep(2.0)
+        self.assertEqual(len(self.poses), n, "no amcl_pose while standing still")
+        update = rospy.ServiceProxy("request_nomotion_update", Empty)
+        for _ in range(3 * interval):
+            with self.lock:
+                clouds = self.cloud_count
+            update()
+            # particlecloud after each update: the next call gets a scan of its own
+            self.wait_for(lambda: self.cloud_count > clouds, "particlecloud after "
+                          "request_nomotion_update", 5.0)
+        time.sleep(0.5)
+        with self.lock:
+            self.assertEqual(len(self.poses) - n, 3, "one amcl_pose per resample_interval "
+                             "nomotion updates")
 
     def test_3_global_localization_spreads_particles_over_the_map(self):
         rospy.wait_for_service("global_localization", timeout=TIMEOUT)

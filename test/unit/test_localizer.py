@@ -423,3 +423,24 @@ def test_occupancy_grid_message_becomes_a_gridmap_or_is_refused():
     msg.data, msg.info.resolution = [], 0.05
     with pytest.raises(InputError, match="no cells"):
         Localizer(ros.gridmap_from_msg(msg))
+
+
+def test_resampling_restarts_its_count_at_a_reset_as_amcl():
+    # amcl's resample_count_ starts over with each initial pose: the first resample after one
+    # comes resample_interval updates later, whatever came before (the node publishes
+    # amcl_pose on resamples and on the first update after a reset, as amcl does)
+    cfg = quiet(update_min_d=0.0, update_min_a=0.0, resample_interval=2, min_particles=50,
+                max_particles=50)
+    loc = Localizer(room(), cfg, np.random.default_rng(9), pose=(2, 1.5, 0))
+    scan = (np.array([1.96, 1.0]), np.array([0.0, 1.0]))
+    seen = []
+    for reset_after in (3, None):
+        for i in range(4):
+            loc.request_nomotion_update()
+            loc.update((0, 0, 0), *scan, range_max=5.6)
+            seen.append((loc.resample_count, loc.resampled))
+            if i + 1 == reset_after:
+                loc.set_pose((2, 1.5, 0), np.eye(3) * 1e-3)
+    assert seen[:3] == [(1, False), (2, True), (3, False)]
+    assert seen[3:5] == [(1, False), (2, True)]
+    assert loc.updates == 8

@@ -177,12 +177,18 @@ class LocalizerNode:
             except InputError as e:
                 rospy.logwarn_throttle(5.0, "localizer: scan ignored: %s", e)
                 return
-            if updated:
+            # amcl's rule: amcl_pose (and map -> odom) change when the filter resamples, and
+            # on the first update after a reset; particlecloud after every update
+            publish = updated and (self.loc.resampled or self.loc.resample_count == 1)
+            if publish:
                 est = self.loc.estimate()
-                particles = self.loc.particles.copy()
                 self.map_to_odom = compose(tuple(est.pose), inverse(tuple(self.loc.odom)))
+            particles = self.loc.particles.copy() if updated else None
+        if publish:
+            self.pose_pub.publish(pose_with_covariance(self.global_frame, scan.header.stamp,
+                                                       *est.pose, est.covariance.ravel()))
         if updated:
-            self.publish(scan.header.stamp, est, particles)
+            self.publish_cloud(scan.header.stamp, particles)
         if self.tf_broadcast and self.map_to_odom is not None:
             t = TransformStamped()
             # Future-dated by transform_tolerance, as amcl, so lookups up to then succeed.
@@ -191,9 +197,7 @@ class LocalizerNode:
             t.transform = transform_from_xy_yaw(*self.map_to_odom)
             self.tf_pub.sendTransform(t)
 
-    def publish(self, stamp, est, particles):
-        self.pose_pub.publish(pose_with_covariance(self.global_frame, stamp, *est.pose,
-                                                   est.covariance.ravel()))
+    def publish_cloud(self, stamp, particles):
         cloud = PoseArray()
         cloud.header.stamp, cloud.header.frame_id = stamp, self.global_frame
         cloud.poses = [pose_from_xy_yaw(*p) for p in particles]

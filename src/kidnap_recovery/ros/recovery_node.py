@@ -46,6 +46,7 @@ from ..recognition import annotate
 from ..pose2d import compose, inverse, wrap
 from ..recovery import NEEDS_SECOND, NO_TRIGGER, Recoverer, RecoveryResult, Scan, scans_alike
 from .camera_feed import CameraFeed
+from .convergence import Convergence
 from .conversions import (gridmap_from_msg, ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
                           xy_yaw_from_transform)
@@ -159,6 +160,7 @@ class RecoveryNode:
         self.pub_debug = rospy.Publisher("~debug_image", Image, queue_size=1)
         self.pub_places = rospy.Publisher("~places", MarkerArray, queue_size=1, latch=True)
         self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.convergence = Convergence()  # the localizer's refinement after each publication
         self.pub_places.publish(self._place_markers())
 
         self.feed.open()  # the camera is checked at start-up, then taken only when needed
@@ -670,6 +672,7 @@ class RecoveryNode:
         p = result.pose
         self.pub_initialpose.publish(pose_with_covariance(self.map_frame, stamp, p.x, p.y, p.yaw,
                                                           p.covariance))
+        refinement = self.convergence.refine((p.x, p.y, p.yaw))
         self.quiet_until = rospy.Time.now() + rospy.Duration(self.quiet_after_recovery)
         self.bad_scans = 0
         if self.publish_tf:
@@ -681,12 +684,15 @@ class RecoveryNode:
             except tf2_ros.TransformException as e:
                 rospy.logwarn(f"publish_tf: no {self.odom_frame} -> {self.base_frame}: {e}")
         d = result.to_dict()
+        if refinement is not None:
+            d["refinement"] = refinement.to_dict()
         self.pub_result.publish(String(json.dumps(d)))
         rec = result.recognition
         self._status(OK, f"recovered: place {d['place']} (confidence "
                          f"{100 * rec.vote.confidence:.1f} %), pose ({p.x:.2f}, {p.y:.2f}, "
                          f"{math.degrees(p.yaw):.1f}°) in {result.timings['total']:.2f} s",
-                     place=d["place"], x=p.x, y=p.y, yaw=p.yaw)
+                     place=d["place"], x=p.x, y=p.y, yaw=p.yaw,
+                     refinement=refinement.summary() if refinement else "off")
         rospy.loginfo(f"recovery: {self.request_reason} -> place {d['place']}, "
                       f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)")
 

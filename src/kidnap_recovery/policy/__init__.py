@@ -1,0 +1,1 @@
+"""Decisions of the recovery node, without ROS."""
