@@ -28,6 +28,14 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- what the launch files start besides this package's nodes (test/unit/test_launch.py):
+       ROS navigation's localizer and map server (localizer:=amcl, map_server:=ros) and the
+       TurtleBot's sensor drivers (sim:=false); Debian has none of them, and the launch files'
+       defaults start the built-in parts instead (docs/turtlebot.md) -->
+  <exec_depend>amcl</exec_depend>
+  <exec_depend>map_server</exec_depend>
+  <exec_depend>urg_node</exec_depend>
+  <exec_depend>usb_cam</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>

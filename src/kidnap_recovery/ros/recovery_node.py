@@ -694,7 +694,8 @@ class RecoveryNode:
                      place=d["place"], x=p.x, y=p.y, yaw=p.yaw,
                      refinement=refinement.summary() if refinement else "off")
         rospy.loginfo(f"recovery: {self.request_reason} -> place {d['place']}, "
-                      f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)")
+                      f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)"
+                      + (f"; {refinement.summary()}" if refinement else ""))
 
     def _fail(self, reason, result=None, retry="call ~recover to retry"):
         result = result or RecoveryResult(FAILED, reason)
