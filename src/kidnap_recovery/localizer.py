@@ -60,8 +60,8 @@ class LocalizerConfig:
     alpha2: float = 0.2  # rotation noise from translation
     alpha3: float = 0.2  # translation noise from translation
     alpha4: float = 0.2  # translation noise from rotation
-    recovery_alpha_slow: float = 0.0  # 0 disables random-particle recovery
-    recovery_alpha_fast: float = 0.0
+    recovery_alpha_slow: float = 0.001  # amcl's; 0 disables random-particle recovery
+    recovery_alpha_fast: float = 0.1
     odom_model_type: str = "diff"  # amcl's default; "diff-corrected" reads alphas as variances
     laser_model_type: str = "likelihood_field"
 

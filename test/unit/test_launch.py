@@ -169,8 +169,10 @@ def test_roslaunch_nodes_lists_the_robots_nodes():
                                        "/kidnap_recovery", "/rviz"}
 
 
+# the nodes sim:=false adds (the others run in the rostests)
 ROBOT_NODES = [(n.namespace + n.name, n.package, n.type)
-               for n in load(BROUN_HALL, ["sim:=false", "localizer:=amcl", "map_server:=ros"]).nodes]
+               for n in load(BROUN_HALL, ["sim:=false", "localizer:=amcl", "map_server:=ros"]).nodes
+               if n.name not in {"amcl", "kidnap_recovery", "rviz"}]
 
 
 @pytest.mark.parametrize("node,package,node_type", ROBOT_NODES, ids=[n[0] for n in ROBOT_NODES])

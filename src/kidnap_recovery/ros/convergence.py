@@ -48,8 +48,8 @@ class Convergence:
         try:
             while not rospy.is_shutdown():
                 with self.lock:
-                    self.lock.wait_for(lambda: self.scans != seen or policy.finished_at,
-                                       timeout=0.1)
+                    self.lock.wait_for(
+                        lambda: self.scans != seen or policy.finished_at is not None, 0.1)
                     call = self.scans != seen and policy.on_scan(rospy.Time.now().to_sec())
                     seen = self.scans
                     if policy.done(rospy.Time.now().to_sec()):
