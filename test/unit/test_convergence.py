@@ -5,7 +5,7 @@ import math
 import pytest
 
 from kidnap_recovery.errors import InputError
-from kidnap_recovery.policy.convergence import (NO_LOCALIZER, SETTLED, UNSETTLED,
+from kidnap_recovery.policy.convergence import (INTERRUPTED, NO_LOCALIZER, SETTLED, UNSETTLED,
                                                 ConvergenceConfig, ConvergencePolicy)
 
 RECOVERED = (10.0, 5.0, 0.5)
@@ -75,11 +75,30 @@ def test_disagreement_with_the_recovered_pose_is_reported():
     assert "DISAGREES" in run(turned).summary()
 
 
-def test_no_localizer_gives_up_after_the_first_pose_timeout():
-    r = run([], ConvergenceConfig(first_pose_timeout=0.5, timeout=5.0))
+def test_no_localizer_gives_up_after_the_idle_timeout():
+    r = run([], ConvergenceConfig(idle_timeout=0.5, timeout=5.0))
     assert r.status == NO_LOCALIZER and not r.agrees and r.x is None
     assert r.time == pytest.approx(0.5, abs=0.1) and r.nomotion_updates == 5
     assert "no pose" in r.summary()
+
+
+def test_the_laser_stopping_ends_it_without_waiting_for_the_deadline():
+    policy = ConvergencePolicy(ConvergenceConfig(idle_timeout=1.0, timeout=5.0), RECOVERED, 0.0)
+    assert policy.on_scan(0.1)
+    policy.on_pose(RECOVERED, 0.2, 0.15)
+    assert not policy.done(1.0) and policy.done(1.1)  # the last scan came at 0.1 s
+    r = policy.verdict(1.1)
+    assert r.status == UNSETTLED and r.nomotion_updates == 1
+
+
+def test_a_new_recovery_interrupts_it():
+    policy = ConvergencePolicy(ConvergenceConfig(), RECOVERED, 0.0)
+    policy.on_scan(0.1)
+    policy.interrupt(0.3)
+    assert policy.done(0.3) and not policy.on_scan(0.4)
+    assert policy.verdict(0.5).status == INTERRUPTED and policy.verdict(0.5).time == 0.3
+    policy.on_pose(RECOVERED, 0.01, 0.6)  # too late to count
+    assert policy.verdict(0.7).poses == 0
 
 
 def test_to_dict_is_json_ready():

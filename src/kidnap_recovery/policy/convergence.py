@@ -4,7 +4,8 @@ amcl only updates its filter after update_min_d / update_min_a of motion, so a r
 still after a recovery keeps the recovered pose as it was. Its users ask for filter updates by
 hand with the request_nomotion_update service; ConvergencePolicy decides that dialogue: one call
 per scan (amcl takes at most one forced update per scan) until the localizer's published poses
-have stopped moving, or a deadline, then compares the localizer's pose with the recovered one.
+have stopped moving, or a deadline, or the laser stops, or a new recovery is asked for, then
+compares the localizer's pose with the recovered one.
 amcl publishes amcl_pose only when it resamples (every resample_interval updates), so the
 policy counts poses, not calls.
 """
@@ -17,8 +18,9 @@ from ..pose2d import wrap
 SETTLED = "settled"  # the localizer's poses stopped moving
 UNSETTLED = "unsettled"  # still moving at the deadline
 NO_LOCALIZER = "no_localizer"  # no pose from the localizer at all
+INTERRUPTED = "interrupted"  # a new recovery was asked for meanwhile
 
-PARAMS = ("converge_timeout", "converge_first_pose_timeout", "converge_window",
+PARAMS = ("converge_timeout", "converge_idle_timeout", "converge_window",
           "converge_settle_distance", "converge_settle_angle_deg", "converge_max_covariance",
           "converge_agree_distance", "converge_agree_angle_deg")
 
@@ -26,7 +28,7 @@ PARAMS = ("converge_timeout", "converge_first_pose_timeout", "converge_window",
 @dataclass
 class ConvergenceConfig:
     timeout: float = 5.0  # s from publishing the pose to giving up (0: no refinement)
-    first_pose_timeout: float = 2.0  # s without any localizer pose after which none is coming
+    idle_timeout: float = 2.0  # s without a scan, or at first without a localizer pose: give up
     window: int = 5  # the last this many localizer poses ...
     settle_distance: float = 0.02  # ... within this many metres of each other ...
     settle_angle: float = math.radians(0.5)  # ... and this many radians: settled ...
@@ -60,7 +62,7 @@ class ConvergenceConfig:
 @dataclass
 class Refinement:
     """What came of it: ~result's "refinement"."""
-    status: str  # SETTLED, UNSETTLED or NO_LOCALIZER
+    status: str  # SETTLED, UNSETTLED, NO_LOCALIZER or INTERRUPTED
     agrees: bool  # the localizer's last pose is within agree_distance / agree_angle
     x: float = None  # the localizer's last pose (None: none came)
     y: float = None
@@ -95,12 +97,15 @@ class ConvergencePolicy:
         self.start = start  # s, when the pose was published
         self.poses = []  # (x, y, yaw, xx + yy)
         self.calls = 0
+        self.last_scan = start
         self.finished_at = None
+        self.interrupted = False
 
     def on_scan(self, now):
         """A scan arrived at time `now` (s): True if request_nomotion_update should be called."""
         if self.done(now):
             return False
+        self.last_scan = now
         self.calls += 1
         return True
 
@@ -121,19 +126,27 @@ class ConvergencePolicy:
                 and all(math.hypot(p[0] - x, p[1] - y) <= c.settle_distance
                         and abs(wrap(p[2] - yaw)) <= c.settle_angle for p in last))
 
+    def interrupt(self, now):
+        """A new recovery was asked for: the pose being refined is in question; stop."""
+        if self.finished_at is None:
+            self.finished_at, self.interrupted = now, True
+
     def done(self, now):
-        elapsed = now - self.start
-        return (self.finished_at is not None or elapsed >= self.config.timeout
-                or (not self.poses and elapsed >= self.config.first_pose_timeout))
+        c = self.config
+        return (self.finished_at is not None or now - self.start >= c.timeout
+                or now - self.last_scan >= c.idle_timeout  # the laser has stopped
+                or (not self.poses and now - self.start >= c.idle_timeout))
 
     def verdict(self, now):
         elapsed = (self.finished_at if self.finished_at is not None else now) - self.start
         if not self.poses:
-            return Refinement(NO_LOCALIZER, False, nomotion_updates=self.calls, time=elapsed)
+            return Refinement(INTERRUPTED if self.interrupted else NO_LOCALIZER, False,
+                              nomotion_updates=self.calls, time=elapsed)
         x, y, yaw, cov = self.poses[-1]
         rx, ry, ryaw = self.recovered
         distance, angle = math.hypot(x - rx, y - ry), abs(float(wrap(yaw - ryaw)))
         c = self.config
-        return Refinement(SETTLED if self.settled() else UNSETTLED,
+        status = INTERRUPTED if self.interrupted else SETTLED if self.settled() else UNSETTLED
+        return Refinement(status,
                           distance <= c.agree_distance and angle <= c.agree_angle,
                           x, y, yaw, cov, distance, angle, self.calls, len(self.poses), elapsed)

@@ -1,7 +1,9 @@
 """The refinement after a recovery, on ROS: request_nomotion_update once per scan and the
 localizer's amcl_pose back, as policy.convergence.ConvergencePolicy decides (amcl or the built-in
-localizer alike). Parameters: the node's ~converge_* (config/recovery.yaml)."""
+localizer alike). Parameters: the node's ~converge_* (config/recovery.yaml). Timed on the wall
+clock: a simulated clock that pauses or jumps back (a bag restarted) must not hold it up."""
 import threading
+import time
 
 import rospy
 from geometry_msgs.msg import PoseWithCovarianceStamped
@@ -29,7 +31,7 @@ class Convergence:
             if self.policy is not None:
                 cov = msg.pose.covariance
                 self.policy.on_pose(xy_yaw_from_pose(msg.pose.pose), cov[0] + cov[7],
-                                    rospy.Time.now().to_sec())
+                                    time.monotonic())
                 self.lock.notify_all()
 
     def _on_scan(self, _msg):
@@ -37,26 +39,29 @@ class Convergence:
             self.scans += 1
             self.lock.notify_all()
 
-    def refine(self, pose):
+    def refine(self, pose, interrupted):
         """Right after publishing `pose` (x, y, yaw) on /initialpose: drive the localizer to
-        converge where the robot stands. Returns the Refinement, or None when switched off."""
+        converge where the robot stands, until done or interrupted() (a new recovery asked
+        for). Returns the Refinement, or None when switched off."""
         if self.config.timeout <= 0:
             return None
         with self.lock:
-            self.policy = policy = ConvergencePolicy(self.config, pose, rospy.Time.now().to_sec())
+            self.policy = policy = ConvergencePolicy(self.config, pose, time.monotonic())
             seen = self.scans
         try:
             while not rospy.is_shutdown():
                 with self.lock:
                     self.lock.wait_for(
                         lambda: self.scans != seen or policy.finished_at is not None, 0.1)
-                    call = self.scans != seen and policy.on_scan(rospy.Time.now().to_sec())
+                    if interrupted():
+                        policy.interrupt(time.monotonic())
+                    call = self.scans != seen and policy.on_scan(time.monotonic())
                     seen = self.scans
-                    if policy.done(rospy.Time.now().to_sec()):
+                    if policy.done(time.monotonic()):
                         break
                 if call:
                     self._request_update()
-            return policy.verdict(rospy.Time.now().to_sec())
+            return policy.verdict(time.monotonic())
         finally:
             with self.lock:
                 self.policy = None

@@ -128,6 +128,11 @@ class RecoveryNode:
         self.request_reason = ""
         self.done = threading.Condition()
         self.last_result = None
+        # recoveries started, results, and the recovery last_result came from (None: a failure
+        # to start): ~recover is not answered by a recovery that was under way at the call
+        # (refining its pose, say), whose frames predate it
+        self.started = self.results = 0
+        self.result_from = None
         self.busy = False
         self.quiet_until = rospy.Time(0)
         self.bad_scans = 0
@@ -287,11 +292,12 @@ class RecoveryNode:
 
     def _on_recover(self, _req):
         with self.done:
-            before = self.last_result
+            before, running = self.results, self.started if self.busy else 0  # 0: none
             self.fault_reported = False  # this caller, too, is told what is missing
             self.callers += 1
             self._ask("requested on ~recover")
-            ok = self.done.wait_for(lambda: self.last_result is not before,
+            ok = self.done.wait_for(lambda: self.results > before
+                                    and self.result_from != running,
                                     timeout=float(rospy.get_param("~recover_timeout", 60.0)))
             self.callers -= 1
             result = self.last_result if ok else None
@@ -326,18 +332,21 @@ class RecoveryNode:
                 self._wait_for_inputs(faults)
             rospy.sleep(0.5)
             return
-        self.request.clear()
+        with self.done:
+            self.request.clear()
+            self.started += 1
+            self.busy = True
         self.fault_reported, self.blocked_since = False, None
-        self.busy = True
         try:
             result = self._recover()
         finally:
             self.busy = False
-        self._finished(result)
+        self._finished(result, self.started)
 
-    def _finished(self, result):
+    def _finished(self, result, recovery=None):
         with self.done:
-            self.last_result = result
+            self.last_result, self.result_from = result, recovery
+            self.results += 1
             self.done.notify_all()
 
     def _wait_for_inputs(self, faults):
@@ -672,7 +681,6 @@ class RecoveryNode:
         p = result.pose
         self.pub_initialpose.publish(pose_with_covariance(self.map_frame, stamp, p.x, p.y, p.yaw,
                                                           p.covariance))
-        refinement = self.convergence.refine((p.x, p.y, p.yaw))
         self.quiet_until = rospy.Time.now() + rospy.Duration(self.quiet_after_recovery)
         self.bad_scans = 0
         if self.publish_tf:
@@ -684,15 +692,20 @@ class RecoveryNode:
             except tf2_ros.TransformException as e:
                 rospy.logwarn(f"publish_tf: no {self.odom_frame} -> {self.base_frame}: {e}")
         d = result.to_dict()
+        rec = result.recognition
+        recovered = (f"recovered: place {d['place']} (confidence "
+                     f"{100 * rec.vote.confidence:.1f} %), pose ({p.x:.2f}, {p.y:.2f}, "
+                     f"{math.degrees(p.yaw):.1f}°) in {result.timings['total']:.2f} s")
+        values = dict(place=d["place"], x=p.x, y=p.y, yaw=p.yaw)
+        self._status(OK, recovered, refinement="under way", **values)
+        refinement = self.convergence.refine((p.x, p.y, p.yaw), self.request.is_set)
+        # quiet from the refinement's end: the localizer has only just taken the pose
+        self.quiet_until = rospy.Time.now() + rospy.Duration(self.quiet_after_recovery)
         if refinement is not None:
             d["refinement"] = refinement.to_dict()
         self.pub_result.publish(String(json.dumps(d)))
-        rec = result.recognition
-        self._status(OK, f"recovered: place {d['place']} (confidence "
-                         f"{100 * rec.vote.confidence:.1f} %), pose ({p.x:.2f}, {p.y:.2f}, "
-                         f"{math.degrees(p.yaw):.1f}°) in {result.timings['total']:.2f} s",
-                     place=d["place"], x=p.x, y=p.y, yaw=p.yaw,
-                     refinement=refinement.summary() if refinement else "off")
+        self._status(OK, recovered, refinement=refinement.summary() if refinement else "off",
+                     **values)
         rospy.loginfo(f"recovery: {self.request_reason} -> place {d['place']}, "
                       f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)"
                       + (f"; {refinement.summary()}" if refinement else ""))
