@@ -1,8 +1,8 @@
 <!-- One localizer:=/map_server:= combination of broun_hall.launch, started and checked
      (broun_hall_combination_checks.py): each node the choice names is the one publishing, and
-     the start-up recovery is refined by that localizer. Included by broun_hall_*.test; the
-     other two combinations are recovery.test (builtin, builtin) and recovery_amcl.test (amcl,
-     ros). -->
+     the start-up recovery is refined by that localizer. Included by
+     broun_hall_<localizer>_<map_server>.test, one per combination but (amcl, ros), which
+     recovery_amcl.test runs with kidnaps. -->
 <launch>
   <arg name="localizer"/>
   <arg name="map_server"/>
