@@ -46,6 +46,7 @@ from ..recognition import annotate
 from ..pose2d import compose, inverse, wrap
 from ..recovery import NEEDS_SECOND, NO_TRIGGER, Recoverer, RecoveryResult, Scan, scans_alike
 from .camera_feed import CameraFeed
+from .convergence import Convergence
 from .conversions import (gridmap_from_msg, ImageError, bgr_to_image, check_image, image_to_bgr, pose_from_xy_yaw,
                           pose_with_covariance, quaternion_from_yaw, transform_from_xy_yaw,
                           xy_yaw_from_transform)
@@ -127,6 +128,11 @@ class RecoveryNode:
         self.request_reason = ""
         self.done = threading.Condition()
         self.last_result = None
+        # recoveries started, results, and the recovery last_result came from (None: a failure
+        # to start): ~recover is not answered by a recovery that was under way at the call
+        # (refining its pose, say), whose frames predate it
+        self.started = self.results = 0
+        self.result_from = None
         self.busy = False
         self.quiet_until = rospy.Time(0)
         self.bad_scans = 0
@@ -159,6 +165,7 @@ class RecoveryNode:
         self.pub_debug = rospy.Publisher("~debug_image", Image, queue_size=1)
         self.pub_places = rospy.Publisher("~places", MarkerArray, queue_size=1, latch=True)
         self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.convergence = Convergence()  # the localizer's refinement after each publication
         self.pub_places.publish(self._place_markers())
 
         self.feed.open()  # the camera is checked at start-up, then taken only when needed
@@ -285,11 +292,12 @@ class RecoveryNode:
 
     def _on_recover(self, _req):
         with self.done:
-            before = self.last_result
+            before, running = self.results, self.started if self.busy else 0  # 0: none
             self.fault_reported = False  # this caller, too, is told what is missing
             self.callers += 1
             self._ask("requested on ~recover")
-            ok = self.done.wait_for(lambda: self.last_result is not before,
+            ok = self.done.wait_for(lambda: self.results > before
+                                    and self.result_from != running,
                                     timeout=float(rospy.get_param("~recover_timeout", 60.0)))
             self.callers -= 1
             result = self.last_result if ok else None
@@ -324,18 +332,21 @@ class RecoveryNode:
                 self._wait_for_inputs(faults)
             rospy.sleep(0.5)
             return
-        self.request.clear()
+        with self.done:
+            self.request.clear()
+            self.started += 1
+            self.busy = True
         self.fault_reported, self.blocked_since = False, None
-        self.busy = True
         try:
             result = self._recover()
         finally:
             self.busy = False
-        self._finished(result)
+        self._finished(result, self.started)
 
-    def _finished(self, result):
+    def _finished(self, result, recovery=None):
         with self.done:
-            self.last_result = result
+            self.last_result, self.result_from = result, recovery
+            self.results += 1
             self.done.notify_all()
 
     def _wait_for_inputs(self, faults):
@@ -681,14 +692,23 @@ class RecoveryNode:
             except tf2_ros.TransformException as e:
                 rospy.logwarn(f"publish_tf: no {self.odom_frame} -> {self.base_frame}: {e}")
         d = result.to_dict()
-        self.pub_result.publish(String(json.dumps(d)))
         rec = result.recognition
-        self._status(OK, f"recovered: place {d['place']} (confidence "
-                         f"{100 * rec.vote.confidence:.1f} %), pose ({p.x:.2f}, {p.y:.2f}, "
-                         f"{math.degrees(p.yaw):.1f}°) in {result.timings['total']:.2f} s",
-                     place=d["place"], x=p.x, y=p.y, yaw=p.yaw)
+        recovered = (f"recovered: place {d['place']} (confidence "
+                     f"{100 * rec.vote.confidence:.1f} %), pose ({p.x:.2f}, {p.y:.2f}, "
+                     f"{math.degrees(p.yaw):.1f}°) in {result.timings['total']:.2f} s")
+        values = dict(place=d["place"], x=p.x, y=p.y, yaw=p.yaw)
+        self._status(OK, recovered, refinement="under way", **values)
+        refinement = self.convergence.refine((p.x, p.y, p.yaw), self.request.is_set)
+        # quiet from the refinement's end: the localizer has only just taken the pose
+        self.quiet_until = rospy.Time.now() + rospy.Duration(self.quiet_after_recovery)
+        if refinement is not None:
+            d["refinement"] = refinement.to_dict()
+        self.pub_result.publish(String(json.dumps(d)))
+        self._status(OK, recovered, refinement=refinement.summary() if refinement else "off",
+                     **values)
         rospy.loginfo(f"recovery: {self.request_reason} -> place {d['place']}, "
-                      f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)")
+                      f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)"
+                      + (f"; {refinement.summary()}" if refinement else ""))
 
     def _fail(self, reason, result=None, retry="call ~recover to retry"):
         result = result or RecoveryResult(FAILED, reason)
