@@ -398,6 +398,15 @@ def _arc_covariance(cov, q, cost, sigma, pts_m, scene, marker, camera, mount):
     return cov
 
 
+def marker_sighting(pose, marker, mount):
+    """(distance, bearing) of the marker's centre seen from a robot at pose (x, y, yaw): the
+    horizontal distance from the camera, the bearing from its forward axis (left positive)."""
+    cam = np.asarray(pose[:2], float) + (_rz(pose[2]) @ mount.translation)[:2]
+    to_marker = np.array([marker.x, marker.y]) - cam
+    return (float(np.hypot(*to_marker)),
+            wrap(math.atan2(to_marker[1], to_marker[0]) - pose[2] - mount.yaw))
+
+
 def _same_pose(a, b):
     return np.hypot(a[0] - b[0], a[1] - b[1]) < 0.01 and abs(wrap(a[2] - b[2])) < 1e-3
 
@@ -443,18 +452,15 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
                     + np.outer(d, d))
     x, y, yaw = float(mean[0]), float(mean[1]), wrap(float(mean[2]))
 
-    cam = best[:2] + (_rz(best[2]) @ mount.translation)[:2]
-    to_marker = np.array([marker.x, marker.y]) - cam
-    incidence = abs(wrap(math.atan2(-to_marker[1], -to_marker[0]) - marker.yaw))
+    distance, bearing = marker_sighting(best, marker, mount)
+    incidence = abs(wrap(best[2] + mount.yaw + bearing + math.pi - marker.yaw))
     if incidence > MAX_INCIDENCE:
         raise PoseError("the marker is seen edge-on")
-    bearing = wrap(math.atan2(to_marker[1], to_marker[0]) - best[2] - mount.yaw)
     details = {"rms_px": math.sqrt(2 * cost / len(res)), "sigma_px": sigma,
                "marker_z": float(best[3]), "incidence": incidence,
                "modes": [{"x": float(q[0]), "y": float(q[1]), "yaw": float(q[2]),
                           "weight": float(w)} for w, (_, q, _, _) in zip(weights, modes)]}
-    return PoseEstimate(x, y, yaw, covariance_6x6(cov), float(np.hypot(*to_marker)), bearing,
-                        "pnp", details)
+    return PoseEstimate(x, y, yaw, covariance_6x6(cov), distance, bearing, "pnp", details)
 
 
 def estimate_pose(place, detection, pattern, camera, mount, model=DEFAULT_MODEL, calibration=None,

@@ -18,7 +18,7 @@ from typing import Optional
 import numpy as np
 
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
-                       room_turn)
+                       marker_sighting, room_turn)
 from .localizer import LikelihoodField, beam_endpoints, select_beams
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
@@ -59,6 +59,40 @@ def scans_alike(a, b, tolerance=0.1, fraction=0.1):
 
 
 @dataclass
+class ScanFit:
+    """What the scan says about the marker's estimate (ScanMatcher.refine).
+
+    pose: the most likely pose inside the marker's gate; covariance: the marker's and the scan's
+    information fused at it; information: the scan's own (3×3, x y yaw) there; beams: the valid
+    beams within the laser's range; alias: a pose outside the gate that fits the scan clearly
+    better (a dict), or None."""
+
+    pose: np.ndarray
+    covariance: np.ndarray
+    information: np.ndarray
+    beams: int
+    alias: Optional[dict] = None
+
+    UNCONSTRAINED = 1e-6  # information (1/m², 1/rad²) of what the scan does not see at all
+
+    def scan_covariance(self):
+        """The scan's own covariance; ~1e6 along what it does not constrain."""
+        return np.linalg.inv(self.information + np.eye(3) * self.UNCONSTRAINED)
+
+    def scan_sigma(self):
+        """σ (x, y, yaw) of the scan alone; None where it does not constrain the axis."""
+        sd = np.sqrt(np.diag(self.scan_covariance()))
+        return [float(v) if v < 1e2 else None for v in sd]
+
+
+def mahalanobis2(dev, cov):
+    """devᵀ cov⁻¹ dev for (x, y, yaw) deviations (N×3 or 3); the heading wrapped."""
+    dev = np.array(dev, dtype=float)
+    dev[..., 2] = wrap(dev[..., 2])
+    return np.einsum("...i,ij,...j->...", dev, np.linalg.inv(cov), dev)
+
+
+@dataclass
 class RecoveryResult:
     status: str
     reason: str
@@ -67,6 +101,7 @@ class RecoveryResult:
     scan_agreement: Optional[float] = None  # fraction of beams ending on a mapped obstacle
     timings: dict = field(default_factory=dict)
     turn: Optional[float] = None  # NEEDS_SECOND: the turn toward the second marker (rad, CCW)
+    scan: Optional[ScanFit] = None  # what the scan said about the marker's estimate
 
     @property
     def ok(self):
@@ -74,10 +109,20 @@ class RecoveryResult:
 
     @property
     def place(self):
+        """The recognised place's id; None when no place was recognised."""
         rec = self.recognition
-        if rec is None:
-            return None
-        return rec.place.id if rec.place is not None else (rec.vote.winner if rec.vote else None)
+        return rec.place.id if rec is not None and rec.place is not None else None
+
+    @property
+    def candidate(self):
+        """The vote's winner, recognised or not (then `place` is None)."""
+        rec = self.recognition
+        return rec.vote.winner if rec is not None and rec.vote is not None else None
+
+    @property
+    def scan_alias(self):
+        """A pose outside the marker's uncertainty the scan fits clearly better (never taken)."""
+        return self.scan.alias if self.scan is not None else None
 
     def to_dict(self):
         """The ~result message's JSON (also the CLI's and the evaluation's record)."""
@@ -91,12 +136,17 @@ class RecoveryResult:
                                 "good_matches": r.details.get("n_good"),
                                 "inliers": r.details.get("n_inliers")})
         out = {"status": self.status, "reason": self.reason, "place": self.place,
+               "candidate": self.candidate,
                "trigger": rec.trigger.id if rec is not None and rec.trigger is not None else None,
                "weight": round(vote.weight, 4) if vote else None,
                "confidence": round(vote.confidence, 4) if vote else None,
                "objects_tested": vote.tested if vote else 0, "reports": reports,
                "scan_agreement": (round(self.scan_agreement, 3)
                                   if self.scan_agreement is not None else None),
+               "scan": (None if self.scan is None else
+                        {"beams": self.scan.beams, "sigma": self.scan.scan_sigma(),
+                         "information": self.scan.information.round(6).tolist()}),
+               "scan_alias": self.scan_alias,
                "timings": {k: round(v, 4) for k, v in self.timings.items()}}
         if self.pose is not None:
             p = self.pose
@@ -112,14 +162,23 @@ class ScanMatcher:
     agreement(): the fraction of valid beams whose endpoint lies within `hit_distance` of a
     mapped obstacle: a pose the scan contradicts (walls where the map has none) scores low.
     refine(): the pose most likely given the marker's estimate (a Gaussian prior with its
-    covariance) and the scan (a likelihood field), by a few rounds of sampling around the
-    estimate (cross-entropy). The marker pins the distance; the scan pins what the marker
-    measures poorly far away (the side-to-side position on its arc, the heading), and the
-    prior keeps it from sliding to a look-alike stretch of hallway.
+    covariance) and the scan (a likelihood field), searched only inside the marker's gate
+    (Mahalanobis distance² ≤ GATE_CHI2 under the prior): the marker says where the robot can be,
+    the scan only where in there. The marker pins the distance; the scan pins what the marker
+    measures poorly far away (the side-to-side position on its arc, the heading), and only what
+    it sees: its information (the curvature of the log-likelihood at the pose) is fused with the
+    marker's, so along a featureless corridor the marker's uncertainty stays. A pose outside
+    the gate that fits the scan clearly better is an alias, reported and never taken.
     """
 
     SIGMA_HIT = 0.08  # m: the likelihood field's width (the URG-04LX's ±30 mm and map cells)
     MIN_SIGMA = np.array([0.02, 0.02, np.radians(0.5)])  # floor of the prior, and of the result
+    GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
+    ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
+    # Neighbouring beams are not independent (one wall, one map cell, one range bias): the log-
+    # likelihood is divided by this, so that the scan's information is that of fewer beams.
+    BEAM_CORRELATION = 4.0
+    ALIAS_MARGIN = 3.0  # tempered log-likelihood an alias must win by (a likelihood ratio e³)
 
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
@@ -131,12 +190,13 @@ class ScanMatcher:
     # float32 ranges at range_max read a hair under a float64 range_max: no-returns all the same
     MAX_RANGE_TOLERANCE = 1e-4  # m
 
-    def _beams(self, scan):
+    def _beams(self, scan, max_beams=None):
         if not np.isfinite(np.asarray(scan.mount, dtype=float)).all():
             return np.zeros(0), np.zeros(0)  # no laser pose (bad TF): nothing measured
-        return select_beams(np.asarray(scan.ranges, dtype=float),
-                            np.asarray(scan.angles, dtype=float), scan.range_min,
-                            scan.range_max - self.MAX_RANGE_TOLERANCE, self.max_beams)
+        ranges = np.asarray(scan.ranges, dtype=float)
+        return select_beams(ranges, np.asarray(scan.angles, dtype=float), scan.range_min,
+                            scan.range_max - self.MAX_RANGE_TOLERANCE,
+                            max_beams or self.max_beams)
 
     def _distances(self, poses, scan, beams):
         ranges, angles = beams
@@ -150,41 +210,99 @@ class ScanMatcher:
         d = self._distances(np.array([pose], dtype=float), scan, beams)
         return float(np.mean(d <= self.hit_distance))
 
-    def refine(self, pose, cov3, scan: Scan):
-        """(x, y, yaw) and a 3×3 covariance; the input back unchanged when the scan is empty."""
-        beams = self._beams(scan)
-        mean = np.asarray(pose, dtype=float)
-        if len(beams[0]) < 10:
-            return mean, cov3
-        prior = np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2)
-        prior_inv = np.linalg.inv(prior)
+    def _log_likelihood(self, scan, beams):
+        """poses (N×3) -> the scan's tempered log-likelihood at each."""
         # z_rand's density over the laser's range; a scan without a finite one: as the localizer
         norm = scan.range_max if np.isfinite(scan.range_max) else max(float(beams[0].max()), 1.0)
         log_floor = np.log(self.field.z_rand / norm)
 
-        def score(poses):
-            d = self._distances(poses, scan, beams)
+        def log_lik(poses):
+            d = self._distances(np.atleast_2d(poses), scan, beams)
             pz = self.field.z_hit * np.exp(-d * d / (2 * self.SIGMA_HIT ** 2))
-            log_lik = np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1)
-            dev = poses - pose
-            dev[:, 2] = wrap(dev[:, 2])
-            return log_lik - 0.5 * np.einsum("ni,ij,nj->n", dev, prior_inv, dev)
+            return np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1) / self.BEAM_CORRELATION
+        return log_lik
 
-        spread = prior * 2.0  # look a little wider than the marker's own estimate
-        best, best_score = mean, score(mean[None, :])[0]
+    def information(self, log_lik, pose, reach):
+        """The scan's information at `pose`: minus the Hessian of its log-likelihood, by central
+        differences half the field's width wide (wider than a map cell, so that the nearest-cell
+        distances read smooth; the heading's step moves a beam `reach` m long as far), the
+        negative curvature of a saddle or a plateau clipped to none."""
+        h = self.SIGMA_HIT / 2 * np.array([1.0, 1.0, 1.0 / max(reach, 0.5)])
+        e = np.diag(h)
+        p = np.asarray(pose, dtype=float)
+        pairs = [(a, b) for a in range(3) for b in range(a + 1, 3)]
+        poses = ([p] + [p + s * e[a] for a in range(3) for s in (1, -1)]
+                 + [p + sa * e[a] + sb * e[b] for a, b in pairs for sa in (1, -1) for sb in (1, -1)])
+        f = log_lik(np.array(poses))
+        hess = np.zeros((3, 3))
+        for a in range(3):
+            hess[a, a] = (f[1 + 2 * a] - 2 * f[0] + f[2 + 2 * a]) / h[a] ** 2
+        for k, (a, b) in enumerate(pairs):
+            pp, pm, mp, mm = f[7 + 4 * k:11 + 4 * k]
+            hess[a, b] = hess[b, a] = (pp - pm - mp + mm) / (4 * h[a] * h[b])
+        w, v = np.linalg.eigh(-hess)
+        return (v * np.clip(w, 0.0, None)) @ v.T
+
+    def _search(self, score, centre, spread, allowed, best=None):
+        """Cross-entropy search for the best score among poses `allowed` (N×3 -> mask) passes:
+        a few rounds of samples around the best so far, spread as the best tenth were."""
+        best_score = -np.inf if best is None else score(best[None, :])[0]
         for _ in range(self.rounds):
-            poses = self.rng.multivariate_normal(mean, spread, size=self.samples)
-            poses = np.vstack([poses, best])
+            poses = self.rng.multivariate_normal(centre, spread, size=self.samples)
+            poses = poses[allowed(poses)]
+            if best is not None:
+                poses = np.vstack([poses, best])
+            if len(poses) == 0:
+                continue
             scores = score(poses)
-            elite = poses[np.argsort(scores)[-max(10, self.samples // 10):]]
             i = int(np.argmax(scores))
             if scores[i] > best_score:
-                best, best_score = poses[i], scores[i]
-            mean = best
-            spread = np.cov(elite.T) + np.diag(self.MIN_SIGMA ** 2)
-        best = best.copy()
+                best, best_score = poses[i].copy(), scores[i]
+            elite = poses[np.argsort(scores)[-max(10, self.samples // 10):]]
+            centre = best
+            if len(elite) > 3:
+                spread = np.cov(elite.T) + np.diag(self.MIN_SIGMA ** 2)
+        return best, best_score
+
+    def refine(self, pose, cov3, scan: Scan) -> ScanFit:
+        """The marker's estimate (x, y, yaw) and its 3×3 covariance, refined with the scan; the
+        input back unchanged (and no information) when the scan has too few beams."""
+        mean = np.asarray(pose, dtype=float)
+        beams = self._beams(scan)
+        in_range = len(self._beams(scan, max_beams=len(np.ravel(scan.ranges)))[0])
+        if len(beams[0]) < 10:
+            return ScanFit(mean, np.asarray(cov3, dtype=float), np.zeros((3, 3)), in_range)
+        prior = np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2)
+        log_lik = self._log_likelihood(scan, beams)
+        reach = float(np.median(beams[0]))
+
+        def gate(poses):
+            return mahalanobis2(poses - mean, prior)
+
+        def posterior(poses):
+            return log_lik(poses) - 0.5 * gate(poses)
+
+        best, _ = self._search(posterior, mean, prior, lambda q: gate(q) <= self.GATE_CHI2,
+                               best=mean)
         best[2] = wrap(best[2])
-        return best, spread
+        info = self.information(log_lik, best, reach)
+        cov = np.linalg.inv(np.linalg.inv(prior) + info) + np.diag(self.MIN_SIGMA ** 2)
+        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there?
+        wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
+        alias, alias_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
+                                       lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide))
+        gain = alias_ll - log_lik(best)[0]
+        found = None
+        if alias is not None and gain > self.ALIAS_MARGIN:
+            alias[2] = wrap(alias[2])
+            # the scan's own uncertainty at the alias (boundless along what it does not see)
+            scan_cov = ScanFit(alias, None, self.information(log_lik, alias, reach),
+                               in_range).scan_covariance()
+            found = {"x": float(alias[0]), "y": float(alias[1]), "yaw": float(alias[2]),
+                     "log_likelihood_gain": float(gain),
+                     "mahalanobis2": float(gate(alias[None, :])[0]),
+                     "mahalanobis2_both": float(mahalanobis2(alias - mean, prior + scan_cov))}
+        return ScanFit(best, cov, info, in_range, found)
 
 
 class Recoverer:
@@ -259,28 +377,46 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
-        agreement = None
+        agreement, fit = None, None
         if self.scan_matcher is not None and scan is not None:
             if self.refine:
-                pose = self._refined(pose, scan)
+                pose, fit = self._refined(rec.place, pose, scan)
             agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
             timings["scan"] = time.perf_counter() - t2
+            alias = fit.alias if fit is not None else None
+            if alias is not None and alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
+                return self._done(SCAN_REJECTED,
+                                  f"place {rec.place.id}: the scan fits a pose "
+                                  f"{math.hypot(alias['x'] - pose.x, alias['y'] - pose.y):.1f} m "
+                                  "away far better, beyond both the marker's and the scan's "
+                                  "uncertainty", rec, pose, agreement, timings, t0, fit)
             if agreement is not None and agreement < self.min_scan_agreement:
                 return self._done(SCAN_REJECTED,
                                   f"place {rec.place.id}: the scan contradicts the pose "
                                   f"({100 * agreement:.0f} % of beams on the map)",
-                                  rec, pose, agreement, timings, t0)
-        return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0)
+                                  rec, pose, agreement, timings, t0, fit)
+        return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0,
+                          fit)
 
-    def _refined(self, pose, scan):
+    def _refined(self, place, pose, scan):
+        """(pose, ScanFit): the pose refined with the scan, or the marker's own when the scan
+        has too little to say or fits better outside the marker's gate (an alias: never taken).
+        A refined pose's distance and bearing are those of its marker seen from it."""
         cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
-        (x, y, yaw), cov3 = self.scan_matcher.refine((pose.x, pose.y, pose.yaw), cov, scan)
-        details = dict(pose.details, marker_pose={"x": pose.x, "y": pose.y, "yaw": pose.yaw})
-        return replace(pose, x=float(x), y=float(y), yaw=float(yaw),
-                       covariance=covariance_6x6(cov3), model=pose.model + "+scan",
-                       details=details)
+        fit = self.scan_matcher.refine((pose.x, pose.y, pose.yaw), cov, scan)
+        if fit.alias is not None or not fit.information.any():
+            return pose, fit
+        x, y, yaw = (float(v) for v in fit.pose)
+        distance, bearing = marker_sighting((x, y, yaw), place.marker, self.mount)
+        details = dict(pose.details, marker_pose={"x": pose.x, "y": pose.y, "yaw": pose.yaw,
+                                                  "distance": pose.distance,
+                                                  "bearing": pose.bearing,
+                                                  "covariance": list(pose.covariance)})
+        return replace(pose, x=x, y=y, yaw=yaw, covariance=covariance_6x6(fit.covariance),
+                       distance=distance, bearing=bearing, model=pose.model + "+scan",
+                       details=details), fit
 
     @staticmethod
-    def _done(status, reason, rec, pose, agreement, timings, t0):
+    def _done(status, reason, rec, pose, agreement, timings, t0, fit=None):
         timings["total"] = time.perf_counter() - t0
-        return RecoveryResult(status, reason, rec, pose, agreement, timings)
+        return RecoveryResult(status, reason, rec, pose, agreement, timings, scan=fit)

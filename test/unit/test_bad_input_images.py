@@ -164,7 +164,8 @@ def test_scan_that_measures_nothing_neither_confirms_nor_moves(world, matcher, c
     scan = _scan(world, ranges, clean[1][:len(ranges)])
     assert matcher.agreement(POSE, scan) is None
     start = (5.1, 1.45, 0.02)
-    pose, cov = matcher.refine(start, COV, scan)
+    fit = matcher.refine(start, COV, scan)
+    pose, cov = fit.pose, fit.covariance
     assert tuple(pose) == start and np.array_equal(cov, COV)
 
 
@@ -181,7 +182,8 @@ def test_scan_with_bad_values_gives_a_sane_result(world, matcher, clean, change)
         kw["mount"] = (np.nan, 0.0, 0.0)
     scan = _scan(world, ranges, angles, **kw)
     agreement = matcher.agreement(POSE, scan)
-    pose, cov = matcher.refine((5.1, 1.45, 0.02), COV, scan)
+    fit = matcher.refine((5.1, 1.45, 0.02), COV, scan)
+    pose, cov = fit.pose, fit.covariance
     assert np.isfinite(pose).all() and np.isfinite(cov).all()
     if change == "mount-nan":  # no laser pose: nothing measured
         assert agreement is None and tuple(pose) == (5.1, 1.45, 0.02)

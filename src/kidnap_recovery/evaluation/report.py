@@ -12,7 +12,8 @@ import cv2
 import numpy as np
 
 from ..gridmap import FREE, OCCUPIED
-from .scoring import FAILURE, GOALS, RECOVERED_OUTCOME, WRONG_PLACE, goals, stats, summarize
+from .scoring import (FAILURE, GOALS, GROSS_ERROR, GROSS_ERROR_DEG, GROSS_ERROR_M,
+                      RECOVERED_OUTCOME, WRONG_PLACE, goals, stats, summarize)
 
 # Thesis Table 11 (§4.3.1): place, vote weighting, confidence, distance, measured (mm), angle
 # error (deg), coordinate error (mm); D's fourth trial (15 m) failed.
@@ -42,9 +43,11 @@ THESIS_TABLE_13 = [
 THESIS = {  # the thesis's headline figures and where they are
     "recognition": "16 of 17 (94 %), the failure at 15 m (Table 11, §4.3.1)",
     "wrong place": "none reported (Table 11)",
+    "confidently wrong": "none reported; D at 10 m was 1.38 m off (Table 11)",
     "mean position error (m)": "0.309 mean, 1.38 max (§4.3.1 item 3; 0.31, §5.1)",
     "mean heading error (deg)": "< 3.5 (§5.1); all < 5 (§4.3.1 item 5)",
     "distance error (%)": "< 1 %, max 98.56 mm at 10 m (§4.3.1 item 2)",
+    "covariance coverage (95 % ellipse)": "not measured (§3.4.2: a shared σ)",
     "latency p50 (s)": "1.199-1.332 per recovery (§4.3.3, Figure 22)",
 }
 CSV_FIELDS = (
@@ -53,7 +56,8 @@ CSV_FIELDS = (
     "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
-    "marker_heading_error_deg", "scan_agreement",
+    "marker_heading_error_deg", "position_d2", "heading_z", "marker_position_d2",
+    "confidently_wrong", "scan_agreement", "scan_beams", "scan_alias",
     "offset_m", "rotation_deg", "latency_s", "t_recognition_trigger", "t_recognition_describe",
     "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "mcl_outcome",
     "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",
@@ -150,8 +154,9 @@ def report_md(summary, by_campaign, settings, plots):
         out.append(f"## Goals ({summary['campaign']} campaign, {summary['trials']} trials)\n")
         out.append("| measure | this run | goal | met | thesis (source) |\n|---|---:|---:|---|---|")
         for name, g in summary["goals"].items():
-            v = g["value"]
-            shown = _pct(v) if GOALS[name][0].endswith("_rate") else _f(v)
+            v, key = g["value"], GOALS[name][0]
+            shown = (_pct(v) if key.endswith(("_rate", "_coverage")) else
+                     _f(v, "{:d}") if isinstance(v, int) else _f(v))
             out.append(f"| {name} | {shown} | {g['goal']} | "
                        f"{'–' if g['met'] is None else ('yes' if g['met'] else '**no**')} | "
                        f"{THESIS[name]} |")
@@ -168,10 +173,9 @@ def report_md(summary, by_campaign, settings, plots):
                    f"{_f(s['marker_position_error_m']['mean'])} m, heading error mean "
                    f"{_f(s['marker_heading_error_deg']['mean'], '{:.2f}')}°. Latency (s): p50 "
                    f"{_f(s['latency_s']['p50'])}, p95 {_f(s['latency_s']['p95'])}. Recovered "
-                   f"{_pct(s['recovery_rate'])}; wrong places {s['wrong_places']} (published "
-                   f"{s['wrong_places_published']}); recovered poses more than 1 m off: "
-                   f"{s['gross_errors']}. Statuses: "
+                   f"{_pct(s['recovery_rate'])}. Statuses: "
                    + ", ".join(f"{k} {v}" for k, v in s["statuses"].items()) + ".\n")
+        out += _never_wrong(s)
     for c, recs in by_campaign.items():
         if c in ("random",):
             out += _random_section(camps[c], recs, settings)
@@ -185,6 +189,22 @@ def report_md(summary, by_campaign, settings, plots):
         out.append("## Plots\n")
         out += [f"![{k}]({v})\n" for k, v in plots.items()]
     return "\n".join(out) + "\n"
+
+
+def _never_wrong(s):
+    """The confidently wrong answers and how honest the published covariance is."""
+    c = s["covariance_coverage"]
+    return [f"**Confidently wrong: {s['confidently_wrong']}** = wrong places "
+            f"{s['wrong_places']} (published {s['wrong_places_published']}) + gross errors "
+            f"{s['gross_errors']} (the right place, a published pose more than "
+            f"{GROSS_ERROR_M:g} m or {GROSS_ERROR_DEG:g}° off; not in the errors above). The scan "
+            f"fitted a pose outside the marker's uncertainty better (an alias, not taken) in "
+            f"{s['scan_aliases']} trials.\n",
+            f"Covariance coverage over the {c['trials']} published poses at the right place: the "
+            f"truth inside the published 95 % ellipse (x, y) in {_pct(c['position'])}, inside "
+            f"its 95 % heading interval in {_pct(c['heading'])} (goal "
+            f"{c['goal'][0]:.0%}-{c['goal'][1]:.0%}); inside the marker estimate's own ellipse, "
+            f"before the scan: {_pct(c['marker_position'])}.\n"]
 
 
 def _random_section(s, recs, settings):
@@ -219,7 +239,9 @@ def _random_section(s, recs, settings):
     for pid in s["per_place"]:
         for r in [r for r in recs if r["true_place"] == pid][:3]:
             if r["outcome"] != RECOVERED_OUTCOME:
-                what = "Wrong place " + r["place"] if r["outcome"] == WRONG_PLACE else "Failure"
+                what = {WRONG_PLACE: "Wrong place " + r["place"],
+                        GROSS_ERROR: f"Gross error {r['position_error_m']:.2f} m"}.get(
+                            r["outcome"], "Failure")
                 out.append(f"| {pid} | {what} | {r['status']} | N/A | "
                            f"{_f(_mm(r['distance_true_m']), '{:.0f}', 'N/A')} | N/A | N/A | "
                            f"({r['true_x']:.3f}, {r['true_y']:.3f}) | N/A |")
@@ -316,8 +338,9 @@ def _cases_section(campaign, s, recs):
     title = ("One object covered (as §4.3.2)" if campaign == "covered" else
              "Adversarial: covered objects, stray triggers, look-alike posters (issue 10)")
     out = [f"## {title}\n",
-           f"{s['trials']} trials; wrong places: **{s['wrong_places']}** (published "
-           f"{s['wrong_places_published']}); the goal is none.\n",
+           f"{s['trials']} trials; confidently wrong: **{s['confidently_wrong']}** (wrong places "
+           f"{s['wrong_places']}, published {s['wrong_places_published']}; gross errors "
+           f"{s['gross_errors']}); the goal is none.\n",
            "| Case | True place | Trials | Recognised (right place) | Failures | Wrong place "
            "(named) |", "|---|---|---:|---:|---:|---:|"]
     cases = {}
@@ -364,9 +387,8 @@ def _mcl_section(s, random_recs, settings):
     if random_recs:
         rr = random_recs[:s["trials"]]
         wrong = sum((r["outcome"] == WRONG_PLACE and r["published"])
-                    or (r["position_error_m"] or 0) > 1.0 for r in rr)
-        right = sum(r["outcome"] == RECOVERED_OUTCOME and r["position_error_m"] <= 1.0
-                    for r in rr)
+                    or r["outcome"] == GROSS_ERROR for r in rr)
+        right = sum(r["outcome"] == RECOVERED_OUTCOME for r in rr)
         out.append(f"| kidnap_recovery | {right} | "
                    f"{wrong} | {sum(not r['published'] for r in rr)} | "
                    f"{np.median([r['latency_s'] for r in rr]):.2f} s compute, one frame | no |")
@@ -430,8 +452,8 @@ def plot_errors(records):
 
 
 def plot_map(gridmap, records, scale=2):
-    """The map with each trial's true pose (green) and recovered pose (blue; magenta: a wrong
-    place; grey circle: a failure), joined by a line; the estimate is drawn over the truth."""
+    """The map with each trial's true pose (green) and recovered pose (blue; magenta: a
+    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth."""
     base = np.full(gridmap.data.shape, 200, np.uint8)
     base[gridmap.data == FREE] = 255
     base[gridmap.data == OCCUPIED] = 0
@@ -452,14 +474,14 @@ def plot_map(gridmap, records, scale=2):
     for r in records:
         arrow(r["true_x"], r["true_y"], r["true_yaw"], (0, 160, 0))
         if r["est_x"] is not None and r["outcome"] != FAILURE:
-            color = (255, 0, 255) if r["outcome"] == WRONG_PLACE else (200, 60, 0)
+            color = (255, 0, 255) if r["confidently_wrong"] else (200, 60, 0)
             cv2.line(img, px(r["true_x"], r["true_y"]), px(r["est_x"], r["est_y"]), color, 1)
             arrow(r["est_x"], r["est_y"], r["est_yaw"], color)
         elif r["outcome"] == FAILURE:
             cv2.circle(img, px(r["true_x"], r["true_y"]), 4, (130, 130, 130), 1, cv2.LINE_AA)
     img = cv2.copyMakeBorder(img, 30, 0, 0, 0, cv2.BORDER_CONSTANT, value=(255, 255, 255))
     for k, (text, color) in enumerate((("true pose", (0, 160, 0)), ("recovered", (200, 60, 0)),
-                                       ("wrong place", (255, 0, 255)),
+                                       ("confidently wrong", (255, 0, 255)),
                                        ("failure (at the true pose)", (130, 130, 130)))):
         cv2.putText(img, text, (10 + 160 * k, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, color, 1,
                     cv2.LINE_AA)

@@ -1,9 +1,17 @@
 """Scores of one recovery against the truth, and the figures of a set of trials.
 
-Outcomes: "recovered" (the right place and a published pose), "wrong_place" (the recognizer named
-a place the camera was not looking at: worse than a failure, counted apart and never scored as a
-large error, whether or not the scan check then stopped it), "failure" (no place, or the right
-place but no pose / a pose the scan rejected). Errors are scored on recovered trials only.
+Outcomes: "recovered" (the right place and a published pose within 0.5 m and 10° of the truth),
+"wrong_place" (the recognizer named a place the camera was not looking at: counted apart and never
+scored as a large error, whether or not the scan check then stopped it), "gross_error" (the right
+place, but a published pose more than GROSS_ERROR_M or GROSS_ERROR_DEG off), "failure" (no place,
+or the right place but no pose / a pose the scan rejected). Wrong places and gross errors are the
+*confidently wrong* answers, worse than a failure: amcl would take them. Errors are scored on
+recovered trials only.
+
+Covariance coverage: the fraction of published poses at the right place (recovered and gross
+errors alike, so that an overconfident covariance cannot hide behind the gross-error count) whose
+truth lies inside the published covariance's 95 % ellipse: position (x, y) by the chi-square
+with 2 dof, heading alone by 1.96 σ. An honest covariance covers about 95 %.
 """
 import math
 
@@ -12,8 +20,11 @@ import numpy as np
 from ..pose2d import wrap
 from ..recovery import RECOVERED
 
-RECOVERED_OUTCOME, WRONG_PLACE, FAILURE = "recovered", "wrong_place", "failure"
-GROSS_ERROR_M = 1.0  # a recovered pose this far off is "confidently wrong" even at the right place
+RECOVERED_OUTCOME, WRONG_PLACE, GROSS_ERROR, FAILURE = ("recovered", "wrong_place",
+                                                        "gross_error", "failure")
+GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0  # a published pose this far off is confidently wrong
+CHI2_2DOF_95, NORMAL_95 = 5.991, 1.960  # the 95 % ellipse (x, y) and interval (yaw)
+COVERAGE_GOAL = (0.90, 0.98)  # of the 95 % ellipse: neither overconfident nor needlessly wide
 STAGES = ("recognition_trigger", "recognition_describe", "recognition_vote",
           "recognition_confirm", "pose", "scan")
 
@@ -21,9 +32,12 @@ STAGES = ("recognition_trigger", "recognition_describe", "recognition_vote",
 GOALS = {
     "recognition": ("recognition_rate", None, 0.98, ">="),
     "wrong place": ("wrong_place_rate", None, 0.005, "<="),
+    "confidently wrong": ("confidently_wrong", None, 0, "<="),
     "mean position error (m)": ("position_error_m", "mean", 0.10, "<="),
     "mean heading error (deg)": ("heading_error_deg", "mean", 1.0, "<="),
     "distance error (%)": ("distance_error_pct", "mean", 0.5, "<="),
+    "covariance coverage (95 % ellipse)": ("covariance_coverage", "position", COVERAGE_GOAL,
+                                           "within"),
     "latency p50 (s)": ("latency_s", "p50", 0.15, "<="),
 }
 
@@ -33,33 +47,66 @@ def recognised_place(result):
     return rec.place.id if rec is not None and rec.place is not None else None
 
 
+def covariance_3x3(covariance):
+    """The (x, y, yaw) block of a row-major 6×6 covariance (36 floats)."""
+    return np.asarray(covariance, dtype=float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+
+
+def coverage(pose, covariance, truth):
+    """(position Mahalanobis distance², heading error in σ) of the truth under a published pose's
+    covariance; inf where the covariance claims certainty the error denies."""
+    cov = covariance_3x3(covariance)
+    dev = np.array([truth[0] - pose[0], truth[1] - pose[1]])
+    dyaw = abs(float(wrap(truth[2] - pose[2])))
+    try:
+        d2 = float(dev @ np.linalg.solve(cov[:2, :2], dev))
+    except np.linalg.LinAlgError:
+        d2 = 0.0 if not dev.any() else math.inf
+    sd = math.sqrt(max(cov[2, 2], 0.0))
+    return d2, (dyaw / sd if sd > 0 else (0.0 if dyaw == 0 else math.inf))
+
+
 def score(result, truth, true_places, camera_xy, library):
     """The scores of one RecoveryResult: truth is the base's (x, y, yaw), true_places the places
     whose trigger the camera sees, camera_xy the optical centre (the distance's origin)."""
     place = recognised_place(result)
+    published = result.status == RECOVERED
     if place is None:
         outcome = FAILURE
     elif place not in true_places:
         outcome = WRONG_PLACE
     else:
-        outcome = RECOVERED_OUTCOME if result.status == RECOVERED else FAILURE
+        outcome = RECOVERED_OUTCOME if published else FAILURE
     out = {"outcome": outcome, "status": result.status, "place": place or "",
-           "published": result.status == RECOVERED, "distance_true_m": None,
+           "published": published, "distance_true_m": None,
            "distance_est_m": None, "distance_error_m": None, "distance_error_pct": None,
            "position_error_m": None, "heading_error_deg": None,
-           "marker_position_error_m": None, "marker_heading_error_deg": None}
+           "marker_position_error_m": None, "marker_heading_error_deg": None,
+           "position_d2": None, "heading_z": None, "marker_position_d2": None,
+           "scan_beams": result.scan.beams if result.scan is not None else None,
+           "scan_alias": result.scan_alias is not None}
     if place in true_places and result.pose is not None:
         p, m = result.pose, library.places[place].marker
         true_d = math.hypot(m.x - camera_xy[0], m.y - camera_xy[1])
         # the marker's own estimate, before the scan refined it (the thesis's published pose)
-        mp = p.details.get("marker_pose") or {"x": p.x, "y": p.y, "yaw": p.yaw}
+        mp = p.details.get("marker_pose") or {"x": p.x, "y": p.y, "yaw": p.yaw,
+                                              "covariance": p.covariance}
+        d2, z = coverage((p.x, p.y, p.yaw), p.covariance, truth)
         out.update(distance_true_m=true_d, distance_est_m=p.distance,
                    distance_error_m=abs(p.distance - true_d),
                    distance_error_pct=100.0 * abs(p.distance - true_d) / true_d,
                    position_error_m=math.hypot(p.x - truth[0], p.y - truth[1]),
                    heading_error_deg=angle_deg(p.yaw - truth[2]),
                    marker_position_error_m=math.hypot(mp["x"] - truth[0], mp["y"] - truth[1]),
-                   marker_heading_error_deg=angle_deg(mp["yaw"] - truth[2]))
+                   marker_heading_error_deg=angle_deg(mp["yaw"] - truth[2]),
+                   position_d2=d2, heading_z=z,
+                   marker_position_d2=(coverage((mp["x"], mp["y"], mp["yaw"]),
+                                                mp["covariance"], truth)[0]
+                                       if "covariance" in mp else None))
+        if published and (out["position_error_m"] > GROSS_ERROR_M
+                          or out["heading_error_deg"] > GROSS_ERROR_DEG):
+            out["outcome"] = GROSS_ERROR
+    out["confidently_wrong"] = out["outcome"] in (WRONG_PLACE, GROSS_ERROR)
     return out
 
 
@@ -112,7 +159,10 @@ def summarize(records):
         "wrong_places": len(wrong),
         "failures": sum(r["outcome"] == FAILURE for r in records),
         "wrong_places_published": sum(r["published"] for r in wrong),
-        "gross_errors": sum((r["position_error_m"] or 0) > GROSS_ERROR_M for r in ok),
+        "gross_errors": sum(r["outcome"] == GROSS_ERROR for r in records),
+        "confidently_wrong": sum(r["outcome"] in (WRONG_PLACE, GROSS_ERROR) for r in records),
+        "scan_aliases": sum(bool(r.get("scan_alias")) for r in records),
+        "covariance_coverage": covariance_coverage(records),
         "statuses": {s: sum(r["status"] == s for r in records)
                      for s in sorted({r["status"] for r in records})},
         "position_error_m": stats(r["position_error_m"] for r in ok),
@@ -138,6 +188,7 @@ def summarize(records):
         out["per_place"][pid] = {
             "trials": len(rows), "recognised": sum(r["place"] == pid for r in rows),
             "recovered": len(good), "wrong_places": sum(r["outcome"] == WRONG_PLACE for r in rows),
+            "gross_errors": sum(r["outcome"] == GROSS_ERROR for r in rows),
             "weight": mean("weight", [r for r in rows if r["place"] == pid]),
             "confidence": mean("confidence", [r for r in rows if r["place"] == pid]),
             "distance_est_m": mean("distance_est_m"), "distance_true_m": mean("distance_true_m"),
@@ -148,11 +199,31 @@ def summarize(records):
     return out
 
 
+def covariance_coverage(records):
+    """The fractions of published poses at the right place whose truth lies in the published
+    95 % ellipse (position), interval (heading), and the marker estimate's own ellipse."""
+    shown = [r for r in records if r["outcome"] in (RECOVERED_OUTCOME, GROSS_ERROR)
+             and r.get("position_d2") is not None]
+
+    def rate(key, bound):
+        values = [r[key] for r in shown if r[key] is not None]
+        return _rate(sum(v <= bound for v in values), len(values))
+    return {"trials": len(shown), "position": rate("position_d2", CHI2_2DOF_95),
+            "heading": rate("heading_z", NORMAL_95),
+            "marker_position": rate("marker_position_d2", CHI2_2DOF_95),
+            "goal": list(COVERAGE_GOAL)}
+
+
 def goals(summary):
     """Each goal: its bound, the measured value and whether it is met."""
     out = {}
     for name, (key, stat, bound, sense) in GOALS.items():
         v = summary[key] if stat is None else summary[key][stat]
-        met = None if v is None else (v >= bound if sense == ">=" else v <= bound)
-        out[name] = {"goal": f"{sense} {bound:g}", "value": v, "met": met}
+        if sense == "within":
+            met = None if v is None else bound[0] <= v <= bound[1]
+            goal = f"{bound[0]:g}-{bound[1]:g}"
+        else:
+            met = None if v is None else (v >= bound if sense == ">=" else v <= bound)
+            goal = f"{sense} {bound:g}"
+        out[name] = {"goal": goal, "value": v, "met": met}
     return out
