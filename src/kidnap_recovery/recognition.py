@@ -28,6 +28,9 @@ from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDet
     roi_around, to_gray
 from .voting import Report, VoteResult, match_then_vote, sole_leader, update
 
+# The place confidence a winner needs (Recognizer, Recoverer, the CLI and the node's default).
+MIN_CONFIDENCE = 0.9
+
 
 @dataclass
 class Recognition:
@@ -56,7 +59,8 @@ class Recognizer:
     confirm: vote on the winner's objects the early stop left untested (module docstring).
     """
 
-    def __init__(self, library, roi_half_size_m=(2.5, 1.5), threshold=None, min_confidence=0.6,
+    def __init__(self, library, roi_half_size_m=(2.5, 1.5), threshold=None,
+                 min_confidence=MIN_CONFIDENCE,
                  confirm=True, max_roi_pixels=300_000, detector=None, matcher=None):
         self.library, self.confirm = library, confirm
         self.roi_half_size_m, self.threshold = roi_half_size_m, threshold
@@ -89,8 +93,7 @@ class Recognizer:
             place = self.library.places[vote.winner]
             if self.confirm:
                 confirmations = self._confirm(vote, scene)
-                if (sole_leader(self._votes_after(places, vote, confirmations)) != vote.winner
-                        or not self._best_supported(places, vote, confirmations)):
+                if not self.confirmed(places, vote, confirmations):
                     place = None
         t4 = time.perf_counter()
         timings.update(describe=t2 - t1, vote=t3 - t2, confirm=t4 - t3, total=t4 - t0)
@@ -100,6 +103,13 @@ class Recognizer:
         tested = {r.object for r in vote.reports}
         winner = self.library.places[vote.winner]
         return [self.matcher.match(scene, oid) for oid in winner.objects if oid not in tested]
+
+    @classmethod
+    def confirmed(cls, places, vote, confirmations):
+        """Whether the winner survives the confirmation (module docstring): after the reports on
+        its untested objects it still leads alone and holds the most of the objects found."""
+        return (sole_leader(cls._votes_after(places, vote, confirmations)) == vote.winner
+                and cls._best_supported(places, vote, confirmations))
 
     @staticmethod
     def _best_supported(places, vote, confirmations):

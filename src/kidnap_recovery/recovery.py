@@ -22,7 +22,7 @@ from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, 
 from .localizer import LikelihoodField, beam_endpoints, select_beams
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
-from .recognition import Recognition, Recognizer
+from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
 RECOVERED = "recovered"
@@ -309,7 +309,7 @@ class Recoverer:
     """One frame (and the scan taken with it) to a checked pose, or the reason there is none."""
 
     def __init__(self, library, camera, mount, gridmap=None, pose_model="pnp", calibration=None,
-                 min_confidence=0.9, min_scan_agreement=0.6, refine=True, recognizer=None,
+                 min_confidence=MIN_CONFIDENCE, min_scan_agreement=0.6, refine=True, recognizer=None,
                  **recognizer_args):
         self.library, self.camera, self.mount = library, camera, mount
         self.pose_model, self.calibration = pose_model, calibration

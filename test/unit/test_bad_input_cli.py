@@ -80,6 +80,7 @@ CASES = [
     (["vote", LIB, REPORTS, "--trigger", "nope"], "--trigger: unknown trigger"),
     (["vote", LIB, REPORTS, "--threshold", "nan"], "--threshold"),
     (["vote", LIB, REPORTS, "--threshold", "x"], "invalid float value"),
+    (["vote", LIB, REPORTS, "--min-confidence", "nan"], "--min-confidence"),
     (["recognize", "{bad}/gray.png"], "required: --library"),
     (["recognize", "{bad}/absent.png", "--library", LIB], "cannot read image"),
     (["recognize", "{bad}/truncated.png", "--library", LIB], "cannot read image"),

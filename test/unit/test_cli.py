@@ -27,9 +27,43 @@ def test_vote_json(tmp_path, capsys):
     assert main(["vote", LIB, reports, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["winner"] == "B" and out["tested"] == 3 and out["stopped_early"]
+    assert out["recognizer"]["place"] == "B"  # the door confirms it
     assert set(out) >= {"steps", "winner", "weight", "confidence", "stopped_early", "tested"}
     assert set(out["steps"][0]) >= {"object", "votes", "weights"}
     assert set(out["steps"][0]["weights"]) == set("ABCDEF")
+
+
+def test_vote_says_what_the_recognizer_makes_of_the_thesis_vote(tmp_path, capsys):
+    """A frame of A whose fire alarm is missed: the thesis's vote crowns C without testing its
+    door; the recognizer's confirmation tests it, and C loses."""
+    fiducial_seen = [{"object": "fiducial_1", "matched": True, "confidence": 0.9},
+                     {"object": "fire_alarm", "matched": False, "confidence": 0.9}]
+    reports = write_reports(tmp_path, fiducial_seen + [
+        {"object": "door", "matched": False, "confidence": 0.9}])
+    assert main(["vote", LIB, reports, "--json"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    assert out["winner"] == "C" and out["recognizer"]["place"] is None
+    assert [c["object"] for c in out["recognizer"]["confirmations"]] == ["door"]
+    assert main(["vote", LIB, reports]) == 1
+    text = capsys.readouterr().out
+    assert "the thesis's vote" in text and "winner C" in text
+    assert "not recognised: C lost its lead on confirmation" in text
+    # without the door's report the confirmation cannot be replayed
+    assert main(["vote", LIB, write_reports(tmp_path, fiducial_seen), "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["recognizer"]["missing"] == ["door"]
+
+
+def test_vote_applies_the_minimum_confidence(tmp_path, capsys):
+    reports = write_reports(tmp_path, [
+        {"object": "door", "matched": True, "confidence": 0.9},
+        {"object": "chair_2", "matched": False, "confidence": 0.6},
+        {"object": "fiducial_1", "matched": True, "confidence": 0.9}])
+    assert main(["vote", LIB, reports, "--json"]) == 1
+    out = json.loads(capsys.readouterr().out)
+    assert out["winner"] == "F" and out["confidence"] < 0.9
+    assert out["recognizer"]["place"] is None and "under 90%" in out["recognizer"]["why"]
+    assert main(["vote", LIB, reports, "--min-confidence", "0.3", "--json"]) == 1
+    assert "no report for" in json.loads(capsys.readouterr().out)["recognizer"]["why"]
 
 
 def test_vote_without_winner_exits_1(tmp_path, capsys):

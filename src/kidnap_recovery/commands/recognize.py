@@ -9,6 +9,7 @@ import os
 import cv2
 
 from ..errors import InputError
+from ..recognition import MIN_CONFIDENCE
 
 
 def add_parser(sub):
@@ -18,8 +19,9 @@ def add_parser(sub):
     p.add_argument("--library", required=True, help="library YAML")
     p.add_argument("--threshold", type=float, metavar="W",
                    help="stop the vote only when the leader's weight is at least W")
-    p.add_argument("--min-confidence", type=float, default=0.6, metavar="C",
-                   help="a winner below this place confidence is no recognition (default 0.6)")
+    p.add_argument("--min-confidence", type=float, default=MIN_CONFIDENCE, metavar="C",
+                   help="a winner below this place confidence is no recognition (default "
+                        f"{MIN_CONFIDENCE:g}, as the recovery)")
     p.add_argument("--annotate", metavar="OUT.png", help="write the annotated debug image")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
