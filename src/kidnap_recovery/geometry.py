@@ -32,6 +32,10 @@ MIN_POINTS = 4  # a homography, and so the marker's corners, needs four
 MAX_INCIDENCE = math.radians(75)  # beyond this the marker is edge-on: width collapses
 MIN_AREA_PX = 16.0
 MAX_TILT = math.radians(30)  # a PnP solution tilting the robot more than this is not physical
+# What the pixel noise leaves out of the PnP covariance, along the range to the marker: the
+# camera's calibration, the marker's printed size and its survey (m, and per metre of range).
+# Near the marker the pixels alone claim a millimetre; the evaluation measures about five.
+RANGE_SIGMA_MODEL = (0.005, 0.001)
 
 
 class PoseError(ValueError):
@@ -451,6 +455,10 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
         cov += w * (_arc_covariance(ci, q, c, sigma, pts_m, scene, marker, camera, mount)
                     + np.outer(d, d))
     x, y, yaw = float(mean[0]), float(mean[1]), wrap(float(mean[2]))
+    radial = np.array([x - marker.x, y - marker.y])
+    rho = float(np.hypot(*radial))
+    cov[:2, :2] += ((RANGE_SIGMA_MODEL[0] + RANGE_SIGMA_MODEL[1] * rho) ** 2
+                    * np.outer(radial, radial) / rho ** 2)
 
     distance, bearing = marker_sighting(best, marker, mount)
     incidence = abs(wrap(best[2] + mount.yaw + bearing + math.pi - marker.yaw))

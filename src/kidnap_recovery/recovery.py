@@ -80,9 +80,10 @@ class ScanFit:
         return np.linalg.inv(self.information + np.eye(3) * self.UNCONSTRAINED)
 
     def scan_sigma(self):
-        """σ (x, y, yaw) of the scan alone; None where it does not constrain the axis."""
-        sd = np.sqrt(np.diag(self.scan_covariance()))
-        return [float(v) if v < 1e2 else None for v in sd]
+        """The scan's information along each axis as a σ (x, y, yaw; each as if the other two
+        were known); None where it says nothing."""
+        return [float(1.0 / math.sqrt(v)) if v > self.UNCONSTRAINED else None
+                for v in np.diag(self.information)]
 
 
 def mahalanobis2(dev, cov):
@@ -172,12 +173,12 @@ class ScanMatcher:
     """
 
     SIGMA_HIT = 0.08  # m: the likelihood field's width (the URG-04LX's ±30 mm and map cells)
-    MIN_SIGMA = np.array([0.02, 0.02, np.radians(0.5)])  # floor of the prior, and of the result
+    MIN_SIGMA = np.array([0.005, 0.005, np.radians(0.1)])  # floor of the prior, and of the result
     GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     # Neighbouring beams are not independent (one wall, one map cell, one range bias): the log-
     # likelihood is divided by this, so that the scan's information is that of fewer beams.
-    BEAM_CORRELATION = 4.0
+    BEAM_CORRELATION = 1.0
     ALIAS_MARGIN = 3.0  # tempered log-likelihood an alias must win by (a likelihood ratio e³)
 
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
@@ -199,9 +200,21 @@ class ScanMatcher:
                             max_beams or self.max_beams)
 
     def _distances(self, poses, scan, beams):
+        """Distances of the beams' endpoints to the nearest obstacle, interpolated between the
+        cell centres (bilinear): a nearest-cell lookup reads zero across a whole wall two cells
+        thick, a flat top that leaves the pose free to slide a cell either way."""
         ranges, angles = beams
         hx, hy = beam_endpoints(poses, ranges, angles, scan.mount)
-        return self.field.distances(hx, hy)
+        grid, dist = self.field.map, self.field.dist
+        u = (hx - grid.origin[0]) / grid.resolution - 0.5
+        v = (hy - grid.origin[1]) / grid.resolution - 0.5
+        c0, r0 = np.floor(u).astype(int), np.floor(v).astype(int)
+        fu, fv = u - c0, v - r0
+        inside = (c0 >= 0) & (r0 >= 0) & (c0 < grid.width - 1) & (r0 < grid.height - 1)
+        c0, r0 = np.where(inside, c0, 0), np.where(inside, r0, 0)
+        d = ((dist[r0, c0] * (1 - fu) + dist[r0, c0 + 1] * fu) * (1 - fv)
+             + (dist[r0 + 1, c0] * (1 - fu) + dist[r0 + 1, c0 + 1] * fu) * fv)
+        return np.where(inside, d, self.field.max_dist)
 
     def agreement(self, pose, scan: Scan):
         beams = self._beams(scan)
@@ -243,6 +256,26 @@ class ScanMatcher:
         w, v = np.linalg.eigh(-hess)
         return (v * np.clip(w, 0.0, None)) @ v.T
 
+    def _posterior(self, posterior, best, laplace, inside):
+        """(mean, covariance) of the posterior inside the gate, by importance sampling: drawn
+        around `best` with twice the σ of its Laplace approximation (the curvature alone misreads
+        a likelihood with a flat top, as between the two cells of a wall), weighted by the
+        posterior over the proposal; then once more from what that found, widened by √2."""
+        mean, proposal = best, 4.0 * laplace
+        for _ in range(2):
+            poses = self.rng.multivariate_normal(mean, proposal, size=2 * self.samples)
+            log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, proposal)
+            log_w[~inside(poses)] = -np.inf
+            w = np.exp(log_w - log_w.max())
+            w /= w.sum()
+            dev = poses - best
+            dev[:, 2] = wrap(dev[:, 2])
+            mean_dev = w @ dev
+            cov = (w[:, None] * (dev - mean_dev)).T @ (dev - mean_dev)
+            mean = best + mean_dev
+            proposal = 2.0 * cov + np.diag(self.MIN_SIGMA ** 2)
+        return mean, cov
+
     def _search(self, score, centre, spread, allowed, best=None):
         """Cross-entropy search for the best score among poses `allowed` (N×3 -> mask) passes:
         a few rounds of samples around the best so far, spread as the best tenth were."""
@@ -282,11 +315,17 @@ class ScanMatcher:
         def posterior(poses):
             return log_lik(poses) - 0.5 * gate(poses)
 
-        best, _ = self._search(posterior, mean, prior, lambda q: gate(q) <= self.GATE_CHI2,
-                               best=mean)
+        def inside(poses):
+            return gate(poses) <= self.GATE_CHI2
+
+        best, _ = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
-        info = self.information(log_lik, best, reach)
-        cov = np.linalg.inv(np.linalg.inv(prior) + info) + np.diag(self.MIN_SIGMA ** 2)
+        laplace = np.linalg.inv(np.linalg.inv(prior) + self.information(log_lik, best, reach))
+        estimate, post = self._posterior(posterior, best, laplace, inside)
+        # what the scan added to the marker's information (the fusion read backwards)
+        w, v = np.linalg.eigh(np.linalg.inv(post) - np.linalg.inv(prior))
+        info = (v * np.clip(w, 0.0, None)) @ v.T
+        cov = post + np.diag(self.MIN_SIGMA ** 2)
         # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there?
         wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
         alias, alias_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
@@ -302,7 +341,8 @@ class ScanMatcher:
                      "log_likelihood_gain": float(gain),
                      "mahalanobis2": float(gate(alias[None, :])[0]),
                      "mahalanobis2_both": float(mahalanobis2(alias - mean, prior + scan_cov))}
-        return ScanFit(best, cov, info, in_range, found)
+        estimate[2] = wrap(estimate[2])
+        return ScanFit(estimate, cov, info, in_range, found)
 
 
 class Recoverer:
@@ -377,26 +417,34 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
-        agreement, fit = None, None
+        agreement, fit, rejected = None, None, None
         if self.scan_matcher is not None and scan is not None:
-            if self.refine:
-                pose, fit = self._refined(rec.place, pose, scan)
-            agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+            pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
             timings["scan"] = time.perf_counter() - t2
-            alias = fit.alias if fit is not None else None
-            if alias is not None and alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
-                return self._done(SCAN_REJECTED,
-                                  f"place {rec.place.id}: the scan fits a pose "
-                                  f"{math.hypot(alias['x'] - pose.x, alias['y'] - pose.y):.1f} m "
-                                  "away far better, beyond both the marker's and the scan's "
-                                  "uncertainty", rec, pose, agreement, timings, t0, fit)
-            if agreement is not None and agreement < self.min_scan_agreement:
-                return self._done(SCAN_REJECTED,
-                                  f"place {rec.place.id}: the scan contradicts the pose "
-                                  f"({100 * agreement:.0f} % of beams on the map)",
-                                  rec, pose, agreement, timings, t0, fit)
+        if rejected:
+            return self._done(SCAN_REJECTED, f"place {rec.place.id}: {rejected}", rec, pose,
+                              agreement, timings, t0, fit)
         return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0,
                           fit)
+
+    def scan_check(self, place, pose, scan):
+        """(pose, agreement, ScanFit, why the scan rejects it or None): the marker's estimate
+        refined with the scan and checked against it. Rejected: a scan that fits a pose outside
+        the marker's gate far better, beyond the marker's and the scan's uncertainties together
+        (one of the two is wrong, and nothing tells which), or one that contradicts the pose."""
+        fit = None
+        if self.refine:
+            pose, fit = self._refined(place, pose, scan)
+        agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+        alias = fit.alias if fit is not None else None
+        if alias is not None and alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
+            away = math.hypot(alias["x"] - pose.x, alias["y"] - pose.y)
+            return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away far better, "
+                                          "beyond both the marker's and the scan's uncertainty")
+        if agreement is not None and agreement < self.min_scan_agreement:
+            return pose, agreement, fit, (f"the scan contradicts the pose ({100 * agreement:.0f} "
+                                          "% of beams on the map)")
+        return pose, agreement, fit, None
 
     def _refined(self, place, pose, scan):
         """(pose, ScanFit): the pose refined with the scan, or the marker's own when the scan

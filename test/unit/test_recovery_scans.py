@@ -1,13 +1,20 @@
-"""scans_alike: what lets the recovery node skip taking camera frames while nothing moves."""
+"""The scan and the recovery: scans_alike (what lets the recovery node skip taking camera frames
+while nothing moves), and the refinement that stays inside what the marker allows."""
 import math
 import os
 
-import numpy as np
+from types import SimpleNamespace
 
-from kidnap_recovery.recovery import scans_alike
+import numpy as np
+import pytest
+
+from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, marker_sighting
+from kidnap_recovery.recovery import (Recoverer, RecoveryResult, Scan, ScanMatcher, mahalanobis2,
+                                      scans_alike)
 from kidnap_recovery.sim.world import World
 
 from conftest import REPO
+from sim_helpers import write_world
 
 WORLD = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
 
@@ -45,3 +52,150 @@ def test_beams_going_out_of_range_count_as_moved():
 def test_scans_of_different_lasers_are_not_alike():
     assert not scans_alike(np.ones(10), np.ones(11))
     assert not scans_alike([], [])
+
+
+# -- the refinement inside the marker's uncertainty ----------------------------------------------
+# Synthetic buildings where the scan cannot decide everything: a long featureless corridor (it
+# constrains across, not along) and an open atrium with four pillars (a 5.6 m laser sees two).
+CORRIDOR = [[-25.0, -1.0], [25.0, -1.0], [25.0, 1.0], [-25.0, 1.0], [-25.0, -1.0]]
+HALL = [[-15.0, -15.0], [15.0, -15.0], [15.0, 15.0], [-15.0, 15.0], [-15.0, -15.0]]
+
+
+def pillar(x, y, half=0.2):
+    return [[x - half, y - half], [x + half, y - half], [x + half, y + half],
+            [x - half, y + half], [x - half, y - half]]
+
+
+PILLARS = [pillar(x, y) for x in (-2.0, 2.0) for y in (-2.0, 2.0)]
+
+
+@pytest.fixture(scope="module")
+def corridor(tmp_path_factory):
+    return World.load(write_world(tmp_path_factory.mktemp("corridor"), [CORRIDOR]))
+
+
+@pytest.fixture(scope="module")
+def atrium(tmp_path_factory):
+    return World.load(write_world(tmp_path_factory.mktemp("atrium"), [HALL] + PILLARS))
+
+
+def laser_scan(world, pose, seed=1):
+    laser = world.laser
+    return Scan(laser.scan(world.segments, pose, np.random.default_rng(seed)), laser.angles,
+                laser.range_min, laser.range_max, (laser.x, laser.y, laser.yaw))
+
+
+def sigma(cov):
+    return np.sqrt(np.diag(cov))
+
+
+MARKER_COV = np.diag([0.3, 0.3, math.radians(3)]) ** 2
+
+
+def test_a_corridor_recovery_is_long_along_the_corridor(corridor):
+    truth = (0.0, 0.0, 0.0)
+    fit = ScanMatcher(corridor.to_gridmap()).refine((0.2, 0.15, math.radians(2)), MARKER_COV,
+                                                    laser_scan(corridor, truth))
+    assert abs(fit.pose[1]) < 0.03 and abs(fit.pose[2]) < math.radians(1)  # across: pinned
+    sx, sy, syaw = sigma(fit.covariance)
+    assert sx > 0.25 and sy < 0.1 and sx > 3 * sy  # along: the marker's own uncertainty
+    assert syaw < math.radians(2)
+    scan_sx, scan_sy, _ = fit.scan_sigma()
+    # the scan alone says (next to) nothing along the corridor
+    assert (scan_sx is None or scan_sx > 1.0) and scan_sy < 0.05
+    assert fit.alias is None and fit.beams > 400
+
+
+def test_pillars_in_range_pin_the_pose_far_beyond_the_marker(atrium):
+    truth = (0.0, -3.0, math.pi / 2)  # looking north between the pillars: all four in range
+    fit = ScanMatcher(atrium.to_gridmap()).refine((0.15, -2.9, math.radians(91)), MARKER_COV,
+                                                  laser_scan(atrium, truth))
+    assert np.hypot(fit.pose[0] - truth[0], fit.pose[1] - truth[1]) < 0.08
+    assert (sigma(fit.covariance)[:2] < 0.1).all() and fit.alias is None
+
+
+def test_a_better_fit_outside_the_marker_uncertainty_is_reported_not_taken(atrium):
+    """The marker's estimate is 0.8 m off with σ 0.1 m (the issue's atrium): the truth, which
+    the scan fits best, lies outside the gate. The refinement stays inside and names the alias."""
+    truth = (0.0, -3.0, math.pi / 2)
+    marker = np.array([0.8, -3.0, math.pi / 2])
+    cov = np.diag([0.1, 0.1, math.radians(1)]) ** 2
+    matcher = ScanMatcher(atrium.to_gridmap())
+    fit = matcher.refine(marker, cov, laser_scan(atrium, truth))
+    prior = cov + np.diag(matcher.MIN_SIGMA ** 2)
+    assert mahalanobis2(fit.pose - marker, prior) <= matcher.GATE_CHI2  # no jump
+    alias = fit.alias
+    assert alias is not None and math.hypot(alias["x"] - truth[0], alias["y"] - truth[1]) < 0.1
+    assert alias["mahalanobis2"] > matcher.GATE_CHI2 and alias["log_likelihood_gain"] > 0
+    # two pillars pin the alias: the two disagree beyond both uncertainties
+    assert alias["mahalanobis2_both"] > matcher.GATE_CHI2
+
+
+def test_a_corridor_alias_across_is_found_and_none_along(corridor):
+    matcher = ScanMatcher(corridor.to_gridmap())
+    cov = np.diag([0.05, 0.05, math.radians(1)]) ** 2
+    scan = laser_scan(corridor, (0.0, 0.0, 0.0))
+    along = matcher.refine((1.0, 0.0, 0.0), cov, scan)  # 1 m off along: the scan cannot tell
+    assert along.alias is None and abs(along.pose[0] - 1.0) < 0.2
+    across = matcher.refine((0.0, 0.45, 0.0), cov, scan)  # 0.45 m off across: it can
+    assert across.alias is not None and abs(across.alias["y"]) < 0.05
+    assert abs(across.pose[1] - 0.45) < 0.25  # stayed inside the gate
+
+
+# -- what the recovery publishes -----------------------------------------------------------------
+def estimate_at(x, y, yaw, cov3, marker):
+    return PoseEstimate(x, y, yaw, covariance_6x6(cov3), 0.0, 0.0, "pnp", {})
+
+
+@pytest.fixture(scope="module")
+def place():
+    # a marker on the corridor's east end wall, facing west
+    return SimpleNamespace(id="P", marker=SimpleNamespace(x=25.0, y=0.0, yaw=math.pi))
+
+
+def recoverer(world):
+    return Recoverer(None, world.camera, world.camera_mount, world.to_gridmap(),
+                     recognizer=object())
+
+
+def test_a_refined_pose_has_its_own_distance_and_bearing(corridor, place):
+    rec = recoverer(corridor)
+    est = estimate_at(0.2, 0.2, math.radians(3), MARKER_COV, place.marker)
+    pose, agreement, fit, rejected = rec.scan_check(place, est, laser_scan(corridor, (0, 0, 0)))
+    assert rejected is None and agreement > 0.9 and pose.model == "pnp+scan"
+    distance, bearing = marker_sighting((pose.x, pose.y, pose.yaw), place.marker,
+                                        corridor.camera_mount)
+    assert (pose.distance, pose.bearing) == (distance, bearing)
+    cam_x = pose.x + corridor.camera_mount.x * math.cos(pose.yaw)
+    assert distance == pytest.approx(math.hypot(25.0 - cam_x, pose.y), abs=1e-3)
+    assert bearing == pytest.approx(-pose.yaw, abs=0.01)  # the marker ahead, the robot turned
+    assert pose.details["marker_pose"]["x"] == 0.2
+
+
+def test_an_alias_beyond_both_uncertainties_publishes_nothing(corridor, place):
+    rec = recoverer(corridor)
+    cov = np.diag([0.05, 0.05, math.radians(1)]) ** 2
+    est = estimate_at(0.0, 0.45, 0.0, cov, place.marker)
+    pose, _, fit, rejected = rec.scan_check(place, est, laser_scan(corridor, (0, 0, 0)))
+    assert fit.alias is not None and "beyond both" in rejected
+    assert (pose.x, pose.y, pose.model) == (0.0, 0.45, "pnp")  # never the alias
+
+
+def test_an_alias_within_both_uncertainties_publishes_the_marker_pose(corridor, place,
+                                                                     monkeypatch):
+    """The scan prefers a pose outside the marker's gate but is itself too unsure along the gap
+    to contradict it: the marker's own pose and covariance go out, unrefined."""
+    rec = recoverer(corridor)
+    est = estimate_at(0.0, 0.0, 0.0, MARKER_COV, place.marker)
+    refine = rec.scan_matcher.refine
+
+    def loose_alias(pose, cov3, scan):
+        fit = refine(pose, cov3, scan)
+        fit.alias = {"x": 1.5, "y": 0.0, "yaw": 0.0, "log_likelihood_gain": 5.0,
+                     "mahalanobis2": 25.0, "mahalanobis2_both": 2.0}
+        return fit
+    monkeypatch.setattr(rec.scan_matcher, "refine", loose_alias)
+    pose, agreement, fit, rejected = rec.scan_check(place, est, laser_scan(corridor, (0, 0, 0)))
+    assert rejected is None and pose is est and agreement > 0.9
+    result = RecoveryResult("recovered", "test", None, pose, agreement, scan=fit)
+    assert result.to_dict()["scan_alias"]["x"] == 1.5
