@@ -15,6 +15,7 @@ import time
 from dataclasses import dataclass, field, replace
 from typing import Optional
 
+import cv2
 import numpy as np
 
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
@@ -86,11 +87,12 @@ class ScanFit:
                 for v in np.diag(self.information)]
 
 
-def mahalanobis2(dev, cov):
-    """devᵀ cov⁻¹ dev for (x, y, yaw) deviations (N×3 or 3); the heading wrapped."""
+def mahalanobis2(dev, information):
+    """devᵀ information dev for (x, y, yaw) deviations (N×3 or 3), the heading wrapped;
+    information: the inverse of their covariance."""
     dev = np.array(dev, dtype=float)
     dev[..., 2] = wrap(dev[..., 2])
-    return np.einsum("...i,ij,...j->...", dev, np.linalg.inv(cov), dev)
+    return np.einsum("...i,ij,...j->...", dev, information, dev)
 
 
 @dataclass
@@ -184,6 +186,8 @@ class ScanMatcher:
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
+        self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2, interpolation=cv2.INTER_LINEAR)
+        self.fine_resolution = gridmap.resolution / 2
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
         self.rng = np.random.default_rng(seed)
@@ -200,21 +204,19 @@ class ScanMatcher:
                             max_beams or self.max_beams)
 
     def _distances(self, poses, scan, beams):
-        """Distances of the beams' endpoints to the nearest obstacle, interpolated between the
-        cell centres (bilinear): a nearest-cell lookup reads zero across a whole wall two cells
-        thick, a flat top that leaves the pose free to slide a cell either way."""
+        """Distances of the beams' endpoints to the nearest obstacle, looked up in the field
+        interpolated to half cells (bilinear between cell centres): a nearest-cell lookup reads
+        zero across a whole wall two cells thick, a flat top that leaves the pose free to slide
+        a cell either way."""
         ranges, angles = beams
         hx, hy = beam_endpoints(poses, ranges, angles, scan.mount)
-        grid, dist = self.field.map, self.field.dist
-        u = (hx - grid.origin[0]) / grid.resolution - 0.5
-        v = (hy - grid.origin[1]) / grid.resolution - 0.5
-        c0, r0 = np.floor(u).astype(int), np.floor(v).astype(int)
-        fu, fv = u - c0, v - r0
-        inside = (c0 >= 0) & (r0 >= 0) & (c0 < grid.width - 1) & (r0 < grid.height - 1)
-        c0, r0 = np.where(inside, c0, 0), np.where(inside, r0, 0)
-        d = ((dist[r0, c0] * (1 - fu) + dist[r0, c0 + 1] * fu) * (1 - fv)
-             + (dist[r0 + 1, c0] * (1 - fu) + dist[r0 + 1, c0 + 1] * fu) * fv)
-        return np.where(inside, d, self.field.max_dist)
+        grid = self.field.map
+        col = np.floor((hx - grid.origin[0]) / self.fine_resolution).astype(int)
+        row = np.floor((hy - grid.origin[1]) / self.fine_resolution).astype(int)
+        inside = (col >= 0) & (row >= 0) & (col < self.fine.shape[1]) & (row < self.fine.shape[0])
+        out = np.full(hx.shape, self.field.max_dist, dtype=np.float32)
+        out[inside] = self.fine[row[inside], col[inside]]
+        return out
 
     def agreement(self, pose, scan: Scan):
         beams = self._beams(scan)
@@ -263,8 +265,8 @@ class ScanMatcher:
         posterior over the proposal; then once more from what that found, widened by √2."""
         mean, proposal = best, 4.0 * laplace
         for _ in range(2):
-            poses = self.rng.multivariate_normal(mean, proposal, size=2 * self.samples)
-            log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, proposal)
+            poses = self.rng.multivariate_normal(mean, proposal, size=self.samples)
+            log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, np.linalg.inv(proposal))
             log_w[~inside(poses)] = -np.inf
             w = np.exp(log_w - log_w.max())
             w /= w.sum()
@@ -276,12 +278,13 @@ class ScanMatcher:
             proposal = 2.0 * cov + np.diag(self.MIN_SIGMA ** 2)
         return mean, cov
 
-    def _search(self, score, centre, spread, allowed, best=None):
+    def _search(self, score, centre, spread, allowed, best=None, samples=None):
         """Cross-entropy search for the best score among poses `allowed` (N×3 -> mask) passes:
         a few rounds of samples around the best so far, spread as the best tenth were."""
+        samples = samples or self.samples
         best_score = -np.inf if best is None else score(best[None, :])[0]
         for _ in range(self.rounds):
-            poses = self.rng.multivariate_normal(centre, spread, size=self.samples)
+            poses = self.rng.multivariate_normal(centre, spread, size=samples)
             poses = poses[allowed(poses)]
             if best is not None:
                 poses = np.vstack([poses, best])
@@ -291,7 +294,7 @@ class ScanMatcher:
             i = int(np.argmax(scores))
             if scores[i] > best_score:
                 best, best_score = poses[i].copy(), scores[i]
-            elite = poses[np.argsort(scores)[-max(10, self.samples // 10):]]
+            elite = poses[np.argsort(scores)[-max(10, samples // 10):]]
             centre = best
             if len(elite) > 3:
                 spread = np.cov(elite.T) + np.diag(self.MIN_SIGMA ** 2)
@@ -309,8 +312,10 @@ class ScanMatcher:
         log_lik = self._log_likelihood(scan, beams)
         reach = float(np.median(beams[0]))
 
+        prior_inv = np.linalg.inv(prior)
+
         def gate(poses):
-            return mahalanobis2(poses - mean, prior)
+            return mahalanobis2(poses - mean, prior_inv)
 
         def posterior(poses):
             return log_lik(poses) - 0.5 * gate(poses)
@@ -320,16 +325,17 @@ class ScanMatcher:
 
         best, _ = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
-        laplace = np.linalg.inv(np.linalg.inv(prior) + self.information(log_lik, best, reach))
+        laplace = np.linalg.inv(prior_inv + self.information(log_lik, best, reach))
         estimate, post = self._posterior(posterior, best, laplace, inside)
         # what the scan added to the marker's information (the fusion read backwards)
-        w, v = np.linalg.eigh(np.linalg.inv(post) - np.linalg.inv(prior))
+        w, v = np.linalg.eigh(np.linalg.inv(post) - prior_inv)
         info = (v * np.clip(w, 0.0, None)) @ v.T
         cov = post + np.diag(self.MIN_SIGMA ** 2)
         # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there?
         wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
         alias, alias_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
-                                       lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide))
+                                       lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide),
+                                       samples=self.samples // 2)
         gain = alias_ll - log_lik(best)[0]
         found = None
         if alias is not None and gain > self.ALIAS_MARGIN:
@@ -340,7 +346,8 @@ class ScanMatcher:
             found = {"x": float(alias[0]), "y": float(alias[1]), "yaw": float(alias[2]),
                      "log_likelihood_gain": float(gain),
                      "mahalanobis2": float(gate(alias[None, :])[0]),
-                     "mahalanobis2_both": float(mahalanobis2(alias - mean, prior + scan_cov))}
+                     "mahalanobis2_both": float(mahalanobis2(alias - mean,
+                                                             np.linalg.inv(prior + scan_cov)))}
         estimate[2] = wrap(estimate[2])
         return ScanFit(estimate, cov, info, in_range, found)
 

@@ -33,3 +33,26 @@ def dot_texture(path, size=(200, 200), dot=(150, 50), radius=3, color=(0, 255, 0
 
 NO_EFFECTS = {"exposure_sigma": 0, "blur_sigma": 0, "vignetting": 0, "noise_sigma": 0,
               "exposure_time": 0}
+
+
+def atrium_world(tmp_path, pillars=((5.0, 5.0), (10.0, 5.0), (5.0, 12.0), (10.0, 12.0)),
+                 half=0.2):
+    """Broun Hall's places and objects (config/broun_hall) in an open 30 x 20 m atrium: its
+    outer walls without the hallways, room 368 and four square pillars. A 5.6 m laser in the
+    middle sees little but pillars: the scan cannot decide what the marker leaves open."""
+    import os
+    from conftest import REPO
+    config = os.path.join(REPO, "config", "broun_hall")
+    with open(os.path.join(config, "world.yaml")) as f:
+        data = yaml.safe_load(f)
+    data["name"] = "atrium"
+    data["walls"] = [{"points": [[0, 0], [30, 0], [30, 20], [0, 20], [0, 0]]},
+                     {"points": [[27, 9], [20.5, 9], [20.5, 15], [27, 15]]}]
+    data["walls"] += [{"points": [[x - half, y - half], [x + half, y - half], [x + half, y + half],
+                                  [x - half, y + half], [x - half, y - half]]}
+                      for x, y in pillars]
+    data["objects"] = [dict(o, texture=os.path.join(config, o["texture"]))
+                       for o in data["objects"] if o.get("place")]
+    path = tmp_path / "atrium.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)

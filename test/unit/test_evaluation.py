@@ -6,12 +6,14 @@ import math
 import os
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from kidnap_recovery.cli import main
 from kidnap_recovery.evaluation import Evaluation, score, summarize
 from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
-from kidnap_recovery.evaluation.scoring import FAILURE, RECOVERED_OUTCOME, WRONG_PLACE
+from kidnap_recovery.evaluation.scoring import (FAILURE, GROSS_ERROR, RECOVERED_OUTCOME,
+                                                WRONG_PLACE, goals)
 from kidnap_recovery.evaluation.views import COVER_BGR, adversarial_cases, in_view, sees_case
 from kidnap_recovery.geometry import PoseEstimate
 from kidnap_recovery.library import Library
@@ -98,6 +100,33 @@ def test_a_wrong_place_counts_as_wrong_not_as_a_large_error(library):
     assert s["wrong_place_rate"] == 0.5 and s["recognition_rate"] == 0.25
     assert s["position_error_m"]["n"] == 1 and s["position_error_m"]["max"] == 0
     assert s["per_place"]["B"]["wrong_places"] == 2
+
+
+def test_a_gross_error_is_confidently_wrong_and_not_averaged_in(library):
+    truth = (24.0, 1.5, math.pi)
+    cov = np.diag([0.1, 0.1, 0.0, 0.0, 0.0, math.radians(2)]) ** 2
+
+    def at(x, y, yaw):
+        return score(result(library, "B", pose=PoseEstimate(x, y, yaw, list(cov.ravel()), 6.1,
+                                                            0.0, "pnp")),
+                     truth, {"B"}, (23.9, 1.5), library)
+    good = at(24.05, 1.5, math.pi)  # 0.5 σ: inside the 95 % ellipse
+    slight = at(24.0, 1.8, math.pi - math.radians(1))  # 3 σ: outside, yet not gross
+    far = at(24.6, 1.5, math.pi)  # 0.6 m off
+    turned = at(24.0, 1.5, math.pi - math.radians(12))  # 12° off
+    assert good["outcome"] == slight["outcome"] == RECOVERED_OUTCOME
+    assert far["outcome"] == turned["outcome"] == GROSS_ERROR
+    assert far["confidently_wrong"] and turned["confidently_wrong"]
+    assert good["position_d2"] == pytest.approx(0.25) and slight["position_d2"] == pytest.approx(9)
+    wrong = score(result(library, "A", pose=estimate(3.0, 1.5, 0.0, 3.0)), truth, {"B"},
+                  (23.9, 1.5), library)
+    s = summarize([record(r, "B") for r in (good, slight, far, turned, wrong)])
+    assert s["gross_errors"] == 2 and s["confidently_wrong"] == 3
+    assert s["position_error_m"]["n"] == 2 and s["position_error_m"]["max"] == pytest.approx(0.3)
+    assert s["recovery_rate"] == pytest.approx(0.4)
+    c = s["covariance_coverage"]  # over the four published poses at the right place
+    assert c["trials"] == 4 and c["position"] == 0.5 and c["heading"] == 0.75
+    assert goals(s)["confidently wrong"]["met"] is False
 
 
 def test_the_right_place_with_a_rejected_pose_is_a_failure(library):

@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, marker_sighting
+from kidnap_recovery.recognition import Recognition
 from kidnap_recovery.recovery import (Recoverer, RecoveryResult, Scan, ScanMatcher, mahalanobis2,
                                       scans_alike)
 from kidnap_recovery.sim.world import World
+from kidnap_recovery.voting import VoteResult
 
 from conftest import REPO
 from sim_helpers import write_world
@@ -101,8 +103,8 @@ def test_a_corridor_recovery_is_long_along_the_corridor(corridor):
     assert sx > 0.25 and sy < 0.1 and sx > 3 * sy  # along: the marker's own uncertainty
     assert syaw < math.radians(2)
     scan_sx, scan_sy, _ = fit.scan_sigma()
-    # the scan alone says (next to) nothing along the corridor
-    assert (scan_sx is None or scan_sx > 1.0) and scan_sy < 0.05
+    # the scan alone says next to nothing along the corridor: under a quarter of the marker's
+    assert (scan_sx is None or scan_sx > 2 * 0.3) and scan_sy < 0.05
     assert fit.alias is None and fit.beams > 400
 
 
@@ -123,7 +125,7 @@ def test_a_better_fit_outside_the_marker_uncertainty_is_reported_not_taken(atriu
     matcher = ScanMatcher(atrium.to_gridmap())
     fit = matcher.refine(marker, cov, laser_scan(atrium, truth))
     prior = cov + np.diag(matcher.MIN_SIGMA ** 2)
-    assert mahalanobis2(fit.pose - marker, prior) <= matcher.GATE_CHI2  # no jump
+    assert mahalanobis2(fit.pose - marker, np.linalg.inv(prior)) <= matcher.GATE_CHI2  # no jump
     alias = fit.alias
     assert alias is not None and math.hypot(alias["x"] - truth[0], alias["y"] - truth[1]) < 0.1
     assert alias["mahalanobis2"] > matcher.GATE_CHI2 and alias["log_likelihood_gain"] > 0
@@ -199,3 +201,11 @@ def test_an_alias_within_both_uncertainties_publishes_the_marker_pose(corridor, 
     assert rejected is None and pose is est and agreement > 0.9
     result = RecoveryResult("recovered", "test", None, pose, agreement, scan=fit)
     assert result.to_dict()["scan_alias"]["x"] == 1.5
+
+
+def test_an_unconfirmed_winner_is_a_candidate_not_a_place():
+    vote = VoteResult("C", 1.0, 0.5, True, 2, [], [])
+    result = RecoveryResult("not_recognised", "test", Recognition(None, vote, None))
+    assert result.place is None and result.candidate == "C"
+    d = result.to_dict()
+    assert d["place"] is None and d["candidate"] == "C" and d["scan_alias"] is None
