@@ -16,7 +16,7 @@ from kidnap_recovery.sim.world import World
 from kidnap_recovery.voting import VoteResult
 
 from conftest import REPO
-from sim_helpers import write_world
+from sim_helpers import atrium_world, write_world
 
 WORLD = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
 
@@ -209,3 +209,14 @@ def test_an_unconfirmed_winner_is_a_candidate_not_a_place():
     assert result.place is None and result.candidate == "C"
     d = result.to_dict()
     assert d["place"] is None and d["candidate"] == "C" and d["scan_alias"] is None
+
+
+def test_an_open_atrium_end_to_end_is_never_confidently_wrong(tmp_path):
+    """Broun Hall's places in an open atrium with four pillars (sim_helpers.atrium_world): the
+    laser sees little, and no recovered pose may be a gross error."""
+    from kidnap_recovery.evaluation import evaluate
+    summary = evaluate(atrium_world(tmp_path), os.path.join(REPO, "config", "broun_hall",
+                                                            "library.yaml"),
+                       6, 1, str(tmp_path / "out"))
+    assert summary["recovery_rate"] > 0.5 and summary["confidently_wrong"] == 0
+    assert summary["covariance_coverage"]["trials"] >= 3
