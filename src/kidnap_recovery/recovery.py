@@ -2,8 +2,9 @@
 
     image ─► Recognizer (trigger ORB → SIFT on its region → match-then-vote → confirmation)
           ─► pose from the trigger marker (PnP by default, or the thesis's model)
-          ─► refined with the scan around that estimate (ScanMatcher.refine), then checked:
-             the scan taken at the pose must agree with the map
+          ─► refined with the scan inside that estimate's uncertainty (ScanMatcher.refine), then
+             checked: the scan taken at the pose must agree with the map, and must not fit a pose
+             outside the marker's uncertainty far better (an alias: reported, never taken)
           ─► RecoveryResult (status "recovered" with a pose and covariance, or why not)
 
 The thesis publishes the pose and lets amcl filter it; we check first, so that a wrong pose is
@@ -169,19 +170,17 @@ class ScanMatcher:
     (Mahalanobis distance² ≤ GATE_CHI2 under the prior): the marker says where the robot can be,
     the scan only where in there. The marker pins the distance; the scan pins what the marker
     measures poorly far away (the side-to-side position on its arc, the heading), and only what
-    it sees: its information (the curvature of the log-likelihood at the pose) is fused with the
-    marker's, so along a featureless corridor the marker's uncertainty stays. A pose outside
-    the gate that fits the scan clearly better is an alias, reported and never taken.
+    it sees: the pose and covariance published are the posterior's mean and covariance in the
+    gate (importance-sampled), so along a featureless corridor the marker's uncertainty stays,
+    and ScanFit.information is what the scan added to the marker's. A pose outside the gate that
+    fits the scan clearly better is an alias, reported and never taken.
     """
 
     SIGMA_HIT = 0.08  # m: the likelihood field's width (the URG-04LX's ±30 mm and map cells)
     MIN_SIGMA = np.array([0.005, 0.005, np.radians(0.1)])  # floor of the prior, and of the result
     GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
-    # Neighbouring beams are not independent (one wall, one map cell, one range bias): the log-
-    # likelihood is divided by this, so that the scan's information is that of fewer beams.
-    BEAM_CORRELATION = 1.0
-    ALIAS_MARGIN = 3.0  # tempered log-likelihood an alias must win by (a likelihood ratio e³)
+    ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
 
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
@@ -226,7 +225,7 @@ class ScanMatcher:
         return float(np.mean(d <= self.hit_distance))
 
     def _log_likelihood(self, scan, beams):
-        """poses (N×3) -> the scan's tempered log-likelihood at each."""
+        """poses (N×3) -> the scan's log-likelihood at each (the beams taken as independent)."""
         # z_rand's density over the laser's range; a scan without a finite one: as the localizer
         norm = scan.range_max if np.isfinite(scan.range_max) else max(float(beams[0].max()), 1.0)
         log_floor = np.log(self.field.z_rand / norm)
@@ -234,14 +233,14 @@ class ScanMatcher:
         def log_lik(poses):
             d = self._distances(np.atleast_2d(poses), scan, beams)
             pz = self.field.z_hit * np.exp(-d * d / (2 * self.SIGMA_HIT ** 2))
-            return np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1) / self.BEAM_CORRELATION
+            return np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1)
         return log_lik
 
     def information(self, log_lik, pose, reach):
-        """The scan's information at `pose`: minus the Hessian of its log-likelihood, by central
-        differences half the field's width wide (wider than a map cell, so that the nearest-cell
-        distances read smooth; the heading's step moves a beam `reach` m long as far), the
-        negative curvature of a saddle or a plateau clipped to none."""
+        """The scan's information at `pose` by the curvature of its log-likelihood (the Laplace
+        approximation: a proposal for the posterior, and the scan's certainty at an alias): minus
+        the Hessian by central differences half the field's width wide (the heading's step moves
+        a beam `reach` m long as far), the negative curvature of a saddle clipped to none."""
         h = self.SIGMA_HIT / 2 * np.array([1.0, 1.0, 1.0 / max(reach, 0.5)])
         e = np.diag(h)
         p = np.asarray(pose, dtype=float)
