@@ -185,7 +185,8 @@ class ScanMatcher:
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
-        self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2, interpolation=cv2.INTER_LINEAR)
+        self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
+                               interpolation=cv2.INTER_LINEAR).astype(float)
         self.fine_resolution = gridmap.resolution / 2
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
@@ -213,7 +214,7 @@ class ScanMatcher:
         col = np.floor((hx - grid.origin[0]) / self.fine_resolution).astype(int)
         row = np.floor((hy - grid.origin[1]) / self.fine_resolution).astype(int)
         inside = (col >= 0) & (row >= 0) & (col < self.fine.shape[1]) & (row < self.fine.shape[0])
-        out = np.full(hx.shape, self.field.max_dist, dtype=np.float32)
+        out = np.full(hx.shape, self.field.max_dist)
         out[inside] = self.fine[row[inside], col[inside]]
         return out
 
