@@ -49,7 +49,9 @@ objects:
   desk: {width: 1.20, height: 0.75}
 candidates:
   # the corners: south-west (the flood starts here, §4.1), south-east, north-west, north-east
-  A: {kind: hallway, marker: {x: 0.0, y: 1.5, z: 1.2, yaw: 0.0}, objects: [fiducial_1, fire_alarm]}
+  A: {kind: hallway, marker: {x: 0.0, y: 1.5, z: 1.2, yaw: 0.0}, objects: [fiducial_1, fire_alarm],
+      layout: {fiducial_1: {x: 0.0, y: 0.7, z: 1.2, yaw: 0.0},     # optional: where they hang
+               fire_alarm: {x: 0.0, y: 2.3, z: 1.45, yaw: 0.0}}}  # (library.yaml's format)
   G: {kind: hallway, marker: {x: 1.5, y: 0.0, z: 1.2, yaw: 1.57079633}, objects: [fire_alarm]}
   B: {kind: hallway, marker: {x: 30.0, y: 1.5, z: 1.2, yaw: 3.14159265},
       objects: [fire_alarm, fire_extinguisher, door]}

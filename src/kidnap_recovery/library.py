@@ -58,6 +58,8 @@ class Place:
     marker: MarkerPose
     objects: tuple
     second_marker: Optional[MarkerPose] = None
+    # where each object hangs (its centre on its wall, facing yaw), map frame; None without one
+    layout: Optional[Dict[str, MarkerPose]] = field(default=None, hash=False)
 
 
 @dataclass
@@ -103,12 +105,24 @@ class Library:
         return cls(name, triggers, objects, places, room_marker, source, extra)
 
     def check_against(self, grid):
-        """Every marker must lie on the map `grid` (a GridMap) and face free space: one off it
-        or facing a wall is a typo, a flipped yaw or the wrong map. Raises LibraryError."""
+        """Every marker and laid-out object must lie on the map `grid` (a GridMap) and face
+        free space, and an object must not be hidden from its marker by a wall: one off it,
+        facing a wall or behind one is a typo, a flipped yaw or the wrong map.
+        Raises LibraryError."""
         for p in self.places.values():
             for key, pose in (("marker", p.marker), ("second_marker", p.second_marker)):
                 if pose is not None:
                     check_marker(grid, pose, self.source, f"places.{p.id}.{key}")
+            for oid, pose in (p.layout or {}).items():
+                key = f"places.{p.id}.layout.{oid}"
+                check_marker(grid, pose, self.source, key)
+                if not in_sight(grid, pose, p.marker):
+                    raise LibraryError(self.source, key, f"a wall on the map {grid.source} "
+                                                         f"stands between it and the marker")
+
+    @property
+    def has_layout(self):
+        return any(p.layout for p in self.places.values())
 
     # -- saving ------------------------------------------------------------------------------
     def to_dict(self, base_dir=None):
@@ -135,6 +149,8 @@ class Library:
                  "objects": list(p.objects)}
             if p.second_marker is not None:
                 d["second_marker"] = pose(p.second_marker)
+            if p.layout:
+                d["layout"] = {o: pose(m) for o, m in p.layout.items()}
             places[p.id] = d
         out = {"name": self.name,
                "triggers": {k: pattern(t) for k, t in self.triggers.items()},
@@ -202,6 +218,19 @@ def check_marker(grid, pose, source, key, facing=True):
         raise LibraryError(source, key, f"faces no free space on the map {grid.source}: the "
                                         f"{FRONT_CLEARANCE:g} m in front of it along yaw "
                                         f"{pose.yaw:g} are wall or unknown (wrong yaw?)")
+
+
+def front_point(pose, distance=FRONT_CLEARANCE):
+    """The point `distance` metres in front of a marker or object on its wall."""
+    return pose.x + distance * math.cos(pose.yaw), pose.y + distance * math.sin(pose.yaw)
+
+
+def in_sight(grid, a, b):
+    """No occupied cell on the segment between the points in front of poses a and b."""
+    (xa, ya), (xb, yb) = front_point(a), front_point(b)
+    n = max(2, int(math.hypot(xb - xa, yb - ya) / (grid.resolution / 2)) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    return not (grid.value_at(xa + t * (xb - xa), ya + t * (yb - ya)) == OCCUPIED).any()
 
 
 def set_distance(a, b):
@@ -301,7 +330,7 @@ class Validator(yamlfile.Checker):
 
     def place(self, value, key, triggers, objects):
         value = self.mapping(value, key, required=("trigger", "kind", "marker", "objects"),
-                             optional=("second_marker",))
+                             optional=("second_marker", "layout"))
         trigger = self.string(value["trigger"], f"{key}.trigger")
         if trigger not in triggers:
             self.fail(f"{key}.trigger", f"unknown trigger '{trigger}' (triggers: "
@@ -315,4 +344,20 @@ class Validator(yamlfile.Checker):
         second = value.get("second_marker")
         self.second_marker_fits(kind, second, f"{key}.second_marker")
         second = None if second is None else self.pose(second, f"{key}.second_marker")
-        return Place(key.split(".", 1)[1], trigger, kind, marker, tuple(objs), second)
+        layout = self.layout(value.get("layout"), f"{key}.layout", objs, objects)
+        return Place(key.split(".", 1)[1], trigger, kind, marker, tuple(objs), second, layout)
+
+    def layout(self, value, key, place_objects, objects):
+        """Objects of the place with their poses on the map, as the marker's; or None. Objects
+        left out (a fiducial the planner added) are searched for around the trigger."""
+        if value is None:
+            return None
+        value = self.mapping(value, key, optional=value.keys() if isinstance(value, dict) else ())
+        for oid in value:
+            if oid not in objects:
+                self.fail(f"{key}.{oid}", f"unknown object {shown(oid)}")
+            if oid not in place_objects:
+                self.fail(f"{key}.{oid}", f"not one of the place's objects "
+                                          f"({', '.join(place_objects)})")
+        return {oid: self.pose(value[oid], f"{key}.{oid}") for oid in place_objects
+                if oid in value}

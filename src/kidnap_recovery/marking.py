@@ -69,6 +69,7 @@ class Candidate:
     second_marker: Optional[MarkerPose] = None
     room: Optional[str] = None  # the room it belongs to, for the report
     fov: Optional[Tuple[float, float]] = None  # (min, max) overriding the planner's ranges
+    layout: Optional[Dict[str, MarkerPose]] = field(default=None, hash=False)  # as Place's
 
 
 @dataclass
@@ -125,7 +126,7 @@ class Candidates:
 
 def _candidate(v, value, key, pools):
     value = v.mapping(value, key, required=("kind", "marker", "objects"),
-                      optional=("trigger", "second_marker", "room", "fov"))
+                      optional=("trigger", "second_marker", "room", "fov", "layout"))
     triggers = pools["triggers"]
     if "trigger" in value:
         trigger = v.string(value["trigger"], f"{key}.trigger")
@@ -157,7 +158,9 @@ def _candidate(v, value, key, pools):
             v.fail(f"{key}.fov", f"expected 0 <= min < max, got {list(fov)}")
     return Candidate(key.split(".", 1)[1], trigger, kind, v.pose(value["marker"], f"{key}.marker"),
                      tuple(objs), None if second is None else
-                     v.pose(second, f"{key}.second_marker"), room, fov)
+                     v.pose(second, f"{key}.second_marker"), room, fov,
+                     v.layout(value.get("layout"), f"{key}.layout", objs,
+                              set(pools["objects"]) | set(pools["fiducials"])))
 
 
 # -- geometry on the grid ------------------------------------------------------------------------
@@ -521,7 +524,8 @@ def _library(cands_file, chosen, objects_of):
     for objs in objects_of:
         for o in objs:
             objects.setdefault(o, pool[o])
-    places = {c.id: Place(c.id, c.trigger, c.kind, c.marker, tuple(objs), c.second_marker)
+    places = {c.id: Place(c.id, c.trigger, c.kind, c.marker, tuple(objs), c.second_marker,
+                          {o: m for o, m in (c.layout or {}).items() if o in objs} or None)
               for c, objs in zip(chosen, objects_of)}
     triggers = {t: p for t, p in cands_file.triggers.items() if any(c.trigger == t for c in chosen)}
     room_marker = cands_file.room_marker if any(c.kind == "room" for c in chosen) else None

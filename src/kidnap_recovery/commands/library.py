@@ -1,6 +1,8 @@
 """`kidnap_recovery library show LIB`: the place x object matrix (the thesis's Table 10) and the
-pairwise set distances with the library quality figure (§3.1.2)."""
+pairwise set distances with the library quality figure (§3.1.2); with a layout, where each
+object hangs and how far from its marker."""
 import json
+import math
 
 from ..gridmap import GridMap
 from ..library import Library
@@ -13,8 +15,8 @@ def add_parser(sub):
     show = lsub.add_parser("show", help="print the place x object matrix and set distances")
     show.add_argument("library", help="library YAML file")
     show.add_argument("--no-images", action="store_true", help="do not check the image files")
-    show.add_argument("--map", help="map_server YAML: check that every marker is on it and "
-                                    "faces free space")
+    show.add_argument("--map", help="map_server YAML: check that every marker and laid-out "
+                                    "object is on it and faces free space")
     show.add_argument("--json", action="store_true", help="machine-readable output")
     show.set_defaults(func=show_library)
 
@@ -33,7 +35,7 @@ def show_library(args):
             "triggers": {p: lib.places[p].trigger for p in places},
             "matrix": {o: dict(zip(places, row)) for o, row in zip(lib.objects, matrix)},
             "distances": {f"{a}-{b}": d for (a, b), d in dist.items()},
-            "quality": quality,
+            "quality": quality, "layout": layout_distances(lib),
         }, indent=2))
         return 0
     print(f"library {lib.name}: {len(places)} places, {len(lib.objects)} objects, "
@@ -54,4 +56,21 @@ def show_library(args):
     if quality["mean"] is not None:
         print(f"\nquality: mean pairwise distance {quality['mean']:.4f}, "
               f"smallest {quality['min']:.4f}")
+    layout = layout_distances(lib)
+    if layout:
+        print("\nlayout: each object's distance to its place's marker (m)")
+        for pid, objs in layout.items():
+            print(f"  {pid}: " + ", ".join(f"{o} {d:.2f}" for o, d in objs.items()))
     return 0
+
+
+def layout_distances(lib):
+    """place -> object -> metres from the object's centre to the marker's, for laid-out places."""
+    out = {}
+    for p in lib.places.values():
+        if p.layout:
+            m = p.marker
+            out[p.id] = {o: round(math.dist((a.x, a.y, a.z if a.z is not None else 0.0),
+                                            (m.x, m.y, m.z if m.z is not None else 0.0)), 3)
+                         for o, a in p.layout.items()}
+    return out
