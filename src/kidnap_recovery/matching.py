@@ -31,6 +31,7 @@ a plausible size and aspect). Without it, any textured scene yields a dozen rati
 and "matched" would mean little; with it a detection also says where the object is.
 """
 import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Dict, Iterable, List
 
@@ -289,6 +290,26 @@ def roi_around(detection, size_m, frame_shape, half_size_m):
 
 
 MAX_UPSAMPLE = 2.0
+# FLANN's randomised KD-trees draw on OpenCV's RNG, which is one per thread: trained in a thread
+# of their own and seeded there, a frame's index is the same whatever ran before (else a
+# borderline object flips between runs), and nobody else's random stream is reset.
+_INDEX_THREAD = ThreadPoolExecutor(max_workers=1, thread_name_prefix="flann-index")
+
+
+def _train_seeded(matcher):
+    cv2.setRNGSeed(0)
+    matcher.train()
+
+
+def _keypoints(crop, sift, scale, offset):
+    """SIFT on `crop` (the frame resized by `scale` from `offset`): frame-pixel points, the
+    smallest keypoint's size in frame pixels, the descriptors."""
+    kps, desc = sift.detectAndCompute(crop, None)
+    if not kps:
+        return np.zeros((0, 2), np.float32), 0.0, None
+    pts = np.float32([k.pt for k in kps])
+    return ((pts + 0.5) / scale - 0.5 + np.float32(offset),
+            float(min(k.size for k in kps)) / scale, desc)
 
 
 class SceneFeatures:
@@ -319,29 +340,73 @@ class SceneFeatures:
         elif self.scale > 1.0:
             crop = cv2.resize(crop, None, fx=self.scale, fy=self.scale,
                               interpolation=cv2.INTER_CUBIC)
-        sift = sift or cv2.SIFT_create()
-        kps, desc = sift.detectAndCompute(crop, None)
-        self.n = len(kps)
-        if self.n:
-            pts = np.float32([k.pt for k in kps])
-            self.points = (pts + 0.5) / self.scale - 0.5 + np.float32([x0, y0])
-            self.min_size = float(min(k.size for k in kps)) / self.scale
-        else:
-            self.points, self.min_size = np.zeros((0, 2), np.float32), 0.0
+        self.points, self.min_size, desc = _keypoints(crop, sift or cv2.SIFT_create(), self.scale,
+                                                      (x0, y0))
+        self.n = len(self.points)
         self.matcher = None
         if self.n >= 2:
             self.matcher = cv2.FlannBasedMatcher(dict(algorithm=1, trees=flann_trees),
                                                  dict(checks=flann_checks))
             self.matcher.add([desc])
-            # The randomised KD-trees draw on OpenCV's global RNG: seeded, a frame gets the same
-            # matches whatever ran before (else a borderline object flips between runs).
-            cv2.setRNGSeed(0)
-            self.matcher.train()
+            _INDEX_THREAD.submit(_train_seeded, self.matcher).result()
 
     def knn(self, descriptors):
         if self.matcher is None:
             return []
         return self.matcher.knnMatch(descriptors, k=2)
+
+
+class ViewRegion:
+    """SIFT keypoints of one object's predicted view (prediction.PredictedView), rectified: the
+    frame warped onto the object's wall plane around where the object should hang, `margin_m`
+    metres beyond its edges, at a scale where its photo's features survive: the photo's own, but
+    at most MAX_UPSAMPLE times the frame's (beyond it there is nothing to find) and `max_pixels`
+    in all. Points are in
+    the rectified image, whose pixels are `px_per_m` per metre on the wall, the object's centre
+    at `centre`; `to_frame` maps them back to the frame. Matched exactly (brute force): a few
+    hundred keypoints need no index."""
+
+    def __init__(self, gray, view, size_m, photo_px_per_m, margin_m, max_pixels=40_000,
+                 sift=None):
+        w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
+        ppm = min(photo_px_per_m, MAX_UPSAMPLE * view.px_per_m, np.sqrt(max_pixels / (w_m * h_m)))
+        self.px_per_m = float(ppm)
+        size = (max(16, int(round(w_m * ppm))), max(16, int(round(h_m * ppm))))
+        # rectified px -> metres on the wall (object centre at 0) -> frame px
+        to_wall = np.array([[1 / ppm, 0, 0.5 / ppm - w_m / 2], [0, 1 / ppm, 0.5 / ppm - h_m / 2],
+                            [0, 0, 1]])
+        self.to_frame = view.wall_to_px @ to_wall
+        self.centre = np.array([w_m / 2 * ppm - 0.5, h_m / 2 * ppm - 0.5])
+        src, to_src = gray, self.to_frame
+        shrink = 2 * ppm / view.px_per_m
+        if shrink < 1:  # a warp samples without smoothing: shrink the frame first (no aliasing)
+            src = cv2.resize(gray, None, fx=shrink, fy=shrink, interpolation=cv2.INTER_AREA)
+            to_src = np.diag([shrink, shrink, 1.0]) @ self.to_frame
+        rect = cv2.warpPerspective(src, to_src, size, flags=cv2.INTER_CUBIC
+                                   | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
+        self.roi = (0, 0, size[0], size[1])
+        self.points, self.min_size, self._desc = _keypoints(rect, sift or cv2.SIFT_create(),
+                                                            1.0, (0, 0))
+        self.n = len(self.points)
+        self._bf = cv2.BFMatcher(cv2.NORM_L2)
+
+    def knn(self, descriptors):
+        if self.n < 2:
+            return []
+        return self._bf.knnMatch(descriptors, self._desc, k=2)
+
+    def landing(self, corners, size_m, tolerance_m, max_size_change=1.6):
+        """Why an outline (rectified px) is not the object where predicted, or None: its centre
+        more than tolerance_m from the predicted one on the wall, or its size on the wall off
+        by more than max_size_change (a look-alike on another wall, nearer or farther)."""
+        quad = np.asarray(corners, float)
+        off = float(np.linalg.norm(quad.mean(axis=0) - self.centre)) / self.px_per_m
+        if off > tolerance_m:
+            return f"landed {off:.2f} m from its predicted place (tolerance {tolerance_m:.2f} m)"
+        change = np.sqrt(abs(signed_area(quad)) / (size_m[0] * size_m[1])) / self.px_per_m
+        if not 1 / max_size_change <= change <= max_size_change:
+            return f"{change:.2f} times its size on the wall"
+        return None
 
 
 class _SiftObject:
@@ -379,7 +444,10 @@ class ObjectMatcher:
         self.objects: Dict[str, _SiftObject] = {
             oid: _SiftObject(p, sift) for oid, p in library.objects.items()}
 
-    def match(self, scene: SceneFeatures, object_id) -> Report:
+    def match(self, scene, object_id, refuse=None) -> Report:
+        """Report on `object_id` in `scene` (SceneFeatures or ViewRegion). refuse(corners,
+        inliers): why a sane outline with that many inliers still is not the object (a string),
+        or None; a refused match is a failure, with the reason in details["refused"]."""
         obj = self.objects[object_id]
         qi, ti, ratios = ratio_pairs(scene.knn(obj.descriptors), self.ratio)
         details = {"n_good": int(len(qi)), "n_inliers": 0, "corners": None}
@@ -390,6 +458,10 @@ class ObjectMatcher:
             x0, y0, x1, y1 = scene.roi
             matched = quad_is_sane(corners, obj.size_px[0] / obj.size_px[1], self.min_area_px,
                                    4.0 * (x1 - x0) * (y1 - y0))
+            why = refuse(corners, int(inl.sum())) if matched and refuse is not None else None
+            if why is not None:
+                matched = False
+                details["refused"] = why
             if matched:
                 details.update(n_inliers=int(inl.sum()), corners=corners.tolist())
         if matched:

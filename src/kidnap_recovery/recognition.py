@@ -16,6 +16,19 @@ costs only a FLANN query each (the frame is already described): C's absent door 
 back to zero and the frame is a failure. It is the same fuzzy vote, so a winner with one object
 hidden among several found (F's turtlebot out of view, B's door covered, §4.3.2) still stands.
 The reported weight and confidence stay the early-stopped vote's (the thesis's figures).
+
+With the objects' layout and the camera (not in the thesis; docs/thesis_deviations.md):
+
+    predicted views (prediction.py): each candidate place's objects where they should appear
+    an object no holder can show from here (out of view, hidden by the map, too small) is not
+        tested: it neither confirms nor refutes (Recognition.untested)
+    each other object is matched in each holder's predicted view, rectified (matching.ViewRegion),
+        and counts for a holder only if it landed where that holder predicts it; a miss weighs
+        by how findable the object was there (detectability.py)
+    second look: when the winner fails its confirmation, the objects the early stop never
+        reached are tested too, and a place that then leads alone and holds the most of the
+        objects found is the answer
+Places or objects without a layout are matched in the region around the trigger, as above.
 """
 import time
 from dataclasses import dataclass, field
@@ -25,8 +38,19 @@ import cv2
 import numpy as np
 
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
-    roi_around, to_gray
-from .voting import Report, VoteResult, match_then_vote, sole_leader, update
+    ViewRegion, project, roi_around, to_gray
+from .detectability import Detectability
+from .prediction import ViewPredictor
+from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_binary, \
+    weights_of
+
+# the rectified region reaches this far beyond the object's edges, besides its tolerance
+VIEW_MARGIN_M = 0.05
+MAX_VIEW_MARGIN_M = 1.0
+# a miss counts against a place in the confirmation if the object was this findable there
+FINDABLE = 0.5
+# a match with fewer inliers than this share of the object's usual at that size is refused
+MIN_INLIER_SHARE = 0.2
 
 
 @dataclass
@@ -35,8 +59,10 @@ class Recognition:
     vote: Optional[VoteResult]
     place: Optional[object]  # library.Place, or None when not recognised
     timings: Dict[str, float] = field(default_factory=dict)  # stage -> seconds
-    roi: Optional[tuple] = None  # (x0, y0, x1, y1) described by SIFT
-    confirmations: List[Report] = field(default_factory=list)  # winner's objects voted after
+    roi: Optional[tuple] = None  # (x0, y0, x1, y1) described by SIFT, if it was
+    confirmations: List[Report] = field(default_factory=list)  # objects voted after the vote
+    untested: List[Report] = field(default_factory=list)  # predicted not testable from here
+    second_look: Optional[dict] = None  # place, weight, confidence when the second look chose
 
     @property
     def recognised(self):
@@ -49,21 +75,32 @@ class Recognizer:
     roi_half_size_m: (across, up and down) half sizes in metres of the region around the
     trigger where its place's objects stand, converted to pixels with the trigger's apparent
     size. The defaults cover a wall from the floor to a door's top for a trigger at 1.2 m
-    (§3.1: objects are chosen near their marker) and 2.5 m to either side.
+    (§3.1: objects are chosen near their marker) and 2.5 m to either side. Used for objects
+    without a layout.
     threshold: the vote's optional weight threshold for stopping (§3.2).
     min_confidence: a winner whose place confidence min(1, V_P/V_binary) is below this is
     reported as no recognition.
-    confirm: vote on the winner's objects the early stop left untested (module docstring).
+    confirm: vote on the winner's objects the early stop left untested (module docstring);
+    second_look: then on every other untested object before giving up.
+    camera, mount, gridmap: the camera model, its mount and the map; with a library layout they
+    turn on predicted views and guided matching. detectability: a detectability.Detectability
+    (default: the library's, cached next to it).
     """
 
     def __init__(self, library, roi_half_size_m=(2.5, 1.5), threshold=None, min_confidence=0.6,
-                 confirm=True, max_roi_pixels=300_000, detector=None, matcher=None):
-        self.library, self.confirm = library, confirm
+                 confirm=True, max_roi_pixels=300_000, detector=None, matcher=None, camera=None,
+                 mount=None, gridmap=None, second_look=True, detectability=None):
+        self.library, self.confirm, self.second_look = library, confirm, second_look
         self.roi_half_size_m, self.threshold = roi_half_size_m, threshold
         self.min_confidence, self.max_roi_pixels = min_confidence, max_roi_pixels
         self.detector = detector or TriggerDetector(list(library.triggers.values()))
         self.matcher = matcher or ObjectMatcher(library)
         self._sift = cv2.SIFT_create()
+        self.predictor, self.detectability = None, detectability
+        if camera is not None and mount is not None and library.has_layout:
+            self.predictor = ViewPredictor(library, camera, mount, gridmap)
+            if detectability is None:
+                self.detectability = Detectability.for_library(library, self.matcher)
 
     def recognize(self, image) -> Recognition:
         t0 = time.perf_counter()
@@ -75,49 +112,186 @@ class Recognizer:
             timings["total"] = t1 - t0
             return Recognition(None, None, None, timings)
         trig = found[0]
-        pattern = self.library.triggers[trig.id]
-        x0, y0, x1, y1, ppm = roi_around(trig, (pattern.width, pattern.height), gray.shape,
-                                         self.roi_half_size_m)
-        scene = SceneFeatures(gray, (x0, y0, x1, y1), ppm, self.max_roi_pixels, self._sift)
-        t2 = time.perf_counter()
         places = self.library.branch(trig.id)
-        vote = match_then_vote(places, self.library.voting_order(places),
-                               lambda oid: self.matcher.match(scene, oid), self.threshold)
+        frame = _Frame(self, gray, trig, places)
+        t2 = time.perf_counter()
+        order = [o for o in self.library.voting_order(places) if o not in frame.untested]
+        vote = match_then_vote(places, order, frame.test, self.threshold)
         t3 = time.perf_counter()
-        place, confirmations = None, []
+        place, confirmations, second = None, [], None
         if vote.winner is not None and vote.confidence >= self.min_confidence:
             place = self.library.places[vote.winner]
             if self.confirm:
-                confirmations = self._confirm(vote, scene)
-                if (sole_leader(self._votes_after(places, vote, confirmations)) != vote.winner
-                        or not self._best_supported(places, vote, confirmations)):
+                tested = {r.object for r in vote.reports}
+                confirmations = [frame.test(o) for o in place.objects
+                                 if o in order and o not in tested]
+                if not self._confirmed(vote.winner, places, vote, confirmations):
                     place = None
+                    if self.second_look:
+                        second = self._second_look(places, order, vote, confirmations, frame)
+                        if second is not None:
+                            place = self.library.places[second["place"]]
         t4 = time.perf_counter()
-        timings.update(describe=t2 - t1, vote=t3 - t2, confirm=t4 - t3, total=t4 - t0)
-        return Recognition(trig, vote, place, timings, (x0, y0, x1, y1), confirmations)
+        timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3,
+                       total=t4 - t0)
+        return Recognition(trig, vote, place, timings, frame.roi, confirmations,
+                           list(frame.untested.values()), second)
 
-    def _confirm(self, vote, scene):
-        tested = {r.object for r in vote.reports}
-        winner = self.library.places[vote.winner]
-        return [self.matcher.match(scene, oid) for oid in winner.objects if oid not in tested]
+    def _confirmed(self, winner, places, vote, confirmations):
+        return (sole_leader(self._votes_after(places, vote, confirmations)) == winner
+                and self._best_supported(places, winner, vote, confirmations))
+
+    def _second_look(self, places, order, vote, confirmations, frame):
+        """Test the objects nobody reached (appended to `confirmations`), then the place that
+        leads the whole vote alone, holds the most objects found and is confident enough."""
+        tested = {r.object for r in list(vote.reports) + confirmations}
+        confirmations += [frame.test(o) for o in order if o not in tested]
+        votes = self._votes_after(places, vote, confirmations)
+        leader = sole_leader(votes)
+        if leader is None or not self._best_supported(places, leader, vote, confirmations):
+            return None
+        vb = v_binary(places, order, leader, self.threshold)
+        weight = weights_of(votes)[leader]
+        confidence = min(1.0, weight / vb) if vb > 0 else 0.0
+        if confidence < self.min_confidence:
+            return None
+        return {"place": leader, "weight": weight, "confidence": confidence}
 
     @staticmethod
-    def _best_supported(places, vote, confirmations):
+    def _best_supported(places, winner, vote, confirmations):
         """The winner must hold more of the objects found than any other place does. The vote
         floors votes at zero (§3.2), so a place whose own object failed early forgets it: with
         E's poster covered, "fiducial 1 failed, fire alarm found" leaves A leading alone, although
-        the one object found is A's, B's and E's alike."""
-        found = {r.object for r in list(vote.reports) + list(confirmations) if r.matched}
-        support = {p.id: len(found.intersection(p.objects)) for p in places}
-        best = support[vote.winner]
-        return all(n < best for pid, n in support.items() if pid != vote.winner)
+        the one object found is A's, B's and E's alike. With a layout, an object found counts
+        for the places where it landed as predicted, and one missed where it was in view and
+        findable (FINDABLE) counts against its place: A's fiducial seen, its fire alarm out of
+        frame and C's door missed in plain view single out A, not C."""
+        support = {p.id: 0 for p in places}
+        for r in list(vote.reports) + list(confirmations):
+            for p in places:
+                if r.object not in p.objects:
+                    continue
+                if r.matched and (r.counts_for is None or p.id in r.counts_for):
+                    support[p.id] += 1
+                elif (not r.matched and r.counts_for is not None and p.id in r.counts_for
+                      and (r.weights or {}).get(p.id, 1.0) >= FINDABLE):
+                    support[p.id] -= 1
+        best = support[winner]
+        return all(n < best for pid, n in support.items() if pid != winner)
 
     @staticmethod
     def _votes_after(places, vote, reports):
-        votes = dict(vote.steps[-1].votes)
+        votes = dict(vote.steps[-1].votes) if vote.steps else {p.id: 0.0 for p in places}
         for r in reports:
             update(votes, {p.id for p in places if r.object in p.objects}, r)
         return votes
+
+
+class _Frame:
+    """One frame's matching state: the predicted views, the region around the trigger
+    (described on first need) and the objects no holder can show."""
+
+    def __init__(self, rec, gray, trigger, places):
+        self.rec, self.gray, self.trigger, self.places = rec, gray, trigger, places
+        self._scene, self.roi, self.describe_time = None, None, 0.0
+        self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
+        self.views = rec.predictor.predict(trigger, places) if rec.predictor else None
+        self.untested = {}
+        for oid in rec.library.voting_order(places):
+            views = self._views(oid)
+            if views and len(views) == len(self._holders(oid)) and not any(
+                    v.testable for v in views.values()):
+                self.untested[oid] = Report(
+                    oid, False, 0.5, {"predicted": {p: v.status for p, v in views.items()}},
+                    counts_for=frozenset(), weights={})
+
+    def _holders(self, oid):
+        return [p.id for p in self.places if oid in p.objects]
+
+    def _views(self, oid):
+        if self.views is None:
+            return {}
+        return {pid: self.views[(pid, oid)] for pid in self._holders(oid)
+                if (pid, oid) in self.views}
+
+    def scene(self):
+        if self._scene is None:
+            t0 = time.perf_counter()
+            pattern = self.rec.library.triggers[self.trigger.id]
+            x0, y0, x1, y1, ppm = roi_around(self.trigger, (pattern.width, pattern.height),
+                                             self.gray.shape, self.rec.roi_half_size_m)
+            self._scene = SceneFeatures(self.gray, (x0, y0, x1, y1), ppm,
+                                        self.rec.max_roi_pixels, self.rec._sift)
+            self.roi = (x0, y0, x1, y1)
+            self.describe_time += time.perf_counter() - t0
+        return self._scene
+
+    def test(self, oid) -> Report:
+        views = self._views(oid)
+        if not views:  # no holder has a layout for it: the thesis's test
+            return self.rec.matcher.match(self.scene(), oid)
+        results, weights, per_view = {}, {}, {}
+        for pid, view in views.items():
+            per_view[pid] = view.to_dict()
+            if view.testable:
+                results[pid] = self._match_view(oid, view)
+                weights[pid] = self._findable(oid, view)
+                per_view[pid].update(matched=results[pid].matched,
+                                     inliers=results[pid].details["n_inliers"],
+                                     refused=results[pid].details.get("refused"))
+        free = [pid for pid in self._holders(oid) if pid not in views]
+        if free:
+            plain = self.rec.matcher.match(self.scene(), oid)
+            for pid in free:
+                results[pid], weights[pid] = plain, 1.0
+        landed = frozenset(pid for pid, r in results.items() if r.matched)
+        if landed:
+            best = max((results[pid] for pid in landed), key=lambda r: r.details["n_inliers"])
+            counts = landed
+        else:
+            best = max(results.values(), key=lambda r: r.confidence)
+            counts = frozenset(results)
+        details = dict(best.details, predicted={pid: v.status or "in_view"
+                                                for pid, v in views.items()}, views=per_view)
+        return Report(oid, bool(landed), best.confidence, details, counts_for=counts,
+                      weights=None if landed else weights)
+
+    def _match_view(self, oid, view):
+        key = (oid, tuple(np.round(view.corners.ravel() / 4).astype(int)),
+               round(view.tolerance_m, 2))
+        if key not in self._matched:
+            self._matched[key] = self._match_region(oid, view)
+        return self._matched[key]
+
+    def _match_region(self, oid, view):
+        pattern = self.rec.library.objects[oid]
+        obj = self.rec.matcher.objects[oid]
+        size_m = (pattern.width, pattern.height)
+        margin = min(MAX_VIEW_MARGIN_M, view.tolerance_m + VIEW_MARGIN_M)
+        t0 = time.perf_counter()
+        region = ViewRegion(self.gray, view, size_m, obj.size_px[0] / pattern.width, margin,
+                            sift=self.rec._sift)
+        self.describe_time += time.perf_counter() - t0
+        report = self.rec.matcher.match(
+            region, oid, refuse=lambda c, n: (region.landing(c, size_m, view.tolerance_m)
+                                              or self._too_few(oid, view, n)))
+        if report.details.get("corners") is not None:  # back in the frame, for the picture
+            report.details["corners"] = project(region.to_frame,
+                                                report.details["corners"]).tolist()
+        return report
+
+    def _too_few(self, oid, view, inliers):
+        """Why `inliers` are too few for `oid` seen so (a part of it, such as a look-alike's
+        shared title), or None."""
+        d = self.rec.detectability
+        expected = 0.0 if d is None else d.inliers(oid, view.size_px, view.angle) * view.visible
+        if inliers < MIN_INLIER_SHARE * expected:
+            return f"{inliers} inliers where it gets {expected:.0f}"
+        return None
+
+    def _findable(self, oid, view):
+        d = self.rec.detectability
+        return 1.0 if d is None else d.rate(oid, view.size_px, view.angle)
 
 
 def annotate(image, rec: Recognition):

@@ -85,11 +85,12 @@ class RecoveryResult:
         vote = rec.vote if rec is not None else None
         reports = []
         if vote is not None:
-            for r in list(vote.reports) + list(rec.confirmations):
+            for r in list(vote.reports) + list(rec.confirmations) + list(rec.untested):
                 reports.append({"object": r.object, "matched": r.matched,
                                 "confidence": round(r.confidence, 4),
                                 "good_matches": r.details.get("n_good"),
-                                "inliers": r.details.get("n_inliers")})
+                                "inliers": r.details.get("n_inliers"),
+                                "predicted": r.details.get("predicted")})
         out = {"status": self.status, "reason": self.reason, "place": self.place,
                "trigger": rec.trigger.id if rec is not None and rec.trigger is not None else None,
                "weight": round(vote.weight, 4) if vote else None,
@@ -196,7 +197,9 @@ class Recoverer:
         self.library, self.camera, self.mount = library, camera, mount
         self.pose_model, self.calibration = pose_model, calibration
         self.min_scan_agreement = min_scan_agreement
+        # with the library's layout, the camera, its mount and the map predict each object's view
         self.recognizer = recognizer or Recognizer(library, min_confidence=min_confidence,
+                                                   camera=camera, mount=mount, gridmap=gridmap,
                                                    **recognizer_args)
         self.scan_matcher = ScanMatcher(gridmap) if gridmap is not None else None
         self.refine = refine

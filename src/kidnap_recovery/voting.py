@@ -5,7 +5,14 @@ Objects are tested one at a time in voting order; after each report every place'
     matched with confidence R:  places holding the object +(2R - 1), the others -R
     failed  with confidence R:  places holding the object +(1 - 2R), the others R - 1
 
-Votes never go below zero; weights are votes over their sum. The vote stops as soon as one place
+Votes never go below zero; weights are votes over their sum.
+
+With the objects' layout (not in the thesis; docs/thesis_deviations.md) a report may say more:
+a match counts only for the holders where it landed as predicted (`counts_for`; the other
+holders take it as a non-holder would), a failure only for the holders where the object could
+be tested (the others do not move), weighed by how findable it was there (`weights`: 1 is the
+thesis's failure, 0 moves nothing; a place not holding it takes the largest of them). Without
+them (None) every report is the thesis's. The vote stops as soon as one place
 leads alone (and, with the optional threshold, has a weight at or above it). The place
 confidence is min(1, V_P / V_binary(P)), V_binary(P) being the winning weight of the same
 procedure run with every report at confidence 1 for place P.
@@ -26,6 +33,8 @@ class Report:
     matched: bool
     confidence: float  # R in [0, 1]
     details: dict = field(default_factory=dict)
+    counts_for: Optional[frozenset] = None  # matched: where it landed; failed: where tested
+    weights: Optional[Dict[str, float]] = None  # failed: place -> how findable it was there
 
     def __post_init__(self):
         if not 0.0 <= self.confidence <= 1.0:
@@ -62,13 +71,19 @@ class VoteResult:
 
 def update(votes, holders, report):
     """Apply one report to `votes` (dict place -> vote) in place; `holders` hold the object."""
-    r = report.confidence
+    r, counts = report.confidence, report.counts_for
+    weights = report.weights or {}
     for place in votes:
-        held = place in holders
+        held = place in holders and (counts is None or place in counts)
         if report.matched:
             delta = (2 * r - 1) if held else -r
-        else:
-            delta = (1 - 2 * r) if held else (r - 1)
+        elif place in holders and not held:
+            delta = 0.0  # not testable from here for this place: no evidence either way
+        elif held:
+            delta = weights.get(place, 1.0) * (1 - 2 * r)
+        else:  # a place without the object; an object tested nowhere moves nobody
+            w = 0.0 if counts is not None and not counts else max(weights.values(), default=1.0)
+            delta = w * (r - 1)
         votes[place] = max(0.0, votes[place] + delta)
 
 

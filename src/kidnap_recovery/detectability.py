@@ -1,0 +1,176 @@
+"""How findable each library object is: its match rate and typical inliers by apparent size and
+viewing angle, measured once per library by matching renderings of its photo.
+
+For every object, size (the square root of its outline's area in the frame, px) and angle (a
+turn about its vertical axis): TRIALS synthetic views of its photo on a mottled wall, with the
+blur, noise and a prediction error of a real frame, matched as recognition matches a predicted
+view (matching.ViewRegion). A miss where the object is rarely found says little (recognition.py
+weighs it so); a match with far fewer inliers than the object gets at that size is a part of it
+(a look-alike's shared title), not the object.
+
+Cached next to the library (LIBRARY.detectability.json), each object keyed on the SHA-256 of its
+photo and the measurement's parameters: a missing or stale entry is measured again, and says so.
+"""
+import hashlib
+import json
+import math
+import os
+import sys
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .matching import ViewRegion, read_gray
+
+SIZES_PX = (16, 24, 32, 48, 64, 96, 128, 192, 256)
+ANGLES_DEG = (0, 30, 50, 65, 75)
+TRIALS = 3
+FOCAL_PX = 1000.0
+PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
+VERSION = 1  # bump when the measurement changes: every cache entry goes stale
+
+
+@dataclass
+class _FakeView:
+    """What ViewRegion needs of a prediction.PredictedView."""
+
+    wall_to_px: np.ndarray
+    px_per_m: float
+
+
+def _key(pattern):
+    h = hashlib.sha256()
+    with open(pattern.image, "rb") as f:
+        h.update(f.read())
+    h.update(json.dumps([VERSION, pattern.width, pattern.height, SIZES_PX, ANGLES_DEG, TRIALS,
+                         FOCAL_PX, PREDICTION_ERROR_PX]).encode())
+    return h.hexdigest()
+
+
+def _wall(rng, w, h):
+    base = rng.normal(0, 1, (h // 8 + 2, w // 8 + 2)).astype(np.float32)
+    base = cv2.resize(base, (w, h), interpolation=cv2.INTER_CUBIC)
+    return np.clip(190 + 8 * base, 0, 255).astype(np.uint8)
+
+
+def _view(photo, size_m, size_px, angle, rng):
+    """A frame of the photo seen at `angle` (rad), size_px across, and the view predicted for
+    it (with a small error)."""
+    w_m, h_m = size_m
+    distance = FOCAL_PX * math.sqrt(w_m * h_m) / size_px
+    corners_m = np.array([[-w_m / 2, -h_m / 2], [w_m / 2, -h_m / 2], [w_m / 2, h_m / 2],
+                          [-w_m / 2, h_m / 2]])
+    c, s = math.cos(angle), math.sin(angle)
+    pts = np.column_stack([corners_m[:, 0] * c, corners_m[:, 1], distance + corners_m[:, 0] * s])
+    side = int(2.5 * size_px * max(w_m, h_m) / math.sqrt(w_m * h_m)) + 64
+    quad = FOCAL_PX * pts[:, :2] / pts[:, 2:] + side / 2
+    frame = _wall(rng, side, side)
+    ph, pw = photo.shape
+    src = np.float32([[-0.5, -0.5], [pw - 0.5, -0.5], [pw - 0.5, ph - 0.5], [-0.5, ph - 0.5]])
+    warp = cv2.getPerspectiveTransform(src, quad.astype(np.float32))
+    shown = cv2.warpPerspective(photo, warp, (side, side), flags=cv2.INTER_AREA)
+    mask = cv2.warpPerspective(np.full_like(photo, 255), warp, (side, side)) > 127
+    frame[mask] = shown[mask]
+    frame = cv2.GaussianBlur(frame, (0, 0), 0.7)
+    frame = np.clip(frame + rng.normal(0, 2.5, frame.shape), 0, 255).astype(np.uint8)
+    guess = quad + rng.normal(0, PREDICTION_ERROR_PX, quad.shape)
+    wall_to_px = cv2.getPerspectiveTransform(corners_m.astype(np.float32),
+                                             guess.astype(np.float32))
+    return frame, _FakeView(wall_to_px, size_px / math.sqrt(w_m * h_m))
+
+
+def measure(pattern, matcher, sift, seed=0):
+    """{"rate": [[...]], "inliers": [[...]]} over SIZES_PX x ANGLES_DEG for one object."""
+    photo = read_gray(pattern.image)
+    obj = matcher.objects[pattern.id]
+    size_m = (pattern.width, pattern.height)
+    rng = np.random.default_rng([seed, int(_key(pattern)[:8], 16)])
+    rate, inliers = [], []
+    for size_px in SIZES_PX:
+        rate.append([])
+        inliers.append([])
+        for angle in ANGLES_DEG:
+            found = []
+            for _ in range(TRIALS):
+                frame, view = _view(photo, size_m, size_px, math.radians(angle), rng)
+                region = ViewRegion(frame, view, size_m, obj.size_px[0] / pattern.width, 0.2,
+                                    sift=sift)
+                r = matcher.match(region, pattern.id,
+                                  refuse=lambda c, n: region.landing(c, size_m, 0.15))
+                if r.matched:
+                    found.append(r.details["n_inliers"])
+            rate[-1].append(len(found) / TRIALS)
+            inliers[-1].append(float(np.median(found)) if found else 0.0)
+    return {"rate": rate, "inliers": inliers}
+
+
+class Detectability:
+    """Match rate and typical inliers of each object, interpolated in (log size, angle)."""
+
+    def __init__(self, table):
+        self.table = table  # object id -> {"rate": [[...]], "inliers": [[...]]}
+
+    @classmethod
+    def for_library(cls, library, matcher, log=None):
+        """The library's model: from the cache next to its file where it holds the objects'
+        current photos, measured (and cached) where not. log(message) reports measuring
+        (default: a line on stderr)."""
+        log = log or (lambda m: print(m, file=sys.stderr))
+        path = (os.path.splitext(library.source)[0] + ".detectability.json"
+                if os.path.isfile(library.source) else None)
+        cached = {}
+        if path and os.path.isfile(path):
+            try:
+                with open(path) as f:
+                    cached = json.load(f)
+            except (OSError, ValueError):
+                cached = {}
+        table, fresh = {}, []
+        sift = cv2.SIFT_create()
+        for oid, pattern in library.objects.items():
+            key = _key(pattern)
+            entry = cached.get(oid) if isinstance(cached, dict) else None
+            if isinstance(entry, dict) and entry.get("key") == key:
+                table[oid] = entry
+            else:
+                fresh.append(oid)
+                table[oid] = dict(measure(pattern, matcher, sift), key=key)
+        if fresh:
+            where = path or "memory (the library has no file)"
+            log(f"detectability of {', '.join(fresh)}: "
+                f"{'stale or missing' if path else 'not cached'}, measured; kept in {where}")
+            if path:
+                try:
+                    with open(path, "w") as f:
+                        json.dump(table, f, indent=1, sort_keys=True)
+                except OSError as e:
+                    log(f"detectability: cannot write {path} ({e.strerror})")
+        return cls(table)
+
+    def _interp(self, oid, field, size_px, angle):
+        grid = np.asarray(self.table[oid][field], float)
+        ls = np.log(np.clip(size_px, SIZES_PX[0], SIZES_PX[-1]))
+        i = float(np.interp(ls, np.log(SIZES_PX), np.arange(len(SIZES_PX))))
+        j = float(np.interp(math.degrees(angle), ANGLES_DEG, np.arange(len(ANGLES_DEG))))
+        i0, j0 = min(int(i), len(SIZES_PX) - 2), min(int(j), len(ANGLES_DEG) - 2)
+        fi, fj = i - i0, j - j0
+        return float((1 - fi) * (1 - fj) * grid[i0, j0] + fi * (1 - fj) * grid[i0 + 1, j0]
+                     + (1 - fi) * fj * grid[i0, j0 + 1] + fi * fj * grid[i0 + 1, j0 + 1])
+
+    def rate(self, oid, size_px, angle):
+        """The fraction of views of `oid` at this size (px) and angle (rad) that match."""
+        return self._interp(oid, "rate", size_px, angle)
+
+    def inliers(self, oid, size_px, angle):
+        """The typical inliers of a match of `oid` at this size and angle."""
+        return self._interp(oid, "inliers", size_px, angle)
+
+    def limits(self, oid, min_rate=0.5):
+        """The smallest size (px) at which `oid` is found head-on in min_rate of the views, and
+        the largest angle (deg) at which it still is at 128 px; None where it never is."""
+        rate = np.asarray(self.table[oid]["rate"], float)
+        sizes = [s for s, row in zip(SIZES_PX, rate) if row[0] >= min_rate]
+        row = rate[SIZES_PX.index(128)]
+        angles = [a for a, r in zip(ANGLES_DEG, row) if r >= min_rate]
+        return (min(sizes) if sizes else None), (max(angles) if angles else None)

@@ -1,0 +1,203 @@
+"""Predicted views: where each laid-out object of each candidate place should appear in a frame.
+
+    trigger detection ─► the robot's pose relative to the trigger's marker (PnP, geometry.py),
+                         the same for every place of the trigger's branch
+    for each place P with a layout, each of its objects o:
+        the robot put at that relative pose in front of P's marker ─► o's corners in the frame
+        (its outline), its size in px, the angle it is seen at, its distance, and a ray on the
+        occupancy grid from the camera to it (the map, not the world, says what hides it)
+        ─► testable, or not: out_of_view | occluded | too_small
+        ─► the tolerance on the wall (metres) within which a match must land: how far the
+           object's predicted place moves over the pose's 1-σ ellipse (3 σ), and a floor
+
+An object that cannot be tested from here neither confirms nor refutes its place (recognition.py).
+"""
+import math
+from dataclasses import dataclass
+from typing import Dict, Optional, Tuple
+
+import cv2
+import numpy as np
+
+from .geometry import PoseError, _rz, estimate_pose, marker_axes, marker_corners
+from .gridmap import OCCUPIED
+from .library import WALL_CLEARANCE_CELLS
+
+OUT_OF_VIEW, OCCLUDED, TOO_SMALL = "out_of_view", "occluded", "too_small"
+MIN_IN_FRAME = 0.5  # fraction of the outline's area that must be in the frame...
+MIN_SIDE_PX = 12.0  # shorter side of the outline below this: too small to match
+MAX_ANGLE = math.radians(75)  # beyond it an object is edge-on: too small in effect
+MIN_TOLERANCE_M = 0.15  # a match may land this far from its predicted centre whatever the pose
+CAMERA_CLEARANCE = 0.5  # m: the rays for occlusion start this far from the camera
+MIN_IN_FRAME_PX = 150.0 ** 2  # ... or this many pixels of it (a door close by)
+
+
+@dataclass
+class PredictedView:
+    place: str
+    object: str
+    corners: np.ndarray  # 4x2 px: the object's TL, TR, BR, BL (as its photo's)
+    wall_to_px: np.ndarray  # 3x3 homography: metres on the object's plane (centre 0, x right,
+    #                         y down) -> frame px
+    px_per_m: float  # the object's mean scale in the frame
+    size_px: float  # sqrt of its outline's area
+    angle: float  # between its normal and the ray to the camera (rad)
+    distance: float  # camera -> object centre (m)
+    tolerance_m: float  # on the wall, how far from its centre a match may land
+    visible: float = 1.0  # the fraction of its outline inside the frame
+    status: Optional[str] = None  # None: testable; else OUT_OF_VIEW, OCCLUDED or TOO_SMALL
+
+    @property
+    def testable(self):
+        return self.status is None
+
+    def to_dict(self):
+        return {"predicted": self.status or "in_view", "size_px": round(self.size_px, 1),
+                "angle_deg": round(math.degrees(self.angle), 1),
+                "distance_m": round(self.distance, 2), "tolerance_m": round(self.tolerance_m, 3)}
+
+
+def _se2(x, y, yaw):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]])
+
+
+def _pose_of(m):
+    return m[0, 2], m[1, 2], math.atan2(m[1, 0], m[0, 0])
+
+
+def _in_frame(quad, width, height):
+    """Pixels of the outline inside the frame."""
+    frame = np.float32([[-0.5, -0.5], [width - 0.5, -0.5], [width - 0.5, height - 0.5],
+                        [-0.5, height - 0.5]])
+    inside, _ = cv2.intersectConvexConvex(quad.astype(np.float32), frame)
+    return float(inside)
+
+
+class ViewPredictor:
+    """Predicts the views of a library's laid-out objects from a trigger detection.
+
+    camera: CameraModel; mount: CameraMount; gridmap: GridMap for occlusion (None: nothing
+    hides anything). pose_model: geometry's estimate_pose model for the relative pose.
+    """
+
+    def __init__(self, library, camera, mount, gridmap=None):
+        self.library, self.camera, self.mount, self.gridmap = library, camera, mount, gridmap
+
+    def predict(self, detection, places) -> Optional[Dict[Tuple[str, str], PredictedView]]:
+        """(place id, object id) -> PredictedView for every laid-out object of `places`; None
+        when the detection gives no pose (then nothing can be predicted)."""
+        laid = [p for p in places if p.layout]
+        if not laid:
+            return None
+        pattern = self.library.triggers[detection.id]
+        ref = laid[0]
+        try:
+            est = estimate_pose(ref, detection, pattern, self.camera, self.mount)
+        except PoseError:
+            return None
+        cov = np.asarray(est.covariance, float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+        # the robot relative to the reference marker, and its 1-σ spread (sigma points)
+        vals, vecs = np.linalg.eigh(cov)
+        offsets = [s * math.sqrt(max(v, 0.0)) * vecs[:, k] for k, v in enumerate(vals)
+                   for s in (1.0, -1.0)]
+        to_ref = np.linalg.inv(_se2(ref.marker.x, ref.marker.y, ref.marker.yaw))
+        rel = [to_ref @ _se2(est.x, est.y, est.yaw)]
+        rel += [to_ref @ _se2(est.x + d[0], est.y + d[1], est.yaw + d[2]) for d in offsets]
+        marker_z = est.details.get("marker_z", ref.marker.z)
+        out = {}
+        for p in laid:
+            at = _se2(p.marker.x, p.marker.y, p.marker.yaw)
+            poses = [_pose_of(at @ r) for r in rel]
+            for oid, o in p.layout.items():
+                z = o.z if o.z is not None else (p.marker.z if p.marker.z is not None
+                                                 else marker_z)
+                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses)
+        return out
+
+    def _view(self, pid, oid, o, z, poses):
+        pattern = self.library.objects[oid]
+        pose = poses[0]
+        cam = self.camera
+        corners_m = marker_corners(pattern)
+        origin = np.array([o.x, o.y, z])
+        axes = marker_axes(o)
+        world = origin + corners_m @ axes.T
+        cam_pts = self._to_camera(world, pose)
+        centre_cam = self._to_camera(origin[None, :], pose)[0]
+        distance = float(np.linalg.norm(centre_cam))
+        normal = axes[:, 2] * -1.0  # the marker frame's Z points into the wall
+        cam_world = self._camera_position(pose)
+        ray = cam_world - origin
+        angle = math.acos(max(-1.0, min(1.0, float(ray @ normal) / max(np.linalg.norm(ray),
+                                                                          1e-9))))
+        if np.any(cam_pts[:, 2] <= 0.05) or ray @ normal <= 0:
+            return PredictedView(pid, oid, np.zeros((4, 2)), np.eye(3), 0.0, 0.0, angle,
+                                 distance, 0.0, 0.0, OUT_OF_VIEW)
+        quad = cam.project(cam_pts)
+        wall_to_px = cv2.getPerspectiveTransform(corners_m[:, :2].astype(np.float32),
+                                                 quad.astype(np.float32))
+        area = abs(cv2.contourArea(quad.astype(np.float32)))
+        size_px = math.sqrt(area)
+        ppm = size_px / math.sqrt(pattern.width * pattern.height)
+        edges = np.linalg.norm(np.roll(quad, -1, axis=0) - quad, axis=1)
+        status, tolerance = None, 0.0
+        in_frame = _in_frame(quad, cam.width, cam.height)
+        if in_frame < min(MIN_IN_FRAME * area, MIN_IN_FRAME_PX):
+            status = OUT_OF_VIEW
+        elif self._hidden([self._camera_position(p) for p in poses], o, pattern):
+            status = OCCLUDED
+        elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
+            status = TOO_SMALL
+        else:
+            tolerance = self._tolerance(o, z, poses, wall_to_px)
+        return PredictedView(pid, oid, quad, wall_to_px, ppm, size_px, angle, distance,
+                             tolerance, min(1.0, in_frame / area), status)
+
+    def _to_camera(self, world, pose):
+        """Map points (Nx3) in the optical frame of the camera on a robot at pose (x, y, yaw)."""
+        return self.mount.to_camera((np.asarray(world, float) - [pose[0], pose[1], 0.0])
+                                    @ _rz(pose[2]))
+
+    def _camera_position(self, pose):
+        return np.array([pose[0], pose[1], 0.0]) + _rz(pose[2]) @ self.mount.translation
+
+    def _tolerance(self, o, z, poses, wall_to_px):
+        """3 × the largest shift on the wall of the object's predicted centre over the pose's
+        1-σ points, read back through the nominal view; at least MIN_TOLERANCE_M."""
+        centre = np.array([[o.x, o.y, z]])
+        c = np.vstack([self._to_camera(centre, pose) for pose in poses[1:]])
+        if np.any(c[:, 2] <= 0.05):
+            return math.inf  # the pose's spread reaches behind the object: anything goes
+        px = self.camera.project(c).reshape(-1, 1, 2)
+        shifts = np.linalg.norm(cv2.perspectiveTransform(px, np.linalg.inv(wall_to_px)), axis=2)
+        return max(MIN_TOLERANCE_M, 3.0 * float(shifts.max(initial=0.0)))
+
+    def _hidden(self, cameras, o, pattern):
+        """Whether walls on the map stand between the camera and most of the object (its two
+        edges and its centre, taken just in front of its own wall), seen from every camera
+        position of the pose's spread: an uncertain pose hides nothing it might not. The first
+        CAMERA_CLEARANCE metres of a ray are not looked at: a robot stands in free space, and
+        a camera estimated inside a wall is the pose's error, not a wall."""
+        grid = self.gridmap
+        if grid is None:
+            return False
+        normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
+        along = np.array([-normal[1], normal[0]])
+        front = (WALL_CLEARANCE_CELLS + 1) * grid.resolution
+        targets = [np.array([o.x, o.y]) + normal * front + along * k * pattern.width
+                   for k in (-0.4, 0.0, 0.4)]
+        for cam in cameras:
+            hidden = 0
+            for target in targets:
+                span = float(np.linalg.norm(target - cam[:2]))
+                if span <= CAMERA_CLEARANCE:
+                    continue
+                t = np.linspace(CAMERA_CLEARANCE / span, 1.0, max(2, int(span / (grid.resolution
+                                                                                  / 2))))
+                xs = cam[0] + t * (target[0] - cam[0])
+                ys = cam[1] + t * (target[1] - cam[1])
+                hidden += bool((grid.value_at(xs, ys) == OCCUPIED).any())
+            if hidden < 2:
+                return False
+        return True

@@ -1,0 +1,166 @@
+"""Predicted views and guided matching in the simulated Broun Hall: outlines against the
+renderer's truth, objects not testable from here left untested, a match landing elsewhere
+refused, and the matcher leaving OpenCV's random stream alone."""
+import dataclasses
+import math
+import os
+
+import cv2
+import numpy as np
+import pytest
+
+from conftest import REPO
+from kidnap_recovery.matching import TriggerDetector, to_gray
+from kidnap_recovery.prediction import OCCLUDED, OUT_OF_VIEW, ViewPredictor
+from kidnap_recovery.recognition import Recognizer
+from kidnap_recovery.sim.renderer import Renderer
+from kidnap_recovery.sim.world import World
+
+WORLD = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+GRID = WORLD.to_gridmap()
+CLEAN = {"exposure_sigma": 0, "blur_sigma": 0, "vignetting": 0, "noise_sigma": 0,
+         "exposure_time": 0}
+
+
+def facing(lib, place, distance, lateral, turn=0.1):
+    """A robot `distance` m in front of `place`'s marker, `lateral` m to its side, looking at
+    it (turned by `turn` rad)."""
+    m = lib.places[place].marker
+    x = m.x + distance * math.cos(m.yaw) - lateral * math.sin(m.yaw)
+    y = m.y + distance * math.sin(m.yaw) + lateral * math.cos(m.yaw)
+    return x, y, math.atan2(m.y - y, m.x - x) + turn
+
+
+def world_object(place, label, world=WORLD):
+    return next(o for o in world.objects if o.place == place and o.label == label)
+
+
+@pytest.fixture(scope="module")
+def guided(lib):
+    renderer = Renderer(WORLD)
+    return Recognizer(lib, camera=renderer.camera, mount=renderer.mount, gridmap=GRID)
+
+
+@pytest.mark.parametrize("place", "ABDE")
+def test_predicted_outlines_match_the_renderers_truth(lib, place):
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, GRID)
+    errors = []
+    for distance in (2.5, 4.0, 6.0, 8.0, 10.0):
+        for lateral in (-0.5, 0.4):
+            pose = facing(lib, place, distance, lateral)
+            found = detector.detect(to_gray(renderer.render_clean(pose)))
+            assert found, (place, distance, lateral)
+            views = predictor.predict(found[0], lib.branch("trigger"))
+            for oid in lib.places[place].objects:
+                truth = renderer.project(pose, world_object(place, oid).corners())
+                errors.append(float(np.abs(views[(place, oid)].corners - truth).max()))
+    assert np.median(errors) <= 3.0 and max(errors) <= 9.0, errors
+
+
+def test_out_of_view_and_far_objects(lib):
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, GRID)
+    # 2.5 m from A, to the fire alarm's side and turned away from it: out of frame
+    pose = facing(lib, "A", 2.5, 0.6, turn=0.25)
+    views = predictor.predict(detector.detect(to_gray(renderer.render_clean(pose)))[0],
+                              lib.branch("trigger"))
+    assert views[("A", "fire_alarm")].status == OUT_OF_VIEW
+    assert views[("A", "fiducial_1")].testable
+    # at 10 m the fire alarm is 25 px: small, still testable
+    far = facing(lib, "A", 10.0, 0.0)
+    views = predictor.predict(detector.detect(to_gray(renderer.render_clean(far)))[0],
+                              lib.branch("trigger"))
+    assert views[("A", "fire_alarm")].testable and views[("A", "fire_alarm")].size_px < 30
+
+
+def test_occluded_when_the_map_hides_it(lib):
+    """A's fire alarm said to hang up the west hallway, in frame but round the office block's
+    corner: the map hides it (and without a map nothing does)."""
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    pose = facing(lib, "A", 6.0, 0.0, turn=-0.3)
+    found = detector.detect(to_gray(renderer.render_clean(pose)))[0]
+    a = lib.places["A"]
+    hidden = dataclasses.replace(a.layout["fire_alarm"], x=0.0, y=7.5)
+    moved = dataclasses.replace(lib, places={"A": dataclasses.replace(
+        a, layout={**a.layout, "fire_alarm": hidden})})
+    views = ViewPredictor(moved, renderer.camera, renderer.mount, GRID).predict(found, [
+        moved.places["A"]])
+    assert views[("A", "fire_alarm")].status == OCCLUDED
+    assert ViewPredictor(moved, renderer.camera, renderer.mount, None).predict(found, [
+        moved.places["A"]])[("A", "fire_alarm")].status != OCCLUDED
+
+
+def test_an_object_out_of_view_is_not_tested(lib, guided):
+    pose = facing(lib, "A", 2.5, 0.6, turn=0.25)
+    r = guided.recognize(Renderer(WORLD).render(pose))
+    alarm = next(x for x in r.vote.reports + r.confirmations + r.untested
+                 if x.object == "fire_alarm")
+    assert alarm.details["predicted"]["A"] == OUT_OF_VIEW and "A" not in alarm.counts_for
+    # B's and E's fire alarms would be in view: tested there, and not found
+    assert not alarm.matched and alarm.counts_for == {"B", "E"}
+    assert r.place is not None and r.place.id == "A"
+
+
+@pytest.mark.parametrize("shift", [0.3, 0.45])
+def test_a_match_landing_away_from_its_place_is_refused(lib, guided, shift):
+    """D's door hung `shift` m along the wall from where the layout has it (where a
+    neighbouring door would be): the plain matcher counts it for D; guided, it lands off its
+    predicted place and counts for nobody."""
+    door = world_object("D", "door")
+    moved = dataclasses.replace(door, id="moved_door", x=door.x - shift)
+    world = dataclasses.replace(WORLD, objects=[o for o in WORLD.objects if o.id != door.id]
+                                + [moved])
+    image = Renderer(world).render(facing(lib, "D", 4.5, 0.3, turn=0.0))
+    plain = Recognizer(lib, matcher=guided.matcher, detector=guided.detector).recognize(image)
+    found = {x.object: x for x in plain.vote.reports + plain.confirmations}
+    assert found["door"].matched  # the plain matcher takes it for D's
+    r = guided.recognize(image)
+    door_report = next(x for x in r.vote.reports + r.confirmations if x.object == "door")
+    assert not door_report.matched and door_report.counts_for == frozenset({"B", "C", "D", "F"}) \
+        - {pid for pid, v in door_report.details["views"].items() if v["predicted"] != "in_view"}
+    assert door_report.details["views"]["D"]["refused"].startswith("landed"), door_report.details
+
+
+def test_a_match_of_the_wrong_size_on_the_wall_is_refused(lib, guided):
+    """An outline where predicted but half the size (a look-alike on a wall twice as far, seen
+    through the same pixels) is not the object."""
+    renderer = Renderer(WORLD, effects=CLEAN)
+    pose = facing(lib, "D", 5.0, 0.0)
+    trigger = guided.detector.detect(to_gray(renderer.render_clean(pose)))[0]
+    view = guided.predictor.predict(trigger, [lib.places["D"]])[("D", "door")]
+    from kidnap_recovery.matching import ViewRegion
+    image = to_gray(renderer.render_clean(pose))
+    region = ViewRegion(image, view, (0.9, 2.0), 300.0, 0.2)
+    w, h = 0.9 * region.px_per_m, 2.0 * region.px_per_m
+    cx, cy = region.centre
+    quad = np.array([[cx - w / 2, cy - h / 2], [cx + w / 2, cy - h / 2], [cx + w / 2, cy + h / 2],
+                     [cx - w / 2, cy + h / 2]])
+    assert region.landing(quad, (0.9, 2.0), 0.15) is None
+    half = (quad - [cx, cy]) / 2 + [cx, cy]
+    assert "times its size" in region.landing(half, (0.9, 2.0), 0.15)
+    assert region.landing(quad + [0.3 * region.px_per_m, 0], (0.9, 2.0), 0.15).startswith("landed")
+
+
+def test_the_matcher_leaves_opencvs_random_stream_alone(lib, guided):
+    image = Renderer(WORLD).render(facing(lib, "B", 5.0, 0.0))
+
+    def draws(between):
+        cv2.setRNGSeed(1234)
+        between()
+        out = np.zeros(5, np.float64)
+        cv2.randu(out, 0.0, 1.0)
+        return out
+
+    plain = Recognizer(lib, matcher=guided.matcher, detector=guided.detector)
+    assert np.array_equal(draws(lambda: None), draws(lambda: plain.recognize(image)))
+    # and a frame's matches do not depend on what ran before
+    first = plain.recognize(image)
+    cv2.setRNGSeed(99)
+    cv2.randu(np.zeros(100), 0.0, 1.0)
+    again = plain.recognize(image)
+    assert [(x.object, x.details["n_good"]) for x in first.vote.reports] == \
+        [(x.object, x.details["n_good"]) for x in again.vote.reports]
