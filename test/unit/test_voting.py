@@ -112,3 +112,26 @@ def test_every_broun_hall_place_wins_with_true_reports(place):
 def test_confidence_out_of_range_is_refused():
     with pytest.raises(ValueError):
         Report("o", True, 1.5)
+
+
+def test_layout_reports_count_only_where_they_apply():
+    """A match counts for the holders where it landed (counts_for), a miss only for those where
+    it was tested, weighed by how findable it was there; without them, the thesis's update."""
+    from kidnap_recovery.voting import update
+    votes = {"A": 1.0, "C": 1.0, "B": 1.0}
+    update(votes, {"A", "C"}, Report("o", True, 0.9))
+    assert votes == approx({"A": 1.8, "C": 1.8, "B": 0.1})
+    votes = {"A": 1.0, "C": 1.0, "B": 1.0}
+    update(votes, {"A", "C"}, Report("o", True, 0.9, counts_for=frozenset({"A"})))
+    assert votes == approx({"A": 1.8, "C": 0.1, "B": 0.1})  # C's would be elsewhere
+    votes = {"A": 1.0, "C": 1.0, "B": 1.0}
+    update(votes, {"A", "C"}, Report("o", False, 0.9, counts_for=frozenset({"C"}),
+                                     weights={"C": 1.0}))
+    assert votes == approx({"A": 1.0, "C": 0.2, "B": 0.9})  # A could not have shown it
+    votes = {"A": 1.0, "C": 1.0, "B": 1.0}
+    update(votes, {"A", "C"}, Report("o", False, 0.9, counts_for=frozenset({"A", "C"}),
+                                     weights={"A": 0.05, "C": 0.05}))
+    assert votes == approx({"A": 0.96, "C": 0.96, "B": 0.995})  # rarely found: barely moves
+    votes = {"A": 1.0, "C": 1.0, "B": 1.0}
+    update(votes, {"A", "C"}, Report("o", False, 0.5, counts_for=frozenset(), weights={}))
+    assert votes == {"A": 1.0, "C": 1.0, "B": 1.0}  # tested nowhere: nobody moves
