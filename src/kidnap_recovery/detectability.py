@@ -28,13 +28,14 @@ ANGLES_DEG = (0, 30, 50, 65, 75)
 TRIALS = 3
 FOCAL_PX = 1000.0
 PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
-VERSION = 1  # bump when the measurement changes: every cache entry goes stale
+VERSION = 2  # bump when the measurement changes: every cache entry goes stale
 
 
 @dataclass
 class _FakeView:
     """What ViewRegion needs of a prediction.PredictedView."""
 
+    object: str
     wall_to_px: np.ndarray
     px_per_m: float
 
@@ -54,7 +55,7 @@ def _wall(rng, w, h):
     return np.clip(190 + 8 * base, 0, 255).astype(np.uint8)
 
 
-def _view(photo, size_m, size_px, angle, rng):
+def _view(oid, photo, size_m, size_px, angle, rng):
     """A frame of the photo seen at `angle` (rad), size_px across, and the view predicted for
     it (with a small error)."""
     w_m, h_m = size_m
@@ -77,7 +78,7 @@ def _view(photo, size_m, size_px, angle, rng):
     guess = quad + rng.normal(0, PREDICTION_ERROR_PX, quad.shape)
     wall_to_px = cv2.getPerspectiveTransform(corners_m.astype(np.float32),
                                              guess.astype(np.float32))
-    return frame, _FakeView(wall_to_px, size_px / math.sqrt(w_m * h_m))
+    return frame, _FakeView(oid, wall_to_px, size_px / math.sqrt(w_m * h_m))
 
 
 def measure(pattern, matcher, sift, seed=0):
@@ -93,7 +94,7 @@ def measure(pattern, matcher, sift, seed=0):
         for angle in ANGLES_DEG:
             found = []
             for _ in range(TRIALS):
-                frame, view = _view(photo, size_m, size_px, math.radians(angle), rng)
+                frame, view = _view(pattern.id, photo, size_m, size_px, math.radians(angle), rng)
                 region = ViewRegion(frame, view, size_m, obj.size_px[0] / pattern.width, 0.2,
                                     sift=sift)
                 r = matcher.match(region, pattern.id,

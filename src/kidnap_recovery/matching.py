@@ -389,6 +389,8 @@ class ViewRegion:
                                                             1.0, (0, 0))
         self.n = len(self.points)
         self._bf = cv2.BFMatcher(cv2.NORM_L2)
+        # rectified px per photo px, for the object this region was made for
+        self.photo_scale = {view.object: ppm / photo_px_per_m}
 
     def knn(self, descriptors):
         if self.n < 2:
@@ -449,7 +451,13 @@ class ObjectMatcher:
         inliers): why a sane outline with that many inliers still is not the object (a string),
         or None; a refused match is a failure, with the reason in details["refused"]."""
         obj = self.objects[object_id]
-        qi, ti, ratios = ratio_pairs(scene.knn(obj.descriptors), self.ratio)
+        # where the scale is known, the photo's keypoints too fine to appear are not looked for
+        # (the same that N_q leaves out): fewer queries, and no chance pairs of them
+        known = getattr(scene, "photo_scale", {}).get(object_id)
+        query = (np.arange(len(obj.sizes)) if known is None
+                 else np.flatnonzero(obj.sizes * known >= scene.min_size))
+        qi, ti, ratios = ratio_pairs(scene.knn(obj.descriptors[query]), self.ratio)
+        qi = query[qi]
         details = {"n_good": int(len(qi)), "n_inliers": 0, "corners": None}
         H, inl = homography_inliers(obj.points[qi], scene.points[ti], self.reproj_px)
         matched = False

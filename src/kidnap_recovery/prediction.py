@@ -62,6 +62,11 @@ def _se2(x, y, yaw):
     return np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]])
 
 
+def _se2_inverse(x, y, yaw):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, s, -c * x - s * y], [-s, c, s * x - c * y], [0.0, 0.0, 1.0]])
+
+
 def _pose_of(m):
     return m[0, 2], m[1, 2], math.atan2(m[1, 0], m[0, 0])
 
@@ -101,7 +106,7 @@ class ViewPredictor:
         vals, vecs = np.linalg.eigh(cov)
         offsets = [s * math.sqrt(max(v, 0.0)) * vecs[:, k] for k, v in enumerate(vals)
                    for s in (1.0, -1.0)]
-        to_ref = np.linalg.inv(_se2(ref.marker.x, ref.marker.y, ref.marker.yaw))
+        to_ref = _se2_inverse(ref.marker.x, ref.marker.y, ref.marker.yaw)
         rel = [to_ref @ _se2(est.x, est.y, est.yaw)]
         rel += [to_ref @ _se2(est.x + d[0], est.y + d[1], est.yaw + d[2]) for d in offsets]
         marker_z = est.details.get("marker_z", ref.marker.z)
@@ -170,7 +175,7 @@ class ViewPredictor:
         if np.any(c[:, 2] <= 0.05):
             return math.inf  # the pose's spread reaches behind the object: anything goes
         px = self.camera.project(c).reshape(-1, 1, 2)
-        shifts = np.linalg.norm(cv2.perspectiveTransform(px, np.linalg.inv(wall_to_px)), axis=2)
+        shifts = np.linalg.norm(cv2.perspectiveTransform(px, cv2.invert(wall_to_px)[1]), axis=2)
         return max(MIN_TOLERANCE_M, 3.0 * float(shifts.max(initial=0.0)))
 
     def _hidden(self, cameras, o, pattern):

@@ -116,7 +116,8 @@ class Recognizer:
         frame = _Frame(self, gray, trig, places)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
-        vote = match_then_vote(places, order, frame.test, self.threshold)
+        ideal = frame.ideal if frame.views is not None else None
+        vote = match_then_vote(places, order, frame.test, self.threshold, ideal)
         t3 = time.perf_counter()
         place, confirmations, second = None, [], None
         if vote.winner is not None and vote.confidence >= self.min_confidence:
@@ -150,7 +151,8 @@ class Recognizer:
         leader = sole_leader(votes)
         if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
-        vb = v_binary(places, order, leader, self.threshold)
+        vb = v_binary(places, order, leader, self.threshold,
+                      frame.ideal if frame.views is not None else None)
         weight = weights_of(votes)[leader]
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
         if confidence < self.min_confidence:
@@ -185,6 +187,11 @@ class Recognizer:
         for r in reports:
             update(votes, {p.id for p in places if r.object in p.objects}, r)
         return votes
+
+
+def _view_key(oid, view):
+    """Views of one object that share an outline (to 4 px) and a tolerance are one test."""
+    return oid, tuple(np.round(view.corners.ravel() / 4).astype(int)), round(view.tolerance_m, 2)
 
 
 class _Frame:
@@ -256,9 +263,29 @@ class _Frame:
         return Report(oid, bool(landed), best.confidence, details, counts_for=counts,
                       weights=None if landed else weights)
 
+    def ideal(self, pid):
+        """The certain, true reports for place `pid` from this view (voting.v_binary): a match
+        counts where `pid`'s view of the object is (places laid out alike share it), a miss
+        where it was testable, weighed by how findable it was."""
+        truth = self.rec.library.places[pid]
+
+        def test(oid):
+            views = self._views(oid)
+            if not views:
+                return Report(oid, oid in truth.objects, 1.0)
+            if oid in truth.objects and pid in views and views[pid].testable:
+                key = _view_key(oid, views[pid])
+                return Report(oid, True, 1.0, counts_for=frozenset(
+                    p for p, v in views.items() if v.testable and _view_key(oid, v) == key))
+            tested = {p: v for p, v in views.items() if v.testable}
+            return Report(oid, oid in truth.objects and pid not in views, 1.0,
+                          counts_for=frozenset(tested) | {
+                p for p in self._holders(oid) if p not in views},
+                weights={p: self._findable(oid, v) for p, v in tested.items()})
+        return test
+
     def _match_view(self, oid, view):
-        key = (oid, tuple(np.round(view.corners.ravel() / 4).astype(int)),
-               round(view.tolerance_m, 2))
+        key = _view_key(oid, view)
         if key not in self._matched:
             self._matched[key] = self._match_region(oid, view)
         return self._matched[key]

@@ -117,24 +117,28 @@ def _vote(places, order, test, threshold):
     return None, 0.0, False, steps, reports
 
 
-def v_binary(places, order, place_id, threshold=None):
-    """Winning weight when every report is certain and true for `place_id` (§3.4.1)."""
+def v_binary(places, order, place_id, threshold=None, ideal=None):
+    """Winning weight when every report is certain and true for `place_id` (§3.4.1).
+    ideal(place_id) -> test(object_id): the certain, true report as this view would give it
+    (with a layout: where it counts, how findable it is); default the thesis's."""
     truth = next(p for p in places if p.id == place_id)
-    winner, weight, *_ = _vote(places, order,
-                               lambda o: Report(o, o in truth.objects, 1.0), threshold)
+    test = (ideal(place_id) if ideal is not None
+            else (lambda o: Report(o, o in truth.objects, 1.0)))
+    winner, weight, *_ = _vote(places, order, test, threshold)
     # Where the library cannot single the place out even with perfect reports, the place can
     # never be recognised with confidence: report V_binary as 0 so its confidence is 0.
     return weight if winner == place_id else 0.0
 
 
 def match_then_vote(places: Sequence, order: Sequence[str], test: Callable[[str], Report],
-                    threshold: Optional[float] = None) -> VoteResult:
-    """Run the vote. `test(object_id)` is called lazily, one object at a time, in `order`."""
+                    threshold: Optional[float] = None, ideal=None) -> VoteResult:
+    """Run the vote. `test(object_id)` is called lazily, one object at a time, in `order`;
+    ideal: as v_binary's."""
     if not places:
         return VoteResult(None, 0.0, 0.0, False, 0, [], [])
     winner, weight, early, steps, reports = _vote(places, order, test, threshold)
     confidence = 0.0
     if winner is not None:
-        vb = v_binary(places, order, winner, threshold)
+        vb = v_binary(places, order, winner, threshold, ideal)
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
     return VoteResult(winner, weight, confidence, early, len(reports), steps, reports)
