@@ -11,6 +11,7 @@ weighs it so); a match with far fewer inliers than the object gets at that size 
 Cached next to the library (LIBRARY.detectability.json), each object keyed on the SHA-256 of its
 photo and the measurement's parameters: a missing or stale entry is measured again, and says so.
 """
+import glob
 import hashlib
 import json
 import math
@@ -28,6 +29,7 @@ ANGLES_DEG = (0, 30, 50, 65, 75)
 TRIALS = 3
 FOCAL_PX = 1000.0
 PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
+CACHE_SUFFIX = ".detectability.json"
 VERSION = 2  # bump when the measurement changes: every cache entry goes stale
 
 
@@ -106,6 +108,15 @@ def measure(pattern, matcher, sift, seed=0):
     return {"rate": rate, "inliers": inliers}
 
 
+def _read_cache(path):
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
 class Detectability:
     """Match rate and typical inliers of each object, interpolated in (log size, angle)."""
 
@@ -114,33 +125,33 @@ class Detectability:
 
     @classmethod
     def for_library(cls, library, matcher, log=None):
-        """The library's model: from the cache next to its file where it holds the objects'
-        current photos, measured (and cached) where not. log(message) reports measuring
-        (default: a line on stderr)."""
+        """The library's model: from the caches in its directory (LIBRARY.detectability.json
+        beside its file; any cache there serves, each entry being keyed on its photo's
+        content), measured where none holds an object's current photo, and then cached beside
+        the library's file (a library from the parameter server keeps it in memory).
+        log(message) reports measuring (default: a line on stderr)."""
         log = log or (lambda m: print(m, file=sys.stderr))
-        path = (os.path.splitext(library.source)[0] + ".detectability.json"
-                if os.path.isfile(library.source) else None)
-        cached = {}
-        if path and os.path.isfile(path):
-            try:
-                with open(path) as f:
-                    cached = json.load(f)
-            except (OSError, ValueError):
-                cached = {}
+        is_file = os.path.isfile(library.source)
+        path = os.path.splitext(library.source)[0] + CACHE_SUFFIX if is_file else None
+        directory = os.path.dirname(os.path.abspath(library.source)) if is_file \
+            else library.base_dir
+        known = {}
+        for name in sorted(glob.glob(os.path.join(glob.escape(directory), "*" + CACHE_SUFFIX))):
+            for entry in _read_cache(name).values():
+                if isinstance(entry, dict) and isinstance(entry.get("key"), str):
+                    known[entry["key"]] = entry
         table, fresh = {}, []
         sift = cv2.SIFT_create()
         for oid, pattern in library.objects.items():
             key = _key(pattern)
-            entry = cached.get(oid) if isinstance(cached, dict) else None
-            if isinstance(entry, dict) and entry.get("key") == key:
-                table[oid] = entry
+            if key in known:
+                table[oid] = known[key]
             else:
                 fresh.append(oid)
                 table[oid] = dict(measure(pattern, matcher, sift), key=key)
         if fresh:
-            where = path or "memory (the library has no file)"
-            log(f"detectability of {', '.join(fresh)}: "
-                f"{'stale or missing' if path else 'not cached'}, measured; kept in {where}")
+            log(f"detectability of {', '.join(fresh)}: no current entry in {directory}, "
+                f"measured; kept in {path or 'memory (the library has no file)'}")
             if path:
                 try:
                     with open(path, "w") as f:

@@ -71,6 +71,7 @@ class Library:
     room_marker: Optional[Pattern] = None  # the second marker every room shares (§3.1.4)
     source: str = "<library>"
     extra: dict = field(default_factory=dict)  # top-level keys other tools own (e.g. marking)
+    base_dir: str = "."  # where its image paths were relative to (its file's directory)
 
     # -- loading -----------------------------------------------------------------------------
     @classmethod
@@ -102,7 +103,7 @@ class Library:
         elif any(p.kind == "room" for p in places.values()):
             v.fail("room_marker", "missing (the second marker's picture and size, used by rooms)")
         extra = {k: data[k] for k in ("marking",) if k in data}
-        return cls(name, triggers, objects, places, room_marker, source, extra)
+        return cls(name, triggers, objects, places, room_marker, source, extra, base_dir)
 
     def check_against(self, grid):
         """Every marker and laid-out object must lie on the map `grid` (a GridMap) and face

@@ -59,8 +59,16 @@ def test_missing_or_stale_cache_is_measured_again_and_says_so(tmp_path, small_gr
     shutil.copy(tmp_path / "images" / "door.png", tmp_path / "images" / "fiducial_1.png")
     lib = Library.load(str(path))
     Detectability.for_library(lib, ObjectMatcher(lib), log=said.append)
-    assert len(said) == 1 and "stale" in said[0]
+    assert len(said) == 1 and "no current entry" in said[0]
     assert json.load(open(cache))["fiducial_1"]["key"] != first.table["fiducial_1"]["key"]
+
+
+def test_a_library_from_the_parameter_server_uses_the_caches_in_its_directory(lib):
+    data = yaml.safe_load(open(os.path.join(BASE, "library.yaml")))
+    served = Library.from_dict(data, source="/kidnap_recovery/library", base_dir=BASE)
+    said = []
+    model = Detectability.for_library(served, ObjectMatcher(served), log=said.append)
+    assert said == [] and set(model.table) == set(lib.objects)
 
 
 def test_second_look_finds_the_place_whose_own_object_came_last():
