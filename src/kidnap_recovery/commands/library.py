@@ -1,6 +1,8 @@
 """`kidnap_recovery library show LIB`: the place x object matrix (the thesis's Table 10) and the
 pairwise set distances with the library quality figure (§3.1.2); with a layout, where each
-object hangs and how far from its marker."""
+object hangs and how far from its marker; with the images, how findable each object is
+(quality.py): poor choices, places lost with their weakest object, look-alikes, a voting
+order."""
 import json
 import math
 
@@ -17,6 +19,8 @@ def add_parser(sub):
     show.add_argument("--no-images", action="store_true", help="do not check the image files")
     show.add_argument("--map", help="map_server YAML: check that every marker and laid-out "
                                     "object is on it and faces free space")
+    show.add_argument("--camera", help="camera_calibration YAML for the distances an object is "
+                                       "found at (default: the C920 at 1280x720)")
     show.add_argument("--json", action="store_true", help="machine-readable output")
     show.set_defaults(func=show_library)
 
@@ -25,6 +29,7 @@ def show_library(args):
     lib = Library.load(args.library, check_images=not args.no_images)
     if args.map:
         lib.check_against(GridMap.load(args.map))
+    findable = None if args.no_images else findability(lib, args.camera)
     places = list(lib.places)
     matrix = lib.matrix()
     dist = lib.pairwise_distances()
@@ -35,7 +40,7 @@ def show_library(args):
             "triggers": {p: lib.places[p].trigger for p in places},
             "matrix": {o: dict(zip(places, row)) for o, row in zip(lib.objects, matrix)},
             "distances": {f"{a}-{b}": d for (a, b), d in dist.items()},
-            "quality": quality, "layout": layout_distances(lib),
+            "quality": quality, "layout": layout_distances(lib), "findability": findable,
         }, indent=2))
         return 0
     print(f"library {lib.name}: {len(places)} places, {len(lib.objects)} objects, "
@@ -56,6 +61,8 @@ def show_library(args):
     if quality["mean"] is not None:
         print(f"\nquality: mean pairwise distance {quality['mean']:.4f}, "
               f"smallest {quality['min']:.4f}")
+    if findable is not None:
+        print_findability(findable)
     layout = layout_distances(lib)
     if layout:
         print("\nlayout: each object's distance to its place's marker (m)")
@@ -74,3 +81,41 @@ def layout_distances(lib):
                                             (m.x, m.y, m.z if m.z is not None else 0.0)), 3)
                          for o, a in p.layout.items()}
     return out
+
+
+def findability(lib, camera_file):
+    """The quality report's figures (quality.py) as plain data."""
+    from .. import quality
+    from ..camera import CameraModel
+    from ..detectability import Detectability
+    from ..matching import ObjectMatcher
+
+    camera = CameraModel.load_yaml(camera_file) if camera_file else \
+        CameraModel.from_sensor_geometry()
+    matcher = ObjectMatcher(lib)
+    figures = quality.object_figures(lib, Detectability.for_library(lib, matcher), matcher,
+                                     camera.fx)
+    apart = quality.told_apart_without_weakest(lib, figures)
+    return {"objects": figures,
+            "without_weakest": {p: {"weakest": w, "told_apart": ok} for p, (w, ok) in
+                                apart.items()},
+            "lookalikes": [list(pair) for pair in quality.lookalikes(lib, matcher)],
+            "proposed_order": quality.proposed_order(lib, figures)}
+
+
+def print_findability(f):
+    print("\nobjects: keypoints, found head-on up to (m), up to an angle of (deg, at 128 px)")
+    w = max(len(o) for o in f["objects"]) + 2
+    for oid, o in f["objects"].items():
+        print(f"  {oid.ljust(w)}{o['keypoints']:6d}{o['reach_m']:8.1f}"
+              f"{'' if o['max_angle_deg'] is None else o['max_angle_deg']:>8}")
+    for o in f["objects"].values():
+        if o["warning"]:
+            print(f"warning: {o['warning']}")
+    for p, r in f["without_weakest"].items():
+        if not r["told_apart"]:
+            print(f"warning: place {p} is not told apart when its weakest object "
+                  f"({r['weakest']}) is missed")
+    for a, b in f["lookalikes"]:
+        print(f"warning: look-alike objects: {a}'s photo is found in {b}'s")
+    print(f"proposed voting order (most telling first): {', '.join(f['proposed_order'])}")

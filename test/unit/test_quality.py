@@ -1,0 +1,57 @@
+"""The library quality report: poor objects, places lost with their weakest object, look-alike
+objects across places, a proposed voting order."""
+import os
+from types import SimpleNamespace
+
+import cv2
+import numpy as np
+
+from conftest import REPO
+from kidnap_recovery import artwork, cli, quality
+from kidnap_recovery.library import Library
+from kidnap_recovery.matching import ObjectMatcher
+
+SHIPPED = os.path.join(REPO, "config", "broun_hall", "library.yaml")
+
+
+def test_show_reports_findability_of_the_shipped_library(capsys):
+    assert cli.main(["library", "show", SHIPPED]) == 0
+    out = capsys.readouterr().out
+    # A = {fiducial 1, fire alarm}: without its fire alarm it is C's fiducial alone
+    assert "warning: place A is not told apart when its weakest object (fire_alarm)" in out
+    assert "place F is not told apart" not in out  # four objects: one missed is no loss
+    assert "proposed voting order (most telling first): door" in out
+
+
+def _library(tmp_path, pictures):
+    for name, img in pictures.items():
+        cv2.imwrite(str(tmp_path / f"{name}.png"), img)
+    return Library.from_dict({
+        "triggers": {"t": {"width": 0.3, "height": 0.6}},
+        "objects": {n: {"image": f"{n}.png", "width": 0.5, "height": 0.7} for n in pictures},
+        "places": {f"P{i}": {"trigger": "t", "kind": "hallway",
+                             "marker": {"x": 0, "y": 0, "yaw": 0}, "objects": [n]}
+                   for i, n in enumerate(pictures)}}, source=str(tmp_path / "lib.yaml"),
+        base_dir=str(tmp_path))
+
+
+def test_two_crops_of_one_photo_are_look_alikes(tmp_path):
+    big = artwork.poster(600, 840, 77)
+    lib = _library(tmp_path, {"left": big[:600, :420], "right": big[240:, 180:],
+                              "other": artwork.road_block(420, 600)})
+    pairs = quality.lookalikes(lib, ObjectMatcher(lib))
+    assert ("left", "right") in pairs or ("right", "left") in pairs
+    assert not any("other" in p for p in pairs)
+
+
+def test_a_plain_object_gets_a_warning(tmp_path):
+    disc = np.full((480, 480, 3), 200, np.uint8)
+    cv2.circle(disc, (240, 240), 150, (40, 40, 160), -1)
+    cv2.putText(disc, "EXIT", (150, 260), cv2.FONT_HERSHEY_SIMPLEX, 2, (255, 255, 255), 5)
+    lib = _library(tmp_path, {"disc": disc, "poster": artwork.poster(420, 600, 5)})
+    model = SimpleNamespace(limits=lambda o, r=0.5: (200, 30) if o == "disc" else (40, 75),
+                            rate=lambda o, s, a: 0.2 if o == "disc" else 1.0)
+    figures = quality.object_figures(lib, model, ObjectMatcher(lib), 1000.0)
+    assert figures["disc"]["warning"].startswith("disc: ") and "beyond 4 m in 20% of views" in \
+        figures["disc"]["warning"]
+    assert figures["poster"]["warning"] is None and figures["poster"]["reach_m"] > 10
