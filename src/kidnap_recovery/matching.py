@@ -366,7 +366,7 @@ class ViewRegion:
     at `centre`; `to_frame` maps them back to the frame. Matched exactly (brute force): a few
     hundred keypoints need no index."""
 
-    def __init__(self, gray, view, size_m, photo_px_per_m, margin_m, max_pixels=40_000,
+    def __init__(self, gray, view, size_m, photo_px_per_m, margin_m, max_pixels=25_000,
                  sift=None):
         w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
         ppm = min(photo_px_per_m, MAX_UPSAMPLE * view.px_per_m, np.sqrt(max_pixels / (w_m * h_m)))

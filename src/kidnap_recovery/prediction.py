@@ -150,10 +150,10 @@ class ViewPredictor:
         in_frame = _in_frame(quad, cam.width, cam.height)
         if in_frame < min(MIN_IN_FRAME * area, MIN_IN_FRAME_PX):
             status = OUT_OF_VIEW
-        elif self._hidden([self._camera_position(p) for p in poses], o, pattern):
-            status = OCCLUDED
         elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
             status = TOO_SMALL
+        elif self._hidden([self._camera_position(p) for p in poses], o, pattern):
+            status = OCCLUDED
         else:
             tolerance = self._tolerance(o, z, poses, wall_to_px)
         return PredictedView(pid, oid, quad, wall_to_px, ppm, size_px, angle, distance,

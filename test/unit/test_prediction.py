@@ -164,3 +164,16 @@ def test_the_matcher_leaves_opencvs_random_stream_alone(lib, guided):
     again = plain.recognize(image)
     assert [(x.object, x.details["n_good"]) for x in first.vote.reports] == \
         [(x.object, x.details["n_good"]) for x in again.vote.reports]
+
+
+def test_the_recoverer_predicts_views_and_reports_them(lib):
+    from kidnap_recovery.recovery import Recoverer
+    renderer = Renderer(WORLD)
+    rec = Recoverer(lib, renderer.camera, renderer.mount, GRID)
+    assert rec.recognizer.predictor is not None and rec.recognizer.detectability is not None
+    out = rec.recover(renderer.render(facing(lib, "A", 2.5, 0.6, turn=0.25))).to_dict()
+    assert out["place"] == "A"
+    alarm = next(r for r in out["reports"] if r["object"] == "fire_alarm")
+    assert alarm["predicted"]["A"] == OUT_OF_VIEW and alarm["predicted"]["B"] == "in_view"
+    # without a map or camera nothing is predicted: the thesis's recognition
+    assert Recoverer(lib, None, None).recognizer.predictor is None
