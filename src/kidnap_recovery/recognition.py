@@ -47,8 +47,6 @@ from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_
 # the rectified region reaches this far beyond the object's edges, besides its tolerance
 VIEW_MARGIN_M = 0.05
 MAX_VIEW_MARGIN_M = 1.0
-# a miss counts against a place in the confirmation if the object was this findable there
-FINDABLE = 0.5
 # a match with fewer inliers than this share of the object's usual at that size is refused
 MIN_INLIER_SHARE = 0.2
 
@@ -165,19 +163,16 @@ class Recognizer:
         floors votes at zero (§3.2), so a place whose own object failed early forgets it: with
         E's poster covered, "fiducial 1 failed, fire alarm found" leaves A leading alone, although
         the one object found is A's, B's and E's alike. With a layout, an object found counts
-        for the places where it landed as predicted, and one missed where it was in view and
-        findable (FINDABLE) counts against its place: A's fiducial seen, its fire alarm out of
-        frame and C's door missed in plain view single out A, not C."""
+        for the places where it landed as predicted. Misses never count here, however findable
+        the model says the object was: the winner needs evidence of its own (at 9.7 m from C,
+        its fiducial found and its door missed, the door's miss must not crown A, whose fire
+        alarm is too small to tell)."""
         support = {p.id: 0 for p in places}
         for r in list(vote.reports) + list(confirmations):
-            for p in places:
-                if r.object not in p.objects:
-                    continue
-                if r.matched and (r.counts_for is None or p.id in r.counts_for):
-                    support[p.id] += 1
-                elif (not r.matched and r.counts_for is not None and p.id in r.counts_for
-                      and (r.weights or {}).get(p.id, 1.0) >= FINDABLE):
-                    support[p.id] -= 1
+            if r.matched:
+                for p in places:
+                    if r.object in p.objects and (r.counts_for is None or p.id in r.counts_for):
+                        support[p.id] += 1
         best = support[winner]
         return all(n < best for pid, n in support.items() if pid != winner)
 

@@ -102,7 +102,8 @@ def test_an_object_out_of_view_is_not_tested(lib, guided):
     assert alarm.details["predicted"]["A"] == OUT_OF_VIEW and "A" not in alarm.counts_for
     # B's and E's fire alarms would be in view: tested there, and not found
     assert not alarm.matched and alarm.counts_for == {"B", "E"}
-    assert r.place is not None and r.place.id == "A"
+    # the fiducial is A's and C's alike, C's door is not there: no evidence of A's own
+    assert r.place is None
 
 
 @pytest.mark.parametrize("shift", [0.3, 0.45])
@@ -172,7 +173,7 @@ def test_the_recoverer_predicts_views_and_reports_them(lib):
     rec = Recoverer(lib, renderer.camera, renderer.mount, GRID)
     assert rec.recognizer.predictor is not None and rec.recognizer.detectability is not None
     out = rec.recover(renderer.render(facing(lib, "A", 2.5, 0.6, turn=0.25))).to_dict()
-    assert out["place"] == "A"
+    assert out["status"] == "not_recognised"
     alarm = next(r for r in out["reports"] if r["object"] == "fire_alarm")
     assert alarm["predicted"]["A"] == OUT_OF_VIEW and alarm["predicted"]["B"] == "in_view"
     # without a map or camera nothing is predicted: the thesis's recognition
