@@ -245,9 +245,12 @@ def _random_section(s, recs, settings):
     for pid in s["per_place"]:
         for r in [r for r in recs if r["true_place"] == pid][:3]:
             if r["outcome"] != RECOVERED_OUTCOME:
-                what = {WRONG_PLACE: "Wrong place " + r["place"],
-                        GROSS_ERROR: f"Gross error {r['position_error_m']:.2f} m"}.get(
-                            r["outcome"], "Failure")
+                if r["outcome"] == WRONG_PLACE:
+                    what = "Wrong place " + r["place"]
+                elif r["outcome"] == GROSS_ERROR:
+                    what = f"Gross error {r['position_error_m']:.2f} m"
+                else:
+                    what = "Failure"
                 out.append(f"| {pid} | {what} | {r['status']} | N/A | "
                            f"{_f(_mm(r['distance_true_m']), '{:.0f}', 'N/A')} | N/A | N/A | "
                            f"({r['true_x']:.3f}, {r['true_y']:.3f}) | N/A |")
