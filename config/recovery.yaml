@@ -15,6 +15,8 @@ kidnap_covariance: 1.0     # m², xx + yy of amcl_pose above which the robot loo
 kidnap_scan_agreement: 0.35  # scan/map agreement at the localizer's pose below which ...
 kidnap_scans: 5            # ... for this many scans in a row, the robot looks kidnapped
 quiet_after_recovery: 5.0  # s after publishing a pose during which kidnap signs are ignored
+require_map: true         # wait for the map before recovering: no pose goes out unchecked
+                           # (false: map-less use, poses unchecked by the scan)
 recover_on_start: true     # recover at start-up: a robot that wakes up does not know its pose
 recover_timeout: 60.0      # s the ~recover service waits for the outcome
 publish_tf: false          # map -> odom from the recovery itself; off: amcl owns it (REP 105)

@@ -1,0 +1,97 @@
+"""SearchPlan: what the robot does to get a usable view (thesis §3.2, §3.4.2).
+
+    plan = SearchPlan(params)            # turns=False: retries at this view, no search turns
+    action = plan.start()
+    while not isinstance(action, Finish):
+        if isinstance(action, Look):     # a new frame: recover(), or recover_second(
+            action = plan.send(result)   #   action.first, frame, action.rotation) for a room
+        elif isinstance(action, Turn):   # turn in place by action.angle (rad, CCW > 0)
+            action = plan.send(turned)   #   the angle turned, from odometry
+    action.result                        # ok: publish it; otherwise action.reason says why not
+
+A view with a trigger in sight but no place recognised is tried for attempts_per_view frames;
+then (or at once, when no trigger is in sight) the robot turns search_step, until a full turn
+is done. A room under the thesis's model (NEEDS_SECOND) turns by the first result's `turn`
+toward its second marker, then on by search steps, trying attempts_per_view frames at each
+stop, until the marker is seen or a full turn is done; the rotation between the sightings is
+what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
+(evaluation/campaigns.py) both run it.
+"""
+import math
+from dataclasses import dataclass
+from typing import Optional
+
+from ..recovery import NEEDS_SECOND, NO_TRIGGER, RecoveryResult
+from .params import SearchParams
+
+FULL_TURN = 2 * math.pi
+EPS = 1e-6
+
+
+@dataclass(frozen=True)
+class Look:
+    """Take a new frame and recover from it; with `first`, as the room's second sighting after
+    `rotation` (rad) of turning."""
+
+    first: Optional[RecoveryResult] = None
+    rotation: float = 0.0
+
+
+@dataclass(frozen=True)
+class Turn:
+    angle: float  # rad, CCW > 0
+    status: str  # what the robot is doing, for ~status
+
+
+@dataclass(frozen=True)
+class Finish:
+    result: RecoveryResult
+    reason: Optional[str] = None  # why nothing is published (None: result.ok)
+
+
+class SearchPlan:
+    def __init__(self, params: SearchParams, turns=True):
+        self.p, self.turns = params, turns
+        self._steps = self._run()
+
+    def start(self):
+        return next(self._steps)
+
+    def send(self, value):
+        """The result of a Look, or the angle turned for a Turn: the next action."""
+        return self._steps.send(value)
+
+    def _run(self):
+        turned, result = 0.0, None
+        while True:
+            for _ in range(self.p.attempts_per_view):
+                result = yield Look()
+                if result.status == NEEDS_SECOND:
+                    result = yield from self._second_sighting(result)
+                    if result.ok:
+                        yield Finish(result)
+                    # a full turn is done already
+                    yield Finish(result, f"{result.reason} (the thesis's room model needs it)")
+                if result.ok:
+                    yield Finish(result)
+                if result.status == NO_TRIGGER:
+                    break
+            if not self.turns:
+                yield Finish(result, result.reason)
+            if turned + EPS >= FULL_TURN:
+                yield Finish(result, f"no usable view after a full turn: {result.reason}")
+            turned += yield Turn(min(self.p.search_step, FULL_TURN - turned),
+                                 f"searching: {result.reason}; turning "
+                                 f"({math.degrees(turned):.0f}° of 360° so far)")
+
+    def _second_sighting(self, first):
+        rotation, step, result = 0.0, first.turn, first
+        while abs(rotation) + EPS < FULL_TURN:
+            rotation += yield Turn(step, f"place {first.place} is a room: turning "
+                                         f"{math.degrees(step):.0f}° to its second marker")
+            for _ in range(self.p.attempts_per_view):
+                result = yield Look(first, rotation)
+                if result.status != NEEDS_SECOND:
+                    return result
+            step = math.copysign(self.p.search_step, first.turn)
+        return result
