@@ -11,7 +11,7 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import PoseWithCovarianceStamped
+from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 from sensor_msgs.msg import Image
 from visualization_msgs.msg import MarkerArray
 
@@ -30,6 +30,7 @@ HALLWAY_MARKERS = {"A": (0.0, 1.5, 0.0), "B": (30.0, 1.5, math.pi),
                    "E": (15.0, 20.0, -math.pi / 2)}
 FACING_WALL = (28.5, 14.5, 0.0)  # east hallway, facing its east wall: no trigger in sight
 NOWHERE = (15.0, 1.5, math.pi / 2)  # mid south hallway: every trigger too far to recognise
+SETTLE = 0.3  # s after a turn's last cmd_vel: the simulator has stopped
 
 
 def random_views(n, seed=6):
@@ -61,6 +62,10 @@ class RecoveryChecks(unittest.TestCase):
         cls.localizer = None
         cls.frame_stamps = []
         cls.frames = {}  # the last few camera frames, serialized, by stamp (ns)
+        cls.cmd_vel = []  # (receipt time, angular.z) of every cmd_vel
+        rospy.Subscriber("cmd_vel", Twist,
+                         lambda m: cls.cmd_vel.append((rospy.Time.now(), m.angular.z)),
+                         queue_size=50)
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, cls._on_localizer,
                          queue_size=1)
         # buff_size: room for the queue's frames, or rospy drops them before the queue
@@ -70,6 +75,27 @@ class RecoveryChecks(unittest.TestCase):
         # the start-up recovery (place A in sight) must be over before kidnapping
         wait_for(lambda: cls.rec.status and cls.rec.status.message.startswith("recovered"), 60,
                  "the start-up recovery")
+
+    @staticmethod
+    def search_step():
+        """The node's search step, as launch/broun_hall.launch loads it from
+        config/recovery.yaml."""
+        return math.radians(rospy.get_param("/kidnap_recovery/search_step_deg"))
+
+    def search_turns(self, since):
+        """The turns in place the node made since `since`, each as the simulator's truth
+        turned from just before its first cmd_vel to SETTLE s after its stop."""
+        turns, start = [], None
+        for t, w in [c for c in self.cmd_vel if c[0] >= since]:
+            if w != 0.0 and start is None:
+                start = t
+            elif w == 0.0 and start is not None:
+                end = t + rospy.Duration(SETTLE)
+                wait_for(lambda: self.rec.truth_t[-1] >= end.to_sec(), 5, "the truth")
+                turns.append(angle_diff(self.rec.truth_at(end)[2],
+                                        self.rec.truth_at(start - rospy.Duration(0.1))[2]))
+                start = None
+        return turns
 
     @classmethod
     def _on_localizer(cls, msg):
@@ -190,9 +216,19 @@ class RecoveryChecks(unittest.TestCase):
             dist, ang = error(p, self.rec.truth_at(stamp))
             self.assertLessEqual(dist, POSE_LIMIT[0])
             self.assertLessEqual(ang, POSE_LIMIT[1])
+            for turn in self.search_turns(kidnapped):
+                self.assertAlmostEqual(turn, self.search_step(), delta=math.radians(5))
             return
         wait_for(lambda: len(self.rec.results) > before, 2, "the failure on ~result")
         self.assertEqual(self.rec.poses_since(kidnapped), [], "a pose published by a failure")
+        # the search: steps of config/recovery.yaml's search_step_deg, as the evaluation's
+        # (test_evaluation.py's test_an_anywhere_search_turns_as_the_node_does), to a full turn
+        step = self.search_step()
+        turns = self.search_turns(kidnapped)
+        self.assertEqual(len(turns), math.ceil(2 * math.pi / step), turns)
+        for turn in turns[:-1]:
+            self.assertAlmostEqual(turn, step, delta=math.radians(5), msg=turns)
+        self.assertAlmostEqual(sum(turns), 2 * math.pi, delta=step / 2, msg=turns)
         result = self.rec.results[-1]
         self.assertIn(result["status"], ("no_trigger", "not_recognised", "no_pose",
                                          "scan_rejected"))

@@ -45,6 +45,14 @@ def test_search_that_finds_nothing_after_a_full_turn():
     assert actions[1].status == "searching: no_trigger None; turning (0° of 360° so far)"
 
 
+def test_odometry_that_under_reports_adds_no_sliver_of_a_turn():
+    # 9 steps of 40° read as 39.6° each: 356.4° by odometry, 3.6° left is no new view
+    actions, done = play(SearchPlan(P), [result(NO_TRIGGER, place=None)] * 20,
+                         turn_error=math.radians(-0.4))
+    assert [a.angle for a in actions if isinstance(a, Turn)] == pytest.approx([P.search_step] * 9)
+    assert done.reason.startswith("no usable view after a full turn")
+
+
 def test_odometry_decides_when_the_turn_is_full():
     # the robot turns 45° each time it is asked 40°: eight steps make the full turn
     actions, done = play(SearchPlan(P), [result(NO_TRIGGER, place=None)] * 20,
@@ -95,7 +103,9 @@ def test_room_whose_second_marker_never_shows():
     first = result(NEEDS_SECOND, place="F", turn=math.radians(100))
     actions, done = play(SearchPlan(P), [first] + [result(NEEDS_SECOND, place="F")] * 40)
     turns = [a.angle for a in actions if isinstance(a, Turn)]
-    assert sum(turns) >= 2 * math.pi - 1e-6 and sum(turns[:-1]) < 2 * math.pi
+    # a full turn, less what is left under half a step (no new view)
+    assert 2 * math.pi - sum(turns) <= P.search_step / 2 + 1e-9
+    assert 2 * math.pi - sum(turns[:-1]) > P.search_step / 2
     assert done.reason.endswith("(the thesis's room model needs it)")
 
 

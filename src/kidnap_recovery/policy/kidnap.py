@@ -10,7 +10,8 @@ Fed by the recovery node between recoveries (times in seconds of the node's cloc
                                            what the node computed, to reuse
     on_scan(stamp, agreement)              under kidnap_scan_agreement for kidnap_scans scans
                                            in a row                           -> a reason
-    camera_check(now, pose, ranges)        every verify_period (verify_idle_period while the
+    check_due(now), camera_check(now, pose, ranges)
+                                           every verify_period (verify_idle_period while the
                                            localizer's pose and the scan stay those of the
                                            last check that agreed): True = take a frame
     take_frame(now, stamp)                 "check" the frame | "wait" | "drop" (none came)
@@ -32,6 +33,7 @@ from ..pose2d import wrap
 from ..recovery import scans_alike
 from .params import KidnapParams
 
+TIME_JUMPED = "time moved backwards (a bag restarted?): the pose is unknown"
 SAME_POSITION_M = 0.1  # the localizer's pose is "unchanged" within these (noise, not motion)
 SAME_HEADING = math.radians(3)
 
@@ -70,9 +72,14 @@ class KidnapWatch:
         """Whether time went backwards since the last call: everything watched is forgotten."""
         jumped = self.last_now is not None and now < self.last_now
         if jumped:
-            self._reset()
+            self.forget(now)
         self.last_now = now
-        return "time moved backwards (a bag restarted?): the pose is unknown" if jumped else None
+        return TIME_JUMPED if jumped else None
+
+    def forget(self, now):
+        """What was watched belongs to another timeline (the clock jumped back)."""
+        self._reset()
+        self.last_now = now
 
     # -- the localizer and the scan -----------------------------------------------------------
     def on_localizer(self, now, stamp, variance):
@@ -103,10 +110,14 @@ class KidnapWatch:
                 "localizer's pose")
 
     # -- the camera check ---------------------------------------------------------------------
+    def check_due(self, now):
+        """Whether camera_check would look at the localizer's pose and the scan now."""
+        return not (self.check_since is not None or self.p.verify_period <= 0
+                    or now < self.next_check or now < self.quiet_until)
+
     def camera_check(self, now, pose, ranges):
         """Whether a camera check starts now (then the node opens the camera feed)."""
-        if (self.check_since is not None or self.p.verify_period <= 0 or now < self.next_check
-                or now < self.quiet_until):
+        if not self.check_due(now):
             return False
         self.next_check = now + self.p.verify_period
         if self._settled(now, pose, ranges):

@@ -11,7 +11,8 @@
 
 A view with a trigger in sight but no place recognised is tried for attempts_per_view frames;
 then (or at once, when no trigger is in sight) the robot turns search_step, until a full turn
-is done. A room under the thesis's model (NEEDS_SECOND) turns by the first result's `turn`
+is done (by odometry; what is left under half a step is no new view: odometry's error would
+otherwise add a turn of a few degrees). A room under the thesis's model (NEEDS_SECOND) turns by the first result's `turn`
 toward its second marker, then on by search steps, trying attempts_per_view frames at each
 stop, until the marker is seen or a full turn is done; the rotation between the sightings is
 what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
@@ -25,7 +26,6 @@ from ..recovery import NEEDS_SECOND, NO_TRIGGER, RecoveryResult
 from .params import SearchParams
 
 FULL_TURN = 2 * math.pi
-EPS = 1e-6
 
 
 @dataclass(frozen=True)
@@ -78,15 +78,18 @@ class SearchPlan:
                     break
             if not self.turns:
                 yield Finish(result, result.reason)
-            if turned + EPS >= FULL_TURN:
+            if self._full(turned):
                 yield Finish(result, f"no usable view after a full turn: {result.reason}")
             turned += yield Turn(min(self.p.search_step, FULL_TURN - turned),
                                  f"searching: {result.reason}; turning "
                                  f"({math.degrees(turned):.0f}° of 360° so far)")
 
+    def _full(self, turned):
+        return FULL_TURN - abs(turned) < self.p.search_step / 2
+
     def _second_sighting(self, first):
         rotation, step, result = 0.0, first.turn, first
-        while abs(rotation) + EPS < FULL_TURN:
+        while not self._full(rotation):
             rotation += yield Turn(step, f"place {first.place} is a room: turning "
                                          f"{math.degrees(step):.0f}° to its second marker")
             for _ in range(self.p.attempts_per_view):
