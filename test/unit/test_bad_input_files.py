@@ -21,6 +21,7 @@ from kidnap_recovery.errors import InputError
 from kidnap_recovery.gridmap import FREE, OCCUPIED, GridMap
 from kidnap_recovery.library import Library, LibraryError, MarkerPose, check_marker
 from kidnap_recovery.marking import Candidates
+from kidnap_recovery.policy.params import RECOVERY_PARAMS, RecoveryParams
 from kidnap_recovery.sim.world import World
 
 CONFIG = os.path.join(REPO, "config", "broun_hall")
@@ -74,6 +75,7 @@ FILES = [
     ("reports.yaml", os.path.join(REPO, "test", "data", "reports_place_b.yaml"),
      lambda p: load_reports(p, _REPORTS_LIB), 400),
     ("samples.csv", os.path.join(CONFIG, "calibration_samples.csv"), _calibrate, 200),
+    ("recovery.yaml", RECOVERY_PARAMS, RecoveryParams.load, 300),
 ]
 
 
@@ -228,8 +230,20 @@ def test_bad_library_values(tmp_path, edit, message):
         Library.load(_library(tmp_path, edit), check_images=False)
 
 
-def test_shipped_library_fits_its_map():
-    Library.load(LIB, check_images=False).check_against(_MAP)
+def test_every_marker_of_the_shipped_library_is_checked_against_its_map():
+    """The shipped library fits its map (the fuzz test starts from that), and the check looks
+    at every marker: each one turned to face its wall is refused, naming it."""
+    data = parsed(LIB)
+    Library.from_dict(data, source="lib.yaml", check_images=False).check_against(_MAP)
+    markers = [(pid, key) for pid, place in data["places"].items()
+               for key in ("marker", "second_marker") if key in place]
+    assert len(markers) == len(data["places"]) + 1  # room F has a second marker
+    for pid, key in markers:
+        flipped = parsed(LIB)
+        flipped["places"][pid][key]["yaw"] += math.pi
+        lib = Library.from_dict(flipped, source="lib.yaml", check_images=False)
+        with pytest.raises(LibraryError, match=f"^lib.yaml: places.{pid}.{key}: faces no free"):
+            lib.check_against(_MAP)
 
 
 @pytest.mark.parametrize("place, key, change, message", [

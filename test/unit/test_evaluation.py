@@ -7,6 +7,7 @@ import os
 from types import SimpleNamespace
 
 import pytest
+import yaml
 
 from kidnap_recovery.cli import main
 from kidnap_recovery.evaluation import Evaluation, score, summarize
@@ -15,7 +16,9 @@ from kidnap_recovery.evaluation.scoring import FAILURE, RECOVERED_OUTCOME, WRONG
 from kidnap_recovery.evaluation.views import COVER_BGR, adversarial_cases, in_view, sees_case
 from kidnap_recovery.geometry import PoseEstimate
 from kidnap_recovery.library import Library
-from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, SCAN_REJECTED, RecoveryResult
+from kidnap_recovery.pose2d import wrap
+from kidnap_recovery.recovery import (NO_TRIGGER, NOT_RECOGNISED, RECOVERED, SCAN_REJECTED,
+                                      RecoveryResult)
 from kidnap_recovery.sim.world import World
 
 from conftest import REPO
@@ -122,10 +125,16 @@ def test_small_campaign_writes_a_complete_report(tmp_path, capsys):
     assert set(summary["latency_s"]) >= {"p50", "p95"}
     assert summary["trials"] == 3 and set(summary["campaigns"]) == {"random", "offcentre"}
     assert json.loads((out / "summary.json").read_text()) == summary
-    # the field of view: the sampler only kidnaps to poses that see a trigger and its objects
-    assert summary["recognition_rate"] > 0.6 and summary["wrong_place_rate"] == 0
     rows = list(csv.DictReader((out / "trials.csv").open()))
     assert len(rows) == 6 and {r["campaign"] for r in rows} == {"random", "offcentre"}
+    # the sampler only kidnaps to poses that see a trigger and its objects, 2-10 m away: each
+    # of these six (A, B, C at random, B off the centre line) is recognised and posed within
+    # 0.1 m (the campaign's mean is 0.03 m); a miss here is a defect, not bad luck
+    assert [r["true_place"] for r in rows] == ["A", "B", "C", "B", "B", "B"]
+    for r in rows:
+        assert r["outcome"] == "recovered" and r["in_view"] == "True", r
+        assert float(r["position_error_m"]) < 0.1 and float(r["heading_error_deg"]) < 1.0, r
+    assert summary["recognition_rate"] == 1.0 and summary["wrong_place_rate"] == 0
     report = (out / "report.md").read_text()
     for heading in ("## Goals", "as Table 11", "as Table 13", "## Plots"):
         assert heading in report
@@ -191,3 +200,44 @@ def test_the_thesis_room_model_turns_to_the_second_marker(world, library, tmp_pa
     assert len(recovered) >= 2, [r["reason"] for r in records]
     for r in recovered:  # scored where the second frame was taken, after the turn
         assert r["position_error_m"] < 0.5 and r["heading_error_deg"] < 3.5  # the thesis: 0.31 m
+
+
+def test_an_anywhere_search_turns_as_the_node_does(world, library, tmp_path):
+    """The campaign's search is the node's SearchPlan with config/recovery.yaml's parameters
+    (recovery_checks.py checks the node's cmd_vel turns against the same file): with nothing
+    in sight, one frame per view, search_step_deg turns until a full turn is done."""
+    with open(os.path.join(REPO, "config", "recovery.yaml")) as f:
+        step = math.radians(yaml.safe_load(f)["search_step_deg"])
+    ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path))
+    yaws = []
+
+    class NothingInSight:
+        def recover(self, image, scan):
+            yaws.append(ev.sim(world, "random").robot.pose[2])
+            return RecoveryResult(NO_TRIGGER, "no trigger marker in sight",
+                                  timings={"total": 0.0})
+
+    record = ev.trial("random", 0, NothingInSight(), anywhere=True)
+    turns = [abs(wrap(b - a)) for a, b in zip(yaws, yaws[1:])]
+    assert len(yaws) == math.ceil(2 * math.pi / step) + 1 == record["views"]
+    assert turns[:-1] == pytest.approx([step] * (len(turns) - 1), abs=math.radians(2))
+    assert sum(turns) == pytest.approx(2 * math.pi, abs=math.radians(3))
+    assert record["reason"] == "no trigger marker in sight"
+    # without --anywhere a trial stays at its view
+    yaws.clear()
+    assert ev.trial("random", 1, NothingInSight())["views"] == 1 and len(yaws) == 1
+
+
+def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tmp_path):
+    ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path))
+    frames = []
+
+    class NeverRecognised:
+        def recover(self, image, scan):
+            frames.append(image)
+            return RecoveryResult(NOT_RECOGNISED, "place B not confirmed",
+                                  timings={"total": 0.0})
+
+    ev.trial("random", 1, NeverRecognised())
+    assert len(frames) == ev.params.search.attempts_per_view == 2
+    assert (frames[0] != frames[1]).any()  # a new frame each time

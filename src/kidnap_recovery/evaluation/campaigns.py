@@ -1,12 +1,17 @@
 """The campaigns: kidnap the simulated robot, recover from what it sees, score against the truth.
 
 random       poses facing a place's trigger within the field of view (Table 11), places in turn;
-             with anywhere=True any free pose, and the robot turns by 40° steps as the recovery
-             node does (§3.2) until it recovers or has turned a full turn
+             with anywhere=True any free pose, and the robot searches by turning (§3.2) until
+             it recovers or has turned a full turn
 offcentre    Table 13: place B at 8 m, 0, 0.2, 0.5, 1 m off the centre line, rotated 0 or 5.7-8.2°
 covered      §4.3.2: each place with one object covered by white paper, every object in turn
 adversarial  the covered cases, stray triggers on bare walls and look-alike posters (issue 10)
 mcl          the random campaign's kidnap poses and scans given to MCL global localization
+
+Every trial runs the recovery node's SearchPlan (policy/search.py, with config/recovery.yaml's
+parameters) on the simulator: a view with a trigger but no place recognised is retried
+(attempts_per_view), a room under the thesis's model turns to its second marker, and with
+anywhere=True the robot turns by search steps; without it a trial stays at its view.
 
 Every trial draws its pose (and the scan taken there) from its own generator seeded with
 (seed, campaign, trial), so the mcl campaign sees exactly the random campaign's poses and scans,
@@ -20,8 +25,10 @@ import numpy as np
 
 from .. import yamlfile
 from ..localizer import Localizer, LocalizerConfig
+from ..policy.params import RecoveryParams
+from ..policy.search import Finish, Look, SearchPlan
 from ..pose2d import wrap
-from ..recovery import NEEDS_SECOND, Recoverer, Scan
+from ..recovery import Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
 from ..sim.simulation import ROBOT_RADIUS, Simulation
 from .scoring import STAGES, angle_deg, mcl_outcome, score
@@ -29,9 +36,6 @@ from .views import (Case, EvaluationError, adversarial_cases, covered_cases, pla
                     sample_in_view, sees_case, triggers_in_view)
 
 CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl")
-SEARCH_STEP = math.radians(40)  # the recovery node's search_step_deg, search_speed, settle_time
-SEARCH_SPEED = 0.8
-SETTLE_S = 0.4
 OFFCENTRE = {"place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
              "rotation_deg": (5.7, 8.2)}  # Table 13's offsets (212, 543, 1035 mm) and rotations
 MCL_TIME_S = 60.0  # simulated seconds of driving before MCL is said not to have converged
@@ -57,8 +61,9 @@ class Evaluation:
     """Runs campaigns in one world with one library; trial records are flat dicts."""
 
     def __init__(self, world, library, seed=0, camera=None, pose_model="pnp", asset_dir=".",
-                 mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0)):
+                 mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0), params=None):
         self.world, self.library, self.seed = world, library, int(seed)
+        self.params = params or RecoveryParams.load()  # the recovery node's
         self.camera = camera or world.camera
         self.pose_model, self.asset_dir = pose_model, asset_dir
         self.mcl_config = mcl_config or mcl_params()[0]
@@ -71,8 +76,10 @@ class Evaluation:
     def recoverer(self):
         """A fresh Recoverer (its scan matcher's random stream restarts) sharing the described
         library."""
+        p = self.params.publish
         rec = Recoverer(self.library, self.camera, self.world.camera_mount, self.gridmap,
-                        pose_model=self.pose_model, recognizer=self._recognizer)
+                        pose_model=self.pose_model, recognizer=self._recognizer,
+                        min_confidence=p.min_confidence, min_scan_agreement=p.min_scan_agreement)
         self._recognizer = rec.recognizer
         return rec
 
@@ -153,26 +160,27 @@ class Evaluation:
         case, pose, ranges, extra = self.kidnap(campaign, i, anywhere)
         sim = self.sim(case.world, campaign)
         sim.kidnap(pose)
-        latency, views, turned, in_view = 0.0, 0, 0.0, False
-        while True:
-            views += 1
-            truth = sim.robot.pose
-            # what the camera looks at: any trigger partly in the picture is a right answer
-            seen = triggers_in_view(sim.renderer, case.world, truth, threshold=0.01)
-            in_view = in_view or self._in_view(sim, case, seen, truth)
-            result = recoverer.recover(sim.image(), self.scan(ranges))
+        latency, views, in_view = 0.0, 0, False
+        plan = SearchPlan(self.params.search, turns=anywhere)
+        action = plan.start()
+        while not isinstance(action, Finish):
+            if not isinstance(action, Look):
+                action = plan.send(self._turn(sim, action.angle))
+                ranges = sim.scan()
+                continue
+            truth = sim.robot.pose  # where the frame is taken
+            if action.first is None:
+                views += 1
+                # what the camera looks at: any trigger partly in the picture is a right answer
+                seen = triggers_in_view(sim.renderer, case.world, truth, threshold=0.01)
+                in_view = in_view or self._in_view(sim, case, seen, truth)
+                result = recoverer.recover(sim.image(), self.scan(ranges))
+            else:  # the room's second sighting
+                result = recoverer.recover_second(action.first, sim.image(), action.rotation,
+                                                  self.scan(ranges))
             latency += result.timings["total"]
-            if result.status == NEEDS_SECOND:
-                result, room_latency = self._second_sighting(sim, recoverer, result)
-                latency += room_latency
-                truth = sim.robot.pose  # where the second frame was taken
-            if result.ok or not anywhere or turned + 1e-6 >= 2 * math.pi:
-                break
-            # the node retries a view with a trigger; one frame here, then turn a step
-            step = min(SEARCH_STEP, 2 * math.pi - turned)
-            self._turn(sim, step)
-            turned += step
-            ranges = sim.scan()
+            action = plan.send(result)
+        result = action.result
         true_places = {o.place for o in seen if o.place}
         if case.place is not None:
             true_places.add(case.place)
@@ -210,29 +218,17 @@ class Evaluation:
         return any(sees_case(sim.renderer, place_case(case.world, o.place), pose,
                              self.distance[1]) for o in seen if o.place)
 
-    def _second_sighting(self, sim, recoverer, first):
-        """The thesis's room model, as the node runs it: turn toward the room's second marker,
-        then on by search steps until it is seen or a full turn is done; the rotation between
-        the sightings from odometry. (result, latency)."""
-        latency, rotation, step, result = 0.0, 0.0, first.turn, first
-        while abs(rotation) + 1e-6 < 2 * math.pi and result.status == NEEDS_SECOND:
-            yaw0 = sim.robot.odom[2]
-            self._turn(sim, step)
-            rotation += wrap(sim.robot.odom[2] - yaw0)
-            result = recoverer.recover_second(first, sim.image(), rotation,
-                                              self.scan(sim.scan()))
-            latency += result.timings["total"]
-            step = math.copysign(SEARCH_STEP, first.turn)
-        return result, latency
-
-    @staticmethod
-    def _turn(sim, angle, dt=0.05):
-        """Turn in place by `angle` (CCW > 0) at the node's search speed."""
-        t, w = abs(angle) / SEARCH_SPEED, math.copysign(SEARCH_SPEED, angle)
+    def _turn(self, sim, angle, dt=0.05):
+        """Turn in place by `angle` (CCW > 0) at the node's search speed, then stand still as the
+        node does (no motion blur in the next frame); the angle turned, by odometry."""
+        search = self.params.search
+        yaw0 = sim.robot.odom[2]
+        t, w = abs(angle) / search.search_speed, math.copysign(search.search_speed, angle)
         while t > 1e-9:
             sim.step(0.0, w, min(dt, t))
             t -= dt
-        sim.step(0.0, 0.0, SETTLE_S)  # stopped, as the node waits: no motion blur in the frame
+        sim.step(0.0, 0.0, search.settle_time)
+        return wrap(sim.robot.odom[2] - yaw0)
 
     # -- MCL global localization --------------------------------------------------------------
     def mcl_trial(self, i, anywhere=False):
