@@ -1,5 +1,6 @@
 """InputHealth and PendingRequest on recorded sequences: inputs failing and returning."""
-from kidnap_recovery.policy.health import Frame, InputHealth, PendingRequest, Transforms
+from kidnap_recovery.policy.health import (Frame, InputHealth, PendingRequest, Transforms,
+                                           camera_feed)
 from kidnap_recovery.policy.params import HealthParams
 
 NAMES = {"image": "/camera/image_raw", "camera_info": "/camera/camera_info", "scan": "/scan",
@@ -106,3 +107,15 @@ def test_pending_request_reports_once_after_the_grace():
     assert not r.pending and r.blocked_since is None
     r.resume_later()  # a recovery stopped by a missing input keeps the request
     assert r.pending and not r.blocked(7.0, callers=1)
+
+
+def test_camera_feed_taken_only_while_needed():
+    # a check or a recovery waiting for frames, or a first frame not yet judged: leave it open
+    assert camera_feed(True, needed=True, info_problem=None, verdict=None, fresh=True) is None
+    assert camera_feed(True, needed=False, info_problem=None, verdict=None, fresh=False) is None
+    # the camera in fault: its frames show when it is back
+    assert camera_feed(True, False, None, "frames arrive 2.5 s late", True) is None
+    assert camera_feed(True, False, None, None, True) == "close"
+    # camera_info stale or refused: the driver may be gone, open the feed to find out
+    assert camera_feed(False, False, "no /camera/camera_info for 3.0 s", None, False) == "open"
+    assert camera_feed(False, False, None, None, False) is None

@@ -7,6 +7,10 @@ camera_info (stale, or refused), laser, tf (the sensors' mounts), odometry and l
 age; no amcl_pose publisher), map (none yet while one is required: `require_map`).
 `blocking(report)` is what a recovery cannot do without, in one line.
 
+`camera_feed(...)` says when the camera's frames are to be taken: rospy spends CPU on every
+frame received, so the node takes them only while a recovery or a camera check needs them, or
+while the camera is in doubt.
+
 PendingRequest holds the one pending recovery request while its inputs are missing: it says
 when to report that as a failure (at once to a ~recover caller; after a start-up's grace
 otherwise, so that drivers coming up late are no failure) and keeps the request so that the
@@ -121,6 +125,17 @@ class InputHealth:
             return f"no TF {parent} -> {base}"
         age = now - stamp
         return f"TF {parent} -> {base} {age:.1f} s old" if age > self.p.input_timeout else None
+
+
+def camera_feed(is_open, needed, info_problem, verdict, fresh):
+    """"open", "close" or None (leave it): needed (a recovery or a camera check waits for
+    frames); info_problem: camera_info's (the camera itself may be gone: its frames tell);
+    verdict: the camera's problem on the frames taken; fresh: a frame came since it opened."""
+    if info_problem:
+        return "open"
+    if is_open and not needed and fresh and verdict is None:
+        return "close"
+    return None
 
 
 class PendingRequest:

@@ -12,6 +12,8 @@ A pose is published only when all hold:
 """
 from .params import PublishParams
 
+MAP_CHANGED = "the map changed during the recovery"  # retry: the new map is taken first
+
 
 class PublicationGate:
     def __init__(self, params: PublishParams, require_map=True):
@@ -28,7 +30,7 @@ class PublicationGate:
             return (f"place {result.place}: confidence {confidence:.2f} under min_confidence "
                     f"{self.p.min_confidence:.2f}")
         if checked_map != latest_map:
-            return "the map changed during the recovery"
+            return MAP_CHANGED
         if self.require_map and checked_map is None:
             return "no map to check the pose against yet (require_map)"
         if (result.scan_agreement is not None

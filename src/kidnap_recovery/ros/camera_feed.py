@@ -6,10 +6,14 @@ frames only during a recovery and for its periodic camera check, so it opens thi
 and closes it in between; camera_info, from the same driver, tells meanwhile that the camera is
 alive. Opening costs about 10 ms of CPU, and the first frame arrives within one frame period.
 """
+import ctypes
+import ctypes.util
 import threading
 
 import rospy
 from sensor_msgs.msg import Image
+
+M_MMAP_THRESHOLD = -3  # glibc's mallopt parameter (malloc.h)
 
 
 class CameraFeed:
@@ -61,3 +65,14 @@ class CameraFeed:
         with self.lock:
             if self.sub is not None:  # a frame still in flight when it was closed is dropped
                 self.msg, self.rx = msg, rospy.Time.now()
+
+
+def hand_frames_back():
+    """Frames (2.7 MB at 1280x720) allocated from mmap, not the heap: glibc otherwise serves
+    them from the arena of each connection's thread and keeps the memory after they are freed,
+    so RSS grew some 20 MB over five idle minutes of camera feeds opened and closed
+    (bench/soak_node.py); with this it stays flat."""
+    name = ctypes.util.find_library("c")
+    libc = ctypes.CDLL(name) if name else None
+    if libc is not None and hasattr(libc, "mallopt"):  # glibc (musl has none)
+        libc.mallopt(M_MMAP_THRESHOLD, 1 << 20)

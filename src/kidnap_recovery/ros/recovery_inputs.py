@@ -5,6 +5,7 @@ localizer pose and map here, note the arrival with the InputHealth policy and wa
 loop; they decide nothing. Everything in it is read and written under the node's one lock.
 Frames: TF lookups turned into the core's plain values (poses, the camera mount, Scans).
 """
+import collections
 import hashlib
 import math
 
@@ -41,8 +42,9 @@ def frame_summary(msg, rx):
 class Inputs:
     def __init__(self, lock, health, wake):
         self.lock, self.health, self.wake = lock, health, wake
-        self.scan = self.localizer = None  # the latest messages
-        self.scan_seq = self.localizer_seq = 0  # how many came: the main loop takes each once
+        self.scan, self.scan_seq = None, 0  # the latest scan, and how many came
+        # the localizer's poses not yet looked at: each is a sign (covariance) to weigh
+        self.localizer_poses = collections.deque(maxlen=50)
         self.camera = self.camera_frame = None  # camera_info as a CameraModel, and its frame
         self.camera_key = None  # the calibration of self.camera, to skip repeats cheaply
         self.map = None  # (GridMap, digest) of the latest map that fits the library
@@ -72,8 +74,14 @@ class Inputs:
 
     def on_localizer_pose(self, msg):
         with self.lock:
-            self.localizer, self.localizer_seq = msg, self.localizer_seq + 1
+            self.localizer_poses.append(msg)
             self.wake.notify_all()
+
+    def take_localizer_poses(self):
+        with self.lock:
+            poses = list(self.localizer_poses)
+            self.localizer_poses.clear()
+            return poses
 
     def new_map(self, gridmap, digest):
         with self.lock:

@@ -22,9 +22,6 @@ between recoveries; a pose checked against a map replaced meanwhile is not publi
 more than one thread touches (Inputs, InputHealth, PendingRequest, Outputs, the last result,
 the ~recover callers) is touched only under `self.lock`, which is never held while waiting.
 """
-import ctypes
-import ctypes.util
-import math
 import sys
 import threading
 
@@ -39,17 +36,16 @@ from ..library import Library
 from ..policy.health import InputHealth, PendingRequest
 from ..policy.kidnap import TIME_JUMPED, KidnapWatch
 from ..policy.params import RecoveryParams
-from ..policy.publish import PublicationGate
+from ..policy.publish import MAP_CHANGED, PublicationGate
 from ..policy.search import Finish, Look, SearchPlan
 from ..recovery import Recoverer, RecoveryResult
-from .camera_feed import CameraFeed
+from .camera_feed import CameraFeed, hand_frames_back
 from .conversions import gridmap_from_msg
 from .recovery_inputs import Frames, Inputs, map_digest
 from .recovery_outputs import ERROR, OK, WARN, Outputs
 from .recovery_robot import InputFault, Robot
 from .recovery_watch import Watching
 
-M_MMAP_THRESHOLD = -3  # glibc's mallopt parameter (malloc.h)
 FAILED = "failed"  # a RecoveryResult status: an input the recovery needs was missing
 
 
@@ -189,7 +185,10 @@ class RecoveryNode:
         with self.lock:
             self.request.start()
             reason = self.request.reason
-        result = self._recover(reason)
+        self._finished(self._recover(reason))
+
+    def _finished(self, result):
+        """The outcome the ~recover callers wait for."""
         with self.lock:
             self.last_result = result
             self.wake.notify_all()
@@ -227,10 +226,7 @@ class RecoveryNode:
             report = self.request.blocked(rospy.Time.now().to_sec(), self.callers)
             reported = self.request.reported
         if report:
-            result = self._fail(f"waiting for {faults}", retry="resumes by itself")
-            with self.lock:
-                self.last_result = result
-                self.wake.notify_all()
+            self._finished(self._fail(f"waiting for {faults}", retry="resumes by itself"))
         what = "the map (resumes when it comes)" if faults.startswith("map:") else \
             "its inputs (resumes when they return)"
         self.outputs.status(ERROR if reported else WARN, f"recovery waiting for {what}")
@@ -283,27 +279,18 @@ class RecoveryNode:
     def publish(self, stamp, result, reason):
         """The result as /initialpose if the PublicationGate lets it through."""
         refusal = self.gate.refusal(result, self.map_id, self.inputs.map_id)
-        if refusal == "the map changed during the recovery":
+        if refusal == MAP_CHANGED:
             self.ask(refusal)
             return self._fail(refusal, retry="retrying with the new map")
         if refusal is not None:
             return self._fail(refusal, result)
-        p, node = result.pose, self.params.node
-        odom = None
+        node, odom = self.params.node, None
         if node.publish_tf:
             odom = self.frames.pose(node.odom_frame, stamp, timeout=0.5)
             if odom is None:
                 rospy.logwarn(f"publish_tf: no {node.odom_frame} -> {node.base_frame}")
-        self.outputs.pose(stamp, result, odom)
+        self.outputs.pose(stamp, result, reason, odom)
         self.watch.recovered(rospy.Time.now().to_sec())
-        d = result.to_dict()
-        self.outputs.status(OK, f"recovered: place {d['place']} (confidence "
-                                f"{100 * result.recognition.vote.confidence:.1f} %), pose "
-                                f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°) in "
-                                f"{result.timings['total']:.2f} s",
-                            place=d["place"], x=p.x, y=p.y, yaw=p.yaw)
-        rospy.loginfo(f"recovery: {reason} -> place {d['place']}, ({p.x:.2f}, {p.y:.2f}, "
-                      f"{math.degrees(p.yaw):.1f}°)")
         return result
 
     def _fail(self, reason, result=None, retry="call ~recover to retry"):
@@ -312,17 +299,6 @@ class RecoveryNode:
         self.outputs.status(ERROR, f"failed: {reason} ({retry})")
         rospy.logwarn(f"recovery failed: {reason}")
         return result
-
-
-def hand_frames_back():
-    """Frames (2.7 MB at 1280x720) allocated from mmap, not the heap: glibc otherwise serves
-    them from the arena of each connection's thread and keeps the memory after they are freed,
-    so RSS grew some 20 MB over five idle minutes of camera feeds opened and closed
-    (bench/soak_node.py); with this it stays flat."""
-    name = ctypes.util.find_library("c")
-    libc = ctypes.CDLL(name) if name else None
-    if libc is not None and hasattr(libc, "mallopt"):  # glibc (musl has none)
-        libc.mallopt(M_MMAP_THRESHOLD, 1 << 20)
 
 
 def main():

@@ -47,16 +47,22 @@ class Outputs:
             # reset=True: a timer whose clock jumps back restarts instead of dying
             rospy.Timer(rospy.Duration(TF_PERIOD), self._broadcast_map_to_odom, reset=True)
 
-    def pose(self, stamp, result, odom_to_base=None):
-        """The recovered pose on /initialpose and ~result; odom_to_base (x, y, yaw at `stamp`)
-        places map -> odom when ~publish_tf."""
-        p = result.pose
+    def pose(self, stamp, result, why, odom_to_base=None):
+        """The recovered pose on /initialpose, ~result and ~status; odom_to_base (x, y, yaw at
+        `stamp`) places map -> odom when ~publish_tf."""
+        p, place = result.pose, result.place
         with self.lock:
             self.pub_initialpose.publish(pose_with_covariance(self.map_frame, stamp, p.x, p.y,
                                                               p.yaw, p.covariance))
             if odom_to_base is not None:
                 self.map_to_odom = compose((p.x, p.y, p.yaw), inverse(odom_to_base))
             self.result(result)
+            where = f"({p.x:.2f}, {p.y:.2f}, {math.degrees(p.yaw):.1f}°)"
+            self.status(OK, f"recovered: place {place} (confidence "
+                            f"{100 * result.recognition.vote.confidence:.1f} %), pose {where} "
+                            f"in {result.timings['total']:.2f} s", place=place, x=p.x, y=p.y,
+                        yaw=p.yaw)
+        rospy.loginfo(f"recovery: {why} -> place {place}, {where}")
 
     def result(self, result):
         with self.lock:

@@ -8,6 +8,7 @@ feed is closed while nothing needs it. Runs on the node's main loop only.
 import numpy as np
 import rospy
 
+from ..policy.health import camera_feed
 from ..policy.kidnap import view_signature
 from .conversions import ImageError, image_to_bgr
 from .recovery_robot import InputFault
@@ -16,23 +17,21 @@ from .recovery_robot import InputFault
 class Watching:
     def __init__(self, node):
         self.node, self.watch = node, node.watch
-        self.seen = (0, 0)  # how many scans and localizer poses were looked at
+        self.scans_seen = 0  # how many scans were looked at
 
     def news(self):
         """Whether a scan or a localizer pose came since the last look (call under the lock)."""
         inputs = self.node.inputs
-        return (inputs.scan_seq, inputs.localizer_seq) != self.seen
+        return inputs.scan_seq != self.scans_seen or bool(inputs.localizer_poses)
 
     def step(self, now):
         node = self.node
-        with node.lock:
-            inputs = node.inputs
-            scan, pose = inputs.scan, inputs.localizer
-            seen, self.seen = self.seen, (inputs.scan_seq, inputs.localizer_seq)
-        if pose is not None and self.seen[1] != seen[1]:
+        for pose in node.inputs.take_localizer_poses():
             c = pose.pose.covariance
             node.ask(self.watch.on_localizer(now, pose.header.stamp.to_sec(), c[0] + c[7]))
-        if scan is not None and self.seen[0] != seen[0]:
+        with node.lock:
+            scan, seen, self.scans_seen = node.inputs.scan, self.scans_seen, node.inputs.scan_seq
+        if scan is not None and self.scans_seen != seen:
             node.ask(self._scan_check(now, scan))
         self._camera_check(now, scan)
         self._close_feed_when_unneeded(now)
@@ -92,13 +91,14 @@ class Watching:
             node.outputs.debug(image, result, msg)
 
     def _close_feed_when_unneeded(self, now):
-        node = self.node
+        node, feed = self.node, self.node.feed
         with node.lock:
             info_problem = node.outputs.health.get("camera_info")
-            pending = node.request.pending
-        feed = node.feed
-        if info_problem:
-            feed.open()  # the camera itself may be gone: its frames tell
-        elif (not self.watch.checking and feed.is_open and not pending
-              and feed.fresh() is not None and node.inputs.camera_verdict(feed, now) is None):
+            needed = self.watch.checking or node.request.pending
+            verdict = node.inputs.camera_verdict(feed, now) if feed.is_open else None
+        action = camera_feed(feed.is_open, needed, info_problem, verdict,
+                             feed.fresh() is not None)
+        if action == "open":
+            feed.open()
+        elif action == "close":
             feed.close()
