@@ -234,13 +234,14 @@ class FaultChecks(unittest.TestCase):
         type(self).encoding = None
 
     def test_i_time_jumps_back(self):
-        before = rospy.Time.now()
         n = len(self.rec.poses)
         type(self).shift = rospy.Duration(BAG_RESTART)
         # unasked: a clock going back means the pose is unknown
         wait_for(lambda: len(self.rec.poses) > n, 20, "a recovery after the clock jumped back")
-        for _, stamp, p in self.rec.poses[n:]:
-            self.assertLess(stamp, before - rospy.Duration(BAG_RESTART / 2),
+        # this node's clock is the simulator's own: a pose of the restarted timeline is stamped
+        # about BAG_RESTART s before it arrives, however long its recovery took (a search)
+        for rx, stamp, p in self.rec.poses[n:]:
+            self.assertLess(stamp, rx - rospy.Duration(BAG_RESTART / 2),
                             "a pose stamped in the timeline before the jump")
         self.wait_status("camera", "ok")
         self.assertNotEqual(self.rec.status.level, DiagnosticStatus.ERROR,

@@ -254,6 +254,7 @@ class RecoveryNode:
                     stamp, result = self._look(action)
                     action = plan.send(result)
                 else:
+                    rospy.loginfo(f"recovery: {action.status}")
                     self.outputs.status(WARN, action.status)
                     action = plan.send(self.robot.turn(action.angle))
         except InputFault as e:
