@@ -11,6 +11,7 @@ import os
 import shlex
 
 from ..library import Library
+from ..policy.params import RECOVERY_PARAMS
 from ..sim.world import World
 from .campaigns import CAMPAIGNS, MCL_TIME_S, Evaluation, mcl_params
 from .report import write_all
@@ -56,6 +57,7 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
                 "pose_model": pose_model, "anywhere": anywhere, "campaigns": list(campaigns),
                 "trials": counts, "distance": list(ev.distance), "mcl_time": ev.mcl_time,
                 "mcl_params": mcl_source,
+                "recovery_params": os.path.relpath(RECOVERY_PARAMS),  # the node's search
                 "command": command_line(world_path, library_path, trials, seed, out_dir,
                                         resolution, pose_model, anywhere, campaigns)}
     return write_all(out_dir, by_campaign, settings, ev.gridmap)
