@@ -1,6 +1,6 @@
 """InputHealth and PendingRequest on recorded sequences: inputs failing and returning."""
-from kidnap_recovery.policy.health import (Frame, InputHealth, PendingRequest, Transforms,
-                                           camera_feed)
+from kidnap_recovery.policy.health import (Frame, FrameWait, InputHealth, PendingRequest,
+                                           Transforms, camera_feed, scan_fault)
 from kidnap_recovery.policy.params import HealthParams
 
 NAMES = {"image": "/camera/image_raw", "camera_info": "/camera/camera_info", "scan": "/scan",
@@ -119,3 +119,29 @@ def test_camera_feed_taken_only_while_needed():
     # camera_info stale or refused: the driver may be gone, open the feed to find out
     assert camera_feed(False, False, "no /camera/camera_info for 3.0 s", None, False) == "open"
     assert camera_feed(False, False, None, None, False) is None
+
+
+def test_frame_wait_takes_a_fresh_timely_frame():
+    wait = FrameWait(HealthParams(), since=10.0)
+    assert wait.offer(10.0) is None  # nothing yet
+    assert wait.offer(10.05, stamp=9.9, rx=9.95) is None  # taken before the look began
+    assert wait.offer(10.2, stamp=10.1, rx=10.15) == "use"
+
+
+def test_frame_wait_on_a_camera_that_lags_or_dies():
+    lagging = FrameWait(HealthParams(), since=10.0)
+    said = [lagging.offer(t, stamp=t - 2.5 + 0.1, rx=t) for t in (12.7, 13.0, 13.2)]
+    assert said[:2] == [None, None]
+    assert said[2] == "camera: frames arrive 2.4 s late (over ~max_image_lag 1.0 s)"
+    dead = FrameWait(HealthParams(), since=10.0)
+    assert dead.offer(12.9) is None
+    assert dead.offer(13.1) == "camera: no fresh image for 3.0 s"
+    # a frame that arrived "after now" is of a timeline the clock jumped back from
+    assert FrameWait(HealthParams(), since=10.0).offer(10.5, stamp=40.0, rx=40.1) is None
+
+
+def test_scan_taken_with_the_frame():
+    p = HealthParams()
+    assert scan_fault(p, 10.0, 10.4) is None
+    assert scan_fault(p, 10.0, 8.7) == "laser: no scan within 1.0 s of the frame"
+    assert scan_fault(p, 10.0, None) == "laser: no scan within 1.0 s of the frame"

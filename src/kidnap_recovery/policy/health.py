@@ -7,6 +7,9 @@ camera_info (stale, or refused), laser, tf (the sensors' mounts), odometry and l
 age; no amcl_pose publisher), map (none yet while one is required: `require_map`).
 `blocking(report)` is what a recovery cannot do without, in one line.
 
+FrameWait decides which frame a recovery may use (taken since it began looking, arrived no
+later than max_image_lag after its stamp) and when to give up (frame_timeout);
+`scan_fault(...)` whether the latest scan was taken with the frame (max_scan_offset).
 `camera_feed(...)` says when the camera's frames are to be taken: rospy spends CPU on every
 frame received, so the node takes them only while a recovery or a camera check needs them, or
 while the camera is in doubt.
@@ -125,6 +128,34 @@ class InputHealth:
             return f"no TF {parent} -> {base}"
         age = now - stamp
         return f"TF {parent} -> {base} {age:.1f} s old" if age > self.p.input_timeout else None
+
+
+class FrameWait:
+    def __init__(self, params: HealthParams, since):
+        self.p, self.since, self.late = params, since, 0.0
+
+    def offer(self, now, stamp=None, rx=None):
+        """The latest frame (its stamp and when it arrived; None: none yet): "use" it, None to
+        wait for another, or the fault that ends the wait."""
+        if stamp is not None and stamp >= self.since and rx <= now:
+            # rx <= now: not a frame of a timeline the clock has since jumped back from
+            self.late = rx - stamp
+            if self.late <= self.p.max_image_lag:
+                return "use"
+        if now - self.since <= self.p.frame_timeout:
+            return None
+        if self.late > self.p.max_image_lag:
+            return (f"camera: frames arrive {self.late:.1f} s late (over ~max_image_lag "
+                    f"{self.p.max_image_lag:.1f} s)")
+        return f"camera: no fresh image for {self.p.frame_timeout:.1f} s"
+
+
+def scan_fault(params: HealthParams, frame_stamp, scan_stamp):
+    """Why the latest scan cannot check a pose from the frame stamped `frame_stamp` (None: it
+    can): a pose is checked with the scan taken with it, or not published."""
+    if scan_stamp is None or abs(scan_stamp - frame_stamp) > params.max_scan_offset:
+        return f"laser: no scan within {params.max_scan_offset:.1f} s of the frame"
+    return None
 
 
 def camera_feed(is_open, needed, info_problem, verdict, fresh):

@@ -8,6 +8,7 @@ import math
 import rospy
 from geometry_msgs.msg import Twist
 
+from ..policy.health import FrameWait, scan_fault
 from ..pose2d import wrap
 from .conversions import ImageError, image_to_bgr
 
@@ -25,23 +26,15 @@ class Robot:
 
     def frame(self):
         """(message, BGR image) of a frame taken from now on, timely and convertible."""
-        h = self.p.health
-        since = rospy.Time.now()
-        deadline = since + rospy.Duration(h.frame_timeout)
-        late = 0.0
+        wait = FrameWait(self.p.health, rospy.Time.now().to_sec())
         while True:
             msg, rx = self.feed.latest()
-            now = rospy.Time.now()
-            # rx <= now: not a frame of a timeline the clock has since jumped back from
-            if msg is not None and msg.header.stamp >= since and rx <= now:
-                late = (rx - msg.header.stamp).to_sec()
-                if late <= h.max_image_lag:
-                    break
-            if rospy.is_shutdown() or now > deadline:
-                if late > h.max_image_lag:
-                    raise InputFault(f"camera: frames arrive {late:.1f} s late (over "
-                                     f"~max_image_lag {h.max_image_lag:.1f} s)")
-                raise InputFault(f"camera: no fresh image for {h.frame_timeout:.1f} s")
+            verdict = wait.offer(rospy.Time.now().to_sec(), *(
+                (msg.header.stamp.to_sec(), rx.to_sec()) if msg is not None else ()))
+            if verdict == "use":
+                break
+            if verdict is not None or rospy.is_shutdown():
+                raise InputFault(verdict or "shutting down")
             rospy.sleep(0.02)
         try:
             return msg, image_to_bgr(msg)
@@ -50,11 +43,12 @@ class Robot:
 
     def scan_at(self, stamp):
         """The Scan taken with the frame stamped `stamp`; InputFault if there is none."""
-        offset = self.p.health.max_scan_offset
         with self.inputs.lock:
             msg = self.inputs.scan
-        if msg is None or abs((msg.header.stamp - stamp).to_sec()) > offset:
-            raise InputFault(f"laser: no scan within {offset:.1f} s of the frame")
+        fault = scan_fault(self.p.health, stamp.to_sec(),
+                           msg.header.stamp.to_sec() if msg is not None else None)
+        if fault:
+            raise InputFault(fault)
         scan = self.frames.scan(msg)
         if scan is None:
             raise InputFault(f"tf: no {self.frames.base_frame} -> {msg.header.frame_id}")
