@@ -15,12 +15,14 @@ kidnapped (KidnapWatch), which inputs are missing and when a waiting recovery is
 goes out (PublicationGate). This module turns messages into their inputs and their answers
 into messages, frames and turns.
 
-Threads: rospy's callbacks and timers store what arrives (recovery_inputs.Inputs) and wake the
-main loop; the main loop alone recognises, turns, publishes poses and owns the Recoverer, the
-map in use and the KidnapWatch, so no callback can change them mid-recovery (a new map is taken
-between recoveries; a pose checked against a map replaced meanwhile is not published). What
-more than one thread touches (Inputs, InputHealth, PendingRequest, Outputs, the last result,
-the ~recover callers) is touched only under `self.lock`, which is never held while waiting.
+Threads: rospy's callbacks store what arrives (recovery_inputs.Inputs) and wake the main loop;
+the health timer reports the inputs on ~status; ~recover asks and waits for the outcome. The
+main loop alone recognises, turns, publishes poses and owns the Recoverer, the map in use and
+the KidnapWatch, so no callback can change them mid-recovery (a new map is taken between
+recoveries; a pose checked against a map replaced meanwhile is not published). What more than
+one thread touches (Inputs, InputHealth, PendingRequest, Outputs, the last result, the ~recover
+callers) is touched only under `self.lock`, never held across a frame, a turn or a recognition
+(the Condition's waits release it).
 """
 import sys
 import threading
@@ -186,6 +188,7 @@ class RecoveryNode:
             self.request.start()
             reason = self.request.reason
         self._finished(self._recover(reason))
+        self.inputs.take_localizer_poses()  # what the localizer said meanwhile is no sign
 
     def _finished(self, result):
         """The outcome the ~recover callers wait for."""
