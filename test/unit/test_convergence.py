@@ -6,7 +6,8 @@ import pytest
 
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.policy.convergence import (INTERRUPTED, NO_LOCALIZER, SETTLED, UNSETTLED,
-                                                ConvergenceConfig, ConvergencePolicy)
+                                                ConvergencePolicy)
+from kidnap_recovery.policy.params import ConvergeParams as ConvergenceConfig, RecoveryParams
 
 RECOVERED = (10.0, 5.0, 0.5)
 
@@ -108,8 +109,8 @@ def test_to_dict_is_json_ready():
 
 
 def test_params_in_degrees_and_bad_values_named():
-    c = ConvergenceConfig.from_params({"converge_settle_angle_deg": 1.0, "converge_window": 3,
-                                       "converge_timeout": 0})
+    c = RecoveryParams.from_mapping({"converge_settle_angle_deg": 1.0, "converge_window": 3,
+                                     "converge_timeout": 0}, "node").converge
     assert c.settle_angle == pytest.approx(math.radians(1.0)) and c.window == 3
     assert c.timeout == 0.0
     for bad, what in [({"converge_window": 1}, "converge_window"),
@@ -119,4 +120,4 @@ def test_params_in_degrees_and_bad_values_named():
                       ({"converge_agree_distance": float("nan")}, "converge_agree_distance"),
                       ({"converge_typo": 1.0}, "converge_typo")]:
         with pytest.raises(InputError, match=f"node: {what}"):
-            ConvergenceConfig.from_params(bad, "node")
+            RecoveryParams.from_mapping(bad, "node")

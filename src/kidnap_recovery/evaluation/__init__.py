@@ -12,6 +12,7 @@ import shlex
 
 from ..gridmap import GridMap
 from ..library import Library
+from ..policy.params import RECOVERY_PARAMS
 from ..sim.world import World
 from .campaigns import CAMPAIGNS, MCL_TIME_S, Evaluation, mcl_params
 from .report import write_all
@@ -62,6 +63,7 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
                 "pose_model": pose_model, "anywhere": anywhere, "campaigns": list(campaigns),
                 "trials": counts, "distance": list(ev.distance), "mcl_time": ev.mcl_time,
                 "mcl_params": mcl_source, "thesis_building": is_thesis_library(library),
+                "recovery_params": os.path.relpath(RECOVERY_PARAMS),  # the node's search
                 "command": command_line(world_path, library_path, trials, seed, out_dir,
                                         resolution, pose_model, anywhere, campaigns, map_path)}
     return write_all(out_dir, by_campaign, settings, ev.gridmap)

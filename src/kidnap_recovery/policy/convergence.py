@@ -12,52 +12,12 @@ policy counts poses, not calls.
 import math
 from dataclasses import asdict, dataclass
 
-from ..errors import InputError
 from ..pose2d import wrap
 
 SETTLED = "settled"  # the localizer's poses stopped moving
 UNSETTLED = "unsettled"  # still moving at the deadline
 NO_LOCALIZER = "no_localizer"  # no pose from the localizer at all
 INTERRUPTED = "interrupted"  # a new recovery was asked for meanwhile
-
-PARAMS = ("converge_timeout", "converge_idle_timeout", "converge_window",
-          "converge_settle_distance", "converge_settle_angle_deg", "converge_max_covariance",
-          "converge_agree_distance", "converge_agree_angle_deg")
-
-
-@dataclass
-class ConvergenceConfig:
-    timeout: float = 5.0  # s from publishing the pose to giving up (0: no refinement)
-    idle_timeout: float = 2.0  # s without a scan, or at first without a localizer pose: give up
-    window: int = 5  # the last this many localizer poses ...
-    settle_distance: float = 0.02  # ... within this many metres of each other ...
-    settle_angle: float = math.radians(0.5)  # ... and this many radians: settled ...
-    max_covariance: float = 0.05  # ... if the last has xx + yy (m²) under this
-    agree_distance: float = 0.3  # m: the localizer's pose this close to the recovered one agrees
-    agree_angle: float = math.radians(5.0)  # rad, likewise
-
-    @classmethod
-    def from_params(cls, params, source="recovery node"):
-        """From the node's converge_* parameters ({name: value}; missing ones keep defaults)."""
-        unknown = sorted(set(params) - set(PARAMS))
-        if unknown:
-            raise InputError(f"{source}: {unknown[0]}: not a converge_* parameter "
-                             f"({', '.join(PARAMS)})")
-        kw = {}
-        for name, value in params.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not math.isfinite(value):
-                raise InputError(f"{source}: {name}: expected a finite number, got {value!r}")
-            if value < 0 or (name == "converge_window" and (value < 2 or value != int(value))):
-                raise InputError(f"{source}: {name}: expected "
-                                 f"{'an integer >= 2' if name == 'converge_window' else '>= 0'}"
-                                 f", got {value!r}")
-            field = name[len("converge_"):]
-            if field.endswith("_deg"):
-                field, value = field[:-len("_deg")], math.radians(value)
-            kw[field] = int(value) if field == "window" else float(value)
-        return cls(**kw)
-
 
 @dataclass
 class Refinement:
@@ -92,7 +52,7 @@ class ConvergencePolicy:
     and the localizer's poses (on_pose); it is done() when settled or out of time."""
 
     def __init__(self, config, recovered, start):
-        self.config = config
+        self.config = config  # policy.params.ConvergeParams
         self.recovered = tuple(recovered)  # x, y, yaw
         self.start = start  # s, when the pose was published
         self.poses = []  # (x, y, yaw, xx + yy)

@@ -10,15 +10,13 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
-from ..policy.convergence import PARAMS, ConvergenceConfig, ConvergencePolicy
+from ..policy.convergence import ConvergencePolicy
 from .conversions import xy_yaw_from_pose
 
 
 class Convergence:
-    def __init__(self):
-        self.config = ConvergenceConfig.from_params(
-            {k: rospy.get_param("~" + k) for k in PARAMS if rospy.has_param("~" + k)},
-            rospy.get_name())
+    def __init__(self, config):
+        self.config = config  # policy.params.ConvergeParams
         self.lock = threading.Condition()
         self.policy = None  # the refinement under way
         self.scans = 0
