@@ -119,5 +119,5 @@ def test_params_in_degrees_and_bad_values_named():
                       ({"converge_timeout": "5"}, "converge_timeout"),
                       ({"converge_agree_distance": float("nan")}, "converge_agree_distance"),
                       ({"converge_typo": 1.0}, "converge_typo")]:
-        with pytest.raises(InputError, match=f"node: {what}"):
+        with pytest.raises(InputError, match=f"node: {what}: "):
             RecoveryParams.from_mapping(bad, "node")

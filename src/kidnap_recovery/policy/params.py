@@ -150,7 +150,7 @@ def _value(data, f, source):
         return None
     if (not yamlfile.is_number(value) or not math.isfinite(value)
             or (kind is int and value != int(value))):
-        raise bad("an integer" if kind is int else "a finite number")
+        raise bad("an integer" if kind is int else "a number")
     if value < meta["minimum"]:
         raise bad(f"at least {meta['minimum']:g}")
     value = int(value) if kind is int else float(value)
