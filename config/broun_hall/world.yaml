@@ -24,6 +24,9 @@ walls:
   # room 368 (its east wall is the block's east face)
   - points: [[27, 9], [20.5, 9], [20.5, 15], [27, 15]]
     color: [206, 214, 224]
+# room 368's door, open (the evaluation's realistic profile maps it closed: docs/evaluation.md)
+doors:
+  - {id: door_368, points: [[27, 11.55], [27, 12.45]], closed: false}
 rooms:
   hallway: {name: west wing hallway, seed: [1.5, 10.0]}
   "368": {name: room 368, seed: [23.5, 12.0]}

@@ -33,6 +33,13 @@ def add_parser(subparsers):
     p.add_argument("--campaign", nargs="+", choices=CAMPAIGNS, default=["random"],
                    help="campaigns to run, in order (default: random); the first scored one "
                         "gives the summary's top-level figures")
+    p.add_argument("--profile", default="ideal",
+                   help="ideal (the simulator as it is, default) or realistic (survey and "
+                        "calibration error, a mapped map, clutter, lighting: "
+                        "config/evaluation_profiles.yaml)")
+    p.add_argument("--perturb", type=_parts, metavar="PART[,PART]",
+                   help="switch on exactly these parts of the realistic profile (survey, "
+                        "calibration, mapping, clutter, lighting) instead of --profile's")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
 
@@ -47,9 +54,15 @@ def _positive(text):
     return n
 
 
+def _parts(text):
+    return [p.strip() for p in text.split(",") if p.strip()]
+
+
 def run(args):
     from ..evaluation import evaluate
+    from ..evaluation.realistic import Profile
 
+    profile = Profile.named(args.profile, args.perturb)
     try:
         os.makedirs(args.out, exist_ok=True)
     except OSError as e:
@@ -57,7 +70,8 @@ def run(args):
             from None
     summary = evaluate(args.world, args.library, args.trials, args.seed, args.out,
                        resolution=args.resolution, pose_model=args.pose_model,
-                       anywhere=args.anywhere, campaigns=list(dict.fromkeys(args.campaign)))
+                       anywhere=args.anywhere, campaigns=list(dict.fromkeys(args.campaign)),
+                       profile=profile)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -72,7 +86,7 @@ def one_line(summary, out):
         return (f"mcl: {m['counts']['true']}/{m['trials']} converged to the true pose, "
                 f"{m['counts']['twin'] + m['counts']['wrong']} to a wrong one; {out}/report.md")
     pos = s["position_error_m"]["mean"]
-    return (f"{s['campaign']}: {s['trials']} trials, recognised {s['recognition_rate']:.1%}, "
+    return (f"{s['campaign']} ({s['settings']['profile']['name']}): {s['trials']} trials, recognised {s['recognition_rate']:.1%}, "
             f"wrong place {s['wrong_place_rate']:.1%}, position error "
             f"{'–' if pos is None else f'{pos:.3f} m'} mean, latency p50 "
             f"{s['latency_s']['p50']:.3f} s; {out}/report.md")

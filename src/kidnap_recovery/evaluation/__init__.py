@@ -22,7 +22,7 @@ __all__ = ["CAMPAIGNS", "Evaluation", "EvaluationError", "command_line", "evalua
 
 
 def command_line(world, library, trials, seed, out_dir, resolution=None, pose_model="pnp",
-                 anywhere=False, campaigns=("random",)):
+                 anywhere=False, campaigns=("random",), profile=None):
     """The `kidnap_recovery evaluate` command that reproduces a run."""
     args = ["kidnap_recovery", "evaluate", "--world", world, "--library", library, "--trials",
             str(trials), "--seed", str(seed), "--out", out_dir]
@@ -32,15 +32,19 @@ def command_line(world, library, trials, seed, out_dir, resolution=None, pose_mo
         args += ["--pose-model", pose_model]
     if anywhere:
         args.append("--anywhere")
+    if profile is not None and profile.name != "ideal":
+        args += (["--profile", profile.name] if profile.name in ("realistic",) else
+                 ["--perturb", ",".join(profile.parts)])
     args += ["--campaign", *campaigns]
     return " ".join(shlex.quote(str(a)) for a in args)
 
 
 def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, pose_model="pnp",
              anywhere=False, campaigns=("random",), mcl_config=None, mcl_time=MCL_TIME_S,
-             trials_per_campaign=None):
+             trials_per_campaign=None, profile=None):
     """Run the campaigns and write the outputs; returns the summary. trials_per_campaign
-    (campaign -> count) overrides `trials` for some campaigns (bench/campaign.py)."""
+    (campaign -> count) overrides `trials` for some campaigns (bench/campaign.py); profile a
+    realistic.Profile (default: ideal)."""
     world = World.load(world_path)
     library = Library.load(library_path)
     camera = world.camera_model(*resolution) if resolution else world.camera
@@ -48,14 +52,16 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
     if os.path.isfile(mcl_source):
         mcl_source = os.path.relpath(mcl_source)
     ev = Evaluation(world, library, seed=seed, camera=camera, pose_model=pose_model,
-                    asset_dir=out_dir, mcl_config=mcl_config, mcl_time=mcl_time)
+                    asset_dir=out_dir, mcl_config=mcl_config, mcl_time=mcl_time,
+                    profile=profile)
     counts = {c: (trials_per_campaign or {}).get(c, trials) for c in campaigns}
     by_campaign = {c: ev.run(c, counts[c], anywhere) for c in campaigns}
     settings = {"world": world_path, "library": library_path, "world_name": world.name,
                 "seed": seed, "resolution": f"{camera.width}x{camera.height}",
                 "pose_model": pose_model, "anywhere": anywhere, "campaigns": list(campaigns),
                 "trials": counts, "distance": list(ev.distance), "mcl_time": ev.mcl_time,
-                "mcl_params": mcl_source,
+                "mcl_params": mcl_source, "profile": ev.profile.describe(),
                 "command": command_line(world_path, library_path, trials, seed, out_dir,
-                                        resolution, pose_model, anywhere, campaigns)}
+                                        resolution, pose_model, anywhere, campaigns,
+                                        ev.profile)}
     return write_all(out_dir, by_campaign, settings, ev.gridmap)

@@ -23,7 +23,8 @@ from ..localizer import Localizer, LocalizerConfig
 from ..pose2d import wrap
 from ..recovery import NEEDS_SECOND, Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
-from ..sim.simulation import ROBOT_RADIUS, Simulation
+from ..sim.simulation import ROBOT_RADIUS
+from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score
 from .views import (Case, EvaluationError, adversarial_cases, covered_cases, place_case,
                     sample_in_view, sees_case, triggers_in_view)
@@ -57,13 +58,19 @@ class Evaluation:
     """Runs campaigns in one world with one library; trial records are flat dicts."""
 
     def __init__(self, world, library, seed=0, camera=None, pose_model="pnp", asset_dir=".",
-                 mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0)):
-        self.world, self.library, self.seed = world, library, int(seed)
+                 mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0), profile=None,
+                 gridmap=None):
+        self.library, self.seed = library, int(seed)
         self.camera = camera or world.camera
         self.pose_model, self.asset_dir = pose_model, asset_dir
         self.mcl_config = mcl_config or mcl_params()[0]
         self.mcl_time, self.distance = mcl_time, distance
-        self.gridmap = world.to_gridmap()
+        # the profile's troubles (realistic.py): the robot's world has its obstacles, the
+        # recovery gets a surveyed library and a miscalibrated camera; a map given is used as is
+        self.profile = profile or Profile.named("ideal")
+        self.setup = self.profile.apply(world, library, self.camera, self.seed)
+        self.world = self.setup.world
+        self.gridmap = gridmap if gridmap is not None else self.setup.gridmap()
         self._recognizer = None
         self._sims, self._cases = {}, {}
 
@@ -71,7 +78,7 @@ class Evaluation:
     def recoverer(self):
         """A fresh Recoverer (its scan matcher's random stream restarts) sharing the described
         library."""
-        rec = Recoverer(self.library, self.camera, self.world.camera_mount, self.gridmap,
+        rec = Recoverer(self.setup.library, self.setup.camera, self.setup.mount, self.gridmap,
                         pose_model=self.pose_model, recognizer=self._recognizer)
         self._recognizer = rec.recognizer
         return rec
@@ -82,7 +89,7 @@ class Evaluation:
         key = (id(world), campaign)
         if key not in self._sims:  # the world is kept with it, so that its id stays its own
             seed = [self.seed, CAMPAIGNS.index(campaign)]
-            self._sims[key] = (world, Simulation(world, seed=seed, camera=self.camera))
+            self._sims[key] = (world, self.setup.simulation(world, seed))
         return self._sims[key][1]
 
     def rng(self, campaign, trial):

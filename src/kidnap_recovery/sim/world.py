@@ -21,6 +21,7 @@ from .laser import Laser
 from .robot import OdometryNoise
 
 DEFAULT_WALL_RGB = (222, 214, 196)
+DOOR_BGR = (90, 120, 150)  # a wooden door leaf
 # Bounds that only a typo exceeds (a coordinate in mm, a step in degrees): past them the
 # simulator would try to allocate gigabytes rather than fail.
 MAX_GRID_CELLS = 50_000_000  # 350 x 350 m at 5 cm
@@ -77,6 +78,15 @@ class Room:
 
 
 @dataclass
+class Door:
+    """A door leaf across a doorway (x1, y1, x2, y2): a wall segment when closed."""
+
+    id: str
+    leaf: Tuple[float, float, float, float]
+    closed: bool
+
+
+@dataclass
 class World:
     name: str
     source: str
@@ -97,6 +107,7 @@ class World:
     max_w: float = math.pi
     floor_bgr: Tuple[int, int, int] = (120, 130, 138)
     ceiling_bgr: Tuple[int, int, int] = (235, 238, 240)
+    doors: Tuple[Door, ...] = ()  # the closed ones' leaves are in segments
 
     @classmethod
     def load(cls, path):
@@ -203,10 +214,15 @@ class _Parser(yamlfile.Checker):
     def world(self, data):
         data = self.mapping(data, "", required=("walls", "rooms", "robot"),
                             optional=("name", "wall_height", "wall_color", "floor_color",
-                                      "ceiling_color", "objects", "camera", "laser"))
+                                      "ceiling_color", "objects", "camera", "laser", "doors"))
         wall_height = self.number(data.get("wall_height", 2.7), "wall_height", positive=True)
         default_color = self.color(data.get("wall_color", list(DEFAULT_WALL_RGB)), "wall_color")
         segments, colors = self.walls(data["walls"], default_color)
+        doors = self.doors(data.get("doors") or [])
+        closed = [d.leaf for d in doors if d.closed]
+        if closed:
+            segments = np.vstack([segments, closed])
+            colors = np.vstack([colors, np.tile(DOOR_BGR, (len(closed), 1)).astype(np.uint8)])
         objects = self.objects(data.get("objects") or [])
         rooms = self.rooms(data["rooms"])
         robot = self.mapping(data["robot"], "robot", required=("start",),
@@ -234,7 +250,7 @@ class _Parser(yamlfile.Checker):
                      wall_height=wall_height, segments=segments, segment_colors=colors,
                      objects=objects, rooms=rooms, start=start, camera=camera, sensor=sensor,
                      camera_mount=mount, camera_rate=rate, effects=effects, laser=laser,
-                     odometry=odometry,
+                     odometry=odometry, doors=doors,
                      max_v=self.number(robot.get("max_v", 0.7), "robot.max_v", positive=True),
                      max_w=self.number(robot.get("max_w", math.pi), "robot.max_w", positive=True),
                      **extra)
@@ -256,6 +272,26 @@ class _Parser(yamlfile.Checker):
                     segs.append((*a, *b))
                     colors.append(color)
         return np.array(segs, dtype=float), np.array(colors, dtype=np.uint8)
+
+    def doors(self, doors):
+        if not isinstance(doors, list):
+            self.fail("doors", f"expected a list, got {yamlfile.kind(doors)}")
+        out = []
+        for i, d in enumerate(doors):
+            key = f"doors[{i}]"
+            d = self.mapping(d, key, required=("id", "points", "closed"))
+            pts = d["points"]
+            if not isinstance(pts, list) or len(pts) != 2:
+                self.fail(f"{key}.points", "expected the two ends of the leaf, [[x, y], [x, y]]")
+            a, b = (self.point(p, f"{key}.points[{j}]") for j, p in enumerate(pts))
+            if a == b:
+                self.fail(f"{key}.points", "the leaf's ends are the same point")
+            if not isinstance(d["closed"], bool):
+                self.fail(f"{key}.closed", f"expected true or false, got {shown(d['closed'])}")
+            if isinstance(d["id"], bool) or not isinstance(d["id"], (str, int)):
+                self.fail(f"{key}.id", f"expected a name, got {shown(d['id'])}")
+            out.append(Door(str(d["id"]), (*a, *b), d["closed"]))
+        return tuple(out)
 
     def objects(self, objects):
         if not isinstance(objects, list):

@@ -1,0 +1,557 @@
+"""Evaluation profiles: the real world's troubles as seeded perturbations (issue 17).
+
+    profile = Profile.named("realistic")             # or Profile.named("ideal", ["survey"])
+    setup = profile.apply(world, library, camera, seed)
+
+`ideal` is the simulator as it is: the recovery gets the true library, camera and mount, and
+the world's own map. Each part of `realistic` (sizes in config/evaluation_profiles.yaml) spoils
+one of these, drawing from its own random stream (seed, part):
+
+survey       the library's marker and second-marker poses as a tape measure gives them; the
+             world keeps the true ones (the library has no object poses to survey)
+calibration  the recovery's camera model: focal length and principal point off, no lens
+             distortion (the frames are rendered with one), the mount off
+mapping      the map from a simulated mapping run (mapping_run) of the building with furniture
+             along its walls and its doors in the other state: range noise, lost returns and
+             sparse beams dot the walls, the space behind furniture stays unknown
+clutter      boxes on the floor and people standing in front of the triggers: the laser sees the
+             boxes and the people's legs, the camera sees each as a flat upright rectangle facing
+             it (drawn over the frame where no wall is nearer; a box's picture is not drawn)
+lighting     another exposure and white balance than the library's photos, and the ceiling lamp
+             over some places' triggers off (the walls within its radius darker)
+
+The furniture and clutter are laser obstacles (World.segments) the renderer does not draw as
+walls: the robot's world is the drawn world plus them.
+"""
+import dataclasses
+import math
+import os
+
+import cv2
+import numpy as np
+
+from .. import yamlfile
+from ..camera import CameraMount
+from ..errors import InputError
+from ..gridmap import FREE, OCCUPIED, UNKNOWN
+from ..sim.geometry import cast_rays, point_segment_distance
+from ..sim.renderer import NEAR, Renderer
+from ..sim.simulation import Simulation
+
+PARTS = ("survey", "calibration", "mapping", "clutter", "lighting")
+PROFILES_FILE = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", "..",
+                                              "config", "evaluation_profiles.yaml"))
+LEG = (0.06, 0.12)  # a leg's half-width and the legs' half-spacing (m)
+BODY = (0.45, 1.70)  # a standing person's width and height (m)
+FIGURE_BGR = [(60, 50, 45), (40, 40, 110), (110, 70, 30), (70, 90, 70), (90, 60, 100)]
+BOX_BGR = (70, 110, 150)  # cardboard
+CLUTTER_BGR = (128, 128, 128)  # laser-only segments: the colour is never drawn
+
+
+class ProfileError(InputError):
+    def __init__(self, source, key, message):
+        super().__init__(f"{source}: {key}: {message}" if key else f"{source}: {message}")
+
+
+# -- the profiles file ---------------------------------------------------------------------------
+_SIZES = {  # part -> key -> (kind, bound): the keys a part takes and what each must be
+    "survey": {"sigma_xy": "length", "sigma_z": "length", "sigma_yaw_deg": "angle"},
+    "calibration": {"focal_pct": "percent", "principal_px": "pixels", "distortion": "list5",
+                    "mount_sigma_xyz": "length", "mount_sigma_yaw_deg": "angle",
+                    "mount_sigma_pitch_deg": "angle"},
+    "mapping": {"spacing": "spacing", "beams": "count", "range_sigma": "length",
+                "pose_sigma": "length", "dropout": "fraction", "furniture": "count0",
+                "flip_doors": "bool"},
+    "clutter": {"boxes": "count0", "people_per_place": "count0"},
+    "lighting": {"exposure": "gain", "white_balance_bgr": "gains3", "lamps_off": "fraction",
+                 "lamp_radius": "length", "lamp_dim": "fraction"},
+}
+
+
+class _Checker(yamlfile.Checker):
+    error = ProfileError
+
+    def value(self, v, key, kind):
+        if kind == "bool":
+            if not isinstance(v, bool):
+                self.fail(key, f"expected true or false, got {yamlfile.shown(v)}")
+            return v
+        if kind in ("list5", "gains3"):
+            n = 5 if kind == "list5" else 3
+            if not isinstance(v, list) or len(v) != n:
+                self.fail(key, f"expected a list of {n} numbers, got {yamlfile.shown(v)}")
+            return [self.value(x, f"{key}[{i}]", "real" if n == 5 else "gain")
+                    for i, x in enumerate(v)]
+        if not yamlfile.is_number(v):
+            self.fail(key, f"expected a number, got {yamlfile.shown(v)}")
+        limits = {"length": (0, 10), "angle": (0, 45), "percent": (0, 50), "pixels": (0, 500),
+                  "spacing": (0.3, 20), "count": (8, 100000), "count0": (0, 10000),
+                  "fraction": (0, 1), "gain": (0.05, 20), "real": (-2, 2)}[kind]
+        if not limits[0] <= v <= limits[1]:
+            self.fail(key, f"expected {limits[0]:g}-{limits[1]:g}, got {v}")
+        if kind.startswith("count") and int(v) != v:
+            self.fail(key, f"expected a whole number, got {v}")
+        return int(v) if kind.startswith("count") else float(v)
+
+    def profiles(self, data):
+        data = self.mapping(data, "", required=("parts", "profiles"))
+        parts = self.mapping(data["parts"], "parts", required=PARTS)
+        sizes = {}
+        for part in PARTS:
+            key = f"parts.{part}"
+            given = self.mapping(parts[part], key, required=tuple(_SIZES[part]))
+            sizes[part] = {k: self.value(given[k], f"{key}.{k}", kind)
+                           for k, kind in _SIZES[part].items()}
+        profiles = self.mapping(data["profiles"], "profiles", required=("ideal", "realistic"),
+                                optional=[k for k in data["profiles"]]
+                                if isinstance(data["profiles"], dict) else ())
+        out = {}
+        for name, names in profiles.items():
+            key = f"profiles.{name}"
+            if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+                self.fail(key, f"expected a list of parts, got {yamlfile.shown(names)}")
+            unknown = [n for n in names if n not in PARTS]
+            if unknown:
+                self.fail(key, f"unknown part {unknown[0]!r} (expected {', '.join(PARTS)})")
+            out[str(name)] = tuple(n for n in PARTS if n in names)
+        return sizes, out
+
+
+def load_profiles(path=PROFILES_FILE):
+    """(part -> sizes, profile name -> parts) from the profiles file."""
+    data = yamlfile.read(path, lambda message: ProfileError(path, "", message))
+    return _Checker(path).profiles(data)
+
+
+@dataclasses.dataclass(frozen=True)
+class Profile:
+    name: str
+    parts: tuple  # the parts switched on, in PARTS order
+    sizes: dict  # part -> its sizes (every part's, on or off)
+    source: str = PROFILES_FILE
+
+    @classmethod
+    def named(cls, name="ideal", perturb=None, path=PROFILES_FILE):
+        """The profile `name` of the file; `perturb` (part names), when given, switches on
+        exactly these parts instead (the name then says which)."""
+        sizes, profiles = load_profiles(path)
+        if name not in profiles:
+            raise ProfileError(path, "profiles", f"no profile {name!r} (expected one of "
+                               f"{', '.join(profiles)})")
+        parts = profiles[name]
+        if perturb is not None:
+            unknown = [p for p in perturb if p not in PARTS]
+            if unknown:
+                raise InputError(f"--perturb: unknown part {unknown[0]!r} (expected "
+                                 f"{', '.join(PARTS)})")
+            parts = tuple(p for p in PARTS if p in perturb)
+            name = "+".join(parts) or "ideal"
+        return cls(name, parts, sizes, path)
+
+    def describe(self):
+        """What summary.json's settings say of the profile: its parts and their sizes."""
+        return {"name": self.name, "parts": {p: self.sizes[p] for p in self.parts},
+                "source": os.path.relpath(self.source) if os.path.isfile(self.source)
+                else self.source}
+
+    def rng(self, seed, part):
+        return np.random.default_rng([int(seed), 17, PARTS.index(part)])
+
+    def apply(self, world, library, camera, seed):
+        """The Setup of an evaluation with this profile."""
+        on = set(self.parts)
+        rng = {p: self.rng(seed, p) for p in PARTS}
+        mount = world.camera_mount
+        render_camera, recovery_camera = camera, camera
+        if "calibration" in on:
+            render_camera, recovery_camera, mount = miscalibrated(
+                camera, mount, rng["calibration"], self.sizes["calibration"])
+        furniture = (along_walls(world, rng["mapping"], self.sizes["mapping"]["furniture"])
+                     if "mapping" in on else [])
+        boxes, people = [], []
+        if "clutter" in on:
+            c = self.sizes["clutter"]
+            boxes = along_walls(world, rng["clutter"], c["boxes"],
+                                sizes=((0.3, 0.6), (0.3, 0.6), (0.4, 0.8)))
+            people = people_in_front(world, rng["clutter"], c["people_per_place"],
+                                     avoid=furniture + boxes)
+        obstacles = ([b.segments for b in furniture + boxes]
+                     + [leg for p in people for leg in legs(p)])
+        robot_world = with_obstacles(world, obstacles)
+        figures = [Figure(b.x, b.y, b.width, b.height, BOX_BGR) for b in boxes]
+        figures += [Figure(p[0], p[1], *BODY, FIGURE_BGR[k % len(FIGURE_BGR)])
+                    for k, p in enumerate(people)]
+        lamps = (lamps_off(library, rng["lighting"], self.sizes["lighting"])
+                 if "lighting" in on else [])
+        return Setup(
+            profile=self, world=robot_world, drawn_segments=world.segments,
+            drawn_colors=world.segment_colors,
+            library=(surveyed(library, rng["survey"], self.sizes["survey"]) if "survey" in on
+                     else library),
+            camera=recovery_camera, mount=mount, render_camera=render_camera,
+            map_world=(mapped_world(world, furniture, self.sizes["mapping"]) if "mapping" in on
+                       else None),
+            map_rng=rng["mapping"], figures=figures, lamps=lamps,
+            lighting=self.sizes["lighting"] if "lighting" in on else None)
+
+
+@dataclasses.dataclass
+class Figure:
+    """Something standing on the floor the camera sees as an upright rectangle facing it."""
+
+    x: float
+    y: float
+    width: float
+    height: float
+    bgr: tuple
+
+
+@dataclasses.dataclass
+class Setup:
+    """What a profile makes of a world, a library and a camera: the robot's world (with the
+    obstacles), what the recovery is given (library, camera, mount), what renders (camera,
+    figures, lamps, lighting) and what the map is made from."""
+
+    profile: Profile
+    world: object
+    drawn_segments: np.ndarray  # the walls the renderer draws (the world's, not the obstacles)
+    drawn_colors: np.ndarray
+    library: object
+    camera: object
+    mount: object
+    render_camera: object
+    map_world: object  # the world the mapping run drives in (None: the world's own map)
+    map_rng: object
+    figures: list
+    lamps: list
+    lighting: dict
+
+    def gridmap(self, world=None):
+        """The map the recovery localizes against."""
+        world = world or self.world
+        if self.map_world is None:
+            return world.to_gridmap()
+        return mapping_run(self.map_world, self.map_rng, self.profile.sizes["mapping"])
+
+    def simulation(self, world, seed, camera=None):
+        """A Simulation of `world` (the robot's world, or one altered from it): the laser and
+        the bumper see the obstacles, the camera draws the walls, then the figures and the
+        lighting."""
+        camera = self.render_camera if camera is None else camera
+        drawn = dataclasses.replace(world, segments=self.drawn_segments,
+                                    segment_colors=self.drawn_colors)
+        lens = np.any(camera.distortion)
+        sim = Simulation(drawn, seed=seed, camera=dataclasses.replace(camera, distortion=np.zeros(5))
+                         if lens else camera)
+        if self.figures or self.lighting or lens:
+            r = sim.renderer
+            sim.renderer = SceneRenderer(drawn, self, camera, effects=r.webcam.effects,
+                                         rng=r.webcam.rng)
+        sim.world = world
+        return sim
+
+
+# -- survey --------------------------------------------------------------------------------------
+def surveyed(library, rng, sizes):
+    """The library with every marker pose off by the survey's error."""
+    def off(m):
+        if m is None:
+            return None
+        return dataclasses.replace(
+            m, x=m.x + rng.normal(0, sizes["sigma_xy"]), y=m.y + rng.normal(0, sizes["sigma_xy"]),
+            yaw=m.yaw + math.radians(rng.normal(0, sizes["sigma_yaw_deg"])),
+            z=None if m.z is None else m.z + rng.normal(0, sizes["sigma_z"]))
+    places = {pid: dataclasses.replace(p, marker=off(p.marker),
+                                       second_marker=off(p.second_marker))
+              for pid, p in library.places.items()}
+    return dataclasses.replace(library, places=places)
+
+
+# -- calibration ---------------------------------------------------------------------------------
+def miscalibrated(camera, mount, rng, sizes):
+    """(the camera that renders: the lens's distortion; the recovery's model: focal length and
+    principal point off, no distortion; the recovery's mount: off)."""
+    render = dataclasses.replace(camera, distortion=np.asarray(sizes["distortion"], float))
+    f = 1 + rng.uniform(-1, 1, 2) * sizes["focal_pct"] / 100
+    c = rng.uniform(-1, 1, 2) * sizes["principal_px"]
+    model = dataclasses.replace(camera, fx=camera.fx * f[0], fy=camera.fy * f[1],
+                                cx=camera.cx + c[0], cy=camera.cy + c[1], distortion=np.zeros(5))
+    e = rng.normal(0, sizes["mount_sigma_xyz"], 3)
+    a = np.radians(rng.normal(0, [sizes["mount_sigma_yaw_deg"], sizes["mount_sigma_pitch_deg"]]))
+    told = CameraMount(mount.x + e[0], mount.y + e[1], mount.z + e[2], mount.yaw + a[0],
+                       mount.pitch + a[1])
+    return render, model, told
+
+
+# -- obstacles -----------------------------------------------------------------------------------
+def _rectangle(x, y, w, d, yaw):
+    """The four sides (4x4 segments) of a w x d rectangle centred at (x, y), turned by yaw."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    corners = [(x + c * u - s * v, y + s * u + c * v)
+               for u, v in ((-w / 2, -d / 2), (w / 2, -d / 2), (w / 2, d / 2), (-w / 2, d / 2))]
+    return np.array([(*corners[k], *corners[(k + 1) % 4]) for k in range(4)])
+
+
+@dataclasses.dataclass
+class Box:
+    """A box standing on the floor: centre, size (along its wall, out from it, up), heading."""
+
+    x: float
+    y: float
+    width: float
+    depth: float
+    height: float
+    yaw: float
+
+    @property
+    def segments(self):
+        return _rectangle(self.x, self.y, self.width, self.depth, self.yaw)
+
+
+def along_walls(world, rng, count, sizes=((0.4, 1.2), (0.4, 0.8), (0.7, 1.0)), gap=(0.05, 0.3),
+                tries_per_box=50):
+    """`count` boxes standing along walls, `gap` from them, their long side along the wall;
+    none within 1.2 m of a picture or of a room's seed (a kidnap needs room). sizes: width,
+    depth and height ranges (m)."""
+    grid = world.to_gridmap()
+    walls = world.segments
+    rows, cols = np.nonzero(grid.data == FREE)
+    out = []
+    for _ in range(tries_per_box * max(count, 1)):
+        if len(out) >= count:
+            break
+        k = rng.integers(len(rows))
+        p = np.array(grid.cell_to_world(rows[k], cols[k]), float)
+        seg = walls[int(np.argmin(point_segment_distance(p[0], p[1], walls.T)))]
+        w, depth, height = (rng.uniform(*r) for r in sizes)
+        n = p - _closest(seg, *p)  # out from the wall
+        if np.hypot(*n) < 1e-6:
+            continue
+        centre = _closest(seg, *p) + n / np.hypot(*n) * (rng.uniform(*gap) + depth / 2)
+        box = Box(*centre, w, depth, height, math.atan2(seg[3] - seg[1], seg[2] - seg[0]))
+        ends = box.segments[:, :2]
+        if (np.min(point_segment_distance(ends[:, 0:1], ends[:, 1:2], walls.T)) < 0.03
+                or not np.all(grid.value_at(ends[:, 0], ends[:, 1]) == FREE)
+                or any(math.hypot(o.x - box.x, o.y - box.y) < 1.2 for o in world.objects)
+                or any(math.hypot(r.seed[0] - box.x, r.seed[1] - box.y) < 1.2
+                       for r in world.rooms.values())
+                or any(math.hypot(b.x - box.x, b.y - box.y) < 1.0 for b in out)):
+            continue
+        out.append(box)
+    return out
+
+
+def _closest(seg, x, y):
+    p, e = np.array(seg[:2]), np.array(seg[2:]) - np.array(seg[:2])
+    u = np.clip(((x - p[0]) * e[0] + (y - p[1]) * e[1]) / max(e @ e, 1e-12), 0, 1)
+    return p + u * e
+
+
+def people_in_front(world, rng, per_place, avoid=(), clearance=0.5):
+    """Standing people: per_place of them 1.5-8 m in front of each place's trigger, up to 1.2 m
+    to its side, at least `clearance` from walls and obstacles. (x, y) each."""
+    obstacles = np.vstack([world.segments] + [b.segments for b in avoid])
+    out = []
+    for t in (o for o in world.objects if o.label == "trigger" and o.place):
+        placed = 0
+        for _ in range(200):
+            if placed >= per_place:
+                break
+            d, u = rng.uniform(1.5, 8.0), rng.uniform(-1.2, 1.2)
+            p = np.array([t.x, t.y]) + d * t.normal + u * t.right
+            if (np.min(point_segment_distance(p[0], p[1], obstacles.T)) < clearance
+                    or any(math.hypot(*(p - q)) < 0.8 for q in out)):
+                continue
+            out.append(p)
+            placed += 1
+    return [tuple(map(float, p)) for p in out]
+
+
+def legs(person):
+    """A person's two legs as small squares (segments) side by side."""
+    x, y = person
+    return [_rectangle(x + dx, y, 2 * LEG[0], 2 * LEG[0], 0.0) for dx in (-LEG[1], LEG[1])]
+
+
+def with_obstacles(world, obstacles):
+    """The world with laser obstacles added to its segments."""
+    if not obstacles:
+        return world
+    segs = np.vstack([world.segments] + [np.asarray(o) for o in obstacles])
+    colors = np.vstack([world.segment_colors,
+                        np.tile(CLUTTER_BGR, (len(segs) - len(world.segments), 1))])
+    return dataclasses.replace(world, segments=segs, segment_colors=colors.astype(np.uint8))
+
+
+# -- mapping -------------------------------------------------------------------------------------
+def mapped_world(world, furniture, sizes):
+    """The building as the mapping run saw it: its furniture, its doors in the other state."""
+    w = with_obstacles(world, [b.segments for b in furniture])
+    if not sizes["flip_doors"] or not world.doors:
+        return w
+    leaves = {tuple(d.leaf) for d in world.doors}
+    keep = np.array([tuple(s) not in leaves for s in w.segments.tolist()])
+    flipped = [d.leaf for d in world.doors if not d.closed]  # open now: closed when mapped
+    segs = np.vstack([w.segments[keep]] + ([np.array(flipped)] if flipped else []))
+    colors = np.vstack([w.segment_colors[keep]] +
+                       ([np.tile(CLUTTER_BGR, (len(flipped), 1))] if flipped else []))
+    return dataclasses.replace(w, segments=segs, segment_colors=colors.astype(np.uint8),
+                               doors=tuple(dataclasses.replace(d, closed=not d.closed)
+                                           for d in world.doors))
+
+
+def mapping_run(world, rng, sizes, resolution=0.05):
+    """The occupancy grid a mapping run of `world` makes: stops every `spacing` m over the free
+    space (jittered), a full turn of `beams` beams at each, with range noise, lost returns and
+    the mapper's own pose error; a cell is occupied where returns land more often than beams
+    pass through it, free where beams only pass, unknown where none came. The same extent as
+    World.to_gridmap(), so the two compare cell by cell."""
+    grid = world.to_gridmap(resolution)
+    truth = grid.data.copy()
+    laser = world.laser
+    rows, cols = np.nonzero(truth == FREE)
+    x, y = grid.cell_to_world(rows, cols)
+    s = sizes["spacing"]
+    _, first = np.unique(np.column_stack([np.floor(x / s), np.floor(y / s)]), axis=0,
+                         return_index=True)
+    stops = np.column_stack([x[first], y[first]]) + rng.uniform(-s / 3, s / 3, (len(first), 2))
+    clear = np.min(point_segment_distance(stops[:, 0:1], stops[:, 1:2], world.segments.T),
+                   axis=1) > 0.25
+    stops = stops[clear & (grid.value_at(stops[:, 0], stops[:, 1]) == FREE)]
+    angles = np.linspace(0, 2 * math.pi, sizes["beams"], endpoint=False)
+    dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+    hits = np.zeros(truth.shape, np.int32)
+    passes = np.zeros(truth.shape, np.int32)
+    step = resolution / 2
+    for sx, sy in stops:
+        t, _, _ = cast_rays((sx, sy), dirs, world.segments)
+        r = t + rng.normal(0, sizes["range_sigma"], t.shape)
+        returned = (r <= laser.range_max) & (rng.random(t.shape) >= sizes["dropout"])
+        # where the mapper thinks it stood and faced
+        ex, ey = rng.normal(0, sizes["pose_sigma"], 2)
+        turn = rng.normal(0, sizes["pose_sigma"] / 10)
+        c, sn = math.cos(turn), math.sin(turn)
+        d = dirs @ np.array([[c, sn], [-sn, c]])
+        ox, oy = sx + ex, sy + ey
+        seen = np.where(returned, r, np.where(np.isfinite(t) & (t <= laser.range_max), 0.0,
+                                              laser.range_max))
+        n = np.arange(1, int(laser.range_max / step) + 1) * step
+        along = n[None, :] < (seen[:, None] - resolution)
+        px = ox + d[:, 0:1] * n[None, :]
+        py = oy + d[:, 1:2] * n[None, :]
+        _accumulate(grid, passes, px[along], py[along])
+        _accumulate(grid, hits, ox + d[returned, 0] * r[returned],
+                    oy + d[returned, 1] * r[returned])
+    data = np.full(truth.shape, UNKNOWN, np.int8)
+    data[passes > 0] = FREE
+    data[(hits > 0) & (hits >= 0.5 * passes)] = OCCUPIED
+    return dataclasses.replace(grid, data=data, source=f"{world.source} (mapping run)")
+
+
+def _accumulate(grid, counts, x, y):
+    r, c = grid.world_to_cell(x, y)
+    ok = grid.inside(r, c)
+    np.add.at(counts, (r[ok], c[ok]), 1)
+
+
+def map_difference(mapped, truth):
+    """How a map differs from the world's own, in shares of the world's map's cells: wall
+    cells missing (no occupied cell within one cell), free cells unknown, free cells occupied
+    (furniture, a door), and occupied cells off any wall."""
+    wall = truth.data == OCCUPIED
+    occ = mapped.data == OCCUPIED
+    near = cv2.dilate(occ.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    near_wall = cv2.dilate(wall.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    free = truth.data == FREE
+    return {"wall_cells_missing": float(np.mean(~near[wall])),
+            "free_cells_unknown": float(np.mean(mapped.data[free] == UNKNOWN)),
+            "free_cells_occupied": float(np.mean(occ[free & ~near_wall])),
+            "occupied_off_walls": float(np.mean(~near_wall[occ])) if occ.any() else 0.0}
+
+
+# -- lighting ------------------------------------------------------------------------------------
+def lamps_off(library, rng, sizes):
+    """The points under the lamps that are off: 1.5 m in front of a share of the places'
+    triggers (at least one place when the share is above zero)."""
+    places = list(library.places.values())
+    n = int(round(sizes["lamps_off"] * len(places)))
+    n = max(n, 1) if sizes["lamps_off"] > 0 else 0
+    chosen = rng.choice(len(places), size=n, replace=False) if n else []
+    return [(p.marker.x + 1.5 * math.cos(p.marker.yaw), p.marker.y + 1.5 * math.sin(p.marker.yaw))
+            for p in (places[k] for k in chosen)]
+
+
+def lens_maps(camera):
+    """cv2.remap maps: for each pixel of the distorted frame, where it is in the ideal one."""
+    vv, uu = np.mgrid[0:camera.height, 0:camera.width].astype(np.float32)
+    pts = np.column_stack([uu.ravel(), vv.ravel()]).reshape(-1, 1, 2)
+    ideal = cv2.undistortPoints(pts, camera.K, camera.distortion, P=camera.K).reshape(-1, 2)
+    return (ideal[:, 0].reshape(uu.shape).astype(np.float32),
+            ideal[:, 1].reshape(uu.shape).astype(np.float32))
+
+
+class SceneRenderer(Renderer):
+    """The renderer, then the lens's distortion, the figures standing in the way and the
+    lighting (post-processing: the sim's renderer is not changed)."""
+
+    def __init__(self, world, setup, camera, **kw):
+        super().__init__(world, camera=dataclasses.replace(camera, distortion=np.zeros(5)), **kw)
+        self.camera, self.setup = camera, setup  # project() and in-view checks see the lens
+        self._lens = lens_maps(camera) if np.any(camera.distortion) else None
+
+    def render_clean(self, pose):
+        img = super().render_clean(pose)
+        if self._lens is not None:
+            img = cv2.remap(img, *self._lens, interpolation=cv2.INTER_LINEAR,
+                            borderMode=cv2.BORDER_REPLICATE)
+        if self.setup.figures:
+            self._draw_figures(img, pose)
+        if self.setup.lighting:
+            img = self._light(img, pose)
+        return img
+
+    def _draw_figures(self, img, pose):
+        (ox, oy, _), heading = self.camera_pose(pose)
+        origin = np.array([ox, oy])
+        across = np.array([math.sin(heading), -math.cos(heading)])
+        todo = []
+        for f in self.setup.figures:
+            rel = np.array([f.x, f.y]) - origin
+            dist = float(np.hypot(*rel))
+            t, _, _ = cast_rays(origin, rel[None, :], self.world.segments)
+            if dist > 0.2 and t[0] >= 1.0:  # no wall between the camera and its centre
+                todo.append((dist, f))
+        for _, f in sorted(todo, key=lambda t: -t[0]):
+            half = across * f.width / 2
+            c = np.array([f.x, f.y])
+            corners = np.array([[*(c - half), f.height], [*(c + half), f.height],
+                                [*(c + half), 0.0], [*(c - half), 0.0]])
+            pc = self.world_to_camera(pose, corners)
+            if np.any(pc[:, 2] <= NEAR):
+                continue
+            px = self.camera.project(pc)
+            if np.all(px[:, 0] < 0) or np.all(px[:, 0] > img.shape[1]):
+                continue
+            cv2.fillConvexPoly(img, np.round(px * 16).astype(np.int32), f.bgr, cv2.LINE_AA,
+                               shift=4)
+
+    def _light(self, img, pose):
+        """Exposure and white balance; darker columns where the wall in sight is near an off
+        lamp (the lamp lit the wall, so its floor and ceiling are dimmed with it)."""
+        s = self.setup.lighting
+        gain = np.full(img.shape[1], s["exposure"], np.float32)
+        if self.setup.lamps:
+            cam = self.camera
+            (ox, oy, _), heading = self.camera_pose(pose)
+            fwd = np.array([math.cos(heading), math.sin(heading)])
+            right = np.array([math.sin(heading), -math.cos(heading)])
+            k = (np.arange(img.shape[1]) - cam.cx) / cam.fx
+            dirs = fwd[None, :] + k[:, None] * right[None, :]
+            t, _, _ = cast_rays((ox, oy), dirs, self.world.segments)
+            t = np.where(np.isfinite(t), t, 1e6)
+            hx, hy = ox + dirs[:, 0] * t, oy + dirs[:, 1] * t
+            near = np.min([np.hypot(hx - lx, hy - ly) for lx, ly in self.setup.lamps], axis=0)
+            u = np.clip(near / s["lamp_radius"], 0, 1)
+            gain *= (s["lamp_dim"] + (1 - s["lamp_dim"]) * u * u * (3 - 2 * u)).astype(np.float32)
+        scale = gain[None, :, None] * np.asarray(s["white_balance_bgr"], np.float32)[None, None]
+        return np.clip(img * scale, 0, 255).astype(np.uint8)
