@@ -7,6 +7,8 @@ offcentre    Table 13: place B at 8 m, 0, 0.2, 0.5, 1 m off the centre line, rot
 covered      §4.3.2: each place with one object covered by white paper, every object in turn
 adversarial  the covered cases, stray triggers on bare walls and look-alike posters (issue 10)
 mcl          the random campaign's kidnap poses and scans given to MCL global localization
+fiducial     random's kidnaps with an AprilTag above each trigger: our recovery and the tag peer
+             on the same frames (fiducial.py)
 
 Every trial draws its pose (and the scan taken there) from its own generator seeded with
 (seed, campaign, trial), so the mcl campaign sees exactly the random campaign's poses and scans,
@@ -24,12 +26,13 @@ from ..pose2d import wrap
 from ..recovery import NEEDS_SECOND, Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
 from ..sim.simulation import ROBOT_RADIUS
+from . import fiducial
 from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score
 from .views import (Case, EvaluationError, adversarial_cases, covered_cases, place_case,
                     sample_in_view, sees_case, triggers_in_view)
 
-CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl")
+CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl", "fiducial")
 SEARCH_STEP = math.radians(40)  # the recovery node's search_step_deg, search_speed, settle_time
 SEARCH_SPEED = 0.8
 SETTLE_S = 0.4
@@ -106,6 +109,8 @@ class Evaluation:
                                   f"{', '.join(CAMPAIGNS)})")
         if campaign == "mcl":
             return [self.mcl_trial(i, anywhere) for i in range(trials)]
+        if campaign == "fiducial":
+            return fiducial.trials(self, trials)
         rec = self.recoverer()
         return [self.trial(campaign, i, rec, anywhere) for i in range(trials)]
 
@@ -116,6 +121,8 @@ class Evaluation:
             return [place_case(self.world, pid) for pid in ids]
         if campaign == "covered":
             return covered_cases(self.world, self.library)
+        if campaign == "fiducial":
+            return fiducial.cases(self.world, self.library, self.asset_dir)
         return adversarial_cases(self.world, self.library, self.asset_dir)
 
     def kidnap(self, campaign, i, anywhere=False):
@@ -135,7 +142,7 @@ class Evaluation:
             else:
                 # covered and adversarial stay within 8 m: beyond, small objects are lost to
                 # distance (A's fire alarm), which would hide what the cover does
-                far = self.distance if campaign in ("random", "mcl") else (
+                far = self.distance if campaign in ("random", "mcl", "fiducial") else (
                     self.distance[0], min(8.0, self.distance[1]))
                 pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
         ranges = case.world.laser.scan(case.world.segments, pose, rng)

@@ -252,18 +252,22 @@ class Setup:
 
 
 # -- survey --------------------------------------------------------------------------------------
+def surveyed_pose(pose, rng, sizes):
+    """A pose (anything with x, y, yaw and z, z None when unknown) as surveyed: off by the
+    survey's error."""
+    return dataclasses.replace(
+        pose, x=pose.x + rng.normal(0, sizes["sigma_xy"]),
+        y=pose.y + rng.normal(0, sizes["sigma_xy"]),
+        yaw=pose.yaw + math.radians(rng.normal(0, sizes["sigma_yaw_deg"])),
+        z=None if pose.z is None else pose.z + rng.normal(0, sizes["sigma_z"]))
+
+
 def surveyed(library, rng, sizes):
     """The library with every marker pose off by the survey's error."""
-    def off(m):
-        if m is None:
-            return None
-        return dataclasses.replace(
-            m, x=m.x + rng.normal(0, sizes["sigma_xy"]), y=m.y + rng.normal(0, sizes["sigma_xy"]),
-            yaw=m.yaw + math.radians(rng.normal(0, sizes["sigma_yaw_deg"])),
-            z=None if m.z is None else m.z + rng.normal(0, sizes["sigma_z"]))
-    places = {pid: dataclasses.replace(p, marker=off(p.marker),
-                                       second_marker=off(p.second_marker))
-              for pid, p in library.places.items()}
+    places = {pid: dataclasses.replace(
+        p, marker=surveyed_pose(p.marker, rng, sizes),
+        second_marker=p.second_marker and surveyed_pose(p.second_marker, rng, sizes))
+        for pid, p in library.places.items()}
     return dataclasses.replace(library, places=places)
 
 

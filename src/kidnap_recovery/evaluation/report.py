@@ -12,6 +12,7 @@ import cv2
 import numpy as np
 
 from ..gridmap import FREE, OCCUPIED
+from . import fiducial
 from .scoring import FAILURE, GOALS, RECOVERED_OUTCOME, WRONG_PLACE, goals, stats, summarize
 
 # Thesis Table 11 (§4.3.1): place, vote weighting, confidence, distance, measured (mm), angle
@@ -57,7 +58,8 @@ CSV_FIELDS = (
     "offset_m", "rotation_deg", "latency_s", "t_recognition_trigger", "t_recognition_describe",
     "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "mcl_outcome",
     "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",
-    "mcl_heading_error_deg", "reason")
+    "mcl_heading_error_deg", "peer_id", "peer_outcome", "peer_position_error_m",
+    "peer_heading_error_deg", "peer_time_s", "reason")
 PLACE_BGR = [(200, 80, 0), (0, 140, 255), (40, 170, 40), (40, 40, 220), (180, 60, 180),
              (120, 120, 0), (0, 180, 180)]
 
@@ -85,6 +87,8 @@ def build_summary(by_campaign, settings):
         if c != "mcl" and len(seen) < len(recs):
             # the goal population: trials that had a trigger and its objects in view
             campaigns[c]["in_view"] = summarize(seen)
+        if c == "fiducial":
+            campaigns[c]["side_by_side"] = fiducial.side_by_side(recs)
     main = next((c for c in by_campaign if c != "mcl"), None)
     top = dict(campaigns[main]) if main else {
         "trials": campaigns["mcl"]["trials"], "recognition_rate": None, "wrong_place_rate": None,
@@ -181,6 +185,8 @@ def report_md(summary, by_campaign, settings, plots):
             out += _cases_section(c, camps[c], recs)
         elif c == "mcl":
             out += _mcl_section(camps[c], by_campaign.get("random"), settings)
+        elif c == "fiducial":
+            out += fiducial.report_section(camps[c]["side_by_side"])
     if plots:
         out.append("## Plots\n")
         out += [f"![{k}]({v})\n" for k, v in plots.items()]
