@@ -127,7 +127,7 @@ class Evaluation:
 
     def kidnap(self, campaign, i, anywhere=False):
         """(case, pose, scan ranges, extra record fields) of trial i; deterministic."""
-        rng = self.rng("random" if campaign == "mcl" else campaign, i)
+        rng = self.rng("random" if campaign in ("mcl", "fiducial") else campaign, i)
         if anywhere and campaign in ("random", "mcl"):
             pose = random_free_pose(self.gridmap, rng, clearance=ROBOT_RADIUS + 0.1)
             case, extra = Case("anywhere", self.world, None, None, []), {}

@@ -184,7 +184,7 @@ class Profile:
         lamps = (lamps_off(library, rng["lighting"], self.sizes["lighting"])
                  if "lighting" in on else [])
         return Setup(
-            profile=self, world=robot_world, drawn_segments=world.segments,
+            profile=self, building=world, world=robot_world, drawn_segments=world.segments,
             drawn_colors=world.segment_colors,
             library=(surveyed(library, rng["survey"], self.sizes["survey"]) if "survey" in on
                      else library),
@@ -213,6 +213,7 @@ class Setup:
     figures, lamps, lighting) and what the map is made from."""
 
     profile: Profile
+    building: object  # the world as given
     world: object
     drawn_segments: np.ndarray  # the walls the renderer draws (the world's, not the obstacles)
     drawn_colors: np.ndarray
@@ -226,11 +227,11 @@ class Setup:
     lamps: list
     lighting: dict
 
-    def gridmap(self, world=None):
-        """The map the recovery localizes against."""
-        world = world or self.world
+    def gridmap(self):
+        """The map the recovery localizes against: the building's own (without the
+        obstacles), or the mapping run's."""
         if self.map_world is None:
-            return world.to_gridmap()
+            return self.building.to_gridmap()
         return mapping_run(self.map_world, self.map_rng, self.profile.sizes["mapping"])
 
     def simulation(self, world, seed, camera=None):

@@ -1,0 +1,204 @@
+"""The realistic profile's perturbations (each seeded, reproducible and switchable off), the
+simulated mapping run's map against the world's, and the fiducial peer."""
+import dataclasses
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+from kidnap_recovery.cli import main
+from kidnap_recovery.errors import InputError
+from kidnap_recovery.evaluation import Evaluation, fiducial
+from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles, map_difference,
+                                                  mapping_run)
+from kidnap_recovery.gridmap import OCCUPIED
+from kidnap_recovery.library import Library
+from kidnap_recovery.sim.simulation import Simulation
+from kidnap_recovery.sim.world import World
+
+from conftest import REPO
+
+WORLD = os.path.join(REPO, "config/broun_hall/world.yaml")
+LIB = os.path.join(REPO, "config/broun_hall/library.yaml")
+
+
+@pytest.fixture(scope="module")
+def world():
+    return World.load(WORLD)
+
+
+@pytest.fixture(scope="module")
+def library():
+    return Library.load(LIB)
+
+
+def setup(world, library, parts, seed=3):
+    profile = Profile.named("ideal", parts)
+    return profile.apply(world, library, world.camera, seed)
+
+
+def test_the_profiles_file_names_every_part():
+    sizes, profiles = load_profiles()
+    assert profiles["ideal"] == () and profiles["realistic"] == PARTS
+    assert set(sizes) == set(PARTS)
+
+
+def test_ideal_changes_nothing(world, library):
+    s = setup(world, library, [])
+    assert s.library is library and s.camera is world.camera and s.render_camera is world.camera
+    assert s.mount == world.camera_mount and s.world is world
+    assert s.map_world is None and not s.figures and not s.lamps and s.lighting is None
+    assert np.array_equal(s.gridmap().data, world.to_gridmap().data)
+
+
+def _marker_offsets(lib, library):
+    return np.array([[p.marker.x - library.places[k].marker.x,
+                      math.degrees(p.marker.yaw - library.places[k].marker.yaw)]
+                     for k, p in lib.places.items()])
+
+
+def test_survey_moves_markers_by_its_sizes_and_is_seeded(world, library):
+    a, b = setup(world, library, ["survey"]), setup(world, library, ["survey"])
+    off = _marker_offsets(a.library, library)
+    assert np.array_equal(off, _marker_offsets(b.library, library))  # the same seed
+    assert np.all(off != 0) and np.all(np.abs(off[:, 0]) < 0.15) and np.all(np.abs(off[:, 1]) < 10)
+    assert a.library.places["F"].second_marker != library.places["F"].second_marker
+    other = setup(world, library, ["survey"], seed=4)
+    assert not np.array_equal(off, _marker_offsets(other.library, library))
+    # the world (the truth) keeps its markers; the other parts are off
+    assert a.world is world and a.camera is world.camera
+
+
+def test_calibration_gives_the_recovery_another_camera(world, library):
+    s, again = setup(world, library, ["calibration"]), setup(world, library, ["calibration"])
+    cam, true = s.camera, world.camera
+    assert (cam.fx, cam.cx, s.mount) == (again.camera.fx, again.camera.cx, again.mount)
+    assert 0 < abs(cam.fx / true.fx - 1) <= 0.02 and 0 < abs(cam.cy - true.cy) <= 10
+    assert not np.any(cam.distortion) and np.any(s.render_camera.distortion)
+    assert s.mount != world.camera_mount and s.library is library
+    # the frames are rendered through the lens: straight walls bend
+    sim = s.simulation(world, seed=1)
+    plain = Simulation(world, seed=1)
+    pose = (6.5, 1.5, math.pi)
+    diff = np.abs(sim.renderer.render_clean(pose).astype(int)
+                  - plain.renderer.render_clean(pose).astype(int))
+    assert diff[:40].mean() > 2 * diff[300:420, 560:720].mean()  # the edges move, the centre not
+
+
+def test_mapping_run_map_differs_from_the_worlds_as_listed(world, library):
+    s = setup(world, library, ["mapping"])
+    mapped, truth = s.gridmap(), world.to_gridmap()
+    assert np.array_equal(mapped.data, setup(world, library, ["mapping"]).gridmap().data)
+    d = map_difference(mapped, truth)
+    assert 0.03 < d["wall_cells_missing"] < 0.4  # dotted walls
+    assert 0.02 < d["free_cells_unknown"] < 0.3  # behind furniture, out of reach
+    assert d["free_cells_occupied"] > 0.001  # the furniture
+    # room 368's door (open in the world) was closed when mapped: a wall across the doorway
+    r, c = mapped.world_to_cell(np.full(5, 27.0), np.linspace(11.7, 12.3, 5))
+    door = mapped.data[r[:, None], c[:, None] + np.arange(-1, 2)]
+    assert np.mean(np.any(door == OCCUPIED, axis=1)) >= 0.6
+    assert not np.any(truth.data[r, c] == OCCUPIED)
+    # the furniture is in the robot's world (the laser sees it), not drawn by the camera
+    assert len(s.world.segments) > len(world.segments) and s.figures == []
+    no_range = mapping_run(s.map_world, np.random.default_rng(0),
+                           dict(s.profile.sizes["mapping"], dropout=0.0, range_sigma=0.0,
+                                pose_sigma=0.0, spacing=1.0, beams=720))
+    assert (map_difference(no_range, truth)["wall_cells_missing"]
+            < d["wall_cells_missing"])  # the run's sizes make the difference
+
+
+def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
+    s = setup(world, library, ["clutter"])
+    assert len(s.figures) == 8 + 2 * len(library.places)
+    assert np.array_equal(s.world.segments, setup(world, library, ["clutter"]).world.segments)
+    assert s.gridmap().data.tobytes() == world.to_gridmap().data.tobytes()  # the map lacks it
+    person = s.figures[-1]
+    trigger = next(o for o in world.objects if o.label == "trigger" and o.place == "F")
+    # behind the person, looking at the trigger: the laser hits the legs, the camera sees them
+    back = np.array([person.x, person.y]) - 1.5 * (np.array([trigger.x, trigger.y])
+                                                   - [person.x, person.y]) / math.hypot(
+        trigger.x - person.x, trigger.y - person.y)
+    yaw = math.atan2(person.y - back[1], person.x - back[0])
+    pose = (*back, yaw)
+    sim, plain = s.simulation(s.world, seed=1), Simulation(world, seed=1)
+    assert np.min(s.world.laser.true_ranges(s.world.segments, pose)[240:274]) < 1.6
+    img, ref = sim.renderer.render_clean(pose), plain.renderer.render_clean(pose)
+    assert np.abs(img[200:500, 600:680].astype(int) - ref[200:500, 600:680]).mean() > 20
+
+
+def test_lighting_darkens_and_tints(world, library):
+    s = setup(world, library, ["lighting"])
+    assert s.lamps and s.lamps == setup(world, library, ["lighting"]).lamps
+    pose = (6.5, 1.5, math.pi)
+    img = s.simulation(world, seed=1).renderer.render_clean(pose).astype(float)
+    ref = Simulation(world, seed=1).renderer.render_clean(pose).astype(float)
+    assert img.mean() < 0.8 * ref.mean()
+    assert img[..., 2].mean() / img[..., 0].mean() > ref[..., 2].mean() / ref[..., 0].mean()
+
+
+def test_parts_draw_from_their_own_streams(world, library):
+    """Switching one part on does not change what another draws."""
+    both, alone = setup(world, library, ["survey", "calibration"]), setup(world, library,
+                                                                          ["calibration"])
+    assert both.camera.fx == alone.camera.fx and both.mount == alone.mount
+
+
+def test_bad_profiles_and_parts(tmp_path):
+    with pytest.raises(InputError, match="--perturb: unknown part 'fog'"):
+        Profile.named("ideal", ["fog"])
+    with pytest.raises(InputError, match="no profile 'best'"):
+        Profile.named("best")
+    bad = tmp_path / "p.yaml"
+    bad.write_text("parts: {}\nprofiles: {ideal: [], realistic: []}\n")
+    with pytest.raises(InputError, match=r"p.yaml: parts.survey: missing"):
+        load_profiles(str(bad))
+
+
+def test_a_realistic_evaluation_on_a_few_trials(tmp_path, capsys):
+    out = tmp_path / "eval"
+    assert main(["evaluate", "--world", WORLD, "--library", LIB, "--trials", "6", "--seed", "2",
+                 "--out", str(out), "--profile", "realistic"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["settings"]["profile"]["name"] == "realistic"
+    assert set(s["settings"]["profile"]["parts"]) == set(PARTS)
+    assert "--profile realistic" in s["settings"]["command"]
+    assert s["trials"] == 6 and s["recognition_rate"] >= 0.5  # not broken by the troubles
+    assert "random (realistic)" in capsys.readouterr().out
+    assert main(["evaluate", "--world", WORLD, "--library", LIB, "--trials", "2", "--seed", "2",
+                 "--out", str(out), "--perturb", "survey,fog"]) == 2
+
+
+def test_the_fiducial_campaign_runs_both_on_the_same_frames(world, library, tmp_path):
+    ev = Evaluation(world, library, seed=5, asset_dir=str(tmp_path))
+    recs = ev.run("fiducial", 4)
+    assert [r["case"] for r in recs] == list(library.places)[:4]
+    for r in recs:
+        assert r["peer_time_s"] > 0 and r["peer_outcome"] in ("recovered", "wrong_id", "failure")
+    found = [r for r in recs if r["peer_outcome"] == "recovered"]
+    assert found and all(r["peer_position_error_m"] is not None for r in found)
+    # far from a 0.16 m tag the peer's pose can be far off: counted confidently wrong
+    assert all(r["peer_confidently_wrong"] == (r["peer_position_error_m"] > 0.5
+                                               or r["peer_heading_error_deg"] > 10)
+               for r in found)
+    block = fiducial.side_by_side(recs)
+    assert block["trials"] == 4 and block["time_per_frame_s"]["ratio"] > 0
+    # the same kidnaps as the random campaign's
+    again = Evaluation(world, library, seed=5, asset_dir=str(tmp_path)).run("random", 2)
+    assert [(r["true_x"], r["true_y"]) for r in again] == [(r["true_x"], r["true_y"])
+                                                            for r in recs[:2]]
+
+
+def test_the_peer_locates_the_robot_from_a_clean_frame(world, library, tmp_path):
+    tags = fiducial.tags(world, library, str(tmp_path))
+    tagged = dataclasses.replace(world, objects=world.objects + list(tags.values()))
+    sim = Simulation(tagged, seed=1, effects=False)
+    peer = fiducial.TagPeer(tags, world.camera, world.camera_mount)
+    pose = (27.0, 1.6, -0.05)  # 3 m in front of B
+    tag_id, est, _ = peer.locate(sim.renderer.render_clean(pose))
+    assert tag_id == list(library.places).index("B")
+    assert math.hypot(est[0] - pose[0], est[1] - pose[1]) < 0.1
+    assert abs(math.degrees(est[2] - pose[2])) < 1.0
+    assert fiducial.peer_scores((tag_id, est, 0.01), pose, {tag_id + 1})["peer_outcome"] == \
+        "wrong_id"
