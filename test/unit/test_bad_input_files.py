@@ -18,6 +18,7 @@ from kidnap_recovery.camera import CameraModel
 from kidnap_recovery.cli import build_parser
 from kidnap_recovery.commands.vote import load_reports
 from kidnap_recovery.errors import InputError
+from kidnap_recovery.evaluation.realistic import PROFILES_FILE, load_profiles
 from kidnap_recovery.gridmap import FREE, OCCUPIED, GridMap
 from kidnap_recovery.library import Library, LibraryError, MarkerPose, check_marker
 from kidnap_recovery.marking import Candidates
@@ -74,6 +75,7 @@ FILES = [
     ("reports.yaml", os.path.join(REPO, "test", "data", "reports_place_b.yaml"),
      lambda p: load_reports(p, _REPORTS_LIB), 400),
     ("samples.csv", os.path.join(CONFIG, "calibration_samples.csv"), _calibrate, 200),
+    ("evaluation_profiles.yaml", PROFILES_FILE, load_profiles, 300),
 ]
 
 
@@ -275,3 +277,36 @@ def test_absurd_world_sizes(tmp_path, edit, message):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(InputError, match=message):
         World.load(str(path)).to_gridmap()
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["doors"][0].update(closed="yes"), r"doors\[0\].closed: expected true or false"),
+    (lambda d: d["doors"][0].update(points=[[27, 11.55]]), r"doors\[0\].points: expected the two"),
+    (lambda d: d["doors"][0].update(points=[[27, 12], [27, 12]]), r"doors\[0\].points: the leaf"),
+    (lambda d: d["doors"][0].update(points=[[27, "x"], [27, 12]]), r"doors\[0\].points\[0\]\[1\]"),
+    (lambda d: d["doors"][0].pop("closed"), r"doors\[0\].closed: missing"),
+    (lambda d: d["doors"][0].update(hinge=1), r"doors\[0\].hinge: unknown key"),
+    (lambda d: d.update(doors={"a": 1}), r"doors: expected a list"),
+], ids=["closed", "one-end", "same-ends", "coordinate", "no-state", "unknown", "not-a-list"])
+def test_bad_doors(tmp_path, edit, message):
+    """The fuzzer rarely lands on the one door of the shipped world: each mistake once here."""
+    data = parsed(os.path.join(CONFIG, "world.yaml"))
+    edit(data)
+    os.symlink(os.path.join(CONFIG, "textures"), tmp_path / "textures")
+    path = tmp_path / "world.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(InputError, match=message):
+        World.load(str(path))
+
+
+def test_a_closed_door_is_a_wall(tmp_path):
+    data = parsed(os.path.join(CONFIG, "world.yaml"))
+    data["doors"][0]["closed"] = True
+    os.symlink(os.path.join(CONFIG, "textures"), tmp_path / "textures")
+    path = tmp_path / "world.yaml"
+    path.write_text(yaml.safe_dump(data))
+    closed, open_ = World.load(str(path)), World.load(os.path.join(CONFIG, "world.yaml"))
+    assert len(closed.segments) == len(open_.segments) + 1
+    assert tuple(closed.segments[-1]) == closed.doors[0].leaf
+    r, c = closed.to_gridmap().world_to_cell(27.0, 12.0)
+    assert closed.to_gridmap().data[r, c] == OCCUPIED != open_.to_gridmap().data[r, c]
