@@ -10,7 +10,8 @@ parts:
     sigma_z: 0.02            # m, of its height
     sigma_yaw_deg: 2.0       # of the direction it faces
   calibration:               # the camera model the recovery is given is not the camera
-    focal_pct: 2.0           # fx, fy each off by up to this (uniform)
+    focal_pct: 2.0           # fx and fy off together by up to this (uniform)
+    aspect_pct: 0.2          # and their ratio fx/fy by up to this
     principal_px: 10.0       # cx, cy each off by up to this (uniform)
     distortion: [-0.04, 0.015, 0.0, 0.0, 0.0]  # the lens's (k1 k2 p1 p2 k3); the model has none
     mount_sigma_xyz: 0.01    # m, the camera's mount on the robot, per axis
@@ -33,6 +34,9 @@ parts:
     lamps_off: 0.5           # share of places whose ceiling lamp (over the trigger) is off
     lamp_radius: 3.0         # m, the walls it no longer lights
     lamp_dim: 0.55           # the brightness left there
+  relief:                    # objects that stand out from the wall (a chair, a fire extinguisher)
+    objects: [fire_extinguisher, road_block, chair_2, turtlebot]  # world object labels
+    fold_deg: 30             # the picture folded about its centre line, one half turned out
 profiles:
   ideal: []
-  realistic: [survey, calibration, mapping, clutter, lighting]
+  realistic: [survey, calibration, mapping, clutter, lighting, relief]

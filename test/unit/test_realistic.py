@@ -34,9 +34,9 @@ def library():
     return Library.load(LIB)
 
 
-def setup(world, library, parts, seed=3):
+def setup(world, library, parts, seed=3, asset_dir=None):
     profile = Profile.named("ideal", parts)
-    return profile.apply(world, library, world.camera, seed)
+    return profile.apply(world, library, world.camera, seed, asset_dir)  # only relief writes
 
 
 def test_the_profiles_file_names_every_part():
@@ -202,3 +202,21 @@ def test_the_peer_locates_the_robot_from_a_clean_frame(world, library, tmp_path)
     assert abs(math.degrees(est[2] - pose[2])) < 1.0
     assert fiducial.peer_scores((tag_id, est, 0.01), pose, {tag_id + 1})["peer_outcome"] == \
         "wrong_id"
+
+
+def test_relief_folds_the_listed_pictures_out_of_the_wall(world, library, tmp_path):
+    s = setup(world, library, ["relief"], asset_dir=str(tmp_path))
+    labels = set(s.profile.sizes["relief"]["objects"])
+    halves = [o for o in s.world.objects if o.label in labels]
+    assert len(halves) == 2 * sum(o.label in labels for o in world.objects)
+    again = setup(world, library, ["relief"], asset_dir=str(tmp_path))
+    assert [(o.id, o.yaw) for o in halves] == [(o.id, o.yaw) for o in again.world.objects
+                                               if o.label in labels]
+    fold = math.radians(s.profile.sizes["relief"]["fold_deg"])
+    for o in world.objects:
+        if o.label in labels:
+            left, right = (s.world.object(f"{o.id}_{k}") for k in ("left", "right"))
+            turns = sorted(abs(math.remainder(h.yaw - o.yaw, 2 * math.pi)) for h in (left, right))
+            assert turns == pytest.approx([0.0, fold])  # one half on the wall, one turned out
+            assert left.width == right.width == o.width / 2
+    assert setup(world, library, []).world.objects == world.objects

@@ -71,7 +71,7 @@ class Evaluation:
         # the profile's troubles (realistic.py): the robot's world has its obstacles, the
         # recovery gets a surveyed library and a miscalibrated camera; a map given is used as is
         self.profile = profile or Profile.named("ideal")
-        self.setup = self.profile.apply(world, library, self.camera, self.seed)
+        self.setup = self.profile.apply(world, library, self.camera, self.seed, asset_dir)
         self.world = self.setup.world
         self.gridmap = gridmap if gridmap is not None else self.setup.gridmap()
         self._recognizer = None

@@ -19,6 +19,9 @@ clutter      boxes on the floor and people standing in front of the triggers: th
              it (drawn over the frame where no wall is nearer; a box's picture is not drawn)
 lighting     another exposure and white balance than the library's photos, and the ceiling lamp
              over some places' triggers off (the walls within its radius darker)
+relief       some objects stand out from the wall: their picture folded about its vertical centre
+             line, one half on the wall and the other turned out of it (as a picture wrapped round
+             a box's corner), so that one homography fits it only roughly
 
 The furniture and clutter are laser obstacles (World.segments) the renderer does not draw as
 walls: the robot's world is the drawn world plus them.
@@ -38,7 +41,7 @@ from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.renderer import NEAR, Renderer
 from ..sim.simulation import Simulation
 
-PARTS = ("survey", "calibration", "mapping", "clutter", "lighting")
+PARTS = ("survey", "calibration", "mapping", "clutter", "lighting", "relief")
 PROFILES_FILE = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", "..",
                                               "config", "evaluation_profiles.yaml"))
 LEG = (0.06, 0.12)  # a leg's half-width and the legs' half-spacing (m)
@@ -56,7 +59,8 @@ class ProfileError(InputError):
 # -- the profiles file ---------------------------------------------------------------------------
 _SIZES = {  # part -> key -> (kind, bound): the keys a part takes and what each must be
     "survey": {"sigma_xy": "length", "sigma_z": "length", "sigma_yaw_deg": "angle"},
-    "calibration": {"focal_pct": "percent", "principal_px": "pixels", "distortion": "list5",
+    "calibration": {"focal_pct": "percent", "aspect_pct": "percent", "principal_px": "pixels",
+                    "distortion": "list5",
                     "mount_sigma_xyz": "length", "mount_sigma_yaw_deg": "angle",
                     "mount_sigma_pitch_deg": "angle"},
     "mapping": {"spacing": "spacing", "beams": "count", "range_sigma": "length",
@@ -65,6 +69,7 @@ _SIZES = {  # part -> key -> (kind, bound): the keys a part takes and what each 
     "clutter": {"boxes": "count0", "people_per_place": "count0"},
     "lighting": {"exposure": "gain", "white_balance_bgr": "gains3", "lamps_off": "fraction",
                  "lamp_radius": "length", "lamp_dim": "fraction"},
+    "relief": {"objects": "names", "fold_deg": "fold"},
 }
 
 
@@ -76,6 +81,10 @@ class _Checker(yamlfile.Checker):
             if not isinstance(v, bool):
                 self.fail(key, f"expected true or false, got {yamlfile.shown(v)}")
             return v
+        if kind == "names":
+            if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+                self.fail(key, f"expected a list of object labels, got {yamlfile.shown(v)}")
+            return list(v)
         if kind in ("list5", "gains3"):
             n = 5 if kind == "list5" else 3
             if not isinstance(v, list) or len(v) != n:
@@ -86,7 +95,7 @@ class _Checker(yamlfile.Checker):
             self.fail(key, f"expected a number, got {yamlfile.shown(v)}")
         limits = {"length": (0, 10), "angle": (0, 45), "percent": (0, 50), "pixels": (0, 500),
                   "spacing": (0.3, 20), "count": (8, 100000), "count0": (0, 10000),
-                  "fraction": (0, 1), "gain": (0.05, 20), "real": (-2, 2)}[kind]
+                  "fraction": (0, 1), "gain": (0.05, 20), "real": (-2, 2), "fold": (0, 80)}[kind]
         if not limits[0] <= v <= limits[1]:
             self.fail(key, f"expected {limits[0]:g}-{limits[1]:g}, got {v}")
         if kind.startswith("count") and int(v) != v:
@@ -157,9 +166,13 @@ class Profile:
     def rng(self, seed, part):
         return np.random.default_rng([int(seed), 17, PARTS.index(part)])
 
-    def apply(self, world, library, camera, seed):
-        """The Setup of an evaluation with this profile."""
+    def apply(self, world, library, camera, seed, asset_dir="."):
+        """The Setup of an evaluation with this profile (asset_dir: where the pictures it cuts
+        are written)."""
         on = set(self.parts)
+        if "relief" in on:
+            world = folded(world, rng=self.rng(seed, "relief"), asset_dir=asset_dir,
+                           **self.sizes["relief"])
         rng = {p: self.rng(seed, p) for p in PARTS}
         mount = world.camera_mount
         render_camera, recovery_camera = camera, camera
@@ -277,7 +290,11 @@ def miscalibrated(camera, mount, rng, sizes):
     """(the camera that renders: the lens's distortion; the recovery's model: focal length and
     principal point off, no distortion; the recovery's mount: off)."""
     render = dataclasses.replace(camera, distortion=np.asarray(sizes["distortion"], float))
-    f = 1 + rng.uniform(-1, 1, 2) * sizes["focal_pct"] / 100
+    # one focal error for both axes, and a far smaller one of their ratio: a calibration pins
+    # the aspect ratio much better than the focal length (an aspect error reads as a turn of
+    # the marker, foreshortened)
+    common = 1 + rng.uniform(-1, 1) * sizes["focal_pct"] / 100
+    f = common * (1 + np.array([0.5, -0.5]) * rng.uniform(-1, 1) * sizes["aspect_pct"] / 100)
     c = rng.uniform(-1, 1, 2) * sizes["principal_px"]
     model = dataclasses.replace(camera, fx=camera.fx * f[0], fy=camera.fy * f[1],
                                 cx=camera.cx + c[0], cy=camera.cy + c[1], distortion=np.zeros(5))
@@ -472,6 +489,37 @@ def map_difference(mapped, truth):
             "free_cells_unknown": float(np.mean(mapped.data[free] == UNKNOWN)),
             "free_cells_occupied": float(np.mean(occ[free & ~near_wall])),
             "occupied_off_walls": float(np.mean(~near_wall[occ])) if occ.any() else 0.0}
+
+
+# -- relief ---------------------------------------------------------------------------------------
+def folded(world, rng, asset_dir, objects, fold_deg):
+    """The world with the pictures labelled `objects` folded about their vertical centre line:
+    one half (which, drawn at random) stays on the wall, the other turns out of it by fold_deg
+    about the centre line."""
+    out = []
+    for o in world.objects:
+        if o.label not in objects or o.texture is None:
+            out.append(o)
+            continue
+        img = cv2.imread(o.texture, cv2.IMREAD_COLOR)
+        half_px = img.shape[1] // 2
+        turn_right = bool(rng.integers(2))
+        f = math.radians(fold_deg)
+        for side, crop in (("left", img[:, :half_px]), ("right", img[:, half_px:])):
+            path = os.path.join(asset_dir, f"relief_{o.id}_{side}.png")
+            os.makedirs(asset_dir, exist_ok=True)
+            cv2.imwrite(path, crop)
+            sign = 1.0 if side == "right" else -1.0
+            turned = (side == "right") == turn_right
+            # the half's own right vector: along the wall, or turned toward the viewer
+            a = -f if turned else 0.0
+            yaw = o.yaw + (a if side == "right" else -a)
+            along = np.array([-math.sin(yaw), math.cos(yaw)])
+            centre = np.array([o.x, o.y]) + sign * along * o.width / 4
+            out.append(dataclasses.replace(o, id=f"{o.id}_{side}", x=float(centre[0]),
+                                           y=float(centre[1]), yaw=float(yaw),
+                                           width=o.width / 2, texture=path))
+    return dataclasses.replace(world, objects=out)
 
 
 # -- lighting ------------------------------------------------------------------------------------
