@@ -71,9 +71,10 @@ def main():
             summary["buildings"][building][label] = {"bands": bands, "time_ratio": ratio,
                                                      "time_per_frame_s": times}
             report.append(f"## {building}, {label} profile\n")
-            report.append(f"Time per frame (p50, mean over seeds): ours {times['ours_p50']:.3f} s, "
-                          f"the peer's {times['peer_p50']:.4f} s; ratio {f(ratio['mean'], '{:.1f}')}"
-                          f" ({f(ratio['min'], '{:.1f}')}–{f(ratio['max'], '{:.1f}')}).\n")
+            report.append(f"Time per frame (p50, mean over seeds): ours {times['ours_p50']:.3f} "
+                          f"s, the peer's {times['peer_p50']:.4f} s; ratio "
+                          f"{f(ratio['mean'], '{:.1f}')} ({f(ratio['min'], '{:.1f}')}–"
+                          f"{f(ratio['max'], '{:.1f}')}).\n")
             rows = []
             for name, b in bands.items():
                 o, p = b["ours"], b["peer"]

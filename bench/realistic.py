@@ -5,6 +5,8 @@ realistic part costs alone (issue 17).
 For every config/*/world.yaml with a library.yaml beside it, runs the random campaign under
 `ideal`, `realistic` and (unless --no-parts) each realistic part alone, for each seed; prints
 the tables (mean and min-max over the seeds) and writes OUT/summary.json and OUT/report.md.
+"Recognition, clear view" (with clutter): among the trials where no person or box hides more
+than a tenth of the trigger or half of an object in the frame.
 
     nice -n 10 python3 bench/realistic.py [--seeds 1,2,3,4,5] [--trials 200] [--out DIR]
 
@@ -26,6 +28,9 @@ sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
 from kidnap_recovery.evaluation import evaluate  # noqa: E402
 from kidnap_recovery.evaluation.realistic import PARTS, Profile  # noqa: E402
+from kidnap_recovery.evaluation.views import place_case  # noqa: E402
+from kidnap_recovery.library import Library  # noqa: E402
+from kidnap_recovery.sim.world import World  # noqa: E402
 
 ROOT = os.path.relpath(os.path.join(HERE, ".."))
 WRONG = (0.5, 10.0)  # a published pose this far off (m, degrees) is confidently wrong
@@ -33,7 +38,8 @@ WRONG = (0.5, 10.0)  # a published pose this far off (m, degrees) is confidently
 REALISTIC_GOALS = [("recognition", 0.95, ">="), ("confidently wrong", 0, "<="),
                    ("position error mean (m)", 0.10, "<="), ("heading error mean (deg)", 1.0, "<="),
                    ("latency p50 (s)", 0.15, "<=")]
-MEASURES = ["recognition", "wrong places", "confidently wrong", "position error mean (m)",
+MEASURES = ["recognition", "recognition, clear view", "wrong places", "confidently wrong",
+            "position error mean (m)",
             "heading error mean (deg)", "latency p50 (s)"]
 
 
@@ -51,22 +57,44 @@ def _num(v):
     return float(v) if v not in ("", None) else None
 
 
-def confidently_wrong(trials_csv):
+def confidently_wrong(rows):
     """Published answers that are wrong: a wrong place, or a pose WRONG off."""
     n = 0
-    with open(trials_csv) as f:
-        for r in csv.DictReader(f):
-            if r["published"] != "True":
-                continue
-            pos, head = _num(r["position_error_m"]), _num(r["heading_error_deg"])
-            n += (r["outcome"] == "wrong_place"
-                  or (pos is not None and (pos > WRONG[0] or head > WRONG[1])))
+    for r in rows:
+        if r["published"] != "True":
+            continue
+        pos, head = _num(r["position_error_m"]), _num(r["heading_error_deg"])
+        n += (r["outcome"] == "wrong_place"
+              or (pos is not None and (pos > WRONG[0] or head > WRONG[1])))
     return n
 
 
-def measures(summary, out_dir):
-    return {"recognition": summary["recognition_rate"], "wrong places": summary["wrong_places"],
-            "confidently wrong": confidently_wrong(os.path.join(out_dir, "trials.csv")),
+def clear_view_recognition(rows, profile, world, library, seed, out_dir):
+    """Recognition among the trials where no person or box hides more than a tenth of the
+    trigger or half of an object (None without clutter)."""
+    if "clutter" not in profile.parts:
+        return None
+    w, lib = World.load(world), Library.load(library)
+    setup = profile.apply(w, lib, w.camera, seed, out_dir)
+    renderer = setup.simulation(setup.world, seed).renderer
+    clear = []
+    for r in rows:
+        pose = (float(r["true_x"]), float(r["true_y"]), float(r["true_yaw"]))
+        case = place_case(setup.world, r["true_place"])
+        if (renderer.hidden(pose, case.target) <= 0.1
+                and all(renderer.hidden(pose, o) < 0.5 for o in case.objects)):
+            clear.append(r["place"] == r["true_place"])
+    return float(np.mean(clear)) if clear else None
+
+
+def measures(summary, out_dir, profile, world, library, seed):
+    with open(os.path.join(out_dir, "trials.csv")) as f:
+        rows = list(csv.DictReader(f))
+    return {"recognition": summary["recognition_rate"],
+            "recognition, clear view": clear_view_recognition(rows, profile, world, library,
+                                                              seed, out_dir),
+            "wrong places": summary["wrong_places"],
+            "confidently wrong": confidently_wrong(rows),
             "position error mean (m)": summary["position_error_m"]["mean"],
             "heading error mean (deg)": summary["heading_error_deg"]["mean"],
             "latency p50 (s)": summary["latency_s"]["p50"]}
@@ -82,7 +110,7 @@ def spread(values):
 def shown(measure, s):
     if s["mean"] is None:
         return "–"
-    if measure == "recognition":
+    if measure.startswith("recognition"):
         return f"{s['mean']:.1%} ({s['min']:.1%}–{s['max']:.1%})"
     if measure in ("wrong places", "confidently wrong"):
         return f"{s['mean']:.1f} ({s['min']:.0f}–{s['max']:.0f})"
@@ -118,7 +146,8 @@ def run_all(args, campaign="random", run_parts=True):
                              profile=profile)
                 print(f"  {s['settings']['command']}  ({time.perf_counter() - t0:.0f} s)",
                       flush=True)
-                runs[seed] = (measures(s, out) if campaign == "random"
+                runs[seed] = (measures(s, out, profile, world, lib, seed)
+                              if campaign == "random"
                               else s["campaigns"][campaign]["side_by_side"])
             result[name][label] = runs
     return result

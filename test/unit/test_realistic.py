@@ -126,6 +126,9 @@ def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
     assert np.min(s.world.laser.true_ranges(s.world.segments, pose)[240:274]) < 1.6
     img, ref = sim.renderer.render_clean(pose), plain.renderer.render_clean(pose)
     assert np.abs(img[200:500, 600:680].astype(int) - ref[200:500, 600:680]).mean() > 20
+    # the share of the trigger the person hides (the clear-view measure of bench/realistic.py)
+    assert sim.renderer.hidden(pose, trigger) > 0.5
+    assert sim.renderer.hidden((*back, yaw + math.pi), trigger) == 0.0  # behind the camera
 
 
 def test_lighting_darkens_and_tints(world, library):

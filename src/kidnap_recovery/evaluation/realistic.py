@@ -255,8 +255,8 @@ class Setup:
         drawn = dataclasses.replace(world, segments=self.drawn_segments,
                                     segment_colors=self.drawn_colors)
         lens = np.any(camera.distortion)
-        sim = Simulation(drawn, seed=seed, camera=dataclasses.replace(camera, distortion=np.zeros(5))
-                         if lens else camera)
+        pinhole = dataclasses.replace(camera, distortion=np.zeros(5)) if lens else camera
+        sim = Simulation(drawn, seed=seed, camera=pinhole)
         if self.figures or self.lighting or lens:
             r = sim.renderer
             sim.renderer = SceneRenderer(drawn, self, camera, effects=r.webcam.effects,
@@ -564,6 +564,15 @@ class SceneRenderer(Renderer):
         return img
 
     def _draw_figures(self, img, pose):
+        for px, f in self.figure_quads(pose):
+            if np.all(px[:, 0] < 0) or np.all(px[:, 0] > img.shape[1]):
+                continue
+            cv2.fillConvexPoly(img, np.round(px * 16).astype(np.int32), f.bgr, cv2.LINE_AA,
+                               shift=4)
+
+    def figure_quads(self, pose, beyond=0.0):
+        """The image quads (4x2 px) of the figures in front of the camera, nearer than
+        `beyond` m or not at all hidden by a wall, far to near."""
         (ox, oy, _), heading = self.camera_pose(pose)
         origin = np.array([ox, oy])
         across = np.array([math.sin(heading), -math.cos(heading)])
@@ -572,21 +581,32 @@ class SceneRenderer(Renderer):
             rel = np.array([f.x, f.y]) - origin
             dist = float(np.hypot(*rel))
             t, _, _ = cast_rays(origin, rel[None, :], self.world.segments)
-            if dist > 0.2 and t[0] >= 1.0:  # no wall between the camera and its centre
+            if dist > 0.2 and t[0] >= 1.0 and (not beyond or dist < beyond):
                 todo.append((dist, f))
+        out = []
         for _, f in sorted(todo, key=lambda t: -t[0]):
             half = across * f.width / 2
             c = np.array([f.x, f.y])
             corners = np.array([[*(c - half), f.height], [*(c + half), f.height],
                                 [*(c + half), 0.0], [*(c - half), 0.0]])
             pc = self.world_to_camera(pose, corners)
-            if np.any(pc[:, 2] <= NEAR):
-                continue
-            px = self.camera.project(pc)
-            if np.all(px[:, 0] < 0) or np.all(px[:, 0] > img.shape[1]):
-                continue
-            cv2.fillConvexPoly(img, np.round(px * 16).astype(np.int32), f.bgr, cv2.LINE_AA,
-                               shift=4)
+            if np.all(pc[:, 2] > NEAR):
+                out.append((self.camera.project(pc), f))
+        return out
+
+    def hidden(self, pose, obj):
+        """The share of wall picture `obj`'s image the figures in front of it cover."""
+        (ox, oy, _), _ = self.camera_pose(pose)
+        pc = self.world_to_camera(pose, obj.corners())
+        if np.any(pc[:, 2] <= NEAR):
+            return 0.0
+        pic = self.camera.project(pc).astype(np.float32).reshape(-1, 1, 2)
+        area = abs(cv2.contourArea(pic))
+        if area < 1.0:
+            return 0.0
+        covered = sum(cv2.intersectConvexConvex(pic, q.astype(np.float32).reshape(-1, 1, 2))[0]
+                      for q, _ in self.figure_quads(pose, math.hypot(obj.x - ox, obj.y - oy)))
+        return float(min(1.0, covered / area))
 
     def _light(self, img, pose):
         """Exposure and white balance; darker columns where the wall in sight is near an off
