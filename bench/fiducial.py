@@ -8,7 +8,6 @@ Prints, per building and profile, both methods' figures by distance band (summed
 seeds; the time ratio's mean and min-max over them) and writes OUT/summary.json, OUT/report.md.
 """
 import argparse
-import json
 import os
 import sys
 
@@ -17,7 +16,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from realistic import run_all, spread, table  # noqa: E402
+from realistic import run_all, spread, table, write_outputs  # noqa: E402
 
 
 def merged(blocks):
@@ -90,13 +89,7 @@ def main():
                                    "peer: confidently wrong", "peer: position (m)",
                                    "peer: heading (°)"])
             report.append("")
-    os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "summary.json"), "w") as fh:
-        json.dump(summary, fh, indent=2)
-    with open(os.path.join(args.out, "report.md"), "w") as fh:
-        fh.write("\n".join(report) + "\n")
-    print("\n".join(report))
-    print(f"{args.out}/summary.json, {args.out}/report.md")
+    write_outputs(args.out, summary, report)
 
 
 if __name__ == "__main__":

@@ -195,13 +195,18 @@ def main():
             report += table([[p] + [shown(m, spreads[p][m]) for m in MEASURES] for p in cost],
                             ["part alone"] + MEASURES)
         report.append("")
-    os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "summary.json"), "w") as f:
+    write_outputs(args.out, summary, report)
+
+
+def write_outputs(out, summary, report):
+    """OUT/summary.json and OUT/report.md; the report printed."""
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
-    with open(os.path.join(args.out, "report.md"), "w") as f:
+    with open(os.path.join(out, "report.md"), "w") as f:
         f.write("\n".join(report) + "\n")
     print("\n".join(report))
-    print(f"{args.out}/summary.json, {args.out}/report.md")
+    print(f"{out}/summary.json, {out}/report.md")
 
 
 if __name__ == "__main__":

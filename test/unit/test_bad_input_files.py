@@ -270,13 +270,18 @@ def test_marker_check_on_a_coarse_map():
     (lambda d: d["camera"].update(width=10 ** 9), "camera.width: expected a positive integer"),
 ], ids=["inf-span", "km-span", "beams", "camera"])
 def test_absurd_world_sizes(tmp_path, edit, message):
+    with pytest.raises(InputError, match=message):
+        World.load(_edited_world(tmp_path, edit)).to_gridmap()
+
+
+def _edited_world(folder, edit):
+    """The shipped world file edited by edit(data), written in folder (beside its textures)."""
     data = parsed(os.path.join(CONFIG, "world.yaml"))
     edit(data)
-    os.symlink(os.path.join(CONFIG, "textures"), tmp_path / "textures")
-    path = tmp_path / "world.yaml"
+    os.symlink(os.path.join(CONFIG, "textures"), folder / "textures")
+    path = folder / "world.yaml"
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(InputError, match=message):
-        World.load(str(path)).to_gridmap()
+    return str(path)
 
 
 @pytest.mark.parametrize("edit, message", [
@@ -290,22 +295,13 @@ def test_absurd_world_sizes(tmp_path, edit, message):
 ], ids=["closed", "one-end", "same-ends", "coordinate", "no-state", "unknown", "not-a-list"])
 def test_bad_doors(tmp_path, edit, message):
     """The fuzzer rarely lands on the one door of the shipped world: each mistake once here."""
-    data = parsed(os.path.join(CONFIG, "world.yaml"))
-    edit(data)
-    os.symlink(os.path.join(CONFIG, "textures"), tmp_path / "textures")
-    path = tmp_path / "world.yaml"
-    path.write_text(yaml.safe_dump(data))
     with pytest.raises(InputError, match=message):
-        World.load(str(path))
+        World.load(_edited_world(tmp_path, edit))
 
 
 def test_a_closed_door_is_a_wall(tmp_path):
-    data = parsed(os.path.join(CONFIG, "world.yaml"))
-    data["doors"][0]["closed"] = True
-    os.symlink(os.path.join(CONFIG, "textures"), tmp_path / "textures")
-    path = tmp_path / "world.yaml"
-    path.write_text(yaml.safe_dump(data))
-    closed, open_ = World.load(str(path)), World.load(os.path.join(CONFIG, "world.yaml"))
+    path = _edited_world(tmp_path, lambda d: d["doors"][0].update(closed=True))
+    closed, open_ = World.load(path), World.load(os.path.join(CONFIG, "world.yaml"))
     assert len(closed.segments) == len(open_.segments) + 1
     assert tuple(closed.segments[-1]) == closed.doors[0].leaf
     r, c = closed.to_gridmap().world_to_cell(27.0, 12.0)
