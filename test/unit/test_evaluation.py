@@ -178,7 +178,7 @@ def test_evaluate_refuses_bad_input(tmp_path, capsys):
         main(["evaluate", "--world", WORLD, "--library", LIB, "--trials", "0", "--seed", "0",
               "--out", str(tmp_path)])
     assert e.value.code == 2
-    assert set(CAMPAIGNS) == {"random", "offcentre", "covered", "adversarial", "mcl"}
+    assert set(CAMPAIGNS) == {"random", "offcentre", "covered", "adversarial", "mcl", "fiducial"}
 
 
 def test_the_thesis_room_model_turns_to_the_second_marker(world, library, tmp_path):
