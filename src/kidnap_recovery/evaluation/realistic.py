@@ -57,7 +57,7 @@ class ProfileError(InputError):
 
 
 # -- the profiles file ---------------------------------------------------------------------------
-_SIZES = {  # part -> key -> (kind, bound): the keys a part takes and what each must be
+_SIZES = {  # part -> key -> kind: the keys a part takes and what each must be (_Checker.value)
     "survey": {"sigma_xy": "length", "sigma_z": "length", "sigma_yaw_deg": "angle"},
     "calibration": {"focal_pct": "percent", "aspect_pct": "percent", "principal_px": "pixels",
                     "distortion": "list5",
@@ -204,7 +204,7 @@ class Profile:
             camera=recovery_camera, mount=mount, render_camera=render_camera,
             map_world=(mapped_world(world, furniture, self.sizes["mapping"]) if "mapping" in on
                        else None),
-            map_rng=rng["mapping"], figures=figures, lamps=lamps,
+            map_seed=[int(seed), 17, PARTS.index("mapping"), 1], figures=figures, lamps=lamps,
             lighting=self.sizes["lighting"] if "lighting" in on else None)
 
 
@@ -235,7 +235,7 @@ class Setup:
     mount: object
     render_camera: object
     map_world: object  # the world the mapping run drives in (None: the world's own map)
-    map_rng: object
+    map_seed: list  # the mapping run's own stream: the same map at every call
     figures: list
     lamps: list
     lighting: dict
@@ -245,13 +245,14 @@ class Setup:
         obstacles), or the mapping run's."""
         if self.map_world is None:
             return self.building.to_gridmap()
-        return mapping_run(self.map_world, self.map_rng, self.profile.sizes["mapping"])
+        return mapping_run(self.map_world, np.random.default_rng(self.map_seed),
+                           self.profile.sizes["mapping"])
 
-    def simulation(self, world, seed, camera=None):
+    def simulation(self, world, seed):
         """A Simulation of `world` (the robot's world, or one altered from it): the laser and
         the bumper see the obstacles, the camera draws the walls, then the figures and the
         lighting."""
-        camera = self.render_camera if camera is None else camera
+        camera = self.render_camera
         drawn = dataclasses.replace(world, segments=self.drawn_segments,
                                     segment_colors=self.drawn_colors)
         lens = np.any(camera.distortion)
