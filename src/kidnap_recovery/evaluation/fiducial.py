@@ -130,10 +130,11 @@ class SideBySide:
 def trials(ev, count):
     """The fiducial campaign's records: the random campaign's fields for our recovery and
     peer_* fields for the peer on the same frame."""
+    # the cases the trials kidnap into (Evaluation.kidnap keeps them): their tagged world
     campaign_cases = ev._cases.setdefault("fiducial", ev.cases("fiducial"))
     world = campaign_cases[0].world
     tag_objects = {int(o.id.split("_")[1]): o for o in world.objects if o.label == "apriltag"}
-    known = tag_objects
+    known = tag_objects  # the tags' map poses the peer is given
     if "survey" in ev.profile.parts:
         rng = np.random.default_rng([ev.seed, 17, PARTS.index("survey"), 1])
         known = {k: surveyed_pose(o, rng, ev.profile.sizes["survey"])
