@@ -13,6 +13,7 @@ class OutputError(InputError):
 
 def add_parser(subparsers):
     from ..evaluation import CAMPAIGNS
+    from ..evaluation.realistic import PARTS
 
     p = subparsers.add_parser(
         "evaluate", help="evaluation campaigns in the simulator (thesis §4.3)",
@@ -34,12 +35,11 @@ def add_parser(subparsers):
                    help="campaigns to run, in order (default: random); the first scored one "
                         "gives the summary's top-level figures")
     p.add_argument("--profile", default="ideal",
-                   help="ideal (the simulator as it is, default) or realistic (survey and "
-                        "calibration error, a mapped map, clutter, lighting: "
-                        "config/evaluation_profiles.yaml)")
+                   help="ideal (the simulator as it is, default) or realistic (every part "
+                        "below: config/evaluation_profiles.yaml, docs/evaluation.md)")
     p.add_argument("--perturb", type=_parts, metavar="PART[,PART]",
-                   help="switch on exactly these parts of the realistic profile (survey, "
-                        "calibration, mapping, clutter, lighting) instead of --profile's")
+                   help=f"switch on exactly these parts ({', '.join(PARTS)}) instead of "
+                        "--profile's")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run)
 
@@ -86,7 +86,8 @@ def one_line(summary, out):
         return (f"mcl: {m['counts']['true']}/{m['trials']} converged to the true pose, "
                 f"{m['counts']['twin'] + m['counts']['wrong']} to a wrong one; {out}/report.md")
     pos = s["position_error_m"]["mean"]
-    return (f"{s['campaign']} ({s['settings']['profile']['name']}): {s['trials']} trials, recognised {s['recognition_rate']:.1%}, "
+    return (f"{s['campaign']} ({s['settings']['profile']['name']}): {s['trials']} trials, "
+            f"recognised {s['recognition_rate']:.1%}, "
             f"wrong place {s['wrong_place_rate']:.1%}, position error "
             f"{'–' if pos is None else f'{pos:.3f} m'} mean, latency p50 "
             f"{s['latency_s']['p50']:.3f} s; {out}/report.md")

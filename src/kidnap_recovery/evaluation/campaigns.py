@@ -7,7 +7,7 @@ offcentre    Table 13: place B at 8 m, 0, 0.2, 0.5, 1 m off the centre line, rot
 covered      §4.3.2: each place with one object covered by white paper, every object in turn
 adversarial  the covered cases, stray triggers on bare walls and look-alike posters (issue 10)
 mcl          the random campaign's kidnap poses and scans given to MCL global localization
-fiducial     random's kidnaps with an AprilTag above each trigger: our recovery and the tag peer
+fiducial     random's kidnaps with an AprilTag below each trigger: our recovery and the tag peer
              on the same frames (fiducial.py)
 
 Every trial draws its pose (and the scan taken there) from its own generator seeded with
