@@ -188,9 +188,9 @@ def test_the_fiducial_campaign_runs_both_on_the_same_frames(world, library, tmp_
     block = fiducial.side_by_side(recs)
     assert block["trials"] == 4 and block["time_per_frame_s"]["ratio"] > 0
     # the same kidnaps as the random campaign's
-    again = Evaluation(world, library, seed=5, asset_dir=str(tmp_path)).run("random", 2)
+    again = Evaluation(world, library, seed=5, asset_dir=str(tmp_path)).run("random", 4)
     assert [(r["true_x"], r["true_y"]) for r in again] == [(r["true_x"], r["true_y"])
-                                                            for r in recs[:2]]
+                                                            for r in recs]
 
 
 def test_the_peer_locates_the_robot_from_a_clean_frame(world, library, tmp_path):

@@ -50,12 +50,13 @@ def tag_texture(asset_dir, tag_id, cell_px=16):
 
 def tags(world, library, asset_dir):
     """{tag id: its wall picture}, one below each place's trigger (above it, the camera at
-    0.45 m would lose it within about 3 m)."""
+    0.45 m would lose it within about 3 m). A tag is no place's object, so the kidnaps that
+    see a place's trigger and objects are the random campaign's."""
     side = TAG_SIZE * (TAG_CELLS + 2) / TAG_CELLS
     out = {}
     for k, pid in enumerate(library.places):
         t = place_case(world, pid).target
-        out[k] = dataclasses.replace(t, id=f"apriltag_{k}", label="apriltag", place=pid,
+        out[k] = dataclasses.replace(t, id=f"apriltag_{k}", label="apriltag", place=None,
                                      z=t.z - t.height / 2 - TAG_GAP - side / 2, width=side,
                                      height=side, texture=tag_texture(asset_dir, k), color=None)
     return out
