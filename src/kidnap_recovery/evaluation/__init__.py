@@ -24,7 +24,7 @@ __all__ = ["CAMPAIGNS", "Evaluation", "EvaluationError", "command_line", "evalua
 
 
 def command_line(world, library, trials, seed, out_dir, resolution=None, pose_model="pnp",
-                 anywhere=False, campaigns=("random",), map_path=None):
+                 anywhere=False, campaigns=("random",), map_path=None, profile=None):
     """The `kidnap_recovery evaluate` command that reproduces a run."""
     args = ["kidnap_recovery", "evaluate", "--world", world, "--library", library, "--trials",
             str(trials), "--seed", str(seed), "--out", out_dir]
@@ -36,16 +36,20 @@ def command_line(world, library, trials, seed, out_dir, resolution=None, pose_mo
         args += ["--pose-model", pose_model]
     if anywhere:
         args.append("--anywhere")
+    if profile is not None and profile.name != "ideal":
+        args += (["--profile", profile.name] if profile.name in ("realistic",) else
+                 ["--perturb", ",".join(profile.parts)])
     args += ["--campaign", *campaigns]
     return " ".join(shlex.quote(str(a)) for a in args)
 
 
 def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, pose_model="pnp",
              anywhere=False, campaigns=("random",), mcl_config=None, mcl_time=MCL_TIME_S,
-             trials_per_campaign=None, map_path=None):
+             trials_per_campaign=None, map_path=None, profile=None):
     """Run the campaigns and write the outputs; returns the summary. trials_per_campaign
     (campaign -> count) overrides `trials` for some campaigns (bench/campaign.py); map_path:
-    the map_server map the robot localizes against (default: the world's own map)."""
+    the map_server map the robot localizes against (default: the world's own map); profile a
+    realistic.Profile (default: ideal)."""
     world = World.load(world_path)
     gridmap = GridMap.load(map_path) if map_path else None
     library = Library.load(library_path)
@@ -54,7 +58,8 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
     if os.path.isfile(mcl_source):
         mcl_source = os.path.relpath(mcl_source)
     ev = Evaluation(world, library, seed=seed, camera=camera, pose_model=pose_model,
-                    asset_dir=out_dir, mcl_config=mcl_config, mcl_time=mcl_time, gridmap=gridmap)
+                    asset_dir=out_dir, mcl_config=mcl_config, mcl_time=mcl_time, gridmap=gridmap,
+                    profile=profile)
     counts = {c: (trials_per_campaign or {}).get(c, trials) for c in campaigns}
     by_campaign = {c: ev.run(c, counts[c], anywhere) for c in campaigns}
     settings = {"world": world_path, "library": library_path, "map": map_path,
@@ -64,6 +69,8 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
                 "trials": counts, "distance": list(ev.distance), "mcl_time": ev.mcl_time,
                 "mcl_params": mcl_source, "thesis_building": is_thesis_library(library),
                 "recovery_params": os.path.relpath(RECOVERY_PARAMS),  # the node's search
+                "profile": ev.profile.describe(),
                 "command": command_line(world_path, library_path, trials, seed, out_dir,
-                                        resolution, pose_model, anywhere, campaigns, map_path)}
+                                        resolution, pose_model, anywhere, campaigns, map_path,
+                                        ev.profile)}
     return write_all(out_dir, by_campaign, settings, ev.gridmap)

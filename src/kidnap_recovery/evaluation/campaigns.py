@@ -9,6 +9,8 @@ offcentre    Table 13: 8 m from the trigger, 0, 0.2, 0.5, 1 m off the centre lin
 covered      §4.3.2: each place with one object covered by white paper, every object in turn
 adversarial  the covered cases, stray triggers on bare walls and look-alike pictures (issue 10)
 mcl          the random campaign's kidnap poses and scans given to MCL global localization
+fiducial     random's kidnaps with an AprilTag below each trigger: our recovery and the tag peer
+             on the same frames (fiducial.py)
 
 Every trial runs the recovery node's SearchPlan (policy/search.py, with config/recovery.yaml's
 parameters) on the simulator: a view with a trigger but no place recognised is retried
@@ -32,13 +34,15 @@ from ..policy.search import Finish, Look, SearchPlan
 from ..pose2d import wrap
 from ..recovery import Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
-from ..sim.simulation import ROBOT_RADIUS, Simulation
+from ..sim.simulation import ROBOT_RADIUS
+from . import fiducial
+from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score
 from .views import (Case, EvaluationError, adversarial_cases, covered_cases,
                     is_thesis_library, offcentre_places, place_case, sample_in_view, sees_case,
                     triggers_in_view)
 
-CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl")
+CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl", "fiducial")
 OFFCENTRE = {"thesis_place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
              "rotation_deg": (5.7, 8.2)}  # Table 13's offsets (212, 543, 1035 mm) and rotations
 MCL_TIME_S = 60.0  # simulated seconds of driving before MCL is said not to have converged
@@ -65,19 +69,25 @@ class Evaluation:
 
     def __init__(self, world, library, seed=0, camera=None, pose_model="pnp", asset_dir=".",
                  mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0), gridmap=None,
-                 params=None):
+                 params=None, profile=None):
         """gridmap: the map the robot localizes against (scan check, refinement, MCL) and
         kidnaps land in; default the world's own, else the user's map the world was made from,
         so that the difference between the building and its map is part of what is measured.
-        params: the recovery node's policy parameters (default config/recovery.yaml)."""
-        self.world, self.library, self.seed = world, library, int(seed)
+        params: the recovery node's policy parameters (default config/recovery.yaml).
+        profile: a realistic.Profile (default ideal)."""
+        self.library, self.seed = library, int(seed)
         self.params = params or RecoveryParams.load()  # the recovery node's
         self.camera = camera or world.camera
         self.pose_model, self.asset_dir = pose_model, asset_dir
         self.mcl_config = mcl_config or mcl_params()[0]
         self.mcl_time, self.distance = mcl_time, distance
-        own = world.to_gridmap()
-        self.gridmap = own if gridmap is None else gridmap
+        # the profile's troubles (realistic.py): the robot's world has its obstacles, the
+        # recovery gets a surveyed library and a miscalibrated camera; a map given is used as is
+        self.profile = profile or Profile.named("ideal")
+        self.setup = self.profile.apply(world, library, self.camera, self.seed, asset_dir)
+        self.world = self.setup.world
+        own = self.world.to_gridmap()
+        self.gridmap = gridmap if gridmap is not None else self.setup.gridmap()
         self.floor = own if gridmap is None else gridmap.restricted_to(own)  # kidnaps land here
         self._recognizer = None
         self._sims, self._cases = {}, {}
@@ -87,7 +97,7 @@ class Evaluation:
         """A fresh Recoverer (its scan matcher's random stream restarts) sharing the described
         library."""
         p = self.params.publish
-        rec = Recoverer(self.library, self.camera, self.world.camera_mount, self.gridmap,
+        rec = Recoverer(self.setup.library, self.setup.camera, self.setup.mount, self.gridmap,
                         pose_model=self.pose_model, recognizer=self._recognizer,
                         min_confidence=p.min_confidence, min_scan_agreement=p.min_scan_agreement)
         self._recognizer = rec.recognizer
@@ -99,7 +109,7 @@ class Evaluation:
         key = (id(world), campaign)
         if key not in self._sims:  # the world is kept with it, so that its id stays its own
             seed = [self.seed, CAMPAIGNS.index(campaign)]
-            self._sims[key] = (world, Simulation(world, seed=seed, camera=self.camera))
+            self._sims[key] = (world, self.setup.simulation(world, seed))
         return self._sims[key][1]
 
     def rng(self, campaign, trial):
@@ -116,6 +126,8 @@ class Evaluation:
                                   f"{', '.join(CAMPAIGNS)})")
         if campaign == "mcl":
             return [self.mcl_trial(i, anywhere) for i in range(trials)]
+        if campaign == "fiducial":
+            return fiducial.trials(self, trials)
         rec = self.recoverer()
         return [self.trial(campaign, i, rec, anywhere) for i in range(trials)]
 
@@ -130,11 +142,13 @@ class Evaluation:
             return [place_case(self.world, pid) for pid in self.library.places]
         if campaign == "covered":
             return covered_cases(self.world, self.library)
+        if campaign == "fiducial":
+            return fiducial.cases(self.world, self.library, self.asset_dir)
         return adversarial_cases(self.world, self.library, self.asset_dir, self.gridmap)
 
     def kidnap(self, campaign, i, anywhere=False):
         """(case, pose, scan ranges, extra record fields) of trial i; deterministic."""
-        rng = self.rng("random" if campaign == "mcl" else campaign, i)
+        rng = self.rng("random" if campaign in ("mcl", "fiducial") else campaign, i)
         if anywhere and campaign in ("random", "mcl"):
             pose = random_free_pose(self.floor, rng, clearance=ROBOT_RADIUS + 0.1)
             case, extra = Case("anywhere", self.world, None, None, []), {}
@@ -149,7 +163,7 @@ class Evaluation:
             else:
                 # covered and adversarial stay within 8 m: beyond, small objects are lost to
                 # distance (A's fire alarm), which would hide what the cover does
-                far = self.distance if campaign in ("random", "mcl") else (
+                far = self.distance if campaign in ("random", "mcl", "fiducial") else (
                     self.distance[0], min(8.0, self.distance[1]))
                 pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
         ranges = case.world.laser.scan(case.world.segments, pose, rng)
