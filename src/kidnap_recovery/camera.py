@@ -142,6 +142,12 @@ class CameraModel:
         px, _ = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), self.K, self.distortion)
         return px.reshape(-1, 2)
 
+    def undistort(self, pixels):
+        """Where pixels (Nx2) of the distorted image would be without the lens (same K)."""
+        import cv2
+        pts = np.asarray(pixels, dtype=np.float64).reshape(-1, 1, 2)
+        return cv2.undistortPoints(pts, self.K, self.distortion, P=self.K).reshape(-1, 2)
+
 
 # Optical axes (columns: x right, y down, z forward) expressed in a REP 103 body frame.
 _OPTICAL_IN_BODY = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])

@@ -79,3 +79,26 @@ def test_mount_maps_the_optical_axes_to_the_robot():
     assert turned.to_camera(turned.to_base(pts)) == pytest.approx(pts)
     t = turned.matrix
     assert t[:3, :3] @ pts[0] + t[:3, 3] == pytest.approx(turned.to_base(pts[:1])[0])
+
+
+def test_undistort_inverts_the_lens():
+    cam = CameraModel(1280, 720, 900.0, 900.0, 640.0, 360.0, [-0.2, 0.05, 0.0, 0.0, 0.0])
+    ideal = np.array([[100.0, 80.0], [640.0, 360.0], [1200.0, 700.0]])
+    seen = cam.project(np.column_stack([(ideal - [640.0, 360.0]) / 900.0, np.ones(3)]))
+    assert np.abs(seen - ideal).max() > 20  # the lens moves the corners
+    assert cam.undistort(seen) == pytest.approx(ideal, abs=0.05)
+
+
+def test_a_camera_with_distortion_renders():
+    from kidnap_recovery.sim.renderer import Renderer
+    from kidnap_recovery.sim.world import World
+    world = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+    pose = (6.5, 1.5, math.pi)
+    straight = Renderer(world).render(pose).astype(int)
+    lens = CameraModel(**{**vars(world.camera),
+                          "distortion": np.array([-0.04, 0.015, 0.0, 0.0, 0.0])})
+    bent = Renderer(world, camera=lens).render(pose).astype(int)
+    assert bent.shape == straight.shape
+    h, w = straight.shape[:2]
+    centre = (slice(h // 2 - 20, h // 2 + 20), slice(w // 2 - 20, w // 2 + 20))
+    assert np.abs(bent[centre] - straight[centre]).mean() < np.abs(bent - straight).mean()
