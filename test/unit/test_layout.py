@@ -32,16 +32,18 @@ def write(tmp_path, data):
     return str(path)
 
 
-def test_shipped_layout_is_the_worlds():
-    lib = Library.load(SHIPPED, check_images=False)
-    world = yaml.safe_load(open(os.path.join(BASE, "world.yaml")))
+@pytest.mark.parametrize("building", ["broun_hall", "atrium_hall"])
+def test_shipped_layout_is_the_worlds(building):
+    base = os.path.join(REPO, "config", building)
+    lib = Library.load(os.path.join(base, "library.yaml"), check_images=False)
+    world = yaml.safe_load(open(os.path.join(base, "world.yaml")))
     for p in lib.places.values():
         assert set(p.layout) == set(p.objects)
         for oid, pose in p.layout.items():
             w = next(o for o in world["objects"] if o.get("place") == p.id
                      and o.get("label") == oid)
             assert (pose.x, pose.y, pose.z, pose.yaw) == (w["x"], w["y"], w["z"], w["yaw"])
-    lib.check_against(MAP)
+    lib.check_against(GridMap.load(os.path.join(base, "map.yaml")))
 
 
 def test_without_layout_nothing_changes(tmp_path):
