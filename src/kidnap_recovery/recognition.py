@@ -138,8 +138,7 @@ class Recognizer:
 
     def _confirmed(self, winner, places, vote, confirmations):
         return (sole_leader(self._votes_after(places, vote, confirmations)) == winner
-                and self._best_supported(places, winner, vote, confirmations)
-                and self._told_apart(places, winner, vote, confirmations))
+                and self._best_supported(places, winner, vote, confirmations))
 
     def _second_look(self, places, order, vote, confirmations, frame):
         """Test the objects nobody reached (appended to `confirmations`), then the place that
@@ -148,8 +147,7 @@ class Recognizer:
         confirmations += [frame.test(o) for o in order if o not in tested]
         votes = self._votes_after(places, vote, confirmations)
         leader = sole_leader(votes)
-        if leader is None or not self._best_supported(places, leader, vote, confirmations) \
-                or not self._told_apart(places, leader, vote, confirmations):
+        if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
         vb = v_binary(places, order, leader, self.threshold,
                       frame.ideal if frame.views is not None else None)
@@ -177,21 +175,6 @@ class Recognizer:
                         support[p.id] += 1
         best = support[winner]
         return all(n < best for pid, n in support.items() if pid != winner)
-
-    @staticmethod
-    def _told_apart(places, winner, vote, confirmations):
-        """With a layout, the winner must be told from every other place by an object FOUND:
-        the objects found that count for it may not all count for another place too. A miss
-        is no proof of absence (an object covered, or too plain for SIFT from here): with
-        south_wall_west's coins covered, "astronaut found, coins missed, moon missed" would
-        otherwise crown north_wall_east, whose moon is rarely found. Without a layout (the
-        thesis's reports) this adds nothing."""
-        reports = list(vote.reports) + list(confirmations)
-        if all(r.counts_for is None for r in reports):
-            return True
-        found = {p.id: {r.object for r in reports if r.matched and r.object in p.objects
-                        and (r.counts_for is None or p.id in r.counts_for)} for p in places}
-        return not any(found[winner] <= objs for pid, objs in found.items() if pid != winner)
 
     @staticmethod
     def _votes_after(places, vote, reports):

@@ -131,3 +131,29 @@ def test_a_winner_must_hold_more_of_the_objects_found_than_any_other_place(lib):
     vote = match_then_vote(places, lib.voting_order(places),
                            lambda o: Report(o, o in seen, 0.95))
     assert vote.winner == "A" and Recognizer._best_supported(places, vote.winner, vote, [])
+
+
+def test_twins_laid_out_alike_are_not_told_apart_by_one_places_miss():
+    """Atrium Hall: south_wall_west {astronaut, coins} and its half-turn twin north_wall_east
+    {astronaut, moon}. SW's coins covered: the astronaut lands for both, the coins and the moon
+    (rarely found, its miss weighs nothing) are missed, and the vote crowns NE. Nothing found
+    singles NE out: refused. The moon found where NE has it does."""
+    from kidnap_recovery.library import Library
+    from kidnap_recovery.voting import Report, match_then_vote
+
+    twins = Library.from_dict({
+        "triggers": {"t": {"width": 0.3, "height": 0.6}},
+        "objects": {o: {"width": 0.5, "height": 0.5} for o in ("astronaut", "coins", "moon")},
+        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
+                       "objects": objs} for p, objs in
+                   {"SW": ["astronaut", "coins"], "NE": ["astronaut", "moon"]}.items()}},
+        check_images=False).branch("t")
+    reports = {"astronaut": Report("astronaut", True, 0.86, counts_for=frozenset({"SW", "NE"})),
+               "coins": Report("coins", False, 1.0, counts_for=frozenset({"SW"}),
+                               weights={"SW": 1.0})}
+    vote = match_then_vote(twins, ["astronaut", "coins"], reports.get)
+    assert vote.winner == "NE" and vote.confidence == 1.0  # the vote alone is fooled
+    moon_missed = Report("moon", False, 0.99, counts_for=frozenset({"NE"}), weights={"NE": 0.0})
+    assert not Recognizer._best_supported(twins, "NE", vote, [moon_missed])
+    moon_found = Report("moon", True, 0.85, counts_for=frozenset({"NE"}))
+    assert Recognizer._best_supported(twins, "NE", vote, [moon_found])
