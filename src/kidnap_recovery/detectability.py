@@ -30,7 +30,7 @@ TRIALS = 3
 FOCAL_PX = 1000.0
 PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
 CACHE_SUFFIX = ".detectability.json"
-VERSION = 3  # bump when the measurement changes: every cache entry goes stale
+VERSION = 4  # bump when the measurement changes: every cache entry goes stale
 
 
 @dataclass

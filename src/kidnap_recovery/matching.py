@@ -290,6 +290,12 @@ def roi_around(detection, size_m, frame_shape, half_size_m):
 
 
 MAX_UPSAMPLE = 2.0
+# inliers a match needs in a ViewRegion (ObjectMatcher's min_inliers elsewhere): its outline must
+# also land where predicted and be the predicted size, which chance pairs do not; a plain photo
+# (the moon, ~70 SIFT keypoints) seldom keeps 8 at a few dozen pixels. Over seeds 1-2 of Atrium
+# Hall and seed 1 of Broun Hall, ~3700 views of an object where it was not: one matched with 4
+# inliers, none with 5 or more; 6 keeps a margin.
+GUIDED_MIN_INLIERS = 6
 # FLANN's randomised KD-trees draw on OpenCV's RNG, which is one per thread: trained in a thread
 # of their own and seeded there, a frame's index is the same whatever ran before (else a
 # borderline object flips between runs), and nobody else's random stream is reset.
@@ -391,6 +397,7 @@ class ViewRegion:
         self._bf = cv2.BFMatcher(cv2.NORM_L2)
         # rectified px per photo px, for the object this region was made for
         self.photo_scale = {view.object: ppm / photo_px_per_m}
+        self.min_inliers = GUIDED_MIN_INLIERS
 
     def knn(self, descriptors):
         if self.n < 2:
@@ -461,7 +468,7 @@ class ObjectMatcher:
         details = {"n_good": int(len(qi)), "n_inliers": 0, "corners": None}
         H, inl = homography_inliers(obj.points[qi], scene.points[ti], self.reproj_px)
         matched = False
-        if H is not None and inl.sum() >= self.min_inliers:
+        if H is not None and inl.sum() >= getattr(scene, "min_inliers", self.min_inliers):
             corners = project(H, pattern_outline(*obj.size_px))
             x0, y0, x1, y1 = scene.roi
             matched = quad_is_sane(corners, obj.size_px[0] / obj.size_px[1], self.min_area_px,
