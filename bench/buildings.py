@@ -2,13 +2,16 @@
 """Random and adversarial campaigns in a shipped building over several seeds: mean and min-max.
 
     python3 bench/buildings.py [--building atrium_hall] [--seeds 1 2 3] [--trials 60]
-        [--out /tmp/kidnap_buildings]
+        [--out /tmp/kidnap_buildings] [--jobs 1]
 
-Each seed's run is one `kidnap_recovery evaluate` command (printed), into --out/<building>/s<seed>.
+Each seed's run is one `kidnap_recovery evaluate` command (printed), into --out/<building>/s<seed>;
+--jobs runs that many seeds at once (each in its own process).
 """
 import argparse
 import os
 import sys
+from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
@@ -41,16 +44,18 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--trials", type=int, default=60, help="kidnaps per campaign and seed")
     ap.add_argument("--out", default="/tmp/kidnap_buildings")
+    ap.add_argument("--jobs", type=int, default=1, help="seeds run at once")
     args = ap.parse_args()
     base = os.path.relpath(os.path.join(HERE, "..", "config", args.building))
     world, lib = os.path.join(base, "world.yaml"), os.path.join(base, "library.yaml")
-    runs = []
+    outs = [os.path.join(args.out, args.building, f"s{seed}") for seed in args.seeds]
     print("Commands:")
-    for seed in args.seeds:
-        out = os.path.join(args.out, args.building, f"s{seed}")
+    for seed, out in zip(args.seeds, outs):
         print("  " + command_line(world, lib, args.trials, seed, out, campaigns=CAMPAIGNS),
               flush=True)
-        runs.append(evaluate(world, lib, args.trials, seed, out, campaigns=CAMPAIGNS))
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        runs = list(pool.map(partial(evaluate, world, lib, args.trials, campaigns=CAMPAIGNS),
+                             args.seeds, outs))
     seeds = ", ".join(map(str, args.seeds))
     print(f"\n### {args.building}, 1280x720: {args.trials} trials per campaign, seeds {seeds}; "
           "mean (min–max over seeds)\n")
