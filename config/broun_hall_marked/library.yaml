@@ -1,0 +1,370 @@
+name: broun_hall_west_wing_3f
+triggers:
+  trigger: {width: 0.3, height: 0.6, image: ../broun_hall/images/trigger.png}
+objects:
+  fiducial_1: {width: 0.3, height: 0.3, image: ../broun_hall/images/fiducial_1.png}
+  fire_alarm: {width: 0.2, height: 0.3, image: ../broun_hall/images/fire_alarm.png}
+  bench: {width: 1.5, height: 0.5}
+  recycling_bin: {width: 0.5, height: 0.9}
+  fiducial_2: {width: 0.3, height: 0.3}
+  water_fountain: {width: 0.5, height: 1.0}
+  clock: {width: 0.3, height: 0.3}
+  door: {width: 0.9, height: 2.0, image: ../broun_hall/images/door.png}
+  notice_board: {width: 0.9, height: 0.6}
+  fire_extinguisher: {width: 0.35, height: 0.7, image: ../broun_hall/images/fire_extinguisher.png}
+  first_aid_kit: {width: 0.4, height: 0.3}
+  map_board: {width: 0.5, height: 0.6}
+  exit_sign: {width: 0.4, height: 0.2}
+  wet_floor_sign: {width: 0.3, height: 0.6}
+  painting: {width: 0.6, height: 0.5}
+  poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
+  fiducial_3: {width: 0.3, height: 0.3}
+  fiducial_4: {width: 0.3, height: 0.3}
+  poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
+  desk: {width: 1.2, height: 0.75}
+  bookshelf: {width: 0.9, height: 1.8}
+  road_block: {width: 0.6, height: 0.8, image: ../broun_hall/images/road_block.png}
+  chair_2: {width: 0.5, height: 0.9, image: ../broun_hall/images/chair_2.png}
+  turtlebot: {width: 0.4, height: 0.45, image: ../broun_hall/images/turtlebot.png}
+places:
+  A:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 0.0, y: 1.5, yaw: 0.0, z: 0.8}
+    objects: [fiducial_1, fire_alarm]
+  L2:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 4.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    objects: [bench, recycling_bin]
+  G:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 1.5, y: 0.0, yaw: 1.57079633, z: 0.8}
+    objects: [fire_alarm, fiducial_2]
+  L1:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 3.0, y: 4.5, yaw: 3.14159265, z: 0.8}
+    objects: [water_fountain, clock]
+  C:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 1.5, y: 20.0, yaw: -1.57079633, z: 0.8}
+    objects: [door]
+  K:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 15.0, y: 0.0, yaw: 1.57079633, z: 0.8}
+    objects: [notice_board, fire_extinguisher]
+  M1:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 12.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    objects: [first_aid_kit, map_board]
+  M2:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 17.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    objects: [exit_sign, wet_floor_sign]
+  L5:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 3.0, y: 15.5, yaw: 3.14159265, z: 0.8}
+    objects: [bench, painting]
+  B:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 30.0, y: 1.5, yaw: 3.14159265, z: 0.8}
+    objects: [fire_alarm, fire_extinguisher, door]
+  I:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 0.0, y: 18.5, yaw: 0.0, z: 0.8}
+    objects: [exit_sign, notice_board]
+  L6:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 4.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    objects: [first_aid_kit, wet_floor_sign]
+  E:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 15.0, y: 20.0, yaw: -1.57079633, z: 0.8}
+    objects: [fire_alarm, poster_2]
+  L4:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 25.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    objects: [water_fountain, painting]
+  H:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 28.5, y: 0.0, yaw: 1.57079633, z: 0.8}
+    objects: [door, fire_alarm, fiducial_3, fiducial_4]
+  L3:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 27.0, y: 4.5, yaw: 0.0, z: 0.8}
+    objects: [clock, first_aid_kit]
+  M3:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 12.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    objects: [clock, painting]
+  M4:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 17.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    objects: [exit_sign, map_board]
+  D:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 28.5, y: 20.0, yaw: -1.57079633, z: 0.8}
+    objects: [door, poster_1, fiducial_3]
+  J:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 30.0, y: 18.5, yaw: 3.14159265, z: 0.8}
+    objects: [fire_alarm, exit_sign]
+  F2:
+    trigger: trigger
+    kind: room
+    marker: {x: 24.0, y: 9.0, yaw: 1.57079633, z: 0.8}
+    objects: [desk, bookshelf]
+    second_marker: {x: 20.5, y: 12.0, yaw: 0.0, z: 0.8}
+  F:
+    trigger: trigger
+    kind: room
+    marker: {x: 24.0, y: 15.0, yaw: -1.57079633, z: 0.8}
+    objects: [door, road_block, chair_2, turtlebot]
+    second_marker: {x: 20.5, y: 12.0, yaw: 0.0, z: 0.8}
+  L7:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 27.0, y: 15.5, yaw: 0.0, z: 0.8}
+    objects: [recycling_bin, wet_floor_sign]
+  L8:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 25.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    objects: [map_board, clock]
+room_marker: {width: 0.3, height: 0.3, image: ../broun_hall/images/room_marker.png}
+marking:
+  fov: [1.8, 14.0]
+  angle_deg: 60.0
+  threshold: 0.6
+  start: [2.2, 1.5]
+  places:
+  - id: A
+    kind: hallway
+    objects: [fiducial_1, fire_alarm]
+    fiducials_added: []
+    at: [2.225, 1.525]
+    min_distance: null
+    total_distance: 0.0
+    covers: 14483
+  - id: L2
+    kind: hallway
+    objects: [bench, recycling_bin]
+    fiducials_added: []
+    at: [1.775, 1.375]
+    min_distance: 1.0
+    total_distance: 1.0
+    covers: 4087
+  - id: G
+    kind: hallway
+    objects: [fire_alarm, fiducial_2]
+    fiducials_added: [fiducial_2]
+    at: [1.725, 1.825]
+    min_distance: 0.6667
+    total_distance: 1.6667
+    covers: 14480
+  - id: L1
+    kind: hallway
+    objects: [water_fountain, clock]
+    fiducials_added: []
+    at: [1.275, 1.525]
+    min_distance: 1.0
+    total_distance: 3.0
+    covers: 4087
+  - id: C
+    kind: hallway
+    objects: [door]
+    fiducials_added: []
+    at: [3.025, 7.775]
+    min_distance: 1.0
+    total_distance: 4.0
+    covers: 14475
+  - id: K
+    kind: hallway
+    objects: [notice_board, fire_extinguisher]
+    fiducials_added: []
+    at: [10.775, 2.975]
+    min_distance: 1.0
+    total_distance: 5.0
+    covers: 15990
+  - id: M1
+    kind: hallway
+    objects: [first_aid_kit, map_board]
+    fiducials_added: []
+    at: [11.775, -0.025]
+    min_distance: 1.0
+    total_distance: 6.0
+    covers: 4172
+  - id: M2
+    kind: hallway
+    objects: [exit_sign, wet_floor_sign]
+    fiducials_added: []
+    at: [15.075, 1.525]
+    min_distance: 1.0
+    total_distance: 7.0
+    covers: 4172
+  - id: L5
+    kind: hallway
+    objects: [bench, painting]
+    fiducials_added: []
+    at: [-0.025, 14.125]
+    min_distance: 0.6667
+    total_distance: 7.6667
+    covers: 4087
+  - id: B
+    kind: hallway
+    objects: [fire_alarm, fire_extinguisher, door]
+    fiducials_added: []
+    at: [17.225, 1.275]
+    min_distance: 0.6667
+    total_distance: 7.9167
+    covers: 14478
+  - id: I
+    kind: hallway
+    objects: [exit_sign, notice_board]
+    fiducials_added: []
+    at: [2.225, 18.375]
+    min_distance: 0.6667
+    total_distance: 9.3333
+    covers: 14483
+  - id: L6
+    kind: hallway
+    objects: [first_aid_kit, wet_floor_sign]
+    fiducials_added: []
+    at: [1.775, 18.575]
+    min_distance: 0.6667
+    total_distance: 10.3333
+    covers: 4096
+  - id: E
+    kind: hallway
+    objects: [fire_alarm, poster_2]
+    fiducials_added: []
+    at: [13.525, 12.775]
+    min_distance: 0.6667
+    total_distance: 11.0833
+    covers: 15980
+  - id: L4
+    kind: hallway
+    objects: [water_fountain, painting]
+    fiducials_added: []
+    at: [28.225, 1.375]
+    min_distance: 0.6667
+    total_distance: 12.3333
+    covers: 4087
+  - id: H
+    kind: hallway
+    objects: [door, fire_alarm, fiducial_3, fiducial_4]
+    fiducials_added: [fiducial_3, fiducial_4]
+    at: [28.275, 1.825]
+    min_distance: 0.6
+    total_distance: 12.75
+    covers: 14480
+  - id: L3
+    kind: hallway
+    objects: [clock, first_aid_kit]
+    fiducials_added: []
+    at: [28.725, 1.525]
+    min_distance: 0.6667
+    total_distance: 14.0
+    covers: 4096
+  - id: M3
+    kind: hallway
+    objects: [clock, painting]
+    fiducials_added: []
+    at: [11.775, 20.025]
+    min_distance: 0.6667
+    total_distance: 14.6667
+    covers: 4182
+  - id: M4
+    kind: hallway
+    objects: [exit_sign, map_board]
+    fiducials_added: []
+    at: [15.125, 18.375]
+    min_distance: 0.6667
+    total_distance: 16.0
+    covers: 4182
+  - id: D
+    kind: hallway
+    objects: [door, poster_1, fiducial_3]
+    fiducials_added: [fiducial_3]
+    at: [26.975, 7.775]
+    min_distance: 0.6
+    total_distance: 17.0667
+    covers: 14527
+  - id: J
+    kind: hallway
+    objects: [fire_alarm, exit_sign]
+    fiducials_added: []
+    at: [17.225, 18.725]
+    min_distance: 0.6667
+    total_distance: 16.55
+    covers: 14478
+  - id: F2
+    kind: room
+    objects: [desk, bookshelf]
+    fiducials_added: []
+    at: [26.875, 11.775]
+    min_distance: 1.0
+    total_distance: 20.0
+    covers: 10554
+  - id: F
+    kind: room
+    objects: [door, road_block, chair_2, turtlebot]
+    fiducials_added: []
+    at: [26.775, 10.575]
+    min_distance: 0.75
+    total_distance: 20.2738
+    covers: 10551
+  - id: L7
+    kind: hallway
+    objects: [recycling_bin, wet_floor_sign]
+    fiducials_added: []
+    at: [30.025, 14.125]
+    min_distance: 0.6667
+    total_distance: 21.0
+    covers: 4096
+  - id: L8
+    kind: hallway
+    objects: [map_board, clock]
+    fiducials_added: []
+    at: [28.225, 18.575]
+    min_distance: 0.6667
+    total_distance: 21.3333
+    covers: 4096
+  fiducials_used: [fiducial_1, fiducial_2, fiducial_3, fiducial_4]
+  free_cells: 121760
+  covered_cells: 119360
+  coverage: 0.9803
+  min_distance: 0.6
+  mean_distance: 0.9419
+  uncovered: {no candidate visible: 2400}
+  uncovered_examples:
+    no candidate visible:
+    - [1.775, 1.525]
+    - [1.775, 1.475]
+    - [1.725, 1.525]
+    - [1.775, 1.575]
+    - [1.775, 1.425]
+  failed_candidates: []
+  unseen_candidates: []
+  rooms:
+    '368': [F2, F]
+  not_floor: {closer than the robot's radius to a wall or an unmapped region: 14132}
+  unfit_candidates: {}
