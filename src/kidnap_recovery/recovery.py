@@ -32,6 +32,10 @@ NO_POSE = "no_pose"
 SCAN_REJECTED = "scan_rejected"
 # the thesis's room model (§3.4.2): turn by `turn` and call recover_second with a new frame
 NEEDS_SECOND = "needs_second_marker"
+# Farthest (in σ of the marker's own estimate) the scan may move the pose: beyond, the scan fits
+# a look-alike stretch better than what the marker measured (the symmetric hallways), and
+# neither is to be trusted. 4 σ: chi-square, 3 degrees of freedom, 99.9 %.
+MAX_REFINE_MAHALANOBIS = 4.0
 
 
 @dataclass
@@ -262,7 +266,13 @@ class Recoverer:
         agreement = None
         if self.scan_matcher is not None and scan is not None:
             if self.refine:
-                pose = self._refined(pose, scan)
+                pose, moved = self._refined(pose, scan)
+                if moved > MAX_REFINE_MAHALANOBIS:
+                    timings["scan"] = time.perf_counter() - t2
+                    return self._done(SCAN_REJECTED,
+                                      f"place {rec.place.id}: the scan fits best {moved:.1f} σ "
+                                      "from the marker's pose (marker and scan disagree)",
+                                      rec, pose, None, timings, t0)
             agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
             timings["scan"] = time.perf_counter() - t2
             if agreement is not None and agreement < self.min_scan_agreement:
@@ -273,12 +283,17 @@ class Recoverer:
         return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0)
 
     def _refined(self, pose, scan):
+        """(the refined pose, its Mahalanobis distance from the marker's pose under the marker's
+        covariance)."""
         cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
         (x, y, yaw), cov3 = self.scan_matcher.refine((pose.x, pose.y, pose.yaw), cov, scan)
+        dev = np.array([x - pose.x, y - pose.y, wrap(yaw - pose.yaw)])
+        prior = cov + np.diag(ScanMatcher.MIN_SIGMA ** 2)
+        moved = float(np.sqrt(dev @ np.linalg.solve(prior, dev)))
         details = dict(pose.details, marker_pose={"x": pose.x, "y": pose.y, "yaw": pose.yaw})
         return replace(pose, x=float(x), y=float(y), yaw=float(yaw),
                        covariance=covariance_6x6(cov3), model=pose.model + "+scan",
-                       details=details)
+                       details=details), moved
 
     @staticmethod
     def _done(status, reason, rec, pose, agreement, timings, t0):
