@@ -10,9 +10,10 @@
 #     away, a 0.8 m one's (1.1 m) from 1.77 m; so the near limit is 1.8 m and the corners'
 #     own markers are read from most of the corner;
 #   - M1-M3 carry objects that fit beside a trigger on the office blocks' 2.1 m walls;
-#   - no object smaller than 0.2 m (the light switch and thermostat: 8-10 px at 10 m, too few
-#     for SIFT) -- a painting and a map board instead; K carries objects (a bare place is
-#     recognised by the trigger alone, so the vote cannot confirm it).
+#   - no object narrower than 0.3 m: the fire alarm (0.2 m), exit sign (0.2 m high), light
+#     switch and thermostat are 14-20 px across at 10 m, too few for SIFT, and a place told
+#     from another only by such an object ties with it in the vote -- posters, a calendar, a
+#     painting and a map board instead; K carries objects (a bare place is told by none).
 name: broun_hall_west_wing_3f
 triggers:
   trigger: {image: ../broun_hall/images/trigger.png, width: 0.30, height: 0.60}
@@ -25,7 +26,7 @@ fiducials:  # new ones are taken in this order
   fiducial_5: {width: 0.30, height: 0.30}
   fiducial_6: {width: 0.30, height: 0.30}
 objects:
-  fire_alarm: {image: ../broun_hall/images/fire_alarm.png, width: 0.20, height: 0.30}
+  poster_3: {width: 0.60, height: 0.85}
   fire_extinguisher: {image: ../broun_hall/images/fire_extinguisher.png, width: 0.35, height: 0.70}
   door: {image: ../broun_hall/images/door.png, width: 0.90, height: 2.00}
   poster_1: {image: ../broun_hall/images/poster_1.png, width: 0.60, height: 0.85}
@@ -33,7 +34,7 @@ objects:
   road_block: {image: ../broun_hall/images/road_block.png, width: 0.60, height: 0.80}
   chair_2: {image: ../broun_hall/images/chair_2.png, width: 0.50, height: 0.90}
   turtlebot: {image: ../broun_hall/images/turtlebot.png, width: 0.40, height: 0.45}
-  exit_sign: {width: 0.40, height: 0.20}
+  calendar: {width: 0.50, height: 0.60}
   notice_board: {width: 0.90, height: 0.60}
   water_fountain: {width: 0.50, height: 1.00}
   recycling_bin: {width: 0.50, height: 0.90}
@@ -47,17 +48,17 @@ objects:
   desk: {width: 1.20, height: 0.75}
 candidates:
   # the corners: south-west (the flood starts here, §4.1), south-east, north-west, north-east
-  A: {kind: hallway, marker: {x: 0.0, y: 1.5, z: 0.8, yaw: 0.0}, objects: [fiducial_1, fire_alarm]}
-  G: {kind: hallway, marker: {x: 1.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [fire_alarm]}
+  A: {kind: hallway, marker: {x: 0.0, y: 1.5, z: 0.8, yaw: 0.0}, objects: [fiducial_1, poster_3]}
+  G: {kind: hallway, marker: {x: 1.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [poster_3]}
   B: {kind: hallway, marker: {x: 30.0, y: 1.5, z: 0.8, yaw: 3.14159265},
-      objects: [fire_alarm, fire_extinguisher, door]}
-  H: {kind: hallway, marker: {x: 28.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [door, fire_alarm]}
+      objects: [poster_3, fire_extinguisher, door]}
+  H: {kind: hallway, marker: {x: 28.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [door, poster_3]}
   C: {kind: hallway, marker: {x: 1.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [door]}
-  I: {kind: hallway, marker: {x: 0.0, y: 18.5, z: 0.8, yaw: 0.0}, objects: [exit_sign, notice_board]}
+  I: {kind: hallway, marker: {x: 0.0, y: 18.5, z: 0.8, yaw: 0.0}, objects: [calendar, notice_board]}
   D: {kind: hallway, marker: {x: 28.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [door, poster_1]}
-  J: {kind: hallway, marker: {x: 30.0, y: 18.5, z: 0.8, yaw: 3.14159265}, objects: [fire_alarm, exit_sign]}
+  J: {kind: hallway, marker: {x: 30.0, y: 18.5, z: 0.8, yaw: 3.14159265}, objects: [poster_3, calendar]}
   # the cross hallway's ends
-  E: {kind: hallway, marker: {x: 15.0, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [fire_alarm, poster_2]}
+  E: {kind: hallway, marker: {x: 15.0, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [poster_3, poster_2]}
   K: {kind: hallway, marker: {x: 15.0, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [notice_board, fire_extinguisher]}
   # the office blocks' walls by the corners, looking across the hallway
   L1: {kind: hallway, marker: {x: 3.0, y: 4.5, z: 0.8, yaw: 3.14159265}, objects: [water_fountain, clock]}
@@ -70,9 +71,9 @@ candidates:
   L8: {kind: hallway, marker: {x: 25.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [map_board, clock]}
   # ... and by the T-junctions
   M1: {kind: hallway, marker: {x: 12.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [first_aid_kit, map_board]}
-  M2: {kind: hallway, marker: {x: 17.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [exit_sign, wet_floor_sign]}
+  M2: {kind: hallway, marker: {x: 17.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [calendar, wet_floor_sign]}
   M3: {kind: hallway, marker: {x: 12.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [clock, painting]}
-  M4: {kind: hallway, marker: {x: 17.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [exit_sign, map_board]}
+  M4: {kind: hallway, marker: {x: 17.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [calendar, map_board]}
   # room 368: its objects are low, so the camera reads them from 1 m (§4.1)
   F: {kind: room, room: 368, fov: [1.0, 14.0], marker: {x: 24.0, y: 15.0, z: 0.8, yaw: -1.57079633},
       second_marker: {x: 20.5, y: 12.0, z: 0.8, yaw: 0.0},

@@ -3,7 +3,7 @@ triggers:
   trigger: {width: 0.3, height: 0.6, image: ../broun_hall/images/trigger.png}
 objects:
   fiducial_1: {width: 0.3, height: 0.3, image: ../broun_hall/images/fiducial_1.png}
-  fire_alarm: {width: 0.2, height: 0.3, image: ../broun_hall/images/fire_alarm.png}
+  poster_3: {width: 0.6, height: 0.85}
   bench: {width: 1.5, height: 0.5}
   recycling_bin: {width: 0.5, height: 0.9}
   fiducial_2: {width: 0.3, height: 0.3}
@@ -14,7 +14,7 @@ objects:
   fire_extinguisher: {width: 0.35, height: 0.7, image: ../broun_hall/images/fire_extinguisher.png}
   first_aid_kit: {width: 0.4, height: 0.3}
   map_board: {width: 0.5, height: 0.6}
-  exit_sign: {width: 0.4, height: 0.2}
+  calendar: {width: 0.5, height: 0.6}
   wet_floor_sign: {width: 0.3, height: 0.6}
   painting: {width: 0.6, height: 0.5}
   poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
@@ -31,7 +31,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 0.0, y: 1.5, yaw: 0.0, z: 0.8}
-    objects: [fiducial_1, fire_alarm]
+    objects: [fiducial_1, poster_3]
   L2:
     trigger: trigger
     kind: hallway
@@ -41,7 +41,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 1.5, y: 0.0, yaw: 1.57079633, z: 0.8}
-    objects: [fire_alarm, fiducial_2]
+    objects: [poster_3, fiducial_2]
   L1:
     trigger: trigger
     kind: hallway
@@ -66,7 +66,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 17.5, y: 3.0, yaw: -1.57079633, z: 0.8}
-    objects: [exit_sign, wet_floor_sign]
+    objects: [calendar, wet_floor_sign]
   L5:
     trigger: trigger
     kind: hallway
@@ -76,12 +76,12 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 30.0, y: 1.5, yaw: 3.14159265, z: 0.8}
-    objects: [fire_alarm, fire_extinguisher, door]
+    objects: [poster_3, fire_extinguisher, door]
   I:
     trigger: trigger
     kind: hallway
     marker: {x: 0.0, y: 18.5, yaw: 0.0, z: 0.8}
-    objects: [exit_sign, notice_board]
+    objects: [calendar, notice_board]
   L6:
     trigger: trigger
     kind: hallway
@@ -91,7 +91,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 15.0, y: 20.0, yaw: -1.57079633, z: 0.8}
-    objects: [fire_alarm, poster_2]
+    objects: [poster_3, poster_2]
   L4:
     trigger: trigger
     kind: hallway
@@ -101,7 +101,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 28.5, y: 0.0, yaw: 1.57079633, z: 0.8}
-    objects: [door, fire_alarm, fiducial_3, fiducial_4]
+    objects: [door, poster_3, fiducial_3, fiducial_4]
   L3:
     trigger: trigger
     kind: hallway
@@ -116,7 +116,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 17.5, y: 17.0, yaw: 1.57079633, z: 0.8}
-    objects: [exit_sign, map_board]
+    objects: [calendar, map_board]
   D:
     trigger: trigger
     kind: hallway
@@ -126,7 +126,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 30.0, y: 18.5, yaw: 3.14159265, z: 0.8}
-    objects: [fire_alarm, exit_sign]
+    objects: [poster_3, calendar]
   F2:
     trigger: trigger
     kind: room
@@ -158,7 +158,7 @@ marking:
   places:
   - id: A
     kind: hallway
-    objects: [fiducial_1, fire_alarm]
+    objects: [fiducial_1, poster_3]
     fiducials_added: []
     at: [2.225, 1.525]
     min_distance: null
@@ -174,7 +174,7 @@ marking:
     covers: 4087
   - id: G
     kind: hallway
-    objects: [fire_alarm, fiducial_2]
+    objects: [poster_3, fiducial_2]
     fiducials_added: [fiducial_2]
     at: [1.725, 1.825]
     min_distance: 0.6667
@@ -214,7 +214,7 @@ marking:
     covers: 4172
   - id: M2
     kind: hallway
-    objects: [exit_sign, wet_floor_sign]
+    objects: [calendar, wet_floor_sign]
     fiducials_added: []
     at: [15.075, 1.525]
     min_distance: 1.0
@@ -230,7 +230,7 @@ marking:
     covers: 4087
   - id: B
     kind: hallway
-    objects: [fire_alarm, fire_extinguisher, door]
+    objects: [poster_3, fire_extinguisher, door]
     fiducials_added: []
     at: [17.225, 1.275]
     min_distance: 0.6667
@@ -238,7 +238,7 @@ marking:
     covers: 14478
   - id: I
     kind: hallway
-    objects: [exit_sign, notice_board]
+    objects: [calendar, notice_board]
     fiducials_added: []
     at: [2.225, 18.375]
     min_distance: 0.6667
@@ -254,7 +254,7 @@ marking:
     covers: 4096
   - id: E
     kind: hallway
-    objects: [fire_alarm, poster_2]
+    objects: [poster_3, poster_2]
     fiducials_added: []
     at: [13.525, 12.775]
     min_distance: 0.6667
@@ -270,7 +270,7 @@ marking:
     covers: 4087
   - id: H
     kind: hallway
-    objects: [door, fire_alarm, fiducial_3, fiducial_4]
+    objects: [door, poster_3, fiducial_3, fiducial_4]
     fiducials_added: [fiducial_3, fiducial_4]
     at: [28.275, 1.825]
     min_distance: 0.6
@@ -294,7 +294,7 @@ marking:
     covers: 4182
   - id: M4
     kind: hallway
-    objects: [exit_sign, map_board]
+    objects: [calendar, map_board]
     fiducials_added: []
     at: [15.125, 18.375]
     min_distance: 0.6667
@@ -310,7 +310,7 @@ marking:
     covers: 14527
   - id: J
     kind: hallway
-    objects: [fire_alarm, exit_sign]
+    objects: [poster_3, calendar]
     fiducials_added: []
     at: [17.225, 18.725]
     min_distance: 0.6667

@@ -185,8 +185,8 @@ objects:
   x: 0.0625, y: 1.5, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
 - {id: A_fiducial_1, label: fiducial_1, place: A, texture: ../broun_hall/textures/fiducial_1.png,
   x: 0.0625, y: 1.9, z: 0.8, yaw: -0.0, width: 0.3, height: 0.3}
-- {id: A_fire_alarm, label: fire_alarm, place: A, texture: ../broun_hall/textures/fire_alarm.png,
-  x: 0.0625, y: 2.25, z: 0.8, yaw: -0.0, width: 0.2, height: 0.3}
+- {id: A_poster_3, label: poster_3, place: A, texture: textures/poster_3.png, x: 0.0625,
+  y: 2.45, z: 0.8, yaw: -0.0, width: 0.6, height: 0.85, generated: true}
 - {id: L2_trigger, label: trigger, place: L2, texture: ../broun_hall/textures/trigger.png,
   x: 4.5, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
 - {id: L2_bench, label: bench, place: L2, texture: textures/bench.png, x: 5.5, y: 2.9375,
@@ -195,10 +195,10 @@ objects:
   x: 4.0, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.5, height: 0.9, generated: true}
 - {id: G_trigger, label: trigger, place: G, texture: ../broun_hall/textures/trigger.png,
   x: 1.5006, y: 0.1041, z: 0.8, yaw: 1.5649, width: 0.3, height: 0.6}
-- {id: G_fire_alarm, label: fire_alarm, place: G, texture: ../broun_hall/textures/fire_alarm.png,
-  x: 1.8506, y: 0.102, z: 0.8, yaw: 1.5649, width: 0.2, height: 0.3}
+- {id: G_poster_3, label: poster_3, place: G, texture: textures/poster_3.png, x: 2.0506,
+  y: 0.1008, z: 0.8, yaw: 1.5649, width: 0.6, height: 0.85, generated: true}
 - {id: G_fiducial_2, label: fiducial_2, place: G, texture: textures/fiducial_2.png,
-  x: 2.2006, y: 0.1, z: 0.8, yaw: 1.5649, width: 0.3, height: 0.3, generated: true}
+  x: 2.6006, y: 0.0976, z: 0.8, yaw: 1.5649, width: 0.3, height: 0.3, generated: true}
 - {id: L1_trigger, label: trigger, place: L1, texture: ../broun_hall/textures/trigger.png,
   x: 2.9541, y: 4.4998, z: 0.8, yaw: -3.1362, width: 0.3, height: 0.6}
 - {id: L1_water_fountain, label: water_fountain, place: L1, texture: textures/water_fountain.png,
@@ -223,8 +223,8 @@ objects:
   x: 13.0005, y: 2.956, z: 0.8, yaw: -1.5592, width: 0.5, height: 0.6, generated: true}
 - {id: M2_trigger, label: trigger, place: M2, texture: ../broun_hall/textures/trigger.png,
   x: 17.5, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
-- {id: M2_exit_sign, label: exit_sign, place: M2, texture: textures/exit_sign.png,
-  x: 17.95, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.4, height: 0.2, generated: true}
+- {id: M2_calendar, label: calendar, place: M2, texture: textures/calendar.png, x: 18.0,
+  y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.5, height: 0.6, generated: true}
 - {id: M2_wet_floor_sign, label: wet_floor_sign, place: M2, texture: textures/wet_floor_sign.png,
   x: 17.1, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6, generated: true}
 - {id: L5_trigger, label: trigger, place: L5, texture: ../broun_hall/textures/trigger.png,
@@ -235,18 +235,18 @@ objects:
   y: 16.05, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.5, generated: true}
 - {id: B_trigger, label: trigger, place: B, texture: ../broun_hall/textures/trigger.png,
   x: 29.9375, y: 1.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
-- {id: B_fire_alarm, label: fire_alarm, place: B, texture: ../broun_hall/textures/fire_alarm.png,
-  x: 29.9375, y: 1.85, z: 0.8, yaw: -3.1416, width: 0.2, height: 0.3}
+- {id: B_poster_3, label: poster_3, place: B, texture: textures/poster_3.png, x: 29.9375,
+  y: 2.05, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.85, generated: true}
 - {id: B_fire_extinguisher, label: fire_extinguisher, place: B, texture: ../broun_hall/textures/fire_extinguisher.png,
-  x: 29.9375, y: 2.225, z: 0.8, yaw: -3.1416, width: 0.35, height: 0.7}
+  x: 29.9375, y: 2.625, z: 0.8, yaw: -3.1416, width: 0.35, height: 0.7}
 - {id: B_door, label: door, place: B, texture: ../broun_hall/textures/door.png, x: 29.9375,
-  y: 2.95, z: 1.0, yaw: -3.1416, width: 0.9, height: 2.0}
+  y: 3.35, z: 1.0, yaw: -3.1416, width: 0.9, height: 2.0}
 - {id: I_trigger, label: trigger, place: I, texture: ../broun_hall/textures/trigger.png,
   x: 0.0625, y: 18.5, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
-- {id: I_exit_sign, label: exit_sign, place: I, texture: textures/exit_sign.png, x: 0.0625,
-  y: 18.05, z: 0.8, yaw: -0.0, width: 0.4, height: 0.2, generated: true}
+- {id: I_calendar, label: calendar, place: I, texture: textures/calendar.png, x: 0.0625,
+  y: 18.0, z: 0.8, yaw: -0.0, width: 0.5, height: 0.6, generated: true}
 - {id: I_notice_board, label: notice_board, place: I, texture: textures/notice_board.png,
-  x: 0.0625, y: 17.3, z: 0.8, yaw: -0.0, width: 0.9, height: 0.6, generated: true}
+  x: 0.0625, y: 17.2, z: 0.8, yaw: -0.0, width: 0.9, height: 0.6, generated: true}
 - {id: L6_trigger, label: trigger, place: L6, texture: ../broun_hall/textures/trigger.png,
   x: 4.4997, y: 17.0482, z: 0.8, yaw: 1.5776, width: 0.3, height: 0.6}
 - {id: L6_first_aid_kit, label: first_aid_kit, place: L6, texture: textures/first_aid_kit.png,
@@ -255,8 +255,8 @@ objects:
   x: 5.3996, y: 17.0544, z: 0.8, yaw: 1.5776, width: 0.3, height: 0.6, generated: true}
 - {id: E_trigger, label: trigger, place: E, texture: ../broun_hall/textures/trigger.png,
   x: 15.0, y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
-- {id: E_fire_alarm, label: fire_alarm, place: E, texture: ../broun_hall/textures/fire_alarm.png,
-  x: 15.35, y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.2, height: 0.3}
+- {id: E_poster_3, label: poster_3, place: E, texture: textures/poster_3.png, x: 15.55,
+  y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.6, height: 0.85, generated: true}
 - {id: E_poster_2, label: poster_2, place: E, texture: ../broun_hall/textures/poster_2.png,
   x: 14.45, y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.6, height: 0.85}
 - {id: L4_trigger, label: trigger, place: L4, texture: ../broun_hall/textures/trigger.png,
@@ -269,12 +269,12 @@ objects:
   x: 28.4994, y: 0.1041, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.6}
 - {id: H_door, label: door, place: H, texture: ../broun_hall/textures/door.png, x: 27.7994,
   y: 0.1, z: 1.0, yaw: 1.5767, width: 0.9, height: 2.0}
-- {id: H_fire_alarm, label: fire_alarm, place: H, texture: ../broun_hall/textures/fire_alarm.png,
-  x: 27.1494, y: 0.0961, z: 0.8, yaw: 1.5767, width: 0.2, height: 0.3}
+- {id: H_poster_3, label: poster_3, place: H, texture: textures/poster_3.png, x: 26.9494,
+  y: 0.095, z: 0.8, yaw: 1.5767, width: 0.6, height: 0.85, generated: true}
 - {id: H_fiducial_3, label: fiducial_3, place: H, texture: textures/fiducial_3.png,
-  x: 26.7994, y: 0.0941, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.3, generated: true}
-- {id: H_fiducial_4, label: fiducial_4, place: H, texture: textures/fiducial_4.png,
   x: 26.3994, y: 0.0917, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.3, generated: true}
+- {id: H_fiducial_4, label: fiducial_4, place: H, texture: textures/fiducial_4.png,
+  x: 25.9994, y: 0.0894, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.3, generated: true}
 - {id: L3_trigger, label: trigger, place: L3, texture: ../broun_hall/textures/trigger.png,
   x: 27.0625, y: 4.5, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
 - {id: L3_clock, label: clock, place: L3, texture: textures/clock.png, x: 27.0625,
@@ -289,8 +289,8 @@ objects:
   y: 17.0625, z: 0.8, yaw: 1.5708, width: 0.6, height: 0.5, generated: true}
 - {id: M4_trigger, label: trigger, place: M4, texture: ../broun_hall/textures/trigger.png,
   x: 17.4994, y: 17.0498, z: 0.8, yaw: 1.5824, width: 0.3, height: 0.6}
-- {id: M4_exit_sign, label: exit_sign, place: M4, texture: textures/exit_sign.png,
-  x: 17.9494, y: 17.0551, z: 0.8, yaw: 1.5824, width: 0.4, height: 0.2, generated: true}
+- {id: M4_calendar, label: calendar, place: M4, texture: textures/calendar.png, x: 17.9994,
+  y: 17.0557, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
 - {id: M4_map_board, label: map_board, place: M4, texture: textures/map_board.png,
   x: 16.9995, y: 17.044, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
 - {id: D_trigger, label: trigger, place: D, texture: ../broun_hall/textures/trigger.png,
@@ -303,10 +303,10 @@ objects:
   x: 26.3994, y: 19.9083, z: 0.8, yaw: -1.5767, width: 0.3, height: 0.3, generated: true}
 - {id: J_trigger, label: trigger, place: J, texture: ../broun_hall/textures/trigger.png,
   x: 29.9375, y: 18.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
-- {id: J_fire_alarm, label: fire_alarm, place: J, texture: ../broun_hall/textures/fire_alarm.png,
-  x: 29.9375, y: 18.15, z: 0.8, yaw: -3.1416, width: 0.2, height: 0.3}
-- {id: J_exit_sign, label: exit_sign, place: J, texture: textures/exit_sign.png, x: 29.9375,
-  y: 17.75, z: 0.8, yaw: -3.1416, width: 0.4, height: 0.2, generated: true}
+- {id: J_poster_3, label: poster_3, place: J, texture: textures/poster_3.png, x: 29.9375,
+  y: 17.95, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.85, generated: true}
+- {id: J_calendar, label: calendar, place: J, texture: textures/calendar.png, x: 29.9375,
+  y: 17.3, z: 0.8, yaw: -3.1416, width: 0.5, height: 0.6, generated: true}
 - {id: F2_trigger, label: trigger, place: F2, texture: ../broun_hall/textures/trigger.png,
   x: 24.0007, y: 9.0851, z: 0.8, yaw: 1.5628, width: 0.3, height: 0.6}
 - {id: F2_room_marker, label: room_marker, place: F2, texture: ../broun_hall/textures/room_marker.png,

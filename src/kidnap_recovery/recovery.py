@@ -191,6 +191,12 @@ class ScanMatcher:
         return best, spread
 
 
+def position_sigma(pose):
+    """The marker estimate's 1-σ position uncertainty along its worst direction (m)."""
+    cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[:2, :2]
+    return float(np.sqrt(max(np.linalg.eigvalsh(cov)[-1], 0.0)))
+
+
 class Recoverer:
     """One frame (and the scan taken with it) to a checked pose, or the reason there is none."""
 
@@ -263,24 +269,33 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
-        agreement = None
-        if self.scan_matcher is not None and scan is not None:
-            if self.refine:
-                pose, moved = self._refined(pose, scan)
-                if moved > MAX_REFINE_MAHALANOBIS:
-                    timings["scan"] = time.perf_counter() - t2
-                    return self._done(SCAN_REJECTED,
-                                      f"place {rec.place.id}: the scan fits best {moved:.1f} σ "
-                                      "from the marker's pose (marker and scan disagree)",
-                                      rec, pose, None, timings, t0)
-            agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+        status, reason, pose, agreement = self._checked(rec.place.id, pose, scan)
+        if scan is not None and self.scan_matcher is not None:
             timings["scan"] = time.perf_counter() - t2
-            if agreement is not None and agreement < self.min_scan_agreement:
-                return self._done(SCAN_REJECTED,
-                                  f"place {rec.place.id}: the scan contradicts the pose "
-                                  f"({100 * agreement:.0f} % of beams on the map)",
-                                  rec, pose, agreement, timings, t0)
-        return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0)
+        return self._done(status, reason, rec, pose, agreement, timings, t0)
+
+    def _checked(self, place_id, pose, scan):
+        """The marker's pose refined with the scan and checked against it: (status, reason,
+        pose, scan agreement)."""
+        if self.scan_matcher is None or scan is None:
+            return RECOVERED, f"place {place_id}", pose, None
+        if self.refine:
+            # a marker estimate vaguer than the laser reaches (a trigger 13 m away: σ 12 m)
+            # leaves the scan to choose among stretches it cannot tell apart
+            spread = position_sigma(pose)
+            if spread > scan.range_max:
+                return (SCAN_REJECTED, f"place {place_id}: the marker places the robot only "
+                        f"within {spread:.1f} m (1 σ), farther than the laser reaches "
+                        f"({scan.range_max:g} m)", pose, None)
+            pose, moved = self._refined(pose, scan)
+            if moved > MAX_REFINE_MAHALANOBIS:
+                return (SCAN_REJECTED, f"place {place_id}: the scan fits best {moved:.1f} σ from "
+                        "the marker's pose (marker and scan disagree)", pose, None)
+        agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+        if agreement is not None and agreement < self.min_scan_agreement:
+            return (SCAN_REJECTED, f"place {place_id}: the scan contradicts the pose "
+                    f"({100 * agreement:.0f} % of beams on the map)", pose, agreement)
+        return RECOVERED, f"place {place_id}", pose, agreement
 
     def _refined(self, pose, scan):
         """(the refined pose, its Mahalanobis distance from the marker's pose under the marker's

@@ -1,0 +1,98 @@
+"""config/broun_hall_marked: Broun Hall marked by the planner (issue 16). Its files are what
+tools/make_broun_hall_marked.sh makes from the candidates (mark -> world), they agree with the
+map, and kidnaps anywhere are run and scored there."""
+import csv
+import json
+import math
+import os
+
+import pytest
+import yaml
+
+from kidnap_recovery.cli import main
+from kidnap_recovery.library import Library
+from kidnap_recovery.sim.world import World
+
+from conftest import REPO
+
+BASE = os.path.join(REPO, "config", "broun_hall_marked")
+MAP, CANDIDATES, LIB, WORLD, WORLD_LIB = (os.path.join(BASE, f) for f in (
+    "map.yaml", "candidates.yaml", "library.yaml", "world.yaml", "world_library.yaml"))
+STALE = "config/broun_hall_marked is stale: run tools/make_broun_hall_marked.sh"
+
+
+def _yaml(path):
+    with open(path) as f:
+        return yaml.safe_load(f)
+
+
+def test_map_is_broun_halls():
+    ours, thesis = _yaml(MAP), _yaml(os.path.join(REPO, "config", "broun_hall", "map.yaml"))
+    assert os.path.samefile(os.path.join(BASE, ours.pop("image")),
+                            os.path.join(REPO, "config", "broun_hall", thesis.pop("image")))
+    assert ours == thesis
+
+
+@pytest.fixture(scope="module")
+def remade(tmp_path_factory):
+    """The planner's library and the world, made again from the shipped candidates with the
+    parameters the shipped library records."""
+    out = tmp_path_factory.mktemp("remade")
+    m = _yaml(LIB)["marking"]
+    assert main(["mark", "--map", MAP, "--candidates", CANDIDATES,
+                 "--fov", ",".join(map(str, m["fov"])), "--angle", str(m["angle_deg"]),
+                 "--threshold", str(m["threshold"]), "--start", ",".join(map(str, m["start"])),
+                 "-o", str(out / "library.yaml")]) == 0
+    assert main(["world", "--map", MAP, "--library", str(out / "library.yaml"),
+                 "-o", str(out / "world.yaml")]) == 0
+    return out
+
+
+def test_library_is_the_planners(remade):
+    ours, again = _yaml(LIB), _yaml(remade / "library.yaml")
+    assert ours["places"] == again["places"], STALE
+    assert ours["marking"]["coverage"] == again["marking"]["coverage"], STALE
+
+
+def test_world_is_the_one_world_makes(remade):
+    def hung(path):
+        return [{k: v for k, v in o.items() if k != "texture"} for o in _yaml(path)["objects"]]
+    assert hung(WORLD) == hung(remade / "world.yaml"), STALE
+    assert _yaml(WORLD)["walls"] == _yaml(remade / "world.yaml")["walls"], STALE
+
+
+def test_the_plan_covers_the_floor_with_the_planners_places():
+    m = _yaml(LIB)["marking"]
+    assert m["coverage"] > 0.97 and len(m["places"]) >= 20
+    assert not m.get("unfit_candidates")  # every candidate's objects fit on its wall
+
+
+def test_library_validates_against_the_map(capsys):
+    assert main(["library", "show", WORLD_LIB, "--map", MAP]) == 0
+    assert f"{len(_yaml(LIB)['places'])} places" in capsys.readouterr().out
+
+
+def test_world_hangs_each_place_as_the_library_says():
+    world, library = World.load(WORLD), Library.load(WORLD_LIB)
+    assert set(library.places) == set(Library.load(LIB, check_images=False).places)
+    for pid, place in library.places.items():
+        pics = [o for o in world.objects if o.place == pid]
+        trig = next(o for o in pics if o.label == "trigger")
+        # snapped onto the wall traced from the map: within the planner's 0.30 m
+        assert math.hypot(trig.x - place.marker.x, trig.y - place.marker.y) < 0.3, pid
+        labels = sorted(o.label for o in pics if o.label not in ("trigger", "room_marker"))
+        assert labels == sorted(place.objects), pid
+
+
+def test_kidnaps_anywhere_are_run_and_scored(tmp_path, capsys):
+    out = tmp_path / "eval"
+    assert main(["evaluate", "--world", WORLD, "--library", WORLD_LIB, "--map", MAP,
+                 "--trials", "3", "--seed", "1", "--anywhere", "--out", str(out),
+                 "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["settings"]["anywhere"] and summary["trials"] == 3
+    rows = list(csv.DictReader((out / "trials.csv").open()))
+    assert len(rows) == 3 and all(1 <= int(r["views"]) <= 10 for r in rows)
+    assert summary["wrong_places_published"] == 0 and summary["gross_errors"] == 0
+    assert summary["recovery_rate"] >= 2 / 3
+    assert "any free pose, turning" in (out / "report.md").read_text()
