@@ -36,6 +36,7 @@ NEEDS_SECOND = "needs_second_marker"
 # a look-alike stretch better than what the marker measured (the symmetric hallways), and
 # neither is to be trusted. 4 σ: chi-square, 3 degrees of freedom, 99.9 %.
 MAX_REFINE_MAHALANOBIS = 4.0
+MAX_DISTANCE_CHANGE = 0.1  # of the marker's distance: PnP's own error is 1-5 % (evaluate)
 
 
 @dataclass
@@ -269,33 +270,47 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
-        status, reason, pose, agreement = self._checked(rec.place.id, pose, scan)
+        status, reason, pose, agreement = self._checked(rec.place, pose, scan)
         if scan is not None and self.scan_matcher is not None:
             timings["scan"] = time.perf_counter() - t2
         return self._done(status, reason, rec, pose, agreement, timings, t0)
 
-    def _checked(self, place_id, pose, scan):
+    def _checked(self, place, pose, scan):
         """The marker's pose refined with the scan and checked against it: (status, reason,
         pose, scan agreement)."""
         if self.scan_matcher is None or scan is None:
-            return RECOVERED, f"place {place_id}", pose, None
+            return RECOVERED, f"place {place.id}", pose, None
         if self.refine:
             # a marker estimate vaguer than the laser reaches (a trigger 13 m away: σ 12 m)
             # leaves the scan to choose among stretches it cannot tell apart
             spread = position_sigma(pose)
             if spread > scan.range_max:
-                return (SCAN_REJECTED, f"place {place_id}: the marker places the robot only "
+                return (SCAN_REJECTED, f"place {place.id}: the marker places the robot only "
                         f"within {spread:.1f} m (1 σ), farther than the laser reaches "
                         f"({scan.range_max:g} m)", pose, None)
+            measured = pose.distance
             pose, moved = self._refined(pose, scan)
             if moved > MAX_REFINE_MAHALANOBIS:
-                return (SCAN_REJECTED, f"place {place_id}: the scan fits best {moved:.1f} σ from "
+                return (SCAN_REJECTED, f"place {place.id}: the scan fits best {moved:.1f} σ from "
                         "the marker's pose (marker and scan disagree)", pose, None)
+            # the marker pins its distance (a vague estimate is vague along its arc): a scan
+            # fit at another distance slid along a look-alike hallway (doors every 4 m)
+            refined = self._camera_distance(pose, place.marker)
+            if abs(refined - measured) > MAX_DISTANCE_CHANGE * measured:
+                return (SCAN_REJECTED, f"place {place.id}: the scan fits best {refined:.1f} m from "
+                        f"the marker, which measured {measured:.1f} m", pose, None)
         agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
         if agreement is not None and agreement < self.min_scan_agreement:
-            return (SCAN_REJECTED, f"place {place_id}: the scan contradicts the pose "
+            return (SCAN_REJECTED, f"place {place.id}: the scan contradicts the pose "
                     f"({100 * agreement:.0f} % of beams on the map)", pose, agreement)
-        return RECOVERED, f"place {place_id}", pose, agreement
+        return RECOVERED, f"place {place.id}", pose, agreement
+
+    def _camera_distance(self, pose, marker):
+        """Horizontal distance from the camera, the robot at `pose`, to the marker (m)."""
+        mx, my = np.asarray(self.mount.translation, dtype=float)[:2]
+        cx = pose.x + mx * math.cos(pose.yaw) - my * math.sin(pose.yaw)
+        cy = pose.y + mx * math.sin(pose.yaw) + my * math.cos(pose.yaw)
+        return math.hypot(marker.x - cx, marker.y - cy)
 
     def _refined(self, pose, scan):
         """(the refined pose, its Mahalanobis distance from the marker's pose under the marker's
