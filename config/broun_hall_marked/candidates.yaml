@@ -13,7 +13,10 @@
 #   - no object narrower than 0.3 m: the fire alarm (0.2 m), exit sign (0.2 m high), light
 #     switch and thermostat are 14-20 px across at 10 m, too few for SIFT, and a place told
 #     from another only by such an object ties with it in the vote -- posters, a calendar, a
-#     painting and a map board instead; K carries objects (a bare place is told by none).
+#     painting and a map board instead; K carries objects (a bare place is told by none);
+#   - H and D carry objects of their own: with B's and C's they needed two fiducials, which
+#     `world` hangs on the side with more wall, round the corner out of their hallway's sight,
+#     and from there H looked like B in the vote.
 name: broun_hall_west_wing_3f
 triggers:
   trigger: {image: ../broun_hall/images/trigger.png, width: 0.30, height: 0.60}
@@ -52,10 +55,10 @@ candidates:
   G: {kind: hallway, marker: {x: 1.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [poster_3]}
   B: {kind: hallway, marker: {x: 30.0, y: 1.5, z: 0.8, yaw: 3.14159265},
       objects: [poster_3, fire_extinguisher, door]}
-  H: {kind: hallway, marker: {x: 28.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [door, poster_3]}
+  H: {kind: hallway, marker: {x: 28.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [painting, notice_board]}
   C: {kind: hallway, marker: {x: 1.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [door]}
   I: {kind: hallway, marker: {x: 0.0, y: 18.5, z: 0.8, yaw: 0.0}, objects: [calendar, notice_board]}
-  D: {kind: hallway, marker: {x: 28.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [door, poster_1]}
+  D: {kind: hallway, marker: {x: 28.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [poster_1, water_fountain]}
   J: {kind: hallway, marker: {x: 30.0, y: 18.5, z: 0.8, yaw: 3.14159265}, objects: [poster_3, calendar]}
   # the cross hallway's ends
   E: {kind: hallway, marker: {x: 15.0, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [poster_3, poster_2]}

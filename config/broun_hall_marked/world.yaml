@@ -267,14 +267,10 @@ objects:
   y: 2.9556, z: 0.8, yaw: -1.5639, width: 0.6, height: 0.5, generated: true}
 - {id: H_trigger, label: trigger, place: H, texture: ../broun_hall/textures/trigger.png,
   x: 28.4994, y: 0.1041, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.6}
-- {id: H_door, label: door, place: H, texture: ../broun_hall/textures/door.png, x: 27.7994,
-  y: 0.1, z: 1.0, yaw: 1.5767, width: 0.9, height: 2.0}
-- {id: H_poster_3, label: poster_3, place: H, texture: textures/poster_3.png, x: 26.9494,
-  y: 0.095, z: 0.8, yaw: 1.5767, width: 0.6, height: 0.85, generated: true}
-- {id: H_fiducial_3, label: fiducial_3, place: H, texture: textures/fiducial_3.png,
-  x: 26.3994, y: 0.0917, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.3, generated: true}
-- {id: H_fiducial_4, label: fiducial_4, place: H, texture: textures/fiducial_4.png,
-  x: 25.9994, y: 0.0894, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.3, generated: true}
+- {id: H_painting, label: painting, place: H, texture: textures/painting.png, x: 27.9494,
+  y: 0.1008, z: 0.8, yaw: 1.5767, width: 0.6, height: 0.5, generated: true}
+- {id: H_notice_board, label: notice_board, place: H, texture: textures/notice_board.png,
+  x: 27.0994, y: 0.0959, z: 0.8, yaw: 1.5767, width: 0.9, height: 0.6, generated: true}
 - {id: L3_trigger, label: trigger, place: L3, texture: ../broun_hall/textures/trigger.png,
   x: 27.0625, y: 4.5, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
 - {id: L3_clock, label: clock, place: L3, texture: textures/clock.png, x: 27.0625,
@@ -295,12 +291,10 @@ objects:
   x: 16.9995, y: 17.044, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
 - {id: D_trigger, label: trigger, place: D, texture: ../broun_hall/textures/trigger.png,
   x: 28.4994, y: 19.8959, z: 0.8, yaw: -1.5767, width: 0.3, height: 0.6}
-- {id: D_door, label: door, place: D, texture: ../broun_hall/textures/door.png, x: 27.7994,
-  y: 19.9, z: 1.0, yaw: -1.5767, width: 0.9, height: 2.0}
 - {id: D_poster_1, label: poster_1, place: D, texture: ../broun_hall/textures/poster_1.png,
-  x: 26.9494, y: 19.905, z: 0.8, yaw: -1.5767, width: 0.6, height: 0.85}
-- {id: D_fiducial_3, label: fiducial_3, place: D, texture: textures/fiducial_3.png,
-  x: 26.3994, y: 19.9083, z: 0.8, yaw: -1.5767, width: 0.3, height: 0.3, generated: true}
+  x: 27.9494, y: 19.8992, z: 0.8, yaw: -1.5767, width: 0.6, height: 0.85}
+- {id: D_water_fountain, label: water_fountain, place: D, texture: textures/water_fountain.png,
+  x: 27.2994, y: 19.903, z: 0.8, yaw: -1.5767, width: 0.5, height: 1.0, generated: true}
 - {id: J_trigger, label: trigger, place: J, texture: ../broun_hall/textures/trigger.png,
   x: 29.9375, y: 18.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
 - {id: J_poster_3, label: poster_3, place: J, texture: textures/poster_3.png, x: 29.9375,

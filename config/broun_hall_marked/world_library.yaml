@@ -18,8 +18,6 @@ objects:
   wet_floor_sign: {width: 0.3, height: 0.6, image: images/wet_floor_sign.png}
   painting: {width: 0.6, height: 0.5, image: images/painting.png}
   poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
-  fiducial_3: {width: 0.3, height: 0.3, image: images/fiducial_3.png}
-  fiducial_4: {width: 0.3, height: 0.3, image: images/fiducial_4.png}
   poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
   desk: {width: 1.2, height: 0.75, image: images/desk.png}
   bookshelf: {width: 0.9, height: 1.8, image: images/bookshelf.png}
@@ -101,7 +99,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 28.5, y: 0.0, yaw: 1.57079633, z: 0.8}
-    objects: [door, poster_3, fiducial_3, fiducial_4]
+    objects: [painting, notice_board]
   L3:
     trigger: trigger
     kind: hallway
@@ -121,7 +119,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 28.5, y: 20.0, yaw: -1.57079633, z: 0.8}
-    objects: [door, poster_1, fiducial_3]
+    objects: [poster_1, water_fountain]
   J:
     trigger: trigger
     kind: hallway
@@ -270,11 +268,11 @@ marking:
     covers: 4087
   - id: H
     kind: hallway
-    objects: [door, poster_3, fiducial_3, fiducial_4]
-    fiducials_added: [fiducial_3, fiducial_4]
+    objects: [painting, notice_board]
+    fiducials_added: []
     at: [28.275, 1.825]
-    min_distance: 0.6
-    total_distance: 12.75
+    min_distance: 0.6667
+    total_distance: 12.6667
     covers: 14480
   - id: L3
     kind: hallway
@@ -290,7 +288,7 @@ marking:
     fiducials_added: []
     at: [11.775, 20.025]
     min_distance: 0.6667
-    total_distance: 14.6667
+    total_distance: 14.3333
     covers: 4182
   - id: M4
     kind: hallway
@@ -302,11 +300,11 @@ marking:
     covers: 4182
   - id: D
     kind: hallway
-    objects: [door, poster_1, fiducial_3]
-    fiducials_added: [fiducial_3]
+    objects: [poster_1, water_fountain]
+    fiducials_added: []
     at: [26.975, 7.775]
-    min_distance: 0.6
-    total_distance: 17.0667
+    min_distance: 0.6667
+    total_distance: 17.3333
     covers: 14527
   - id: J
     kind: hallway
@@ -314,7 +312,7 @@ marking:
     fiducials_added: []
     at: [17.225, 18.725]
     min_distance: 0.6667
-    total_distance: 16.55
+    total_distance: 16.75
     covers: 14478
   - id: F2
     kind: room
@@ -330,7 +328,7 @@ marking:
     fiducials_added: []
     at: [26.775, 10.575]
     min_distance: 0.75
-    total_distance: 20.2738
+    total_distance: 20.5833
     covers: 10551
   - id: L7
     kind: hallway
@@ -348,12 +346,12 @@ marking:
     min_distance: 0.6667
     total_distance: 21.3333
     covers: 4096
-  fiducials_used: [fiducial_1, fiducial_2, fiducial_3, fiducial_4]
+  fiducials_used: [fiducial_1, fiducial_2]
   free_cells: 121760
   covered_cells: 119360
   coverage: 0.9803
-  min_distance: 0.6
-  mean_distance: 0.9419
+  min_distance: 0.6667
+  mean_distance: 0.9432
   uncovered: {no candidate visible: 2400}
   uncovered_examples:
     no candidate visible:
