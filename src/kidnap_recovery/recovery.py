@@ -34,6 +34,9 @@ NO_POSE = "no_pose"
 SCAN_REJECTED = "scan_rejected"
 # the thesis's room model (§3.4.2): turn by `turn` and call recover_second with a new frame
 NEEDS_SECOND = "needs_second_marker"
+# the marker pins its distance (PnP's own error is 1-5 %, evaluate): a scan fit that changes it
+# by more has slid along a look-alike hallway (doors every 4 m)
+MAX_DISTANCE_CHANGE = 0.1
 
 
 @dataclass
@@ -353,6 +356,12 @@ class ScanMatcher:
         return ScanFit(estimate, cov, info, in_range, found)
 
 
+def position_sigma(pose):
+    """The pose estimate's 1-σ position uncertainty along its worst direction (m)."""
+    cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[:2, :2]
+    return float(np.sqrt(max(np.linalg.eigvalsh(cov)[-1], 0.0)))
+
+
 class Recoverer:
     """One frame (and the scan taken with it) to a checked pose, or the reason there is none."""
 
@@ -444,7 +453,19 @@ class Recoverer:
         (one of the two is wrong, and nothing tells which), or one that contradicts the pose."""
         fit = None
         if self.refine:
+            # a marker estimate vaguer than the laser reaches (a trigger 13 m away: σ 12 m)
+            # leaves the scan to choose among stretches it cannot tell apart
+            spread = position_sigma(pose)
+            if spread > scan.range_max:
+                return pose, None, None, (f"the marker places the robot only within "
+                                          f"{spread:.1f} m (1 σ), farther than the laser "
+                                          f"reaches ({scan.range_max:g} m)")
+            measured = marker_sighting((pose.x, pose.y, pose.yaw), place.marker, self.mount)[0]
             pose, fit = self._refined(place, pose, scan)
+            refined = marker_sighting((pose.x, pose.y, pose.yaw), place.marker, self.mount)[0]
+            if abs(refined - measured) > MAX_DISTANCE_CHANGE * measured:
+                return pose, None, fit, (f"the scan fits best {refined:.1f} m from the "
+                                         f"marker, which measured {measured:.1f} m")
         agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
         alias = fit.alias if fit is not None else None
         if alias is not None and alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
