@@ -171,7 +171,7 @@ class Recognizer:
         floors votes at zero (§3.2), so a place whose own object failed early forgets it: with
         E's poster covered, "fiducial 1 failed, fire alarm found" leaves A leading alone, although
         the one object found is A's, B's and E's alike. With a layout, an object found counts
-        for the places where it landed as predicted. Misses never count here, however findable
+        for the places where it landed as predicted, and for those it could not be tested in. Misses never count here, however findable
         the model says the object was: the winner needs evidence of its own (at 9.7 m from C,
         its fiducial found and its door missed, the door's miss must not crown A, whose fire
         alarm is too small to tell)."""
@@ -179,10 +179,21 @@ class Recognizer:
         for r in list(vote.reports) + list(confirmations):
             if r.matched:
                 for p in places:
-                    if r.object in p.objects and (r.counts_for is None or p.id in r.counts_for):
+                    if r.object in p.objects and Recognizer._may_support(r, p.id):
                         support[p.id] += 1
         best = support[winner]
         return all(n < best for pid, n in support.items() if pid != winner)
+
+    @staticmethod
+    def _may_support(report, place_id):
+        """Whether a found object may be `place_id`'s: unless it was tested in that place's
+        predicted view and landed elsewhere. A place from which it was not testable (out of view,
+        occluded, too small) cannot be ruled out: a stray trigger with a door beside it, seen
+        where D's poster is predicted hidden, must not be told from B, C and F by that door."""
+        if report.counts_for is None or place_id in report.counts_for:
+            return True
+        predicted = report.details.get("predicted") or {}
+        return predicted.get(place_id, "in_view") != "in_view"
 
     @staticmethod
     def _votes_after(places, vote, reports):

@@ -157,3 +157,23 @@ def test_twins_laid_out_alike_are_not_told_apart_by_one_places_miss():
     assert not Recognizer._best_supported(twins, "NE", vote, [moon_missed])
     moon_found = Report("moon", True, 0.85, counts_for=frozenset({"NE"}))
     assert Recognizer._best_supported(twins, "NE", vote, [moon_found])
+
+
+def test_a_shared_object_found_where_the_others_could_not_test_it_singles_out_no_one(lib):
+    """Adversarial seed 1, trial 60: a stray trigger at D's twin with a door beside it; from the
+    pose PnP gave, D's poster was predicted hidden and B's, C's and F's doors too, so the door
+    landed "for D only" and D was named at confidence 1. A place the door could not be tested
+    in cannot be ruled out."""
+    from types import SimpleNamespace
+    from kidnap_recovery.voting import Report
+    places = [lib.places[p] for p in "ABCDEF"]
+    door = Report("door", True, 0.86, {"predicted": {"B": "occluded", "C": "occluded",
+                                                     "D": "in_view", "F": "occluded"}},
+                  counts_for=frozenset({"D"}))
+    vote = SimpleNamespace(reports=[door])
+    assert not Recognizer._best_supported(places, "D", vote, [])
+    # tested in every holder's view, it landed only where D's door hangs: D is singled out
+    door_b = Report("door", True, 0.86, {"predicted": {"B": "in_view", "C": "in_view",
+                                                       "D": "in_view", "F": "in_view"}},
+                    counts_for=frozenset({"D"}))
+    assert Recognizer._best_supported(places, "D", SimpleNamespace(reports=[door_b]), [])
