@@ -94,11 +94,12 @@ def test_a_camera_with_distortion_renders():
     from kidnap_recovery.sim.world import World
     world = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
     pose = (6.5, 1.5, math.pi)
-    straight = Renderer(world).render(pose).astype(int)
+    straight = Renderer(world).render_clean(pose).astype(int)
     lens = CameraModel(**{**vars(world.camera),
                           "distortion": np.array([-0.04, 0.015, 0.0, 0.0, 0.0])})
-    bent = Renderer(world, camera=lens).render(pose).astype(int)
+    bent = Renderer(world, camera=lens).render_clean(pose).astype(int)
     assert bent.shape == straight.shape
     h, w = straight.shape[:2]
     centre = (slice(h // 2 - 20, h // 2 + 20), slice(w // 2 - 20, w // 2 + 20))
-    assert np.abs(bent[centre] - straight[centre]).mean() < np.abs(bent - straight).mean()
+    assert np.abs(bent[centre] - straight[centre]).mean() < 2  # the lens leaves the centre
+    assert np.abs(bent - straight).mean() > 5 * np.abs(bent[centre] - straight[centre]).mean()

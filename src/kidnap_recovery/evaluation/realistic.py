@@ -535,29 +535,16 @@ def lamps_off(library, rng, sizes):
             for p in (places[k] for k in chosen)]
 
 
-def lens_maps(camera):
-    """cv2.remap maps: for each pixel of the distorted frame, where it is in the ideal one."""
-    vv, uu = np.mgrid[0:camera.height, 0:camera.width].astype(np.float32)
-    pts = np.column_stack([uu.ravel(), vv.ravel()]).reshape(-1, 1, 2)
-    ideal = cv2.undistortPoints(pts, camera.K, camera.distortion, P=camera.K).reshape(-1, 2)
-    return (ideal[:, 0].reshape(uu.shape).astype(np.float32),
-            ideal[:, 1].reshape(uu.shape).astype(np.float32))
-
-
 class SceneRenderer(Renderer):
-    """The renderer, then the lens's distortion, the figures standing in the way and the
+    """The renderer (with the lens's distortion), then the figures standing in the way and the
     lighting (post-processing: the sim's renderer is not changed)."""
 
     def __init__(self, world, setup, camera, **kw):
-        super().__init__(world, camera=dataclasses.replace(camera, distortion=np.zeros(5)), **kw)
-        self.camera, self.setup = camera, setup  # project() and in-view checks see the lens
-        self._lens = lens_maps(camera) if np.any(camera.distortion) else None
+        super().__init__(world, camera=camera, **kw)
+        self.setup = setup
 
     def render_clean(self, pose):
         img = super().render_clean(pose)
-        if self._lens is not None:
-            img = cv2.remap(img, *self._lens, interpolation=cv2.INTER_LINEAR,
-                            borderMode=cv2.BORDER_REPLICATE)
         if self.setup.figures:
             self._draw_figures(img, pose)
         if self.setup.lighting:

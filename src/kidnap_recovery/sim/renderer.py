@@ -105,7 +105,9 @@ class Renderer:
             img = cv2.warpPerspective(level, h_warp, (cam.width, cam.height),
                                       flags=cv2.INTER_LINEAR)
         if self._distort_maps is not None:
-            img = cv2.remap(img, *self._distort_maps, interpolation=cv2.INTER_LINEAR)
+            # a barrel lens reaches past the ideal frame's edge at the corners: no black rims
+            img = cv2.remap(img, *self._distort_maps, interpolation=cv2.INTER_LINEAR,
+                            borderMode=cv2.BORDER_REPLICATE)
         return img
 
     def _pitch_setup(self):
