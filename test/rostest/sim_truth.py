@@ -80,6 +80,14 @@ class Recorder:
             i = bisect.bisect_left(self.truth_t, stamp.to_sec())
             return self.truth[min(i, len(self.truth) - 1)]
 
+    def truths_at(self, stamp):
+        """Every truth stamped as the first at or after `stamp`: a kidnap can share its clock
+        tick with the truth from before it, and either is the truth of a frame of that tick."""
+        with self.lock:
+            i = min(bisect.bisect_left(self.truth_t, stamp.to_sec()), len(self.truth) - 1)
+            j = bisect.bisect_right(self.truth_t, self.truth_t[i])
+            return self.truth[i:j]
+
     def poses_since(self, stamp):
         with self.lock:
             return [p for p in self.poses if p[1] >= stamp]
@@ -106,7 +114,8 @@ class Recorder:
             poses = list(self.poses)
         out = []
         for rx, stamp, p in poses:
-            dist, ang = error(p, self.truth_at(stamp + rospy.Duration(shift(rx, stamp))))
+            dist, ang = min(error(p, truth) for truth in
+                            self.truths_at(stamp + rospy.Duration(shift(rx, stamp))))
             if dist > POSE_LIMIT[0] or ang > POSE_LIMIT[1]:
                 out.append(f"{p} at {stamp.to_sec():.2f}: off by {dist:.2f} m, "
                            f"{math.degrees(ang):.1f}°")
