@@ -5,6 +5,12 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
+# The package's venv (`make setup`: requirements.txt's OpenCV and numpy), where it exists when
+# catkin configures, runs the scripts of the devel space: on Noetic /usr/bin/python3 has Ubuntu
+# 20.04's OpenCV 4.2, without SIFT_create or USAC. A directory variable: other packages keep theirs.
+if(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python3)
+  set(PYTHON_EXECUTABLE ${PROJECT_SOURCE_DIR}/.venv/bin/python3)
+endif()
 file(GLOB KIDNAP_RECOVERY_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
 catkin_install_python(PROGRAMS ${KIDNAP_RECOVERY_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -11,6 +11,8 @@ something distinctive to describe.
 import cv2
 import numpy as np
 
+from .opencv_check import MARKER_IMAGES, require_opencv
+
 FONTS = (cv2.FONT_HERSHEY_SIMPLEX, cv2.FONT_HERSHEY_DUPLEX, cv2.FONT_HERSHEY_COMPLEX,
          cv2.FONT_HERSHEY_TRIPLEX)
 WORDS = ("ROBOT", "LAB", "SEMINAR", "ENGINEERING", "AUBURN", "MAP", "VISION", "SIFT", "DATA",
@@ -117,6 +119,7 @@ def room_marker(width, height, seed=12):
 
 def fiducial(width, height, marker_id=1):
     """An ArUco 6x6 marker on a white card with a printed caption."""
+    require_opencv(MARKER_IMAGES)
     img = np.full((height, width, 3), 250, np.uint8)
     side = int(min(width, height) * 0.74)
     dictionary = cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_6X6_50)

@@ -11,6 +11,7 @@ import sys
 
 from . import commands
 from .errors import InputError
+from .opencv_check import require_opencv
 
 
 class _Parser(argparse.ArgumentParser):
@@ -33,6 +34,7 @@ def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        require_opencv()  # every command's one line, not an AttributeError halfway through
         return int(args.func(args) or 0)
     except InputError as e:
         print(f"kidnap_recovery {args.command}: {e}", file=sys.stderr)

@@ -37,6 +37,7 @@ from typing import Dict, List, Optional
 import cv2
 import numpy as np
 
+from .opencv_check import require_opencv
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
     ViewRegion, project, roi_around, to_gray
 from .detectability import Detectability
@@ -91,6 +92,7 @@ class Recognizer:
     def __init__(self, library, roi_half_size_m=(2.5, 1.5), threshold=None,
                  min_confidence=MIN_CONFIDENCE, confirm=True, max_roi_pixels=300_000, detector=None, matcher=None, camera=None,
                  mount=None, gridmap=None, second_look=True, detectability=None):
+        require_opencv()  # before the library's pictures are described: SIFT, USAC
         self.library, self.confirm, self.second_look = library, confirm, second_look
         self.roi_half_size_m, self.threshold = roi_half_size_m, threshold
         self.min_confidence, self.max_roi_pixels = min_confidence, max_roi_pixels

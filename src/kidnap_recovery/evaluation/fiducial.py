@@ -23,17 +23,23 @@ import time
 import cv2
 import numpy as np
 
+from ..opencv_check import TAG_DETECTION, require_opencv
 from ..pose2d import wrap
 from .realistic import PARTS, surveyed_pose
 from .scoring import RECOVERED_OUTCOME, WRONG_PLACE, angle_deg, stats
 from .views import in_view, place_case, with_objects
 
 TAG_SIZE = 0.16  # m, the tag's black square
-TAG_DICTIONARY = cv2.aruco.DICT_APRILTAG_36h11
 TAG_CELLS = 8  # 6 x 6 data cells and a black border; the white border adds one cell a side
 TAG_GAP = 0.05  # m between the trigger's bottom and the tag's picture
 CONFIDENTLY_WRONG = (0.5, 10.0)  # m, degrees
 BANDS = 2.0  # m, the distance bands of the report
+
+
+def tag_dictionary():
+    """The tags' ArUco dictionary; MissingDependency where OpenCV's ArUco API is older than 4.7."""
+    require_opencv(TAG_DETECTION)
+    return cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_APRILTAG_36h11)
 
 
 def tag_texture(asset_dir, tag_id, cell_px=16):
@@ -41,8 +47,7 @@ def tag_texture(asset_dir, tag_id, cell_px=16):
     path = os.path.join(asset_dir, f"apriltag36h11_{tag_id}.png")
     if not os.path.isfile(path):
         os.makedirs(asset_dir, exist_ok=True)
-        dictionary = cv2.aruco.getPredefinedDictionary(TAG_DICTIONARY)
-        tag = cv2.aruco.generateImageMarker(dictionary, tag_id, TAG_CELLS * cell_px)
+        tag = cv2.aruco.generateImageMarker(tag_dictionary(), tag_id, TAG_CELLS * cell_px)
         cv2.imwrite(path, cv2.copyMakeBorder(tag, cell_px, cell_px, cell_px, cell_px,
                                              cv2.BORDER_CONSTANT, value=255))
     return path
@@ -73,10 +78,10 @@ class TagPeer:
 
     def __init__(self, tag_poses, camera, mount):
         self.tag_poses, self.camera, self.mount = tag_poses, camera, mount
+        dictionary = tag_dictionary()
         params = cv2.aruco.DetectorParameters()
         params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
-        self.detector = cv2.aruco.ArucoDetector(
-            cv2.aruco.getPredefinedDictionary(TAG_DICTIONARY), params)
+        self.detector = cv2.aruco.ArucoDetector(dictionary, params)
         s = TAG_SIZE / 2
         self.square = np.array([[-s, s, 0], [s, s, 0], [s, -s, 0], [-s, -s, 0]], np.float64)
 

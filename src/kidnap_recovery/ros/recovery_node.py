@@ -33,8 +33,9 @@ from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, LaserScan
 from std_srvs.srv import Trigger, TriggerResponse
 
-from ..errors import InputError
+from ..errors import InputError, MissingDependency
 from ..library import Library
+from ..opencv_check import require_opencv
 from ..policy.health import InputHealth, PendingRequest
 from ..policy.kidnap import TIME_JUMPED, KidnapWatch
 from ..policy.params import RecoveryParams
@@ -330,6 +331,11 @@ class RecoveryNode:
 
 def main():
     hand_frames_back()
+    try:  # before start-up: an OpenCV without SIFT or USAC would fail at the first frame
+        require_opencv()
+    except MissingDependency as e:
+        print(f"kidnap_recovery: {e}", file=sys.stderr)
+        sys.exit(2)
     rospy.init_node("kidnap_recovery")
     node = RecoveryNode()
     node.spin()
