@@ -23,10 +23,15 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>cv_bridge</exec_depend>
+  <!-- what src/ and scripts/ import (test/unit/test_dependencies.py). Images are decoded without
+       cv_bridge (ros/conversions.py). On Noetic python3-opencv is OpenCV 4.2, too old (no
+       SIFT_create, no USAC): the nodes need requirements.txt's pins, from `make setup`'s venv or
+       pip (README, opencv_check.py); rosdep cannot pin, and python.yaml's only OpenCV pip key is
+       python-opencv-contrib-pip (opencv-contrib-python, unpinned) -->
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>rviz</exec_depend>
   <!-- what the launch files start besides this package's nodes (test/unit/test_launch.py):
        ROS navigation's localizer and map server (localizer:=amcl, map_server:=ros) and the
@@ -38,6 +43,12 @@
   <exec_depend>usb_cam</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>roslib</test_depend>
+  <test_depend>genpy</test_depend>
+  <test_depend>tf2_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>xvfb</test_depend>
 </package>
