@@ -27,7 +27,7 @@
        cv_bridge (ros/conversions.py). On Noetic python3-opencv is OpenCV 4.2, too old (no
        SIFT_create, no USAC): the nodes need requirements.txt's pins, from `make setup`'s venv or
        pip (README, opencv_check.py); rosdep cannot pin, and python.yaml's only OpenCV pip key is
-       python-opencv-contrib-pip (opencv-contrib-python, unpinned) -->
+       python-opencv-contrib-pip (opencv-contrib-python: docs/turtlebot.md) -->
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

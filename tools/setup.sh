@@ -1,20 +1,21 @@
 #!/usr/bin/env bash
 # Installs what kidnap_recovery needs; safe to run again (`make setup` calls it).
 # Debian 12: ROS 1 from Debian's own packages. Ubuntu 20.04 with /opt/ros/noetic: ROS Noetic's.
-# Then a venv from the system Python (with its site packages, for rospy and cv_bridge) holding
-# the pinned PyPI packages of requirements.txt and this package (for the `kidnap_recovery` CLI).
+# Then a venv from the system Python (with its site packages, for rospy) holding the pinned
+# PyPI packages of requirements.txt and this package (for the `kidnap_recovery` CLI); catkin_make
+# run after it gives the package's scripts the venv's interpreter (CMakeLists.txt).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 
 debian_pkgs=(python3-rospy python3-roslaunch python3-rostest python3-rosunit python3-rosnode
   python3-rostopic python3-rosservice python3-rosparam python3-rosmsg python3-tf2-ros
-  python3-cv-bridge python3-std-msgs python3-sensor-msgs python3-geometry-msgs python3-nav-msgs
+  python3-std-msgs python3-sensor-msgs python3-geometry-msgs python3-nav-msgs
   python3-std-srvs python3-visualization-msgs python3-rosgraph-msgs python3-tf2-msgs
   python3-diagnostic-msgs ros-std-msgs ros-sensor-msgs ros-geometry-msgs ros-nav-msgs
   ros-std-srvs ros-visualization-msgs ros-rosgraph-msgs ros-tf2-msgs ros-diagnostic-msgs
   catkin librostest-dev rosbash rosout rviz tf2-tools xvfb xauth
   python3-venv python3-yaml python3-numpy cmake make)
-noetic_pkgs=(ros-noetic-ros-base ros-noetic-rostest ros-noetic-tf2-ros ros-noetic-cv-bridge
+noetic_pkgs=(ros-noetic-ros-base ros-noetic-rostest ros-noetic-tf2-ros
   ros-noetic-sensor-msgs ros-noetic-geometry-msgs ros-noetic-nav-msgs ros-noetic-std-srvs
   ros-noetic-visualization-msgs ros-noetic-diagnostic-msgs ros-noetic-rviz xvfb xauth python3-venv python3-yaml python3-numpy
   # what localizer:=amcl, map_server:=ros and sim:=false start (package.xml's exec_depends)
