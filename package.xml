@@ -15,6 +15,11 @@
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <!-- the bag tools (kidnap_recovery record, replay, recognize with a bag): rosbag.Bag and an
+       offline tf2 buffer, no master -->
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>tf2_py</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

@@ -10,13 +10,13 @@ debian_pkgs=(python3-rospy python3-roslaunch python3-rostest python3-rosunit pyt
   python3-rostopic python3-rosservice python3-rosparam python3-rosmsg python3-tf2-ros
   python3-cv-bridge python3-std-msgs python3-sensor-msgs python3-geometry-msgs python3-nav-msgs
   python3-std-srvs python3-visualization-msgs python3-rosgraph-msgs python3-tf2-msgs
-  python3-diagnostic-msgs ros-std-msgs ros-sensor-msgs ros-geometry-msgs ros-nav-msgs
+  python3-diagnostic-msgs python3-rosbag python3-tf2 ros-std-msgs ros-sensor-msgs ros-geometry-msgs ros-nav-msgs
   ros-std-srvs ros-visualization-msgs ros-rosgraph-msgs ros-tf2-msgs ros-diagnostic-msgs
   catkin librostest-dev rosbash rosout rviz tf2-tools xvfb xauth
   python3-venv python3-yaml python3-numpy cmake make)
 noetic_pkgs=(ros-noetic-ros-base ros-noetic-rostest ros-noetic-tf2-ros ros-noetic-cv-bridge
   ros-noetic-sensor-msgs ros-noetic-geometry-msgs ros-noetic-nav-msgs ros-noetic-std-srvs
-  ros-noetic-visualization-msgs ros-noetic-diagnostic-msgs ros-noetic-rviz xvfb xauth python3-venv python3-yaml python3-numpy
+  ros-noetic-visualization-msgs ros-noetic-diagnostic-msgs ros-noetic-rosbag ros-noetic-tf2-py ros-noetic-rviz xvfb xauth python3-venv python3-yaml python3-numpy
   # what localizer:=amcl, map_server:=ros and sim:=false start (package.xml's exec_depends)
   ros-noetic-amcl ros-noetic-map-server ros-noetic-urg-node ros-noetic-usb-cam)
 

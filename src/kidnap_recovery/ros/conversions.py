@@ -1,12 +1,22 @@
-"""Message <-> core conversions shared by the nodes (poses, covariances, images, scans)."""
+"""Message <-> core conversions shared by the nodes and the bag tools (poses, covariances,
+images, scans, the simulated robot's sensors and TF)."""
 import math
 
 import numpy as np
-from geometry_msgs.msg import Pose, PoseWithCovarianceStamped, Quaternion, Transform
-from sensor_msgs.msg import Image
+from geometry_msgs.msg import (Pose, PoseWithCovarianceStamped, Quaternion, Transform,
+                               TransformStamped)
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
 
 from ..errors import InputError
 from ..gridmap import GridMap
+from ..recovery import Scan
+
+# camera_link (x forward, z up) -> optical frame (z forward, x right, y down): REP 103
+OPTICAL_QUATERNION = (-0.5, 0.5, -0.5, 0.5)
+# Kobuki-like odometry covariances (x, y, yaw diagonal; the rest unused in 2-D)
+POSE_COVARIANCE = [0.01, 0.01, 1e6, 1e6, 1e6, 0.05]
+TWIST_COVARIANCE = [0.01, 0.01, 1e6, 1e6, 1e6, 0.05]
 
 
 def quaternion_from_yaw(yaw):
@@ -141,3 +151,87 @@ def gridmap_from_msg(msg):
         raise InputError(f"map: resolution: expected a positive number, got {info.resolution}")
     return GridMap(data.reshape(info.height, info.width), float(info.resolution),
                    xy_yaw_from_pose(info.origin), "map")
+
+
+def _diagonal(values):
+    cov = [0.0] * 36
+    for i, v in enumerate(values):
+        cov[i * 7] = v
+    return cov
+
+
+def camera_info_msg(camera, frame_id, stamp=None):
+    """sensor_msgs/CameraInfo of a CameraModel."""
+    d = camera.to_camera_info_dict()
+    msg = CameraInfo()
+    msg.header.frame_id = frame_id
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.width, msg.height = d["width"], d["height"]
+    msg.distortion_model = d["distortion_model"]
+    msg.D, msg.K, msg.R, msg.P = d["D"], d["K"], d["R"], d["P"]
+    return msg
+
+
+def transform_stamped(parent, child, x, y, z, q, stamp):
+    """geometry_msgs/TransformStamped parent -> child; q an (x, y, z, w) tuple."""
+    t = TransformStamped()
+    t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = x, y, z
+    t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, \
+        t.transform.rotation.w = q
+    return t
+
+
+def planar_transform(parent, child, pose, stamp):
+    """TransformStamped of a planar (x, y, yaw) pose of child in parent."""
+    q = quaternion_from_yaw(pose[2])
+    return transform_stamped(parent, child, pose[0], pose[1], 0.0, (q.x, q.y, q.z, q.w), stamp)
+
+
+def sensor_transforms(frames, laser, mount, stamp):
+    """The static TF of the simulated robot's sensors: base -> laser, base -> camera_link ->
+    optical frame; frames maps "base", "laser", "camera", "optical" to frame ids."""
+    cy, sy = math.cos(mount.yaw / 2), math.sin(mount.yaw / 2)
+    cp, sp = math.cos(mount.pitch / 2), math.sin(mount.pitch / 2)
+    yaw_pitch = (-sy * sp, cy * sp, sy * cp, cy * cp)  # q(yaw about z) * q(pitch about y)
+    q = quaternion_from_yaw(laser.yaw)
+    return [transform_stamped(frames["base"], frames["laser"], laser.x, laser.y, laser.z,
+                              (q.x, q.y, q.z, q.w), stamp),
+            transform_stamped(frames["base"], frames["camera"], mount.x, mount.y, mount.z,
+                              yaw_pitch, stamp),
+            transform_stamped(frames["camera"], frames["optical"], 0.0, 0.0, 0.0,
+                              OPTICAL_QUATERNION, stamp)]
+
+
+def odometry_msg(frame, child, pose, v, w, stamp):
+    """nav_msgs/Odometry of a planar pose and its velocities, with Kobuki-like covariances."""
+    msg = Odometry()
+    msg.header.stamp, msg.header.frame_id = stamp, frame
+    msg.child_frame_id = child
+    msg.pose.pose = pose_from_xy_yaw(*pose)
+    msg.pose.covariance = _diagonal(POSE_COVARIANCE)
+    msg.twist.twist.linear.x, msg.twist.twist.angular.z = v, w
+    msg.twist.covariance = _diagonal(TWIST_COVARIANCE)
+    return msg
+
+
+def laser_scan_msg(laser, ranges, stamp, frame_id, rate):
+    """sensor_msgs/LaserScan of a simulated Laser's ranges, as urg_node publishes them."""
+    msg = LaserScan()
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.angle_min, msg.angle_max = laser.angle_min, laser.angle_min + laser.angle_increment * (
+        laser.count - 1)
+    msg.angle_increment = laser.angle_increment
+    msg.scan_time = 1.0 / rate
+    # the URG-04LX sweeps 1024 steps per turn in scan_time; our scan is instantaneous
+    msg.time_increment = msg.scan_time / (2 * math.pi / laser.angle_increment)
+    msg.range_min, msg.range_max = laser.range_min, laser.range_max
+    msg.ranges = np.asarray(ranges, dtype=float).tolist()
+    return msg
+
+
+def scan_from_msg(msg, mount):
+    """The core's Scan of a LaserScan; mount: the laser's (x, y, yaw) on the base."""
+    angles = msg.angle_min + msg.angle_increment * np.arange(len(msg.ranges))
+    return Scan(np.asarray(msg.ranges, dtype=float), angles, msg.range_min, msg.range_max, mount)

@@ -26,7 +26,7 @@ import time
 
 import rospy
 import tf2_ros
-from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
+from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
@@ -36,21 +36,8 @@ from ..errors import InputError
 from ..gridmap import GridMap
 from ..sim.simulation import Simulation
 from ..sim.world import World
-from .conversions import bgr_to_image, pose_from_xy_yaw, quaternion_from_yaw, xy_yaw_from_pose
-
-# camera_link (x forward, z up) -> optical frame (z forward, x right, y down): REP 103
-OPTICAL_QUATERNION = (-0.5, 0.5, -0.5, 0.5)
-# Kobuki-like odometry covariances (x, y, yaw diagonal; the rest unused in 2-D)
-POSE_COVARIANCE = [0.01, 0.01, 1e6, 1e6, 1e6, 0.05]
-TWIST_COVARIANCE = [0.01, 0.01, 1e6, 1e6, 1e6, 0.05]
-
-
-def _diagonal(values):
-    cov = [0.0] * 36
-    for i, v in enumerate(values):
-        cov[i * 7] = v
-    return cov
-
+from .conversions import (bgr_to_image, camera_info_msg, laser_scan_msg, odometry_msg,
+                          planar_transform, sensor_transforms, xy_yaw_from_pose)
 
 def _default_world():
     import rospkg
@@ -108,7 +95,7 @@ class SimulatorNode:
         rospy.Subscriber("~kidnap_to", PoseStamped, self._on_kidnap_to, queue_size=1)
         rospy.Service("~kidnap_random", Trigger, self._on_kidnap_random)
         self.frames_q = queue.Queue(maxsize=1)
-        self.camera_info = self._camera_info(camera)
+        self.camera_info = camera_info_msg(camera, self.frames["optical"])
 
     # -- time ----------------------------------------------------------------------------------
     def now(self):
@@ -139,71 +126,24 @@ class SimulatorNode:
         return TriggerResponse(success=True, message=f"{x:.3f} {y:.3f} {yaw:.4f}")
 
     # -- messages ------------------------------------------------------------------------------
-    def _camera_info(self, camera):
-        d = camera.to_camera_info_dict()
-        msg = CameraInfo()
-        msg.header.frame_id = self.frames["optical"]
-        msg.width, msg.height = d["width"], d["height"]
-        msg.distortion_model = d["distortion_model"]
-        msg.D, msg.K, msg.R, msg.P = d["D"], d["K"], d["R"], d["P"]
-        return msg
-
-    def _transform(self, parent, child, x, y, z, q, stamp):
-        t = TransformStamped()
-        t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
-        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = x, y, z
-        t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, \
-            t.transform.rotation.w = q
-        return t
-
     def _publish_static(self):
-        f, laser, mount = self.frames, self.sim.laser, self.sim.renderer.mount
-        stamp = self.now()
-        cy, sy = math.cos(mount.yaw / 2), math.sin(mount.yaw / 2)
-        cp, sp = math.cos(mount.pitch / 2), math.sin(mount.pitch / 2)
-        yaw_pitch = (-sy * sp, cy * sp, sy * cp, cy * cp)  # q(yaw about z) * q(pitch about y)
-        q = quaternion_from_yaw(laser.yaw)
-        self.tf_static.sendTransform([
-            self._transform(f["base"], f["laser"], laser.x, laser.y, laser.z,
-                            (q.x, q.y, q.z, q.w), stamp),
-            self._transform(f["base"], f["camera"], mount.x, mount.y, mount.z, yaw_pitch, stamp),
-            self._transform(f["camera"], f["optical"], 0.0, 0.0, 0.0, OPTICAL_QUATERNION, stamp)])
-
-    def _odometry(self, frame, pose, v, w, stamp):
-        msg = Odometry()
-        msg.header.stamp, msg.header.frame_id = stamp, frame
-        msg.child_frame_id = self.frames["base"]
-        msg.pose.pose = pose_from_xy_yaw(*pose)
-        msg.pose.covariance = _diagonal(POSE_COVARIANCE)
-        msg.twist.twist.linear.x, msg.twist.twist.angular.z = v, w
-        msg.twist.covariance = _diagonal(TWIST_COVARIANCE)
-        return msg
+        self.tf_static.sendTransform(sensor_transforms(self.frames, self.sim.laser,
+                                                       self.sim.renderer.mount, self.now()))
 
     def _publish_motion(self, stamp):
         robot = self.sim.robot
-        self.pub_odom.publish(self._odometry(self.frames["odom"], robot.odom, robot.odom_v,
-                                             robot.odom_w, stamp))
-        self.pub_truth.publish(self._odometry(self.frames["map"], robot.pose, robot.v, robot.w,
-                                              stamp))
-        q = quaternion_from_yaw(robot.odom[2])
-        self.tf.sendTransform(self._transform(self.frames["odom"], self.frames["base"],
-                                              robot.odom[0], robot.odom[1], 0.0,
-                                              (q.x, q.y, q.z, q.w), stamp))
+        base = self.frames["base"]
+        self.pub_odom.publish(odometry_msg(self.frames["odom"], base, robot.odom, robot.odom_v,
+                                           robot.odom_w, stamp))
+        self.pub_truth.publish(odometry_msg(self.frames["map"], base, robot.pose, robot.v,
+                                            robot.w, stamp))
+        self.tf.sendTransform(planar_transform(self.frames["odom"], base, robot.odom, stamp))
 
     def _publish_scan(self, stamp):
-        laser = self.sim.laser
-        msg = LaserScan()
-        msg.header.stamp, msg.header.frame_id = stamp, self.frames["laser"]
-        msg.angle_min, msg.angle_max = laser.angle_min, laser.angle_min + laser.angle_increment * (
-            laser.count - 1)
-        msg.angle_increment = laser.angle_increment
-        msg.scan_time = 1.0 / self.scan_rate
-        # the URG-04LX sweeps 1024 steps per turn in scan_time; our scan is instantaneous
-        msg.time_increment = msg.scan_time / (2 * math.pi / laser.angle_increment)
-        msg.range_min, msg.range_max = laser.range_min, laser.range_max
         with self.lock:
-            msg.ranges = self.sim.scan().tolist()
-        self.pub_scan.publish(msg)
+            ranges = self.sim.scan()
+        self.pub_scan.publish(laser_scan_msg(self.sim.laser, ranges, stamp, self.frames["laser"],
+                                             self.scan_rate))
 
     # -- the camera thread ---------------------------------------------------------------------
     def _camera_loop(self):
