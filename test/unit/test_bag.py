@@ -93,3 +93,177 @@ def test_every_takes_every_nth_frame_and_compressed_frames_decode(recorded):
     # the same seed renders the same frames: JPEG at quality 90 stays close to them
     diff = np.abs(jpeg[0].image.astype(int) - raw[0].image.astype(int)).mean()
     assert 0 < diff < 4
+
+
+LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
+MAP = os.path.join(REPO, "config", "broun_hall", "map.yaml")
+
+
+def _cli(argv, capfd):
+    """Exit code, stdout and stderr of the CLI (capfd also catches OpenCV's C++ stderr)."""
+    from kidnap_recovery.cli import main
+
+    try:
+        code = main(argv)
+    except SystemExit as e:
+        code = e.code
+    out, err = capfd.readouterr()
+    return code, out, err
+
+
+AGREEING = ("place", "best", "weight", "confidence", "stopped_early", "trigger", "reports",
+            "confirmations")
+
+
+@pytest.mark.parametrize("compressed, every", [(False, 2), (True, 5)])
+def test_recognize_bag_agrees_with_recognize_on_the_same_frames(recorded, tmp_path, capfd, rec,
+                                                                compressed, every):
+    """Exactly: each frame saved as a PNG (lossless) gives the same answer, object by object."""
+    import json
+
+    import cv2
+
+    from kidnap_recovery.commands.recognize import to_dict
+    from kidnap_recovery.ros.bag import read_frames
+
+    path = recorded[compressed][0]
+    code, out, err = _cli(["recognize", "--bag", path, "--library", LIB, "--every", str(every),
+                           "--json"], capfd)
+    assert code == 0 and err == "", err
+    from_bag = json.loads(out)
+    frames = list(read_frames(path, every=every))
+    assert [d["stamp"] for d in from_bag] == [round(f.stamp, 6) for f in frames]
+    assert sum(d["place"] == "A" for d in from_bag) >= len(frames) - 1
+    for i, (d, f) in enumerate(zip(from_bag, frames)):
+        png = str(tmp_path / "frame.png")
+        cv2.imwrite(png, f.image)
+        if i == 0:  # the command itself once; then what it runs, the library described once
+            code, out, err = _cli(["recognize", png, "--library", LIB, "--json"], capfd)
+            from_png = json.loads(out)
+            assert code == (0 if d["place"] else 1)
+        else:
+            from_png = to_dict(rec.recognize(cv2.imread(png, cv2.IMREAD_COLOR)))
+        assert {k: from_png[k] for k in AGREEING} == {k: d[k] for k in AGREEING}
+        assert d["robot_pose"] == pytest.approx(list(f.robot_pose), abs=1e-4)
+
+
+def test_replay_recovers_each_frame_near_the_localizer_and_the_truth(recorded, tmp_path, capfd):
+    import json
+
+    out_dir = tmp_path / "replay"
+    code, out, err = _cli(["replay", "--bag", recorded[True][0], "--library", LIB, "--map", MAP,
+                           "--every", "3", "--out", str(out_dir)], capfd)
+    assert code == 0 and err == "", err
+    lines = out.splitlines()
+    assert sum(line.startswith("t=") for line in lines) == 4
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert summary["frames"] == 4 and summary["recovered"] >= 3
+    assert summary["places"] == ["A"]
+    # the marker's pose agrees with both within the recovery's usual error (README: ~1-2 cm)
+    assert summary["truth_error_m"]["max"] < 0.1 and summary["reference_error_m"]["max"] < 0.15
+    assert summary["truth_error_deg"]["max"] < 1.5
+    assert (out_dir / "frames.csv").read_text().count("\n") == 5
+    assert (out_dir / "map.png").stat().st_size > 0
+
+
+# -- bad bags ------------------------------------------------------------------------------------
+def _rewrite(src, dst, edit):
+    """A copy of a bag, each message through edit(topic, msg): a message, or None to drop it."""
+    import rosbag
+
+    with rosbag.Bag(src) as bag_in, rosbag.Bag(dst, "w") as bag_out:
+        for topic, msg, t in bag_in.read_messages():
+            msg = edit(topic, msg)
+            if msg is not None:
+                bag_out.write(topic, msg, t)
+    return dst
+
+
+def _drop(topic):
+    return lambda t, msg: None if t == topic else msg
+
+
+def _drop_frame(frame):
+    def edit(topic, msg):
+        if topic == "/tf_static":
+            msg.transforms = [t for t in msg.transforms if t.child_frame_id != frame]
+        return msg
+    return edit
+
+
+def _set(topic, **fields):
+    def edit(t, msg):
+        if t == topic:
+            for k, v in fields.items():
+                setattr(msg, k, v(getattr(msg, k)) if callable(v) else v)
+        return msg
+    return edit
+
+
+@pytest.fixture(scope="module")
+def bad_bags(recorded, tmp_path_factory):
+    d = tmp_path_factory.mktemp("bad_bags")
+    raw = recorded[False][0]
+    bags = {
+        "no_info": _rewrite(raw, str(d / "no_info.bag"), _drop("/camera/camera_info")),
+        "no_images": _rewrite(raw, str(d / "no_images.bag"), _drop("/camera/image_raw")),
+        "no_tf": _rewrite(raw, str(d / "no_tf.bag"), _drop("/tf_static")),
+        "no_laser_tf": _rewrite(raw, str(d / "no_laser_tf.bag"), _drop_frame("laser")),
+        "info_size": _rewrite(raw, str(d / "info_size.bag"),
+                              _set("/camera/camera_info", width=640)),
+        "info_zeros": _rewrite(raw, str(d / "info_zeros.bag"),
+                               _set("/camera/camera_info", K=[0.0] * 9)),
+        "short_image": _rewrite(raw, str(d / "short_image.bag"),
+                                _set("/camera/image_raw", data=lambda data: data[:1000])),
+        "bad_jpeg": _rewrite(recorded[True][0], str(d / "bad_jpeg.bag"),
+                             _set("/camera/image_raw/compressed", data=b"\xff\xd8 not a jpeg")),
+    }
+    with open(raw, "rb") as f:
+        data = f.read()
+    for name, size in (("truncated", len(data) // 2), ("header_only", 4000)):
+        (d / f"{name}.bag").write_bytes(data[:size])
+        bags[name] = str(d / f"{name}.bag")
+    (d / "text.bag").write_text("not a bag\n")
+    bags["text"] = str(d / "text.bag")
+    bags["absent"] = str(d / "absent.bag")
+    bags["raw"] = raw
+    return bags
+
+
+BAD_BAGS = [
+    ("no_info", [], "/camera/camera_info: no sensor_msgs/CameraInfo"),
+    ("no_images", [], "/camera/image_raw: no such topic and no other image topic"),
+    ("raw", ["--topic", "/camera/nope"], "/camera/nope: no such topic (image topics: "
+                                         "/camera/image_raw)"),
+    ("raw", ["--topic", "/scan"], "/scan: holds sensor_msgs/LaserScan, not images"),
+    ("no_tf", [], "/tf_static: no transform from the robot's base to the camera's frame "
+                  "'camera_optical_frame'"),
+    ("no_laser_tf", [], "/tf_static: no transform from the robot's base to the laser's frame "
+                        "'laser' of /scan"),
+    ("info_size", [], "/camera/camera_info: camera_info is 640x720 but the image"),
+    ("info_zeros", [], "/camera/camera_info: camera_info K has zeros"),
+    ("short_image", [], "/camera/image_raw: image at 1.000 s: truncated image"),
+    ("bad_jpeg", [], "/camera/image_raw/compressed: image at 1.000 s: cannot decode"),
+    ("truncated", [], "truncated or unindexed"),
+    ("header_only", [], "truncated or unindexed"),
+    ("text", [], "not a readable bag"),
+    ("absent", [], "no such file"),
+    ("raw", ["--every", "0"], "--every: expected a positive integer"),
+]
+
+
+@pytest.mark.filterwarnings("error")  # a warning is a second line on stderr
+@pytest.mark.parametrize("command", ["recognize", "replay"])
+@pytest.mark.parametrize("name, extra, message", BAD_BAGS,
+                         ids=[f"{c[0]} {' '.join(c[1])}".strip() for c in BAD_BAGS])
+def test_bad_bags_exit_2_with_one_line_naming_bag_and_topic(bad_bags, capfd, command, name,
+                                                            extra, message):
+    argv = [command, "--bag", bad_bags[name], "--library", LIB] + extra
+    if command == "replay":
+        argv += ["--map", MAP]
+    code, out, err = _cli(argv, capfd)
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith(f"kidnap_recovery {command}"), err
+    assert message in err, err
+    if not message.startswith("--"):
+        assert os.path.basename(bad_bags[name]) in err

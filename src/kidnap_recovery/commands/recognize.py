@@ -2,8 +2,11 @@
 
 Runs trigger detection and the match-then-vote on one image; prints the place, its weight and
 confidence, each tested object's report and the time taken. Exit 1 when no place is recognised.
+With --bag BAG instead of IMAGE: the same on every (--every N-th) frame of the bag's image topic,
+each with its stamp and the localizer's pose from the bag; exit 1 when no frame is recognised.
 """
 import json
+import math
 import os
 
 import cv2
@@ -15,27 +18,53 @@ from ..recognition import MIN_CONFIDENCE
 def add_parser(sub):
     p = sub.add_parser("recognize", help="recognise the place a photo shows (trigger + vote)",
                        description=__doc__.split("\n\n")[0])
-    p.add_argument("image", help="photo (PNG/JPEG)")
+    p.add_argument("image", nargs="?", help="photo (PNG/JPEG)")
+    p.add_argument("--bag", help="a rosbag instead of a photo: every frame of its image topic")
+    p.add_argument("--topic", help="with --bag: the image topic (sensor_msgs/Image or "
+                                   "CompressedImage; default /camera/image_raw, else "
+                                   "/camera/image_raw/compressed)")
+    p.add_argument("--every", type=_positive, default=1, metavar="N",
+                   help="with --bag: every N-th frame only (default 1)")
     p.add_argument("--library", required=True, help="library YAML")
     p.add_argument("--threshold", type=float, metavar="W",
                    help="stop the vote only when the leader's weight is at least W")
     p.add_argument("--min-confidence", type=float, default=MIN_CONFIDENCE, metavar="C",
                    help="a winner below this place confidence is no recognition (default "
                         f"{MIN_CONFIDENCE:g}, as the recovery)")
-    p.add_argument("--annotate", metavar="OUT.png", help="write the annotated debug image")
+    p.add_argument("--annotate", metavar="OUT.png",
+                   help="write the annotated debug image (with --bag: a directory, one "
+                        "frame_<stamp>.png a frame)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
+
+
+def _positive(text):
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return n
 
 
 def run(args):
     from ..library import Library
     from ..recognition import Recognizer, annotate
 
+    if (args.image is None) == (args.bag is None):
+        raise InputError("expected an IMAGE or --bag BAG (one of them)")
+    if args.bag is None and (args.topic is not None or args.every != 1):
+        raise InputError("--topic and --every need --bag")
     if args.threshold is not None and not 0 < args.threshold <= 1:
         raise InputError(f"--threshold: expected a weight in (0, 1], got {args.threshold}")
     if not 0 <= args.min_confidence <= 1:
         raise InputError(f"--min-confidence: expected a confidence in [0, 1], got "
                          f"{args.min_confidence}")
+    if args.bag is not None:
+        return run_bag(args)
     image = cv2.imread(args.image, cv2.IMREAD_COLOR) if os.path.isfile(args.image) else None
     if image is None:
         raise InputError(f"cannot read image: {args.image}")
@@ -50,6 +79,55 @@ def run(args):
     else:
         print(render(out))
     return 0 if rec.recognised else 1
+
+
+def run_bag(args):
+    """recognize on every frame of a bag: the same recognizer as for a photo, so a frame gives
+    the answer its image saved as a PNG gives."""
+    from ..library import Library
+    from ..recognition import Recognizer, annotate
+    from ..ros.bag import first_checked, read_frames
+
+    bag_frames = first_checked(read_frames(args.bag, image_topic=args.topic, every=args.every))
+    lib = Library.load(args.library)
+    recognizer = Recognizer(lib, threshold=args.threshold, min_confidence=args.min_confidence)
+    if args.annotate:
+        try:
+            os.makedirs(args.annotate, exist_ok=True)
+        except OSError as e:
+            raise InputError(f"{args.annotate}: cannot create the directory: {e.strerror}")
+    frames, recognised, count = [], 0, 0
+    for frame in bag_frames:
+        rec = recognizer.recognize(frame.image)
+        recognised += rec.recognised
+        count += 1
+        if args.annotate:
+            out = os.path.join(args.annotate, f"frame_{frame.stamp:.3f}.png")
+            if not cv2.imwrite(out, annotate(frame.image, rec)):
+                raise InputError(f"cannot write image: {out}")
+        d = {"stamp": round(frame.stamp, 6), "robot_pose": _pose(frame.robot_pose),
+             "truth_pose": _pose(frame.truth_pose), **to_dict(rec)}
+        if args.json:
+            frames.append(d)
+        else:
+            print(frame_header(d))
+            print("  " + render(d).replace("\n", "\n  "), flush=True)
+    if args.json:
+        print(json.dumps(frames, indent=2))
+    else:
+        print(f"{recognised} of {count} frames recognised")
+    return 0 if recognised else 1
+
+
+def _pose(pose):
+    return None if pose is None else [round(float(v), 4) for v in pose]
+
+
+def frame_header(d):
+    pose = d["robot_pose"]
+    where = ("localizer: unknown" if pose is None else
+             f"localizer: ({pose[0]:.2f}, {pose[1]:.2f}, {math.degrees(pose[2]):.1f}°)")
+    return f"t={d['stamp']:.3f} s  {where}"
 
 
 def to_dict(rec):

@@ -502,9 +502,11 @@ def legend(width, labels, colors, font_scale=0.45, margin=12):
     return strip
 
 
-def plot_map(gridmap, records, scale=2):
+def plot_map(gridmap, records, scale=2, reference="true pose", wrong="confidently wrong"):
     """The map with each trial's true pose (green) and recovered pose (blue; magenta: a
-    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth."""
+    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth.
+    reference, wrong: the legend's names of the first and of the wrong poses (a replay compares
+    with the localizer's pose, not the truth)."""
     base = np.full(gridmap.data.shape, 200, np.uint8)
     base[gridmap.data == FREE] = 255
     base[gridmap.data == OCCUPIED] = 0
@@ -531,9 +533,10 @@ def plot_map(gridmap, records, scale=2):
         elif r["outcome"] == FAILURE:
             cv2.circle(img, px(r["true_x"], r["true_y"]), 4, (130, 130, 130), 1, cv2.LINE_AA)
     img = cv2.copyMakeBorder(img, 30, 0, 0, 0, cv2.BORDER_CONSTANT, value=(255, 255, 255))
-    for k, (text, color) in enumerate((("true pose", (0, 160, 0)), ("recovered", (200, 60, 0)),
-                                       ("confidently wrong", (255, 0, 255)),
-                                       ("failure (at the true pose)", (130, 130, 130)))):
-        cv2.putText(img, text, (10 + 160 * k, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, color, 1,
-                    cv2.LINE_AA)
+    x = 10
+    for text, color in ((reference, (0, 160, 0)), ("recovered", (200, 60, 0)),
+                        (wrong, (255, 0, 255)),
+                        (f"failure (at the {reference})", (130, 130, 130))):
+        cv2.putText(img, text, (x, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, color, 1, cv2.LINE_AA)
+        x += cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, 0.5, 1)[0][0] + 25
     return img

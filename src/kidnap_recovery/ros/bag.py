@@ -42,6 +42,7 @@ Interface (stable; the survey codes against it):
         /camera/image_raw (2.7 MB a 1280x720 frame).
 """
 import bisect
+import itertools
 import math
 import os
 import time
@@ -321,13 +322,22 @@ def decode_image(msg, compressed):
 
 
 def read_frames(bag_path, image_topic=None, every=1):
-    """BagFrames of every `every`-th image of the bag (module docstring)."""
+    """BagFrames of every `every`-th image of the bag (module docstring). The bag and its topics
+    are checked here, at the call; each frame's camera_info, TF and image as it is read."""
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise InputError(f"every: expected a positive integer, got {every!r}")
     bag = open_bag(bag_path)
     try:
         reader = _Reader(bag, bag_path, image_topic)
-        topic = reader.image_topic
+    except BaseException:
+        bag.close()
+        raise
+    return _frames(reader, every)
+
+
+def _frames(reader, every):
+    path, topic = reader.path, reader.image_topic
+    try:
         count = 0
         for _, msg, t in reader._messages([topic]):
             count += 1
@@ -337,23 +347,30 @@ def read_frames(bag_path, image_topic=None, every=1):
             try:
                 image = decode_image(msg, reader.compressed)
             except ImageError as e:
-                raise BagError(bag_path, topic, f"image at {stamp:.3f} s: {e}") from None
+                raise BagError(path, topic, f"image at {stamp:.3f} s: {e}") from None
             camera = reader.camera(stamp)
             if (image.shape[1], image.shape[0]) != (camera.width, camera.height):
-                raise BagError(bag_path, reader.info_topic, f"camera_info is {camera.width}x"
+                raise BagError(path, reader.info_topic, f"camera_info is {camera.width}x"
                                f"{camera.height} but the image at {stamp:.3f} s is "
                                f"{image.shape[1]}x{image.shape[0]}")
             frame_id = (msg.header.frame_id or camera.frame_id).lstrip("/")
             base, transform = reader.mount(frame_id, "the camera's", reader.info_topic)
-            mount = _camera_mount(transform, bag_path)
+            mount = _camera_mount(transform, path)
             localizer = reader.localizer(stamp)
             yield BagFrame(stamp, image, camera, mount, reader.scan(stamp, base),
                            reader.robot_pose(stamp, base, localizer),
                            None if localizer is None else localizer[2], reader.truth(stamp))
         if count == 0:
-            raise BagError(bag_path, topic, "no messages")
+            raise BagError(path, topic, "no messages")
     finally:
-        bag.close()
+        reader.bag.close()
+
+
+def first_checked(frames):
+    """The frames with the first one read now: a bag whose first frame is bad (no TF, a
+    camera_info that does not fit) is refused before a command spends time on anything else."""
+    first = next(frames, None)
+    return iter(()) if first is None else itertools.chain([first], frames)
 
 
 def _camera_mount(transform, bag_path):
@@ -405,7 +422,7 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
         mount = world.camera_mount
         bag.write("/tf_static", TFMessage(sensor_transforms(frames, laser, mount, static_stamp)),
                   static_stamp)
-        for s in _chain(first, samples):
+        for s in itertools.chain([first], samples):
             stamp = rospy.Time.from_sec(START_STAMP + s.t)
             last_t = s.t
             if s.kind == "tick":
@@ -438,11 +455,6 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
                          os.path.getsize(out_path),
                          (image_topic, "/camera/camera_info", "/scan", "/tf", "/tf_static",
                           "/amcl_pose", "/ground_truth"))
-
-
-def _chain(first, rest):
-    yield first
-    yield from rest
 
 
 def _image_msg(img, stamp, frame_id, compressed, quality):
