@@ -3,8 +3,9 @@
 `variants(text, n, seed)` yields (description, bytes) pairs: n corruptions of a valid file, half
 made on the parsed tree (delete a key, change a type, insert an unknown key, swap a reference,
 empty a container...) and half on the text (truncate, random bytes, duplicate or drop lines,
-break indentation, YAML syntax garbage, a code-loading tag...). `check_loader` runs a loader on
-each and fails on anything but success or a one-line InputError naming the file.
+break indentation, YAML syntax garbage, a code-loading tag...); `binary_variants` the same for a
+binary file (a bag). `check_loader` runs a loader on each and fails on anything but success or a
+one-line InputError naming the file.
 """
 import copy
 import random
@@ -136,14 +137,36 @@ def variants(text, n, seed):
             yield what, text_out.encode()
 
 
-def check_loader(load, path, text, n, seed):
-    """Write each variant to `path` and load it; returns how many were refused.
+def binary_variants(data, n, seed):
+    """n (description, bytes) corruptions of a binary file (a bag): bytes overwritten, a run
+    zeroed, a run repeated elsewhere, a truncation; reproducible from `seed`."""
+    rng = random.Random(seed)
+    for _ in range(n):
+        out, op, i = bytearray(data), rng.randrange(4), rng.randrange(len(data))
+        if op == 0:
+            for _ in range(rng.randint(1, 8)):
+                out[rng.randrange(len(out))] = rng.randrange(256)
+            yield "random bytes", bytes(out)
+        elif op == 1:
+            size = rng.randint(1, 200)
+            out[i:i + size] = bytes(len(out[i:i + size]))
+            yield f"{size} bytes zeroed at {i}", bytes(out)
+        elif op == 2:
+            j = rng.randrange(len(data))
+            yield f"100 bytes from {j} inserted at {i}", bytes(out[:i] + out[j:j + 100] + out[i:])
+        else:
+            yield f"truncate at {i}", bytes(out[:i])
+
+
+def check_loader(load, path, text, n, seed, make=variants):
+    """Write each variant (make(text, n, seed)) to `path` and load it; returns how many were
+    refused.
 
     Success and a one-line InputError naming the file pass; any other exception (a traceback in
     the CLI) fails with the variant that caused it.
     """
     refused = 0
-    for k, (what, data) in enumerate(variants(text, n, seed)):
+    for k, (what, data) in enumerate(make(text, n, seed)):
         with open(path, "wb") as f:
             f.write(data)
         try:

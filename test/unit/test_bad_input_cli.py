@@ -64,7 +64,24 @@ def bad(tmp_path_factory):
     data = parsed(LIB)
     data["places"]["A"]["marker"]["x"] = 5.0  # in the middle of the hallway
     (d / "floating.yaml").write_text(yaml.safe_dump(data))
+    for name, text in ROUTES.items():
+        (d / f"{name}.yaml").write_text(text)
     return d
+
+
+ROUTES = {  # route files for `record`, each with one mistake (the last has none)
+    "no_speed": "waypoints: [{x: 5, y: 1.5}]\n",
+    "slow": "speed: -0.3\nwaypoints: [{x: 5, y: 1.5}]\n",
+    "no_points": "speed: 0.3\nwaypoints: []\n",
+    "no_y": "speed: 0.3\nwaypoints: [{x: 5, y: 1.5}, {x: 4}]\n",
+    "text_x": "speed: 0.3\nwaypoints: [{x: five, y: 1.5}]\n",
+    "typo": "speed: 0.3\nwaypoints: [{x: 5, y: 1.5, yaw_deg: 90}]\n",
+    "pause": "speed: 0.3\nwaypoints: [{x: 5, y: 1.5, pause: -1}]\n",
+    "in_wall": "speed: 0.3\nwaypoints: [{x: 5, y: 1.5}, {x: 5, y: 3.25}]\n",
+    "at_wall": "speed: 0.3\nwaypoints: [{x: 5, y: 1.5}, {x: 5, y: 2.9}]\n",
+    "corner": "speed: 0.5\nwaypoints: [{x: 5, y: 1.5}, {x: 1.6, y: 10}]\n",
+    "route": "speed: 0.3\nwaypoints: [{x: 5, y: 1.5}, {x: 4.5, y: 1.5}]\n",
+}
 
 
 def _subcommands():
@@ -135,6 +152,46 @@ CASES = [
     (["world", "--map", MAP, "-o", "{bad}/no/w.yaml"], "does not exist"),
     (["evaluate", "--world", WORLD, "--library", LIB, "--map", "{bad}/bad_map.yaml", "--trials",
       "1", "--seed", "0", "--out", "{bad}/ev"], "bad_map.yaml: resolution: expected"),
+    (["recognize", "--library", LIB], "expected an IMAGE or --bag BAG"),
+    (["recognize", "{bad}/gray.png", "--bag", "{bad}/x.bag", "--library", LIB],
+     "expected an IMAGE or --bag BAG"),
+    (["recognize", "{bad}/gray.png", "--every", "2", "--library", LIB], "need --bag"),
+    (["recognize", "--bag", "{bad}/x.bag", "--every", "0", "--library", LIB],
+     "--every: expected a positive integer"),
+    (["replay", "--bag", "{bad}/x.bag", "--library", LIB], "required: --map"),
+    (["record", "--world", WORLD, "--route", "{bad}/absent.yaml", "-o", "{bad}/r.bag"],
+     "absent.yaml: cannot read"),
+    (["record", "--world", WORLD, "--route", "{bad}/invalid.yaml", "-o", "{bad}/r.bag"],
+     "invalid.yaml: not valid YAML"),
+    (["record", "--world", WORLD, "--route", "{bad}/no_speed.yaml", "-o", "{bad}/r.bag"],
+     "no_speed.yaml: speed: missing"),
+    (["record", "--world", WORLD, "--route", "{bad}/slow.yaml", "-o", "{bad}/r.bag"],
+     "slow.yaml: speed: expected a positive number"),
+    (["record", "--world", WORLD, "--route", "{bad}/no_points.yaml", "-o", "{bad}/r.bag"],
+     "no_points.yaml: waypoints: expected a non-empty list"),
+    (["record", "--world", WORLD, "--route", "{bad}/no_y.yaml", "-o", "{bad}/r.bag"],
+     "no_y.yaml: waypoints[1].y: missing"),
+    (["record", "--world", WORLD, "--route", "{bad}/text_x.yaml", "-o", "{bad}/r.bag"],
+     "text_x.yaml: waypoints[0].x: expected a number"),
+    (["record", "--world", WORLD, "--route", "{bad}/typo.yaml", "-o", "{bad}/r.bag"],
+     "typo.yaml: waypoints[0].yaw_deg: unknown key"),
+    (["record", "--world", WORLD, "--route", "{bad}/pause.yaml", "-o", "{bad}/r.bag"],
+     "pause.yaml: waypoints[0].pause: expected at least 0"),
+    (["record", "--world", WORLD, "--route", "{bad}/in_wall.yaml", "-o", "{bad}/r.bag"],
+     "in_wall.yaml: waypoints[1]: (5, 3.25) is not on the floor"),
+    (["record", "--world", WORLD, "--route", "{bad}/at_wall.yaml", "-o", "{bad}/r.bag"],
+     "at_wall.yaml: waypoints[1]: (5, 2.9) is 0.10 m from a wall"),
+    (["record", "--world", WORLD, "--route", "{bad}/corner.yaml", "-o", "{bad}/r.bag",
+      "--camera-hz", "0.1", "--resolution", "320x180"], "corner.yaml: waypoints[1]: (1.6, 10) "
+                                                        "not reached: stuck at"),
+    (["record", "--world", WORLD, "--route", "{bad}/route.yaml", "-o", "{bad}/r.bag",
+      "--camera-hz", "0"], "--camera-hz: expected a positive number"),
+    (["record", "--world", WORLD, "--route", "{bad}/route.yaml", "-o", "{bad}/r.bag",
+      "--jpeg-quality", "0"], "--jpeg-quality: expected 1-100"),
+    (["record", "--world", WORLD, "--route", "{bad}/route.yaml", "-o", "{bad}/no/r.bag"],
+     "r.bag: cannot write"),
+    (["record", "--world", WORLD, "--route", "{bad}/route.yaml", "-o", "{bad}/r.bag",
+      "--map", "{bad}/bad_map.yaml"], "bad_map.yaml: resolution: expected"),
     (["mark", "--map", "{bad}/absent.yaml", "--candidates", CANDS, "--fov", "2,14", "--angle",
       "60", "--start", "2.2,1.5", "-o", "{bad}/lib.yaml"], "cannot read"),
     (["mark", "--map", MAP, "--candidates", "{bad}/invalid.yaml", "--fov", "2,14", "--angle",

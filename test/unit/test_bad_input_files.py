@@ -84,6 +84,20 @@ def _library_hung(path):
     _world_command(os.path.join(CONFIG, "map.yaml"), path)
 
 
+_BROUN_HALL = []  # loaded by the first route variant: the world file is slow to parse
+
+
+def _route(path):
+    """A route as `record` checks it before driving: its fields, then each waypoint on the
+    floor of the world it is driven in."""
+    from kidnap_recovery.sim.drive import Route, check_route
+    from kidnap_recovery.sim.simulation import ROBOT_RADIUS
+
+    if not _BROUN_HALL:
+        _BROUN_HALL.append(World.load(os.path.join(CONFIG, "world.yaml")))
+    check_route(Route.load(path), _BROUN_HALL[0], ROBOT_RADIUS)
+
+
 # file, the shipped original, how its users load it, variants (the world file is slow to parse)
 FILES = [
     ("library.yaml", LIB, _library_on_map, 400),
@@ -99,6 +113,7 @@ FILES = [
     ("samples.csv", os.path.join(CONFIG, "calibration_samples.csv"), _calibrate, 200),
     ("recovery.yaml", RECOVERY_PARAMS, RecoveryParams.load, 300),
     ("evaluation_profiles.yaml", PROFILES_FILE, load_profiles, 300),
+    ("route.yaml", os.path.join(CONFIG, "route.yaml"), _route, 300),
 ]
 
 

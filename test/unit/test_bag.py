@@ -29,7 +29,6 @@ def world():
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory, world):
     """A short drive towards place A: 2 frames a second, raw and compressed."""
-    from kidnap_recovery.evaluation.campaigns import mcl_params
     from kidnap_recovery.ros.bag import record
     from kidnap_recovery.sim.drive import Route
 
@@ -40,7 +39,7 @@ def recorded(tmp_path_factory, world):
     for compressed in (False, True):
         path = str(d / f"drive_{'jpeg' if compressed else 'raw'}.bag")
         out[compressed] = (path, record(world, route, path, camera_hz=2.0, compressed=compressed,
-                                        seed=3, localizer_config=mcl_params()[0]))
+                                        seed=3))
     return out
 
 
@@ -267,3 +266,24 @@ def test_bad_bags_exit_2_with_one_line_naming_bag_and_topic(bad_bags, capfd, com
     assert message in err, err
     if not message.startswith("--"):
         assert os.path.basename(bad_bags[name]) in err
+
+
+def test_fuzzed_bags_read_or_give_one_line(world, tmp_path):
+    """Bytes overwritten, zeroed, repeated or cut anywhere in a small bag (raw and JPEG): every
+    frame reads, or one InputError line names the bag; never a traceback."""
+    from fuzz import binary_variants, check_loader
+    from kidnap_recovery.ros.bag import read_frames, record
+    from kidnap_recovery.sim.drive import Route
+
+    (tmp_path / "route.yaml").write_text(ROUTE)
+    route = Route.load(str(tmp_path / "route.yaml"))
+    for compressed in (False, True):
+        path = str(tmp_path / "small.bag")
+        # reading needs no full-size frames: 160x90 keeps 150 variants quick
+        record(world, route, path, camera_hz=1.0, compressed=compressed, seed=0,
+               camera=world.camera_model(160, 90))
+        with open(path, "rb") as f:
+            data = f.read()
+        refused = check_loader(lambda p: list(read_frames(p)), str(tmp_path / "fuzzed.bag"),
+                               data, 150, seed=int(compressed), make=binary_variants)
+        assert 150 // 3 < refused < 150, refused

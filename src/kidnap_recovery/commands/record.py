@@ -47,7 +47,6 @@ def _rate(text):
 
 
 def run(args):
-    from ..evaluation.campaigns import mcl_params
     from ..gridmap import GridMap
     from ..ros.bag import record
     from ..sim.drive import Route
@@ -60,8 +59,7 @@ def run(args):
     gridmap = GridMap.load(args.map) if args.map else None
     camera = world.camera_model(*args.resolution) if args.resolution else None
     summary = record(world, route, args.output, camera_hz=args.camera_hz,
-                     compressed=args.compressed, seed=args.seed, gridmap=gridmap,
-                     localizer_config=mcl_params()[0], camera=camera,
+                     compressed=args.compressed, seed=args.seed, gridmap=gridmap, camera=camera,
                      jpeg_quality=args.jpeg_quality)
     minutes = summary.simulated_s / 60.0
     print(f"{summary.path}: {summary.frames} frames, {summary.simulated_s:.1f} s simulated in "

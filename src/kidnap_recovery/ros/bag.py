@@ -36,10 +36,13 @@ Interface (stable; the survey codes against it):
     record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
            localizer_config=None, camera=None, jpeg_quality=90, effects=True) -> RecordSummary
         Drives the simulated robot along the route, localized by the built-in localizer
-        (sim/drive.py), and writes TOPICS: what `rosbag record` of a live robot holds, and the
-        simulator's ground truth on /ground_truth (nav_msgs/Odometry, map -> base_footprint)
-        for scoring only. compressed: JPEG /camera/image_raw/compressed instead of the raw
-        /camera/image_raw (2.7 MB a 1280x720 frame).
+        (sim/drive.py; localizer_config: default config/localizer.yaml's), and writes what
+        `rosbag record` of the live robot holds (/tf, /tf_static, /scan, /amcl_pose,
+        /camera/camera_info and the images) and the simulator's ground truth on /ground_truth
+        (nav_msgs/Odometry, map -> base_footprint), for scoring only. compressed: JPEG
+        /camera/image_raw/compressed instead of the raw /camera/image_raw (2.7 MB a 1280x720
+        frame). Stamps start at START_STAMP; map -> odom is stamped with its scan (not
+        future-dated as amcl does: offline, the next one is in the bag).
 """
 import bisect
 import itertools
@@ -403,6 +406,10 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
     """Drive the route in the simulator and write the bag (module docstring)."""
     if not 1 <= jpeg_quality <= 100:
         raise InputError(f"JPEG quality: expected 1-100, got {jpeg_quality}")
+    if localizer_config is None:  # the package's tuned amcl parameters, as the launch files
+        from ..evaluation.campaigns import mcl_params
+
+        localizer_config = mcl_params()[0]
     frames = dict(FRAMES, laser=world.laser.frame_id,
                   optical=(camera or world.camera).frame_id)
     image_topic = IMAGE_TOPICS[1] if compressed else IMAGE_TOPICS[0]
@@ -411,8 +418,9 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
     samples = drive(world, route, camera_hz=camera_hz, seed=seed, gridmap=gridmap,
                     localizer_config=localizer_config, camera=camera, effects=effects)
     first = next(samples)  # validates the route and the rate before the file is created
+    active = out_path + ".active"  # as rosbag record: the name says it is not finished
     try:
-        bag = rosbag.Bag(out_path, "w")
+        bag = rosbag.Bag(active, "w")
     except (OSError, rosbag.ROSBagException) as e:
         raise InputError(f"{out_path}: cannot write: {_one_line(e)}") from None
     n_frames, last_t = 0, 0.0
@@ -449,8 +457,12 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
                 bag.write(image_topic, _image_msg(s.image, stamp, frames["optical"], compressed,
                                                   jpeg_quality), stamp)
                 n_frames += 1
-    finally:
         bag.close()
+    except BaseException:
+        bag.close()
+        os.remove(active)  # a drive that stopped half-way is no recording of the route
+        raise
+    os.replace(active, out_path)
     return RecordSummary(out_path, n_frames, last_t, time.perf_counter() - t0,
                          os.path.getsize(out_path),
                          (image_topic, "/camera/camera_info", "/scan", "/tf", "/tf_static",

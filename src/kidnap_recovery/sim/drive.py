@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import yamlfile
 from ..errors import InputError
+from ..gridmap import FREE
 from ..localizer import Localizer
 from ..pose2d import compose, inverse, wrap
 from ..yamlfile import is_number, shown
@@ -32,6 +33,8 @@ ALIGNED = math.radians(2.0)  # a waypoint's yaw is reached within this angle
 TURN_IN_PLACE = math.radians(30.0)  # heading error above which the robot turns before driving
 TURN_GAIN = 2.0  # 1/s: turn rate per radian of heading error
 MIN_TURN_RATE = 0.15  # rad/s: turns never crawl below this
+STALLED = 30.0  # s without coming PROGRESS closer to the waypoint: it cannot be reached
+PROGRESS = 0.05  # m
 START_COVARIANCE = np.diag([0.05 ** 2, 0.05 ** 2, math.radians(2.0) ** 2])  # "localized"
 
 
@@ -94,11 +97,17 @@ class _Parser(yamlfile.Checker):
 
 
 def check_route(route, world, clearance):
-    """RouteError unless every waypoint stands clear of the world's walls (the bumper would
-    stop the robot short of it forever)."""
-    segments = world.segments.T
+    """RouteError unless every waypoint is on the world's floor and clear of its walls (the
+    bumper would stop the robot short of it forever)."""
+    floor = world.to_gridmap()
+    xmin, ymin, xmax, ymax = world.bounds
     for i, w in enumerate(route.waypoints):
-        d = float(np.min(point_segment_distance(w.x, w.y, segments)))
+        inside = xmin <= w.x <= xmax and ymin <= w.y <= ymax  # a cell index of 1e40 overflows
+        if not inside or floor.value_at(w.x, w.y) != FREE:
+            raise RouteError(route.source, f"waypoints[{i}]",
+                             f"({w.x:g}, {w.y:g}) is not on the floor of {world.source} "
+                             "(inside a wall or outside the building)")
+        d = float(np.min(point_segment_distance(w.x, w.y, world.segments.T)))
         if d < clearance:
             raise RouteError(route.source, f"waypoints[{i}]",
                              f"({w.x:g}, {w.y:g}) is {d:.2f} m from a wall of {world.source} "
@@ -116,6 +125,7 @@ class RouteFollower:
         self.index = 0
         self.phase = "go"  # go -> align -> pause -> next waypoint
         self.paused = 0.0
+        self.closest, self.stalled = math.inf, 0.0  # towards the current waypoint
 
     @property
     def done(self):
@@ -134,6 +144,7 @@ class RouteFollower:
                 dx, dy = w.x - pose[0], w.y - pose[1]
                 dist = math.hypot(dx, dy)
                 if dist > ARRIVED:
+                    self._check_progress(dist, dt, pose)
                     err = wrap(math.atan2(dy, dx) - pose[2])
                     if abs(err) > TURN_IN_PLACE:
                         return 0.0, self._turn(err)
@@ -149,7 +160,22 @@ class RouteFollower:
                 self.paused += dt
                 return 0.0, 0.0
             self.index, self.phase = self.index + 1, "go"
+            self.closest, self.stalled = math.inf, 0.0
         return 0.0, 0.0
+
+    def _check_progress(self, dist, dt, pose):
+        """RouteError when the robot has not come closer for STALLED s (a wall in the way: the
+        follower drives straight, it does not plan)."""
+        if dist < self.closest - PROGRESS:
+            self.closest, self.stalled = dist, 0.0
+            return
+        self.stalled += dt
+        if self.stalled > STALLED:
+            w = self.route.waypoints[self.index]
+            raise RouteError(self.route.source, f"waypoints[{self.index}]",
+                             f"({w.x:g}, {w.y:g}) not reached: stuck at ({pose[0]:.2f}, "
+                             f"{pose[1]:.2f}) for {STALLED:g} s (a wall in the straight line "
+                             "from the waypoint before? add a waypoint around it)")
 
 
 @dataclass
@@ -176,13 +202,13 @@ class Sample:
 
 
 def drive(world, route, *, camera_hz, seed, gridmap=None, localizer_config=None, camera=None,
-          effects=True, max_time=3600.0):
+          effects=True):
     """Samples (in time order) of the robot driving `route` in `world` from its first waypoint.
 
     The robot starts on the first waypoint facing the second (or the first's yaw), localized
     there (START_COVARIANCE); gridmap is the map the localizer uses (default the world's own).
-    camera_hz: frames per second; deterministic for a seed. max_time bounds a route the robot
-    cannot finish (a waypoint behind a closed door): RouteError after that many seconds."""
+    camera_hz: frames per second; deterministic for a seed. RouteError when a waypoint is off
+    the floor or the robot gets stuck on the way to one."""
     if not (is_number(camera_hz) and camera_hz > 0):
         raise InputError(f"camera rate: expected a positive number of frames per second, got "
                          f"{camera_hz}")
@@ -229,10 +255,5 @@ def drive(world, route, *, camera_hz, seed, gridmap=None, localizer_config=None,
             next_frame += frame_period
         if follower.done:
             return
-        if t > max_time:
-            w = route.waypoints[follower.index]
-            raise RouteError(route.source, f"waypoints[{follower.index}]",
-                             f"({w.x:g}, {w.y:g}) not reached after {max_time:g} s of driving "
-                             "(behind a wall or a closed door?)")
         sim.step(*follower.command(robot.pose, TICK), TICK)
         step += 1
