@@ -13,6 +13,7 @@ import cv2
 
 from ..errors import InputError
 from ..recognition import MIN_CONFIDENCE
+from .evaluate import _positive  # the same positive-integer option
 
 
 def add_parser(sub):
@@ -36,18 +37,6 @@ def add_parser(sub):
                         "frame_<stamp>.png a frame)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
-
-
-def _positive(text):
-    import argparse
-
-    try:
-        n = int(text)
-    except ValueError:
-        n = 0
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return n
 
 
 def run(args):

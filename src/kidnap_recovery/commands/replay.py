@@ -14,7 +14,7 @@ import os
 import time
 
 from ..errors import InputError
-from .recognize import _positive
+from .evaluate import _positive
 
 CSV_FIELDS = ("stamp", "status", "place", "x", "y", "yaw", "reference_x", "reference_y",
               "reference_yaw", "reference_error_m", "reference_error_deg", "truth_x", "truth_y",

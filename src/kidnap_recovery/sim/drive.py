@@ -26,6 +26,7 @@ from ..pose2d import compose, inverse, wrap
 from ..yamlfile import is_number, shown
 from .geometry import point_segment_distance
 from .simulation import ROBOT_RADIUS, Simulation
+from .world import WorldError
 
 TICK = 0.02  # s: odometry, TF and ground truth at 50 Hz, as the simulator node
 ARRIVED = 0.10  # m: a waypoint is reached within this distance
@@ -38,11 +39,8 @@ PROGRESS = 0.05  # m
 START_COVARIANCE = np.diag([0.05 ** 2, 0.05 ** 2, math.radians(2.0) ** 2])  # "localized"
 
 
-class RouteError(InputError):
-    """Invalid route file; str() names the file and the key path."""
-
-    def __init__(self, source, key, message):
-        super().__init__(f"{source}: {key}: {message}" if key else f"{source}: {message}")
+class RouteError(WorldError):
+    """Invalid route file; str() names the file and the key path, as for a world file."""
 
 
 @dataclass
