@@ -287,3 +287,44 @@ def test_fuzzed_bags_read_or_give_one_line(world, tmp_path):
         refused = check_loader(lambda p: list(read_frames(p)), str(tmp_path / "fuzzed.bag"),
                                data, 150, seed=int(compressed), make=binary_variants)
         assert 150 // 3 < refused < 150, refused
+
+
+def test_without_map_to_odom_the_pose_is_amcl_pose_carried_over_odometry(recorded, tmp_path):
+    """A bag recorded without the localizer's TF (tf_broadcast false, or /tf filtered) still
+    has a reference: the latest amcl_pose moved with odometry since its stamp; without either,
+    the frames come without one."""
+    from kidnap_recovery.ros.bag import read_frames
+
+    def no_map_to_odom(topic, msg):
+        if topic == "/tf":
+            msg.transforms = [t for t in msg.transforms if t.header.frame_id != "map"]
+            if not msg.transforms:
+                return None
+        return msg
+
+    raw = recorded[False][0]
+    with_tf = list(read_frames(raw))
+    carried = list(read_frames(_rewrite(raw, str(tmp_path / "amcl.bag"), no_map_to_odom)))
+    for a, b in zip(with_tf, carried):
+        assert math.hypot(a.robot_pose[0] - b.robot_pose[0], a.robot_pose[1] - b.robot_pose[1]) \
+            < 0.05
+        assert abs(math.remainder(a.robot_pose[2] - b.robot_pose[2], math.tau)) < 0.02
+    # amcl_pose comes only when the filter resamples: carrying it over odometry is what makes
+    # the frames between two of them agree, not the raw message
+    assert any(b.robot_pose != _latest_amcl(raw, b.stamp) for b in carried)
+    bare = list(read_frames(_rewrite(raw, str(tmp_path / "bare.bag"), lambda t, m: (
+        None if t in ("/tf", "/amcl_pose") else m))))
+    assert len(bare) == len(with_tf)
+    assert all(f.robot_pose is None and f.robot_covariance is None for f in bare)
+    assert all(f.truth_pose is not None and f.scan is not None for f in bare)
+
+
+def _latest_amcl(path, stamp):
+    import rosbag
+
+    from kidnap_recovery.ros.conversions import xy_yaw_from_pose
+
+    with rosbag.Bag(path) as bag:
+        poses = [m for _, m, _ in bag.read_messages(topics=["/amcl_pose"])
+                 if m.header.stamp.to_sec() <= stamp]
+    return xy_yaw_from_pose(poses[-1].pose.pose)
