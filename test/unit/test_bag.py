@@ -51,7 +51,7 @@ def test_the_recording_holds_the_topics_of_rosbag_record(recorded):
             topics = bag.get_type_and_topic_info().topics
         image = "/camera/image_raw/compressed" if compressed else "/camera/image_raw"
         assert set(topics) == {image, "/camera/camera_info", "/scan", "/tf", "/tf_static",
-                               "/amcl_pose", "/ground_truth"}
+                               "/amcl_pose", "/ground_truth/pose"}
         assert topics[image].message_count == summary.frames
         assert 10 <= summary.frames <= 20  # keep the suite fast: recognition needs full size
 

@@ -2,8 +2,8 @@
 
 Drives the simulated TurtleBot along the route's waypoints, localized by the built-in localizer,
 and writes what `rosbag record /camera/image_raw /camera/camera_info /scan /tf /tf_static
-/amcl_pose` of the real robot would hold, plus the simulator's truth on /ground_truth
-(nav_msgs/Odometry in map, for scoring only). Offline: no ROS master.
+/amcl_pose` of the real robot would hold, plus the simulator's truth on /ground_truth/pose
+(geometry_msgs/PoseStamped in map, for scoring only). Offline: no ROS master.
 """
 import math
 

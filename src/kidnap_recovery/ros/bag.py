@@ -38,8 +38,9 @@ Interface (stable; the survey codes against it):
         Drives the simulated robot along the route, localized by the built-in localizer
         (sim/drive.py; localizer_config: default config/localizer.yaml's), and writes what
         `rosbag record` of the live robot holds (/tf, /tf_static, /scan, /amcl_pose,
-        /camera/camera_info and the images) and the simulator's ground truth on /ground_truth
-        (nav_msgs/Odometry, map -> base_footprint), for scoring only. compressed: JPEG
+        /camera/camera_info and the images) and the simulator's ground truth on
+        /ground_truth/pose (geometry_msgs/PoseStamped of base_footprint in map), for scoring
+        only. compressed: JPEG
         /camera/image_raw/compressed instead of the raw /camera/image_raw (2.7 MB a 1280x720
         frame). Stamps start at START_STAMP; map -> odom is stamped with its scan (not
         future-dated as amcl does: offline, the next one is in the bag).
@@ -66,7 +67,7 @@ from ..pose2d import compose, inverse, wrap
 from ..recovery import Scan
 from ..sim.drive import drive
 from .conversions import (ImageError, bgr_to_image, camera_info_msg, image_to_bgr,
-                          laser_scan_msg, odometry_msg, planar_transform, pose_with_covariance,
+                          laser_scan_msg, planar_transform, pose_stamped, pose_with_covariance,
                           scan_from_msg, sensor_transforms, transform_stamped, xy_yaw_from_pose,
                           xy_yaw_from_transform)
 from .recovery_inputs import mount_from_transform
@@ -75,7 +76,9 @@ IMAGE_TOPICS = ("/camera/image_raw", "/camera/image_raw/compressed")
 IMAGE_TYPES = ("sensor_msgs/Image", "sensor_msgs/CompressedImage")
 SCAN_TOPIC = "/scan"
 LOCALIZER_TOPIC = "/amcl_pose"
-TRUTH_TOPICS = ("/ground_truth", "/simulator/ground_truth", "/ground_truth/pose")
+# the recording's, then the live simulator's ~ground_truth (nav_msgs/Odometry) as recorded
+TRUTH_TOPICS = ("/ground_truth/pose", "/simulator/ground_truth", "/ground_truth")
+TRUTH_TOPIC = TRUTH_TOPICS[0]
 MAP_FRAME = "map"
 MAX_SCAN_GAP = 0.25  # s: a scan further from the image than this was taken somewhere else
 MAX_TRUTH_GAP = 0.1  # s: truth further from the image than this is not interpolated across
@@ -436,8 +439,7 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
             if s.kind == "tick":
                 bag.write("/tf", TFMessage([planar_transform(frames["odom"], frames["base"],
                                                              s.odom, stamp)]), stamp)
-                bag.write("/ground_truth", odometry_msg(frames["map"], frames["base"], s.truth,
-                                                        *s.velocity, stamp), stamp)
+                bag.write(TRUTH_TOPIC, pose_stamped(frames["map"], stamp, s.truth), stamp)
             elif s.kind == "scan":
                 bag.write("/scan", laser_scan_msg(laser, s.ranges, stamp, frames["laser"],
                                                   laser.rate), stamp)
@@ -466,7 +468,7 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
     return RecordSummary(out_path, n_frames, last_t, time.perf_counter() - t0,
                          os.path.getsize(out_path),
                          (image_topic, "/camera/camera_info", "/scan", "/tf", "/tf_static",
-                          "/amcl_pose", "/ground_truth"))
+                          "/amcl_pose", TRUTH_TOPIC))
 
 
 def _image_msg(img, stamp, frame_id, compressed, quality):

@@ -3,8 +3,8 @@ images, scans, the simulated robot's sensors and TF)."""
 import math
 
 import numpy as np
-from geometry_msgs.msg import (Pose, PoseWithCovarianceStamped, Quaternion, Transform,
-                               TransformStamped)
+from geometry_msgs.msg import (Pose, PoseStamped, PoseWithCovarianceStamped, Quaternion,
+                               Transform, TransformStamped)
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image, LaserScan
 
@@ -47,6 +47,13 @@ def transform_from_xy_yaw(x, y, yaw):
 
 def xy_yaw_from_transform(t):
     return t.translation.x, t.translation.y, yaw_from_quaternion(t.rotation)
+
+
+def pose_stamped(frame_id, stamp, pose):
+    msg = PoseStamped()
+    msg.header.frame_id, msg.header.stamp = frame_id, stamp
+    msg.pose = pose_from_xy_yaw(*pose)
+    return msg
 
 
 def pose_with_covariance(frame_id, stamp, x, y, yaw, covariance):

@@ -180,7 +180,7 @@ class RouteFollower:
 class Sample:
     """One thing the nodes would publish at time t (s since the start of the drive).
 
-    kind "tick": odom (base in odom), truth (base in map) and its velocity (v, w) every TICK;
+    kind "tick": odom (base in odom) and truth (base in map) every TICK;
     "scan": ranges (float32, the world's laser);
     "estimate": the localizer's pose and 3x3 covariance and map_to_odom, when it publishes
                 (amcl's rule: on resampling and on the first update);
@@ -191,7 +191,6 @@ class Sample:
     t: float
     odom: Optional[Tuple[float, float, float]] = None
     truth: Optional[Tuple[float, float, float]] = None
-    velocity: Optional[Tuple[float, float]] = None
     ranges: Optional[np.ndarray] = None
     pose: Optional[Tuple[float, float, float]] = None
     covariance: Optional[np.ndarray] = None
@@ -233,7 +232,7 @@ def drive(world, route, *, camera_hz, seed, gridmap=None, localizer_config=None,
     while True:
         t = step * TICK
         robot = sim.robot
-        yield Sample("tick", t, odom=robot.odom, truth=robot.pose, velocity=(robot.v, robot.w))
+        yield Sample("tick", t, odom=robot.odom, truth=robot.pose)
         if step % scan_every == 0:
             ranges = sim.scan()
             yield Sample("scan", t, ranges=ranges)
