@@ -127,10 +127,12 @@ def test_recognize_bag_agrees_with_recognize_on_the_same_frames(recorded, tmp_pa
 
     path = recorded[compressed][0]
     code, out, err = _cli(["recognize", "--bag", path, "--library", LIB, "--every", str(every),
-                           "--json"], capfd)
+                           "--json", "--annotate", str(tmp_path / "annotated")], capfd)
     assert code == 0 and err == "", err
     from_bag = json.loads(out)
     frames = list(read_frames(path, every=every))
+    assert sorted(os.listdir(tmp_path / "annotated")) == [f"frame_{f.stamp:.3f}.png"
+                                                          for f in frames]
     assert [d["stamp"] for d in from_bag] == [round(f.stamp, 6) for f in frames]
     assert sum(d["place"] == "A" for d in from_bag) >= len(frames) - 1
     for i, (d, f) in enumerate(zip(from_bag, frames)):
