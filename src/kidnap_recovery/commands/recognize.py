@@ -17,7 +17,8 @@ from .evaluate import _positive  # the same positive-integer option
 
 
 def add_parser(sub):
-    p = sub.add_parser("recognize", help="recognise the place a photo shows (trigger + vote)",
+    p = sub.add_parser("recognize", help="recognise the place a photo (or each frame of a bag) "
+                                        "shows (trigger + vote)",
                        description=__doc__.split("\n\n")[0])
     p.add_argument("image", nargs="?", help="photo (PNG/JPEG)")
     p.add_argument("--bag", help="a rosbag instead of a photo: every frame of its image topic")

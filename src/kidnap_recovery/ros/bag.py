@@ -151,7 +151,7 @@ class _Reader:
         self.pose_topic = self._only(LOCALIZER_TOPIC, "geometry_msgs/PoseWithCovarianceStamped")
         self.truth_topic = next((t for t in TRUTH_TOPICS if self.types.get(t) in (
             "nav_msgs/Odometry", "geometry_msgs/PoseStamped")), None)
-        self.infos, self.scans, self.poses, self.truths = [], [], [], []
+        self.infos, self.scans, self.poses, self.truths = (_Series() for _ in range(4))
         self.parents = {}  # frame -> parent frame, from every transform in the bag
         self.static = {}  # the same from /tf_static
         duration = max(bag.get_end_time() - bag.get_start_time(), 1.0) if topics else 1.0
@@ -192,10 +192,10 @@ class _Reader:
                 for tr in msg.transforms:
                     self._add_transform(topic, tr)
             else:
-                wanted[topic].append((_stamp(msg, t), msg))
-        for items in wanted.values():
-            items.sort(key=lambda item: item[0])
-        if not self.infos:
+                wanted[topic].add(_stamp(msg, t), msg)
+        for series in wanted.values():
+            series.sort()
+        if not self.infos.stamps:
             raise BagError(self.path, self.info_topic, "no messages")
 
     def _messages(self, topics):
@@ -245,14 +245,14 @@ class _Reader:
         return base, t.transform
 
     def camera(self, stamp):
-        _, info = _nearest(self.infos, stamp)
+        _, info = self.infos.nearest(stamp)
         try:
             return CameraModel.from_camera_info(info)
         except InputError as e:
             raise BagError(self.path, self.info_topic, str(e)) from None
 
     def scan(self, stamp, base):
-        found = _nearest(self.scans, stamp)
+        found = self.scans.nearest(stamp)
         if found is None or abs(found[0] - stamp) > MAX_SCAN_GAP:
             return None
         t_scan, msg = found
@@ -264,10 +264,10 @@ class _Reader:
 
     def localizer(self, stamp):
         """The latest amcl_pose at or before stamp: (stamp, pose, 3x3 covariance) or None."""
-        i = bisect.bisect_right([s for s, _ in self.poses], stamp)
-        if i == 0:
+        found = self.poses.latest(stamp)
+        if found is None:
             return None
-        s, msg = self.poses[i - 1]
+        s, msg = found
         cov = np.asarray(msg.pose.covariance, dtype=float).reshape(6, 6)
         return s, xy_yaw_from_pose(msg.pose.pose), cov[np.ix_([0, 1, 5], [0, 1, 5])]
 
@@ -288,16 +288,13 @@ class _Reader:
                                      xy_yaw_from_transform(b.transform)))
 
     def truth(self, stamp):
-        stamps = [s for s, _ in self.truths]
-        i = bisect.bisect_left(stamps, stamp)
-        near = [j for j in (i - 1, i) if 0 <= j < len(stamps)
-                and abs(stamps[j] - stamp) <= MAX_TRUTH_GAP]
+        near = [(s, m) for s, m in self.truths.around(stamp) if abs(s - stamp) <= MAX_TRUTH_GAP]
         if not near:
             return None
-        poses = [_truth_pose(self.truths[j][1]) for j in near]
-        if len(near) == 1 or stamps[near[1]] == stamps[near[0]]:
-            return poses[np.argmin([abs(stamps[j] - stamp) for j in near])]
-        f = (stamp - stamps[near[0]]) / (stamps[near[1]] - stamps[near[0]])
+        poses = [_truth_pose(m) for _, m in near]
+        if len(near) == 1 or near[1][0] == near[0][0]:
+            return poses[int(np.argmin([abs(s - stamp) for s, _ in near]))]
+        f = (stamp - near[0][0]) / (near[1][0] - near[0][0])
         (x0, y0, a0), (x1, y1, a1) = poses
         return (x0 + f * (x1 - x0), y0 + f * (y1 - y0), wrap(a0 + f * wrap(a1 - a0)))
 
@@ -306,13 +303,34 @@ def _truth_pose(msg):
     return xy_yaw_from_pose(msg.pose.pose if hasattr(msg.pose, "pose") else msg.pose)
 
 
-def _nearest(items, stamp):
-    """The (stamp, msg) of sorted items nearest to stamp, or None."""
-    if not items:
-        return None
-    i = bisect.bisect_left([s for s, _ in items], stamp)
-    near = [items[j] for j in (i - 1, i) if 0 <= j < len(items)]
-    return min(near, key=lambda item: abs(item[0] - stamp))
+class _Series:
+    """A topic's messages in stamp order, looked up by stamp."""
+
+    def __init__(self):
+        self.stamps, self.msgs = [], []
+
+    def add(self, stamp, msg):
+        self.stamps.append(stamp)
+        self.msgs.append(msg)
+
+    def sort(self):
+        order = sorted(range(len(self.stamps)), key=self.stamps.__getitem__)
+        self.stamps = [self.stamps[i] for i in order]
+        self.msgs = [self.msgs[i] for i in order]
+
+    def around(self, stamp):
+        """The (stamp, msg) just before and at-or-after stamp (one at the ends, none if empty)."""
+        i = bisect.bisect_left(self.stamps, stamp)
+        return [(self.stamps[j], self.msgs[j]) for j in (i - 1, i) if 0 <= j < len(self.stamps)]
+
+    def nearest(self, stamp):
+        near = self.around(stamp)
+        return min(near, key=lambda item: abs(item[0] - stamp)) if near else None
+
+    def latest(self, stamp):
+        """The last (stamp, msg) at or before stamp, or None."""
+        i = bisect.bisect_right(self.stamps, stamp)
+        return (self.stamps[i - 1], self.msgs[i - 1]) if i else None
 
 
 def decode_image(msg, compressed):
