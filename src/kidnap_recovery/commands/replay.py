@@ -96,8 +96,9 @@ class Replayer:
 
     def replay(self, frame):
         """One CSV row: the recovery's outcome on the frame and its errors."""
-        t0 = time.perf_counter()
-        result = self._recoverer(frame.camera, frame.mount).recover(frame.image, frame.scan)
+        recoverer = self._recoverer(frame.camera, frame.mount)
+        t0 = time.perf_counter()  # the recovery's time, as the node's: the library described once
+        result = recoverer.recover(frame.image, frame.scan)
         row = {"stamp": round(frame.stamp, 6), "status": result.status,
                "place": result.place or result.candidate, "reason": result.reason,
                "time_s": round(time.perf_counter() - t0, 4)}
