@@ -201,6 +201,35 @@ def _set(topic, **fields):
     return edit
 
 
+def test_a_mount_sent_on_tf_again_and_again_is_found(recorded, tmp_path, world):
+    """tf1's static_transform_publisher sends the sensors' mounts on /tf at a rate, not once
+    on /tf_static: the reader finds the base and the mounts there too."""
+    import rosbag
+
+    from kidnap_recovery.ros.bag import read_frames
+
+    raw = recorded[False][0]
+    with rosbag.Bag(raw) as bag:
+        mounts = next(m for _, m, _ in bag.read_messages(topics=["/tf_static"])).transforms
+
+    def periodic(topic, msg):
+        if topic == "/tf_static":
+            return None
+        if topic == "/tf" and msg.transforms[0].header.frame_id == "odom":
+            for m in mounts:
+                m.header.stamp = msg.transforms[0].header.stamp
+            msg.transforms = list(msg.transforms) + list(mounts)
+        return msg
+
+    frames = list(read_frames(_rewrite(raw, str(tmp_path / "tf1.bag"), periodic)))
+    expected = list(read_frames(raw))
+    assert len(frames) == len(expected)
+    for f, e in zip(frames, expected):
+        assert (f.mount.x, f.mount.z, f.mount.yaw) == pytest.approx((e.mount.x, e.mount.z,
+                                                                     e.mount.yaw))
+        assert f.scan is not None and f.robot_pose == pytest.approx(e.robot_pose, abs=1e-6)
+
+
 @pytest.fixture(scope="module")
 def bad_bags(recorded, tmp_path_factory):
     d = tmp_path_factory.mktemp("bad_bags")

@@ -223,7 +223,18 @@ class _Reader:
 
     # -- lookups at an image's stamp ------------------------------------------------------------
     def base_frame(self, frame):
-        """The root of the static transforms above `frame` (the robot's base)."""
+        """The robot's base above `frame`: the frame odometry moves (the child of odom, itself
+        the child of map), else the root of the static transforms above it. Found through /tf
+        too: tf1's static_transform_publisher sends a fixed mount there, again and again."""
+        odom = next((c for c, p in self.parents.items() if p == MAP_FRAME), "odom")
+        below = frame
+        for _ in range(len(self.parents)):  # a bound: a bag's TF may hold a cycle
+            parent = self.parents.get(below)
+            if parent is None or parent == odom:
+                break
+            below = parent
+        if self.parents.get(below) == odom:
+            return below
         while frame in self.static:
             frame = self.static[frame]
         return frame
