@@ -17,8 +17,9 @@ Interface (stable; the survey codes against it):
              .camera          CameraModel of the camera_info beside the topic (…/camera_info)
                               nearest in time
              .mount           CameraMount of the camera_info's frame in the robot's base frame
-                              (the root of the static TF tree above the camera: base_footprint
-                              on a TurtleBot), from /tf_static (or /tf)
+                              (the frame above the camera that odometry moves, else the root
+                              of the static TF above it: base_footprint on a TurtleBot), from
+                              /tf_static or /tf
              .scan            recovery.Scan of the LaserScan (/scan, else the only LaserScan
                               topic) nearest in time within MAX_SCAN_GAP, its mount from TF;
                               None without one
