@@ -21,7 +21,7 @@ ROSDEP_KEYS = {
     "cv2": "python3-opencv", "numpy": "python3-numpy", "yaml": "python3-yaml",
     "scipy": "python3-scipy", "rospkg": "python3-rospkg", "pytest": "python3-pytest",
     **{name: name for name in (
-        "rospy", "rosbag", "cv_bridge", "tf2_ros", "tf2_msgs", "std_msgs", "sensor_msgs",
+        "rospy", "rosbag", "cv_bridge", "tf2_ros", "tf2_py", "tf2_msgs", "std_msgs", "sensor_msgs",
         "geometry_msgs", "nav_msgs", "std_srvs", "visualization_msgs", "rosgraph_msgs",
         "diagnostic_msgs", "rostest", "rosgraph", "rosnode", "roslib", "roslaunch", "genpy")},
 }
