@@ -16,6 +16,7 @@ X right and Y down as a viewer facing it sees them, Z into the wall (so OpenCV's
 Bearings are measured from the camera's forward axis, positive to the left.
 Degenerate input raises PoseError (a failure to recover, not a number).
 """
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from types import SimpleNamespace
@@ -32,10 +33,27 @@ MIN_POINTS = 4  # a homography, and so the marker's corners, needs four
 MAX_INCIDENCE = math.radians(75)  # beyond this the marker is edge-on: width collapses
 MIN_AREA_PX = 16.0
 MAX_TILT = math.radians(30)  # a PnP solution tilting the robot more than this is not physical
-# What the pixel noise leaves out of the PnP covariance, along the range to the marker: the
-# camera's calibration, the marker's printed size and its survey (m, and per metre of range).
-# Near the marker the pixels alone claim a millimetre; the evaluation measures about five.
-RANGE_SIGMA_MODEL = (0.005, 0.001)
+# What the pixel noise leaves out of the PnP covariance (it claims a millimetre and a thousandth
+# of a degree near the marker): errors that move every pixel alike, so that many points do not
+# average them away. Each is what a tape measure and a calibration leave (docs/pose_estimation.md):
+# along the range, the focal length and the printed size (m, and per metre of range: 1 %);
+RANGE_SIGMA_MODEL = (0.005, 0.01)
+# the lens's distortion and the aspect ratio, which foreshorten the marker as if it were turned:
+# the robot turns about the marker, along its arc (rad);
+INCIDENCE_SIGMA_MODEL = math.radians(2.0)
+# the marker's pose as surveyed: its position, which moves the robot with it (m), and its facing,
+# which turns the robot about it (rad);
+SURVEY_SIGMA = (0.03, math.radians(2.0))
+# the camera's yaw on its mount and the principal point's column, which turn every bearing alike
+# (rad). The last two do not change where the marker's neighbours appear in the image (they are
+# surveyed alike, and the camera sees them all turned alike), only the robot's pose in the map.
+# Without these the scan refinement, gated by this covariance, could not correct the pose where
+# the scan clearly sees it.
+BEARING_SIGMA_MODEL = math.radians(1.0)
+# How far the camera's pitch may be from the mount's (a prior on the PnP fit's pitch): a mount
+# measured by hand, the robot's plate not quite level, and a principal point's row off by a few
+# pixels (which reads as pitch) together.
+MOUNT_PITCH_SIGMA = math.radians(1.0)
 
 
 class PoseError(ValueError):
@@ -310,7 +328,8 @@ def _thesis_pose(place, detection, pattern, mount, cal, second):
 # -- PnP --------------------------------------------------------------------------------------
 
 def _robot_from_solution(rvec, tvec, marker, mount):
-    """(q = [x, y, yaw, marker z], tilt, camera position in the marker frame) of a PnP solution."""
+    """(q = [x, y, yaw, marker z, pitch offset 0], tilt, camera position in the marker frame)
+    of a PnP solution."""
     import cv2
     r_cm, _ = cv2.Rodrigues(rvec)
     cam_m = -r_cm.T @ np.asarray(tvec, float).ravel()
@@ -322,28 +341,46 @@ def _robot_from_solution(rvec, tvec, marker, mount):
     base = cam_w - _rz(yaw) @ mount.translation
     # with the marker's height unknown, the camera's (the mount's) fixes it
     mz = marker.z if marker.z is not None else mount.z - cam_w[2]
-    return np.array([marker.x + base[0], marker.y + base[1], yaw, mz]), tilt, cam_m
+    return np.array([marker.x + base[0], marker.y + base[1], yaw, mz, 0.0]), tilt, cam_m
 
 
-def _refine(q0, pts_m, scene, marker, camera, mount, free_z, iterations=20):
-    """Gauss-Newton on the reprojection of all inlier points over (x, y, yaw[, marker z])."""
-    n = 4 if free_z else 3
+def _tilted(mount, offset):
+    """The mount pitched `offset` (rad) more than it is told."""
+    return dataclasses.replace(mount, pitch=mount.pitch + offset) if offset else mount
+
+
+def _residual(q, pts_m, scene, marker, camera, mount, sigma_px):
+    """The reprojection residuals (px) of pose q, and the pitch prior's (in pixel units)."""
+    px = project_marker(pts_m, marker, q[3], q[:3], camera, _tilted(mount, q[4])) - scene
+    return np.append(px.ravel(), sigma_px / MOUNT_PITCH_SIGMA * q[4])
+
+
+def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iterations=20):
+    """Gauss-Newton on the reprojection of all inlier points over q = (x, y, yaw, marker z,
+    the camera's pitch beyond the mount's): marker z only when the library leaves it unknown,
+    the pitch always, held near the mount's by a prior of MOUNT_PITCH_SIGMA. Without the pitch
+    a mount tilted by a fraction of a degree moves the marker up the image, which an upright
+    robot can only explain by a range the marker's size contradicts; the fit then settles
+    that by turning along the arc round the marker, where foreshortening is flat (0.3° of
+    pitch: 10-20° of heading from 6 m). Returns q, the residuals and their Jacobian (the
+    prior's row last)."""
+    free = [0, 1, 2] + ([3] if free_z else []) + [4]
 
     def residual(q):
-        return (project_marker(pts_m, marker, q[3], q[:3], camera, mount) - scene).ravel()
+        return _residual(q, pts_m, scene, marker, camera, mount, sigma_px)
 
     q = np.array(q0, float)
     res = residual(q)
     for _ in range(iterations):
-        jac = np.zeros((len(res), n))
-        for k in range(n):
-            step = np.zeros(4)
+        jac = np.zeros((len(res), len(free)))
+        for col, k in enumerate(free):
+            step = np.zeros(5)
             step[k] = 1e-6
-            jac[:, k] = (residual(q + step) - residual(q - step)) / 2e-6
+            jac[:, col] = (residual(q + step) - residual(q - step)) / 2e-6
         delta, *_ = np.linalg.lstsq(jac, -res, rcond=None)
         while True:  # halve steps that do not lower the cost
             trial = q.copy()
-            trial[:n] += delta
+            trial[free] += delta
             r_new = residual(trial)
             if r_new @ r_new <= res @ res or np.max(np.abs(delta)) < 1e-12:
                 break
@@ -355,15 +392,15 @@ def _refine(q0, pts_m, scene, marker, camera, mount, free_z, iterations=20):
 
 
 def _arc_rotate(q, marker, delta):
-    """The pose q = (x, y, yaw, marker z) turned by delta about the marker's centre: the marker
-    keeps its range and bearing."""
+    """The pose q = (x, y, yaw, marker z, pitch offset) turned by delta about the marker's
+    centre: the marker keeps its range and bearing."""
     c, s = math.cos(delta), math.sin(delta)
     p = np.array([marker.x, marker.y]) + np.array([[c, -s], [s, c]]) @ (q[:2] - [marker.x,
                                                                                  marker.y])
-    return np.array([p[0], p[1], q[2] + delta, q[3]])
+    return np.array([p[0], p[1], q[2] + delta, *q[3:]])
 
 
-def _arc_covariance(cov, q, cost, sigma, pts_m, scene, marker, camera, mount):
+def _arc_covariance(cov, q, cost, sigma, pts_m, scene, marker, camera, mount, sigma_px):
     """Widen the linearised covariance where a small marker leaves it wrong.
 
     Range and bearing are well fixed, the position along the arc around the marker (and with it
@@ -380,9 +417,19 @@ def _arc_covariance(cov, q, cost, sigma, pts_m, scene, marker, camera, mount):
     var_s = float(tangent @ cov[:2, :2] @ tangent)
     step = math.sqrt(var_s) / rho / 2
 
+    def residual(t):
+        return _residual(t, pts_m, scene, marker, camera, mount, sigma_px)
+
     def rise(delta):
+        # the cost on the arc with the camera's pitch fitted anew (one Gauss-Newton step: the
+        # residuals are nearly linear in it), as the fit would: the pitch's freedom widens the
+        # arc, and holding it would understate that
         t = _arc_rotate(q, marker, delta)
-        r = (project_marker(pts_m, marker, t[3], t[:3], camera, mount) - scene).ravel()
+        r = residual(t)
+        step = np.array([0, 0, 0, 0, 1e-6])
+        j = (residual(t + step) - residual(t - step)) / 2e-6
+        t[4] -= (j @ r) / (j @ j)
+        r = residual(t)
         return float(r @ r) - cost
 
     width = 0.0
@@ -400,6 +447,21 @@ def _arc_covariance(cov, q, cost, sigma, pts_m, scene, marker, camera, mount):
     var_s = max(var_s, width ** 2)
     cov[:2, :2] += 0.75 * var_s ** 2 / rho ** 2 * np.outer(radial, radial)
     return cov
+
+
+def _model_covariance(radial, rho, in_map):
+    """The (x, y, yaw) covariance of what the pixels leave out, for a robot `rho` from the
+    marker in the unit direction `radial` (from the marker): of its pose relative to what the
+    camera sees, or (in_map) of its pose in the map."""
+    tangent = np.array([-radial[1], radial[0]])
+    arc = np.array([*(rho * tangent), 1.0])  # turning about the marker by one radian
+    range_sigma = RANGE_SIGMA_MODEL[0] + RANGE_SIGMA_MODEL[1] * rho
+    cov = range_sigma ** 2 * np.outer([*radial, 0.0], [*radial, 0.0])
+    turn = INCIDENCE_SIGMA_MODEL ** 2
+    if in_map:
+        cov += np.diag([SURVEY_SIGMA[0] ** 2, SURVEY_SIGMA[0] ** 2, BEARING_SIGMA_MODEL ** 2])
+        turn += SURVEY_SIGMA[1] ** 2
+    return cov + turn * np.outer(arc, arc)
 
 
 def marker_sighting(pose, marker, mount):
@@ -430,7 +492,7 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
         q0, tilt, cam_m = _robot_from_solution(rvec, tvec, marker, mount)
         if cam_m[2] >= 0 or tilt > MAX_TILT:
             continue  # behind the marker's plane, or a robot lying on its side
-        q, res, jac = _refine(q0, pts_m, scene, marker, camera, mount, free_z)
+        q, res, jac = _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px)
         if _in_front(marker, q[0], q[1]) and not any(_same_pose(q, m[1]) for m in modes):
             modes.append((float(res @ res), q, res, jac))
     if not modes:
@@ -452,20 +514,22 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
     for w, (c, q, _, j), off in zip(weights, modes, offsets):
         ci = sigma ** 2 * np.linalg.pinv(j.T @ j)[:3, :3]
         d = off - (mean - best[:3])
-        cov += w * (_arc_covariance(ci, q, c, sigma, pts_m, scene, marker, camera, mount)
-                    + np.outer(d, d))
+        cov += w * (_arc_covariance(ci, q, c, sigma, pts_m, scene, marker, camera, mount,
+                                    sigma_px) + np.outer(d, d))
     x, y, yaw = float(mean[0]), float(mean[1]), wrap(float(mean[2]))
     radial = np.array([x - marker.x, y - marker.y])
     rho = float(np.hypot(*radial))
-    cov[:2, :2] += ((RANGE_SIGMA_MODEL[0] + RANGE_SIGMA_MODEL[1] * rho) ** 2
-                    * np.outer(radial, radial) / rho ** 2)
+    view_cov = cov + _model_covariance(radial / rho, rho, in_map=False)
+    cov += _model_covariance(radial / rho, rho, in_map=True)
 
     distance, bearing = marker_sighting(best, marker, mount)
     incidence = abs(wrap(best[2] + mount.yaw + bearing + math.pi - marker.yaw))
     if incidence > MAX_INCIDENCE:
         raise PoseError("the marker is seen edge-on")
     details = {"rms_px": math.sqrt(2 * cost / len(res)), "sigma_px": sigma,
-               "marker_z": float(best[3]), "incidence": incidence,
+               "marker_z": float(best[3]),
+               "camera_pitch": float(mount.pitch + best[4]), "incidence": incidence,
+               "view_covariance": covariance_6x6(view_cov),
                "modes": [{"x": float(q[0]), "y": float(q[1]), "yaw": float(q[2]),
                           "weight": float(w)} for w, (_, q, _, _) in zip(weights, modes)]}
     return PoseEstimate(x, y, yaw, covariance_6x6(cov), distance, bearing, "pnp", details)

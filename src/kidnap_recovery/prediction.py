@@ -13,6 +13,7 @@
 An object that cannot be tested from here neither confirms nor refutes its place (recognition.py).
 """
 import math
+import dataclasses
 from dataclasses import dataclass
 from typing import Dict, Optional, Tuple
 
@@ -101,7 +102,13 @@ class ViewPredictor:
             est = estimate_pose(ref, detection, pattern, self.camera, self.mount)
         except PoseError:
             return None
-        cov = np.asarray(est.covariance, float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+        # the camera as the fit found it (its pitch): the neighbours are seen by that camera
+        seen_by = dataclasses.replace(self.mount, pitch=est.details.get("camera_pitch",
+                                                                        self.mount.pitch))
+        # where the neighbours appear depends on the pose relative to what the camera sees, not
+        # on the marker's survey or the mount's yaw (geometry.estimate_pose)
+        cov = np.asarray(est.details.get("view_covariance", est.covariance),
+                         float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
         # the robot relative to the reference marker, and its 1-σ spread (sigma points)
         vals, vecs = np.linalg.eigh(cov)
         offsets = [s * math.sqrt(max(v, 0.0)) * vecs[:, k] for k, v in enumerate(vals)
@@ -117,10 +124,10 @@ class ViewPredictor:
             for oid, o in p.layout.items():
                 z = o.z if o.z is not None else (p.marker.z if p.marker.z is not None
                                                  else marker_z)
-                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses)
+                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses, seen_by)
         return out
 
-    def _view(self, pid, oid, o, z, poses):
+    def _view(self, pid, oid, o, z, poses, mount):
         pattern = self.library.objects[oid]
         pose = poses[0]
         cam = self.camera
@@ -128,8 +135,8 @@ class ViewPredictor:
         origin = np.array([o.x, o.y, z])
         axes = marker_axes(o)
         world = origin + corners_m @ axes.T
-        cam_pts = self._to_camera(world, pose)
-        centre_cam = self._to_camera(origin[None, :], pose)[0]
+        cam_pts = self._to_camera(world, pose, mount)
+        centre_cam = self._to_camera(origin[None, :], pose, mount)[0]
         distance = float(np.linalg.norm(centre_cam))
         normal = axes[:, 2] * -1.0  # the marker frame's Z points into the wall
         cam_world = self._camera_position(pose)
@@ -155,23 +162,24 @@ class ViewPredictor:
         elif self._hidden([self._camera_position(p) for p in poses], o, pattern):
             status = OCCLUDED
         else:
-            tolerance = self._tolerance(o, z, poses, wall_to_px)
+            tolerance = self._tolerance(o, z, poses, wall_to_px, mount)
         return PredictedView(pid, oid, quad, wall_to_px, ppm, size_px, angle, distance,
                              tolerance, min(1.0, in_frame / area), status)
 
-    def _to_camera(self, world, pose):
-        """Map points (Nx3) in the optical frame of the camera on a robot at pose (x, y, yaw)."""
-        return self.mount.to_camera((np.asarray(world, float) - [pose[0], pose[1], 0.0])
+    def _to_camera(self, world, pose, mount):
+        """Map points (Nx3) in the optical frame of the camera (on `mount`) on a robot at pose
+        (x, y, yaw)."""
+        return mount.to_camera((np.asarray(world, float) - [pose[0], pose[1], 0.0])
                                     @ _rz(pose[2]))
 
     def _camera_position(self, pose):
         return np.array([pose[0], pose[1], 0.0]) + _rz(pose[2]) @ self.mount.translation
 
-    def _tolerance(self, o, z, poses, wall_to_px):
+    def _tolerance(self, o, z, poses, wall_to_px, mount):
         """3 × the largest shift on the wall of the object's predicted centre over the pose's
         1-σ points, read back through the nominal view; at least MIN_TOLERANCE_M."""
         centre = np.array([[o.x, o.y, z]])
-        c = np.vstack([self._to_camera(centre, pose) for pose in poses[1:]])
+        c = np.vstack([self._to_camera(centre, pose, mount) for pose in poses[1:]])
         if np.any(c[:, 2] <= 0.05):
             return math.inf  # the pose's spread reaches behind the object: anything goes
         px = self.camera.project(c).reshape(-1, 1, 2)
