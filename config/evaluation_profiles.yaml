@@ -27,7 +27,11 @@ parts:
     flip_doors: true         # every door in the world (world.yaml `doors`) mapped in the other state
   clutter:                   # what the map lacks: boxes on the floor, people in the way
     boxes: 8                 # along the walls, 0.3-0.6 m, 0.4-0.8 m tall
-    people_per_place: 2      # standing 1.5-8 m in front of each place's trigger
+    people_per_place: 2      # 1.5-8 m in front of each place's trigger
+    walking: 0.5             # share of them walking to and fro through there (the rest stand)
+    walk_speed: 1.2          # m/s
+    walk_length: 6.0         # m at most, and 0.5 m short of any wall or obstacle
+    walk_interval: 30.0      # s they walk on between two kidnaps
   lighting:                  # not the light the library's photos were taken in
     exposure: 0.75           # gain on the whole frame
     white_balance_bgr: [0.9, 1.0, 1.1]

@@ -15,6 +15,7 @@ from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles,
                                                   mapping_run)
 from kidnap_recovery.gridmap import OCCUPIED
 from kidnap_recovery.library import Library
+from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.sim.simulation import Simulation
 from kidnap_recovery.sim.world import World
 
@@ -34,8 +35,11 @@ def library():
     return Library.load(LIB)
 
 
-def setup(world, library, parts, seed=3, asset_dir=None):
+def setup(world, library, parts, seed=3, asset_dir=None, **clutter):
+    """The Setup of these parts; clutter: sizes of the clutter part that replace the file's."""
     profile = Profile.named("ideal", parts)
+    sizes = dict(profile.sizes, clutter=dict(profile.sizes["clutter"], **clutter))
+    profile = dataclasses.replace(profile, sizes=sizes)
     return profile.apply(world, library, world.camera, seed, asset_dir)  # only relief writes
 
 
@@ -110,9 +114,10 @@ def test_mapping_run_map_differs_from_the_worlds_as_listed(world, library):
 
 
 def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
-    s = setup(world, library, ["clutter"])
-    assert len(s.figures) == 8 + 2 * len(library.places)
-    assert np.array_equal(s.world.segments, setup(world, library, ["clutter"]).world.segments)
+    s = setup(world, library, ["clutter"], walking=0.0)
+    assert len(s.figures) == 8 + 2 * len(library.places) and not s.walkers
+    assert np.array_equal(s.world.segments,
+                          setup(world, library, ["clutter"], walking=0.0).world.segments)
     assert s.gridmap().data.tobytes() == world.to_gridmap().data.tobytes()  # the map lacks it
     person = s.figures[-1]
     trigger = next(o for o in world.objects if o.label == "trigger" and o.place == "F")
@@ -129,6 +134,44 @@ def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
     # the share of the trigger the person hides (the clear-view measure of bench/realistic.py)
     assert sim.renderer.hidden(pose, trigger) > 0.5
     assert sim.renderer.hidden((*back, yaw + math.pi), trigger) == 0.0  # behind the camera
+
+
+def test_walking_people_move_between_kidnaps_and_are_seen_where_they_are(world, library):
+    s = setup(world, library, ["clutter"], walking=1.0)
+    assert len(s.figures) == 8 and len(s.walkers) == 2 * len(library.places)
+    assert [w.a for w in s.walkers] == [w.a for w in setup(world, library, ["clutter"],
+                                                           walking=1.0).walkers]  # seeded
+    lengths = [np.hypot(*np.subtract(w.b, w.a)) for w in s.walkers]
+    assert max(lengths) <= 6.0 + 1e-9 and np.median(lengths) > 1.0
+    walker = s.walkers[int(np.argmax(lengths))]
+    a, b = np.array(walker.a), np.array(walker.b)
+    # to and fro: the whole way there and back takes 2 length / speed
+    period = 2 * np.hypot(*(b - a)) / walker.speed
+    assert walker.at(0.0) == pytest.approx(walker.at(period))
+    assert np.hypot(*np.subtract(walker.at(0.0), walker.at(period / 2))) > 0.5
+    # the laser sees the legs where the walker is now (from 1.5 m off its path's middle), and
+    # the camera its figure; between two kidnaps it walks on
+    sim = s.simulation(s.world, seed=1)
+    mid = (a + b) / 2
+    side = np.array([-(b - a)[1], (b - a)[0]]) / np.hypot(*(b - a))
+    pose = (*(mid + 1.5 * side), math.atan2(-side[1], -side[0]))
+    sim.kidnap(pose)
+    laser = s.world.laser
+    places = []
+    for _ in range(5):
+        ranges = np.asarray(sim.scan_at(pose, np.random.default_rng(0)))
+        x, y = walker.at(sim.clock)
+        places.append((x, y))
+        leg = np.array([x + 0.12, y]) - pose[:2]  # a beam at the middle would pass between
+        k = int(np.argmin(np.abs(wrap(np.asarray(laser.angles) + laser.yaw + pose[2]
+                                      - math.atan2(leg[1], leg[0])))))
+        assert ranges[k] < np.hypot(*leg) + 0.1
+        sim.image(pose)
+        assert (x, y) in [(f.x, f.y) for f in sim.renderer.walking]
+    assert np.ptp(np.array(places), axis=0).max() > 0.5
+    # the map lacks them, and the robot's world (the bumper's, the in-view checks') too
+    assert len(s.world.segments) == len(setup(world, library, ["clutter"],
+                                              people_per_place=0).world.segments)
 
 
 def test_lighting_darkens_and_tints(world, library):

@@ -166,7 +166,7 @@ class Evaluation:
                 far = self.distance if campaign in ("random", "mcl", "fiducial") else (
                     self.distance[0], min(8.0, self.distance[1]))
                 pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
-        ranges = case.world.laser.scan(case.world.segments, pose, rng)
+        ranges = self.sim(case.world, campaign).scan_at(pose, rng)
         return case, pose, ranges, extra
 
     def _offcentre_pose(self, rng, case, k):

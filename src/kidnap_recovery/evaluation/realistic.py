@@ -14,9 +14,10 @@ calibration  the recovery's camera model: focal length and principal point off, 
 mapping      the map from a simulated mapping run (mapping_run) of the building with furniture
              along its walls and its doors in the other state: range noise, lost returns and
              sparse beams dot the walls, the space behind furniture stays unknown
-clutter      boxes on the floor and people standing in front of the triggers: the laser sees the
-             boxes and the people's legs, the camera sees each as a flat upright rectangle facing
-             it (drawn over the frame where no wall is nearer; a box's picture is not drawn)
+clutter      boxes on the floor and people in front of the triggers, some standing, some walking
+             to and fro (between two kidnaps they walk on): the laser sees the boxes and the
+             people's legs, the camera sees each as a flat upright rectangle facing it (drawn over
+             the frame where no wall is nearer; a box's picture is not drawn)
 lighting     another exposure and white balance than the library's photos, and the ceiling lamp
              over some places' triggers off (the walls within its radius darker)
 relief       some objects stand out from the wall: their picture folded about its vertical centre
@@ -66,7 +67,8 @@ _SIZES = {  # part -> key -> kind: the keys a part takes and what each must be (
     "mapping": {"spacing": "spacing", "beams": "count", "range_sigma": "length",
                 "pose_sigma": "length", "dropout": "fraction", "furniture": "count0",
                 "flip_doors": "bool"},
-    "clutter": {"boxes": "count0", "people_per_place": "count0"},
+    "clutter": {"boxes": "count0", "people_per_place": "count0", "walking": "fraction",
+                "walk_speed": "speed", "walk_length": "length", "walk_interval": "duration"},
     "lighting": {"exposure": "gain", "white_balance_bgr": "gains3", "lamps_off": "fraction",
                  "lamp_radius": "length", "lamp_dim": "fraction"},
     "relief": {"objects": "names", "fold_deg": "fold"},
@@ -95,7 +97,8 @@ class _Checker(yamlfile.Checker):
             self.fail(key, f"expected a number, got {yamlfile.shown(v)}")
         limits = {"length": (0, 10), "angle": (0, 45), "percent": (0, 50), "pixels": (0, 500),
                   "spacing": (0.3, 20), "count": (8, 100000), "count0": (0, 10000),
-                  "fraction": (0, 1), "gain": (0.05, 20), "real": (-2, 2), "fold": (0, 80)}[kind]
+                  "fraction": (0, 1), "gain": (0.05, 20), "real": (-2, 2), "fold": (0, 80),
+                  "speed": (0, 3), "duration": (0, 3600)}[kind]
         if not limits[0] <= v <= limits[1]:
             self.fail(key, f"expected {limits[0]:g}-{limits[1]:g}, got {v}")
         if kind.startswith("count") and int(v) != v:
@@ -181,13 +184,14 @@ class Profile:
                 camera, mount, rng["calibration"], self.sizes["calibration"])
         furniture = (along_walls(world, rng["mapping"], self.sizes["mapping"]["furniture"])
                      if "mapping" in on else [])
-        boxes, people = [], []
+        boxes, people, walkers = [], [], []
         if "clutter" in on:
             c = self.sizes["clutter"]
             boxes = along_walls(world, rng["clutter"], c["boxes"],
                                 sizes=((0.3, 0.6), (0.3, 0.6), (0.4, 0.8)))
             people = people_in_front(world, rng["clutter"], c["people_per_place"],
                                      avoid=furniture + boxes)
+            people, walkers = walking(world, people, rng["clutter"], c, avoid=furniture + boxes)
         obstacles = ([b.segments for b in furniture + boxes]
                      + [leg for p in people for leg in legs(p)])
         robot_world = with_obstacles(world, obstacles)
@@ -205,7 +209,8 @@ class Profile:
             map_world=(mapped_world(world, furniture, self.sizes["mapping"]) if "mapping" in on
                        else None),
             map_seed=[int(seed), 17, PARTS.index("mapping"), 1], figures=figures, lamps=lamps,
-            lighting=self.sizes["lighting"] if "lighting" in on else None)
+            lighting=self.sizes["lighting"] if "lighting" in on else None, walkers=walkers,
+            walk_interval=self.sizes["clutter"]["walk_interval"])
 
 
 @dataclasses.dataclass
@@ -236,9 +241,11 @@ class Setup:
     render_camera: object
     map_world: object  # the world the mapping run drives in (None: the world's own map)
     map_seed: list  # the mapping run's own stream: the same map at every call
-    figures: list
+    figures: list  # standing
     lamps: list
     lighting: dict
+    walkers: list = dataclasses.field(default_factory=list)
+    walk_interval: float = 0.0  # s the walkers walk on between two kidnaps
 
     def gridmap(self):
         """The map the recovery localizes against: the building's own (without the
@@ -257,8 +264,9 @@ class Setup:
                                     segment_colors=self.drawn_colors)
         lens = np.any(camera.distortion)
         pinhole = dataclasses.replace(camera, distortion=np.zeros(5)) if lens else camera
-        sim = Simulation(drawn, seed=seed, camera=pinhole)
-        if self.figures or self.lighting or lens:
+        sim = (CrowdSimulation(drawn, self.walkers, self.walk_interval, seed=seed, camera=pinhole)
+               if self.walkers else Simulation(drawn, seed=seed, camera=pinhole))
+        if self.figures or self.walkers or self.lighting or lens:
             r = sim.renderer
             sim.renderer = SceneRenderer(drawn, self, camera, effects=r.webcam.effects,
                                          rng=r.webcam.rng)
@@ -388,6 +396,83 @@ def people_in_front(world, rng, per_place, avoid=(), clearance=0.5):
             out.append(p)
             placed += 1
     return [tuple(map(float, p)) for p in out]
+
+
+@dataclasses.dataclass(frozen=True)
+class Walker:
+    """A person walking to and fro between a and b (x, y) at `speed`, `phase` m along the way
+    at time 0."""
+
+    a: tuple
+    b: tuple
+    speed: float
+    phase: float
+
+    def at(self, t):
+        """Where the walker is at time t (s): (x, y)."""
+        a, b = np.asarray(self.a), np.asarray(self.b)
+        length = float(np.hypot(*(b - a)))
+        if length < 1e-6:
+            return tuple(map(float, a))
+        s = (self.phase + self.speed * t) % (2 * length)
+        u = s if s <= length else 2 * length - s
+        return tuple(map(float, a + (b - a) * u / length))
+
+
+def walking(world, people, rng, sizes, avoid=(), clearance=0.5):
+    """(standing, walkers): a share `walking` of the people walk to and fro through where they
+    stood, in a direction drawn at random, up to walk_length long and `clearance` short of the
+    walls and obstacles each way, at walk_speed ± 20 % (so that no two kidnaps' interval is a
+    whole number of their rounds)."""
+    obstacles = np.vstack([world.segments] + [b.segments for b in avoid])
+    standing, walkers = [], []
+    for p in people:
+        if rng.random() >= sizes["walking"]:
+            standing.append(p)
+            continue
+        a = rng.uniform(0, 2 * math.pi)
+        d = np.array([[math.cos(a), math.sin(a)], [-math.cos(a), -math.sin(a)]])
+        t, _, _ = cast_rays(p, d, obstacles)
+        reach = np.minimum(np.where(np.isfinite(t), t, np.inf) - clearance,
+                           sizes["walk_length"] / 2)
+        ends = np.asarray(p) + d * np.maximum(reach, 0.0)[:, None]
+        length = float(np.hypot(*(ends[0] - ends[1])))
+        walkers.append(Walker(tuple(map(float, ends[1])), tuple(map(float, ends[0])),
+                              sizes["walk_speed"] * float(rng.uniform(0.8, 1.2)),
+                              float(rng.uniform(0, 2 * max(length, 1e-6)))))
+    return standing, walkers
+
+
+class CrowdSimulation(Simulation):
+    """A Simulation with people walking: its clock runs with the robot's steps, and a kidnap's
+    first scan comes `interval` s after the last; the laser sees the walkers' legs where they
+    are, the camera their figures (set on the renderer before each frame)."""
+
+    def __init__(self, world, walkers, interval, **kw):
+        super().__init__(world, **kw)
+        self.walkers, self.interval, self.clock = walkers, interval, 0.0
+
+    def positions(self):
+        return [w.at(self.clock) for w in self.walkers]
+
+    def segments(self):
+        return np.vstack([self.world.segments] + [leg for p in self.positions() for leg in legs(p)])
+
+    def step(self, v, w, dt):
+        self.clock += dt
+        return super().step(v, w, dt)
+
+    def scan(self):
+        return self.laser.scan(self.segments(), self.robot.pose, self.rng)
+
+    def scan_at(self, pose, rng):
+        self.clock += self.interval
+        return self.laser.scan(self.segments(), pose, rng)
+
+    def image(self, pose=None, dt=0.1, yaw_rate=None):
+        self.renderer.walking = [Figure(x, y, *BODY, FIGURE_BGR[k % len(FIGURE_BGR)])
+                                 for k, (x, y) in enumerate(self.positions())]
+        return super().image(pose, dt, yaw_rate)
 
 
 def legs(person):
@@ -542,10 +627,15 @@ class SceneRenderer(Renderer):
     def __init__(self, world, setup, camera, **kw):
         super().__init__(world, camera=camera, **kw)
         self.setup = setup
+        self.walking = []  # the walkers' figures where they are now (CrowdSimulation sets them)
+
+    @property
+    def figures(self):
+        return self.setup.figures + self.walking
 
     def render_clean(self, pose):
         img = super().render_clean(pose)
-        if self.setup.figures:
+        if self.figures:
             self._draw_figures(img, pose)
         if self.setup.lighting:
             img = self._light(img, pose)
@@ -565,7 +655,7 @@ class SceneRenderer(Renderer):
         origin = np.array([ox, oy])
         across = np.array([math.sin(heading), -math.cos(heading)])
         todo = []
-        for f in self.setup.figures:
+        for f in self.figures:
             rel = np.array([f.x, f.y]) - origin
             dist = float(np.hypot(*rel))
             t, _, _ = cast_rays(origin, rel[None, :], self.world.segments)

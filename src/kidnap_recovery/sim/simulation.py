@@ -65,6 +65,10 @@ class Simulation:
     def scan(self):
         return self.laser.scan(self.world.segments, self.robot.pose, self.rng)
 
+    def scan_at(self, pose, rng):
+        """The scan a robot kidnapped to `pose` takes first, drawn from `rng`."""
+        return self.laser.scan(self.world.segments, pose, rng)
+
     def image(self, pose=None, dt=0.1, yaw_rate=None):
         """A camera frame at the robot's pose (or `pose`), with the robot's turn rate's blur."""
         pose = self.robot.pose if pose is None else pose
