@@ -3,6 +3,7 @@
 on the same frames, under both profiles, per building, over seeds (issue 17).
 
     nice -n 10 python3 bench/fiducial.py [--seeds 1,2,3,4,5] [--trials 200] [--out DIR]
+                                         [--building NAME ...]
 
 Prints, per building and profile, both methods' figures by distance band (summed over the
 seeds; the time ratio's mean and min-max over them) and writes OUT/summary.json, OUT/report.md.
@@ -50,6 +51,8 @@ def main():
     ap.add_argument("--seeds", default="1,2,3,4,5", type=lambda t: [int(s) for s in t.split(",")])
     ap.add_argument("--trials", type=int, default=200)
     ap.add_argument("--out", default="/tmp/kidnap_fiducial")
+    ap.add_argument("--building", action="append", metavar="NAME",
+                    help="config/NAME only (repeatable; default: every shipped building)")
     args = ap.parse_args()
     print("Commands:")
     runs = run_all(args, campaign="fiducial", run_parts=False)

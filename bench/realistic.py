@@ -5,10 +5,12 @@ realistic part costs alone (issue 17).
 For every config/*/world.yaml with a library.yaml beside it, runs the random campaign under
 `ideal`, `realistic` and (unless --no-parts) each realistic part alone, for each seed; prints
 the tables (mean and min-max over the seeds) and writes OUT/summary.json and OUT/report.md.
-"Recognition, clear view" (with clutter): among the trials where no person or box hides more
-than a tenth of the trigger or half of an object in the frame.
+"Recognition, clear view" (with clutter): among the trials where no standing person or box
+hides more than a tenth of the trigger or half of an object in the frame (walking people are
+not counted: where they were at each frame is the run's).
 
     nice -n 10 python3 bench/realistic.py [--seeds 1,2,3,4,5] [--trials 200] [--out DIR]
+                                          [--building NAME ...] [--no-parts]
 
 Each run is also one `kidnap_recovery evaluate ... --profile/--perturb` command (printed), and
 its own summary.json, trials.csv and report.md are under OUT/<building>/<profile>/seed<N>.
@@ -43,13 +45,18 @@ MEASURES = ["recognition", "recognition, clear view", "wrong places", "confident
             "heading error mean (deg)", "latency p50 (s)"]
 
 
-def buildings():
-    """(name, world, library) of every shipped building with a library."""
+def buildings(names=None):
+    """(name, world, library) of every shipped building with a library (or of those named)."""
     out = []
     for world in sorted(glob.glob(os.path.join(ROOT, "config", "*", "world.yaml"))):
         lib = os.path.join(os.path.dirname(world), "library.yaml")
-        if os.path.isfile(lib):
-            out.append((os.path.basename(os.path.dirname(world)), world, lib))
+        name = os.path.basename(os.path.dirname(world))
+        if os.path.isfile(lib) and (not names or name in names):
+            out.append((name, world, lib))
+    unknown = set(names or ()) - {b[0] for b in out}
+    if unknown:
+        sys.exit(f"--building: no config/{sorted(unknown)[0]}/ with a world.yaml and a "
+                 "library.yaml")
     return out
 
 
@@ -134,7 +141,7 @@ def run_all(args, campaign="random", run_parts=True):
     if run_parts:
         profiles += [(p, [p]) for p in PARTS]
     result = {}
-    for name, world, lib in buildings():
+    for name, world, lib in buildings(args.building):
         result[name] = {}
         for label, perturb in profiles:
             profile = Profile.named("ideal" if perturb else label, perturb)
@@ -159,13 +166,16 @@ def main():
     ap.add_argument("--trials", type=int, default=200)
     ap.add_argument("--out", default="/tmp/kidnap_realistic")
     ap.add_argument("--no-parts", action="store_true", help="only ideal and realistic")
+    ap.add_argument("--building", action="append", metavar="NAME",
+                    help="config/NAME only (repeatable; default: every shipped building)")
     args = ap.parse_args()
     print("Commands:")
     runs = run_all(args, run_parts=not args.no_parts)
     summary, report = {"seeds": args.seeds, "trials": args.trials, "buildings": {}}, [
         "# The ideal and realistic profiles side by side (random campaign)\n",
         f"`python3 bench/realistic.py --seeds {','.join(map(str, args.seeds))} --trials "
-        f"{args.trials}`: mean (min–max) over the seeds. Confidently wrong: a wrong place "
+        f"{args.trials}{''.join(f' --building {b}' for b in args.building or ())}"
+        f"{' --no-parts' if args.no_parts else ''}`: mean (min–max) over the seeds. Confidently wrong: a wrong place "
         f"published, or a published pose more than {WRONG[0]:g} m or {WRONG[1]:g}° off.\n"]
     for building, by_profile in runs.items():
         spreads = {label: {m: spread(r[m] for r in seeds.values()) for m in MEASURES}
