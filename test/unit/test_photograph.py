@@ -75,6 +75,15 @@ def test_a_person_steps_back_from_a_picture_that_would_not_fit():
     assert photo.shape[0] > photo.shape[1]
 
 
+def test_a_person_steps_in_to_frame_a_small_picture():
+    world = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+    sign = next(o for o in world.objects if o.label == "fire_alarm")  # 0.2 x 0.3 m
+    near, far = distance_range(sign, world.camera)
+    assert near == DISTANCE_M[0] and near <= far < DISTANCE_M[1]
+    photo, _, d, _ = take(world, sign, np.random.default_rng(0))
+    assert near <= d <= far and photo.shape[0] >= 0.4 * world.camera.height - 5
+
+
 def test_no_room_to_step_back_is_one_clear_error():
     world = World.load(WORLD)
     door = next(o for o in world.objects if o.id == "door_w_s")  # across a 3 m corridor

@@ -1,7 +1,8 @@
 """A person's photo of a picture on a wall, taken with the simulated camera (issue 17).
 
 For a library photo a person stands 1-3 m in front of the picture (further when it would not
-fit the frame), a few degrees off its normal, holds the camera at about the picture's height,
+fit the frame, nearer when it would fill less than MIN_FILL of it: a small sign is framed, not
+shot from across the hall), a few degrees off its normal, holds the camera at about the picture's height,
 level give or take a few degrees, and takes one frame: the world's walls, light and the
 camera's effects (exposure, blur, noise, vignetting) are in it. Then they rectify it by
 clicking its four corners (a pixel or so off) and crop it to the picture. The photo keeps the
@@ -23,15 +24,19 @@ HEIGHT_M = 0.1  # the camera within this of the picture's centre height
 PITCH_DEG = 3.0  # and tilted up or down by at most this
 AIM_DEG = 1.5  # aimed at the picture's centre give or take this
 FILL = 0.8  # the picture spans at most this share of the frame's width and height
+MIN_FILL = 0.4  # and at least this share of one of them (as near as 0.5 m, to frame it)
+NEAREST_M = 0.5
 CLICK_PX = 1.0  # sd of each corner clicked when rectifying
 STAND_OFF_M = 0.25  # the photographer's distance to any wall
 
 
 def distance_range(obj, camera):
-    """(near, far) distances: DISTANCE_M, pushed out until the picture fits in FILL of the frame."""
-    fit = max(obj.width * camera.fx / (FILL * camera.width),
-              obj.height * camera.fy / (FILL * camera.height))
-    return max(DISTANCE_M[0], fit), max(DISTANCE_M[1], fit)
+    """(near, far) distances: DISTANCE_M, pushed out until the picture fits in FILL of the frame,
+    and drawn in (not nearer than NEAREST_M) until it fills MIN_FILL of it."""
+    extent = max(obj.width * camera.fx / camera.width, obj.height * camera.fy / camera.height)
+    fit, fill = extent / FILL, max(NEAREST_M, extent / MIN_FILL)
+    near = max(min(DISTANCE_M[0], fill), fit)
+    return near, max(near, min(DISTANCE_M[1], fill))
 
 
 def take(world, obj, rng, camera=None, tries=50):
