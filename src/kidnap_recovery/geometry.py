@@ -464,8 +464,11 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
     incidence = abs(wrap(best[2] + mount.yaw + bearing + math.pi - marker.yaw))
     if incidence > MAX_INCIDENCE:
         raise PoseError("the marker is seen edge-on")
+    # the marker's height is free only without a library z: its σ is then the best mode's
+    z_sigma = sigma * math.sqrt(np.linalg.pinv(jac.T @ jac)[3, 3]) if free_z else 0.0
     details = {"rms_px": math.sqrt(2 * cost / len(res)), "sigma_px": sigma,
-               "marker_z": float(best[3]), "incidence": incidence,
+               "marker_z": float(best[3]), "marker_z_sigma": float(z_sigma),
+               "incidence": incidence,
                "modes": [{"x": float(q[0]), "y": float(q[1]), "yaw": float(q[2]),
                           "weight": float(w)} for w, (_, q, _, _) in zip(weights, modes)]}
     return PoseEstimate(x, y, yaw, covariance_6x6(cov), distance, bearing, "pnp", details)

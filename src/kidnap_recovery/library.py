@@ -43,11 +43,21 @@ class Pattern:
 
 
 @dataclass(frozen=True)
+class PoseSigma:
+    """Standard deviations of a surveyed pose (`kidnap_recovery survey`): metres, radians."""
+    x: float
+    y: float
+    yaw: float
+    z: Optional[float] = None
+
+
+@dataclass(frozen=True)
 class MarkerPose:
     x: float
     y: float
     yaw: float  # direction the marker's face points to, radians in the map frame
     z: Optional[float] = None  # height of the marker's centre above the floor, if known
+    sigma: Optional[PoseSigma] = None  # the survey's standard deviations, if surveyed
 
 
 @dataclass(frozen=True)
@@ -142,6 +152,8 @@ class Library:
             d = {"x": m.x, "y": m.y, "yaw": m.yaw}
             if m.z is not None:
                 d["z"] = m.z
+            if m.sigma is not None:
+                d["sigma"] = {k: v for k, v in vars(m.sigma).items() if v is not None}
             return d
 
         places = {}
@@ -304,11 +316,22 @@ class Validator(yamlfile.Checker):
             self.fail(key, f"image too small ({img.shape[1]}x{img.shape[0]} px): {path}")
 
     def pose(self, value, key):
-        value = self.mapping(value, key, required=("x", "y", "yaw"), optional=("z",))
+        value = self.mapping(value, key, required=("x", "y", "yaw"), optional=("z", "sigma"))
         z = value.get("z")
+        sigma = None if value.get("sigma") is None else self.sigma(value["sigma"], f"{key}.sigma")
         return MarkerPose(self.number(value["x"], f"{key}.x"), self.number(value["y"], f"{key}.y"),
                           self.number(value["yaw"], f"{key}.yaw"),
-                          None if z is None else self.number(z, f"{key}.z"))
+                          None if z is None else self.number(z, f"{key}.z"), sigma)
+
+    def sigma(self, value, key):
+        value = self.mapping(value, key, required=("x", "y", "yaw"), optional=("z",))
+        out = {}
+        for k in ("x", "y", "yaw", "z"):
+            if value.get(k) is not None:
+                out[k] = self.number(value[k], f"{key}.{k}")
+                if out[k] < 0:
+                    self.fail(f"{key}.{k}", f"expected a standard deviation >= 0, got {out[k]}")
+        return PoseSigma(**out)
 
     def object_ids(self, objs, key, known, allow_empty=False, unknown_hint=""):
         """A list of distinct ids of `known` objects."""

@@ -89,6 +89,25 @@ def project(H, points):
     return cv2.perspectiveTransform(pts, H).reshape(-1, 2)
 
 
+def rectify(image, corners, aspect):
+    """The planar picture whose TL, TR, BR, BL corners (4x2 px) are in `image`, warped to a
+    rectangle of width/height `aspect`, keeping the pixels it had there: no upsampling past its
+    longest side."""
+    corners = np.asarray(corners, float).reshape(4, 2)
+    sides = np.hypot(*(np.roll(corners, -1, axis=0) - corners).T)
+    w_px = max(sides[0], sides[2])
+    h_px = max(sides[1], sides[3])
+    if aspect >= w_px / h_px:
+        size = (int(round(w_px)), int(round(w_px / aspect)))
+    else:
+        size = (int(round(h_px * aspect)), int(round(h_px)))
+    w, h = size
+    hom = cv2.getPerspectiveTransform(np.float32(corners),
+                                      np.float32([[0, 0], [w, 0], [w, h], [0, h]]))
+    return cv2.warpPerspective(image, hom, size, flags=cv2.INTER_LINEAR,
+                               borderMode=cv2.BORDER_REPLICATE)
+
+
 def signed_area(quad):
     x, y = quad[:, 0], quad[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))

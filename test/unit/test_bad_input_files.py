@@ -84,9 +84,28 @@ def _library_hung(path):
     _world_command(os.path.join(CONFIG, "map.yaml"), path)
 
 
+def _surveyed_library():
+    """The shipped library as `kidnap_recovery survey` writes it: every pose with its σ."""
+    d = tempfile.mkdtemp(prefix="kr_fuzz_surveyed_")
+    atexit.register(shutil.rmtree, d, True)
+    os.symlink(os.path.join(CONFIG, "images"), os.path.join(d, "images"))
+    data = Library.load(LIB).to_dict(base_dir=CONFIG)
+    sigma = {"x": 0.004, "y": 0.003, "z": 0.002, "yaw": 0.005}
+    for place in data["places"].values():
+        for pose in [place["marker"], place.get("second_marker")] + list(
+                place.get("layout", {}).values()):
+            if pose is not None:
+                pose["sigma"] = dict(sigma)
+    path = os.path.join(d, "library.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump(data, f, sort_keys=False)
+    return path
+
+
 # file, the shipped original, how its users load it, variants (the world file is slow to parse)
 FILES = [
     ("library.yaml", LIB, _library_on_map, 400),
+    ("surveyed_library.yaml", _surveyed_library(), _library_on_map, 200),
     ("world.yaml", os.path.join(CONFIG, "world.yaml"), _world, 200),
     ("map.yaml", os.path.join(CONFIG, "map.yaml"), GridMap.load, 400),
     ("world_map.yaml", os.path.join(CONFIG, "map.yaml"), _world_command, 80),

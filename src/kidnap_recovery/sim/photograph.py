@@ -9,11 +9,11 @@ pixels the picture had in the frame: a far or small picture gives a small photo.
 """
 import math
 
-import cv2
 import numpy as np
 
 from ..camera import CameraMount
 from ..errors import InputError
+from ..matching import rectify
 from .geometry import point_segment_distance
 from .renderer import Renderer
 
@@ -57,18 +57,7 @@ def take(world, obj, rng, camera=None, tries=50):
             continue
         frame = renderer.render(pose)
         corners = renderer.project(pose, obj.corners()) + rng.normal(0, CLICK_PX, (4, 2))
-        sides = np.hypot(*(np.roll(corners, -1, axis=0) - corners).T)
-        w_px = max(sides[0], sides[2])  # the picture's pixels in the frame, no more
-        h_px = max(sides[1], sides[3])
-        if obj.width / obj.height >= w_px / h_px:
-            size = (int(round(w_px)), int(round(w_px * obj.height / obj.width)))
-        else:
-            size = (int(round(h_px * obj.width / obj.height)), int(round(h_px)))
-        w, h = size
-        hom = cv2.getPerspectiveTransform(np.float32(corners),
-                                          np.float32([[0, 0], [w, 0], [w, h], [0, h]]))
-        photo = cv2.warpPerspective(frame, hom, size, flags=cv2.INTER_LINEAR,
-                                    borderMode=cv2.BORDER_REPLICATE)
+        photo = rectify(frame, corners, obj.width / obj.height)
         return photo, (float(x), float(y), z), float(d), math.degrees(off)
     raise InputError(f"{world.source}: objects[{world.objects.index(obj)}] ({obj.id}): no pose "
                      f"{near:.1f}-{far:.1f} m in front of it sees it whole (tried {tries})")

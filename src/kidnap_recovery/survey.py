@@ -1,0 +1,430 @@
+"""Survey a building from a localized drive (issue 20; the thesis's future work, §5.2): each
+marker's and object's pose on the map from the robot's own sightings, and their photos.
+
+Per frame (any object with stamp, image, camera, mount, robot_pose and robot_covariance, as a
+bag's frames):
+    not localized (no robot_pose), or the localizer's σ above the gates: skipped
+    every trigger and the room marker found (matching.TriggerDetector, ORB)
+    each: PnP against a marker at the origin (geometry.estimate_pose: the robot in the marker's
+        frame, upright, the marker's height free), inverted and composed with the localizer's
+        pose at the frame's stamp: the marker's x, y, z, yaw on the map, with the PnP's and the
+        localizer's covariance propagated; too far or too oblique: dropped
+    assigned to the nearest library marker of its kind (ASSIGN gates); none near: a new
+        candidate place
+    the assigned place's objects matched around it (matching.ObjectMatcher, SIFT), each one
+        found posed the same way from its outline, kept within object_radius of its marker
+
+Per marker and object, a Huber IRLS on (x, y, z, yaw) with each sighting's information matrix:
+far, oblique and badly localized sightings weigh less through their covariances, and outliers
+(a wrong match, a localizer jump) through the Huber weights. The σ is the fit's, scaled up when
+the sightings scatter more than their covariances claim. Consecutive frames share the
+localizer's error, so σ is a lower bound (bench/survey.py measures the truth error).
+With fewer than min_sightings the library's pose is kept and the report says which.
+"""
+import math
+from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
+from typing import Dict, List, Optional
+
+import cv2
+import numpy as np
+
+from .geometry import PoseError, estimate_pose
+from .library import Library, MarkerPose, PoseSigma
+from .matching import ObjectMatcher, SceneFeatures, TriggerDetector, pattern_outline, rectify, \
+    roi_around, signed_area, to_gray
+from .pose2d import wrap
+
+ROOM_MARKER = "room_marker"
+# The median of a chi variable with 4 degrees of freedom: a sighting's Mahalanobis distance
+# from the truth when its covariance is right. The residuals' median over it scales σ.
+CHI4_MEDIAN = 1.8324
+# Floors of a sighting's covariance (x, y, z m; yaw rad): PnP alone claims a millimetre near the
+# marker, and the printed size and the camera's calibration are not that good.
+SIGHTING_FLOOR = np.array([0.003, 0.003, 0.003, math.radians(0.2)])
+PHOTO_SHARPNESS_PX = 96  # sharpness is compared at this width, whatever the crop's size
+_AT_ORIGIN = SimpleNamespace(marker=MarkerPose(0.0, 0.0, 0.0), kind="hallway")
+
+
+@dataclass
+class SurveyConfig:
+    """The gates and the fit. Defaults: a TurtleBot's 720p camera in a building like Broun Hall."""
+    max_distance: float = 6.0  # m from the camera: a far marker's PnP range is metres wide
+    max_incidence: float = math.radians(60)  # off the marker's normal
+    max_robot_sigma: float = 0.10  # m: the localizer's largest position σ
+    max_robot_yaw_sigma: float = math.radians(3.0)
+    assign_radius: float = 1.0  # m: a sighting this far from every library pose is a new one
+    assign_yaw: float = math.radians(45.0)  # and one facing another way is another marker
+    object_radius: float = 3.0  # m: an object this far from its marker is not its place's
+    min_sightings: int = 3
+    huber_k: float = 3.08  # on the Mahalanobis distance: the 95 % point of chi with 4 dof
+    roi_half_size_m: tuple = (2.5, 1.5)  # where objects are looked for around a marker
+
+
+@dataclass
+class Sighting:
+    stamp: float
+    pose: np.ndarray  # x, y, z, yaw of the thing on the map
+    covariance: np.ndarray  # 4x4, same order
+    distance: float  # m, camera to its centre
+    incidence: float  # rad off its normal
+
+
+@dataclass
+class Estimate:
+    """One marker or object: its sightings, the fit, and the library's pose before."""
+    place: str
+    key: str  # "marker", "second_marker" or an object id
+    previous: Optional[MarkerPose]
+    sightings: List[Sighting] = field(default_factory=list)
+    pose: Optional[np.ndarray] = None  # x, y, z, yaw; None: not surveyed
+    covariance: Optional[np.ndarray] = None
+    weights: Optional[np.ndarray] = None  # the Huber weights of the sightings
+    photo: Optional[np.ndarray] = None  # the best sighting's rectified crop (BGR)
+    photo_score: float = -1.0
+
+    @property
+    def sigma(self):
+        return None if self.covariance is None else np.sqrt(np.diag(self.covariance))
+
+    @property
+    def surveyed(self):
+        return self.pose is not None
+
+    def marker_pose(self):
+        """The surveyed pose as the library's, with its σ."""
+        x, y, z, yaw = (float(v) for v in self.pose)
+        sx, sy, sz, syaw = (float(v) for v in self.sigma)
+        return MarkerPose(x, y, float(wrap(yaw)), z, PoseSigma(sx, sy, syaw, sz))
+
+
+@dataclass
+class SurveyResult:
+    estimates: Dict[tuple, Estimate]  # (place, key) -> Estimate, the library's
+    candidates: List[Estimate]  # markers the library lacks, place "new_<n>"
+    frames: int
+    skipped: Dict[str, int]  # reason -> frames
+    path: List[tuple]  # (x, y) of the localized frames used
+
+    def warnings(self, min_sightings):
+        """One line per library marker or object the survey could not place."""
+        out = []
+        for e in self.estimates.values():
+            if not e.surveyed and (e.key in ("marker", "second_marker") or e.previous):
+                out.append(f"places.{e.place}.{_key_path(e.key)}: {len(e.sightings)} sightings "
+                           f"(at least {min_sightings} needed): kept the library's pose")
+        return out
+
+
+def _key_path(key):
+    return key if key in ("marker", "second_marker") else f"layout.{key}"
+
+
+def sight(detection, pattern, frame):
+    """The Sighting of a detected planar `pattern` (a library Pattern) in `frame`; PoseError when
+    PnP cannot pose it."""
+    est = estimate_pose(_AT_ORIGIN, detection, pattern, frame.camera, frame.mount)
+    p = np.array([est.x, est.y])  # the robot in the marker's frame
+    cov_pnp = np.asarray(est.covariance, float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    x, y, yaw = frame.robot_pose
+    theta = float(wrap(yaw - est.yaw))
+    c, s = math.cos(theta), math.sin(theta)
+    rot, d_rot = np.array([[c, -s], [s, c]]), np.array([[-s, -c], [c, -s]])
+    xy = np.array([x, y]) - rot @ p  # marker = robot (+) inverse(robot in the marker's frame)
+    j_robot = np.eye(3)
+    j_robot[:2, 2] = -d_rot @ p
+    j_pnp = np.zeros((3, 3))
+    j_pnp[:2, :2], j_pnp[:2, 2], j_pnp[2, 2] = -rot, d_rot @ p, -1.0
+    cov_robot = (np.zeros((3, 3)) if frame.robot_covariance is None
+                 else np.asarray(frame.robot_covariance, float).reshape(3, 3))
+    cov3 = j_robot @ cov_robot @ j_robot.T + j_pnp @ cov_pnp @ j_pnp.T
+    cov = np.zeros((4, 4))
+    cov[np.ix_([0, 1, 3], [0, 1, 3])] = cov3
+    cov[2, 2] = est.details["marker_z_sigma"] ** 2
+    cov += np.diag(SIGHTING_FLOOR ** 2)
+    return Sighting(float(frame.stamp), np.array([xy[0], xy[1], est.details["marker_z"], theta]),
+                    cov, float(est.distance), float(est.details["incidence"]))
+
+
+def outline_detection(oid, corners, size_px):
+    """A detection of a picture of size_px = (w, h) pixels from its outline (4x2 frame px) alone,
+    as geometry's PnP takes it."""
+    outline = pattern_outline(*size_px)
+    corners = np.asarray(corners, float).reshape(4, 2)
+    hom = cv2.getPerspectiveTransform(np.float32(outline), np.float32(corners))
+    return SimpleNamespace(id=oid, homography=hom, corners=corners, pattern_points=outline,
+                           scene_points=corners, n_matches=4, n_inliers=4)
+
+
+def robust_fit(sightings, k=SurveyConfig.huber_k, iterations=50):
+    """(pose, covariance, Huber weights) of sightings of one thing (module docstring)."""
+    x = np.array([s.pose for s in sightings])
+    info = np.array([np.linalg.inv(s.covariance) for s in sightings])
+    mu = np.median(x, axis=0)
+    mu[3] = math.atan2(np.median(np.sin(x[:, 3])), np.median(np.cos(x[:, 3])))
+    for _ in range(iterations):
+        r = x - mu
+        r[:, 3] = wrap(r[:, 3])
+        m = np.sqrt(np.einsum("ni,nij,nj->n", r, info, r))
+        scale = max(1.0, float(np.median(m)) / CHI4_MEDIAN)
+        w = np.minimum(1.0, k * scale / np.maximum(m, 1e-12))
+        a = np.einsum("n,nij->ij", w, info)
+        new = mu + np.linalg.solve(a, np.einsum("n,nij,nj->i", w, info, r))
+        step = np.abs(new - mu).max()
+        mu = new
+        if step < 1e-8:
+            break
+    mu[3] = wrap(mu[3])
+    return mu, scale ** 2 * np.linalg.inv(a), w
+
+
+def sharpness(crop):
+    """The variance of the Laplacian of a crop brought to PHOTO_SHARPNESS_PX wide: blur and a
+    crop upsampled from few pixels both lower it."""
+    gray = cv2.cvtColor(crop, cv2.COLOR_BGR2GRAY) if crop.ndim == 3 else crop
+    h = max(1, int(round(gray.shape[0] * PHOTO_SHARPNESS_PX / gray.shape[1])))
+    interp = cv2.INTER_AREA if gray.shape[1] > PHOTO_SHARPNESS_PX else cv2.INTER_CUBIC
+    return float(cv2.Laplacian(cv2.resize(gray, (PHOTO_SHARPNESS_PX, h),
+                                          interpolation=interp), cv2.CV_64F).var())
+
+
+class Surveyor:
+    """Feed it frames (`add`), then `result()`; `photos`: keep each thing's best crop."""
+
+    def __init__(self, library: Library, config: Optional[SurveyConfig] = None, photos=False):
+        self.library, self.config, self.photos = library, config or SurveyConfig(), photos
+        patterns = list(library.triggers.values())
+        self.patterns = dict(library.triggers)
+        if library.room_marker is not None:
+            patterns.append(replace(library.room_marker, id=ROOM_MARKER))
+            self.patterns[ROOM_MARKER] = patterns[-1]
+        self.detector = TriggerDetector(patterns)
+        self.matcher = ObjectMatcher(library)
+        self._sift = cv2.SIFT_create()
+        self.estimates: Dict[tuple, Estimate] = {}
+        for p in library.places.values():
+            self.estimates[(p.id, "marker")] = Estimate(p.id, "marker", p.marker)
+            if p.second_marker is not None:
+                self.estimates[(p.id, "second_marker")] = Estimate(p.id, "second_marker",
+                                                                   p.second_marker)
+            for oid in p.objects:
+                self.estimates[(p.id, oid)] = Estimate(p.id, oid, (p.layout or {}).get(oid))
+        self.candidates: List[Estimate] = []
+        self.frames, self.skipped, self.path = 0, {}, []
+
+    def _skip(self, reason):
+        self.skipped[reason] = self.skipped.get(reason, 0) + 1
+
+    def add(self, frame):
+        """Survey one frame; returns the (place, key) of each thing sighted in it."""
+        self.frames += 1
+        cfg = self.config
+        if frame.robot_pose is None:
+            self._skip("not localized")
+            return []
+        if frame.robot_covariance is not None:
+            cov = np.asarray(frame.robot_covariance, float).reshape(3, 3)
+            if (np.sqrt(np.linalg.eigvalsh(cov[:2, :2]).max()) > cfg.max_robot_sigma
+                    or math.sqrt(cov[2, 2]) > cfg.max_robot_yaw_sigma):
+                self._skip("localizer uncertain")
+                return []
+        self.path.append(tuple(frame.robot_pose[:2]))
+        gray = to_gray(frame.image)
+        seen = []
+        for det in self.detector.detect(gray):
+            pattern = self.patterns[det.id]
+            s = self._sighting(det, pattern, frame)
+            if s is None:
+                continue
+            est = self._assign_marker(det.id, s)
+            self._keep(est, s, frame, det.corners, pattern)
+            seen.append((est.place, est.key))
+            if est in self.candidates:
+                continue
+            roi = roi_around(det, (pattern.width, pattern.height), gray.shape,
+                             cfg.roi_half_size_m)
+            scene = SceneFeatures(gray, roi[:4], roi[4], sift=self._sift)
+            for oid in self.library.places[est.place].objects:
+                seen += self._object(scene, oid, est, s, frame)
+        return seen
+
+    def _sighting(self, det, pattern, frame):
+        try:
+            s = sight(det, pattern, frame)
+        except PoseError:
+            return None
+        if s.distance > self.config.max_distance or s.incidence > self.config.max_incidence:
+            return None
+        return s
+
+    def _object(self, scene, oid, marker, marker_sighting, frame):
+        report = self.matcher.match(scene, oid)
+        if not report.matched:
+            return []
+        obj = self.matcher.objects[oid]
+        pattern = self.library.objects[oid]
+        corners = np.asarray(report.details["corners"], float)
+        s = self._sighting(outline_detection(oid, corners, obj.size_px), pattern, frame)
+        if s is None or np.hypot(*(s.pose[:2] - marker_sighting.pose[:2])) > \
+                self.config.object_radius:
+            return []
+        est = self._nearest([self.estimates[(p.id, oid)] for p in self.library.places.values()
+                             if oid in p.objects and p.layout and oid in p.layout], s)
+        if est is None:  # no layout to tell the copies apart: the marker's place
+            est = self.estimates[(marker.place, oid)]
+            if est.previous is not None:  # laid out elsewhere: a copy the layout lacks
+                return []
+        self._keep(est, s, frame, corners, pattern)
+        return [(est.place, est.key)]
+
+    def _nearest(self, estimates, s):
+        """The estimate whose library pose is nearest to the sighting within the gates."""
+        best, best_d = None, self.config.assign_radius
+        for e in estimates:
+            ref = e.previous if e.previous is not None else None
+            if ref is None:
+                continue
+            d = math.hypot(ref.x - s.pose[0], ref.y - s.pose[1])
+            if d <= best_d and abs(wrap(ref.yaw - s.pose[3])) <= self.config.assign_yaw:
+                best, best_d = e, d
+        return best
+
+    def _assign_marker(self, pattern_id, s):
+        if pattern_id == ROOM_MARKER:
+            mine = [e for e in self.estimates.values() if e.key == "second_marker"]
+        else:
+            mine = [self.estimates[(p.id, "marker")] for p in self.library.branch(pattern_id)]
+        est = self._nearest(mine, s)
+        if est is not None:
+            return est
+        # a marker the library lacks: gathered by where it was first seen
+        for c in self.candidates:
+            if c.key == pattern_id and self._nearest([c], s) is c:
+                return c
+        c = Estimate(f"new_{len(self.candidates) + 1}", pattern_id,
+                     MarkerPose(*(float(v) for v in s.pose[[0, 1, 3]]), float(s.pose[2])))
+        self.candidates.append(c)
+        return c
+
+    def _keep(self, est, s, frame, corners, pattern):
+        est.sightings.append(s)
+        if not self.photos:
+            return
+        h, w = frame.image.shape[:2]
+        corners = np.asarray(corners, float)
+        if not (np.all(corners >= 1) and np.all(corners[:, 0] <= w - 2)
+                and np.all(corners[:, 1] <= h - 2)):
+            return  # cut by the frame's edge
+        crop = rectify(frame.image, corners, pattern.width / pattern.height)
+        if min(crop.shape[:2]) < 2:
+            return
+        # closest (pixels per metre), most frontal, sharpest
+        ppm = math.sqrt(abs(signed_area(corners)) / (pattern.width * pattern.height))
+        score = ppm * math.cos(s.incidence) * sharpness(crop)
+        if score > est.photo_score:
+            est.photo, est.photo_score = crop, score
+
+    def result(self) -> SurveyResult:
+        for e in list(self.estimates.values()) + self.candidates:
+            if len(e.sightings) >= self.config.min_sightings:
+                e.pose, e.covariance, e.weights = robust_fit(e.sightings, self.config.huber_k)
+            else:
+                e.pose = e.covariance = e.weights = None
+        return SurveyResult(self.estimates, self.candidates, self.frames, dict(self.skipped),
+                            list(self.path))
+
+
+def surveyed_library(library: Library, result: SurveyResult) -> Library:
+    """The library with every surveyed pose (and its σ) in place of its own; objects surveyed
+    join their place's layout."""
+    places = {}
+    for p in library.places.values():
+        def pose(key, old):
+            e = result.estimates.get((p.id, key))
+            return e.marker_pose() if e is not None and e.surveyed else old
+        layout = {oid: pose(oid, (p.layout or {}).get(oid)) for oid in p.objects}
+        layout = {oid: v for oid, v in layout.items() if v is not None} or None
+        places[p.id] = replace(p, marker=pose("marker", p.marker),
+                               second_marker=(None if p.second_marker is None
+                                              else pose("second_marker", p.second_marker)),
+                               layout=layout)
+    return replace(library, places=places)
+
+
+def report(result: SurveyResult, config: SurveyConfig, truth=None):
+    """The survey report (a dict for YAML): per marker and object its sightings, the Huber
+    weights' share, σ, and the correction against the library's previous pose; with `truth`
+    ((place, key) -> (x, y, z, yaw)), the error against it too."""
+    def entry(e):
+        d = {"place": e.place, "what": e.key, "sightings": len(e.sightings)}
+        if e.surveyed:
+            d["used"] = round(float(e.weights.sum()), 1)
+            d["downweighted"] = int(np.count_nonzero(e.weights < 1))
+            d["pose"] = _pose_dict(e.pose)
+            d["sigma"] = _pose_dict(e.sigma, yaw_deg=True)
+            if e.previous is not None:
+                d["correction"] = _difference(e.pose, e.previous)
+        else:
+            d["kept"] = "library pose" if e.previous is not None else "not laid out"
+        if truth is not None and (e.place, e.key) in truth:
+            d["error"] = _difference(e.pose if e.surveyed else _as_array(e.previous),
+                                     _as_pose(truth[(e.place, e.key)]))
+        return d
+
+    return {"frames": result.frames, "frames_used": len(result.path),
+            "skipped": dict(result.skipped),
+            "gates": {"max_distance_m": config.max_distance,
+                      "max_incidence_deg": round(math.degrees(config.max_incidence), 1),
+                      "max_robot_sigma_m": config.max_robot_sigma,
+                      "max_robot_yaw_sigma_deg": round(math.degrees(config.max_robot_yaw_sigma),
+                                                       1),
+                      "min_sightings": config.min_sightings},
+            "warnings": result.warnings(config.min_sightings),
+            "surveyed": [entry(e) for e in result.estimates.values()
+                         if e.sightings or e.previous is not None],
+            "new_candidates": [entry(c) for c in result.candidates if c.surveyed]}
+
+
+def _as_array(m):
+    return None if m is None else np.array([m.x, m.y, m.z if m.z is not None else np.nan, m.yaw])
+
+
+def _as_pose(t):
+    return MarkerPose(float(t[0]), float(t[1]), float(t[3]), float(t[2]))
+
+
+def _pose_dict(v, yaw_deg=False):
+    d = {"x": round(float(v[0]), 4), "y": round(float(v[1]), 4), "z": round(float(v[2]), 4)}
+    if yaw_deg:
+        d["yaw_deg"] = round(math.degrees(float(v[3])), 3)
+    else:
+        d["yaw"] = round(float(v[3]), 5)
+    return d
+
+
+def _difference(pose, ref):
+    """pose (x, y, z, yaw array) minus ref (a MarkerPose): metres and degrees."""
+    if pose is None or ref is None:
+        return None
+    d = {"dx": round(float(pose[0] - ref.x), 4), "dy": round(float(pose[1] - ref.y), 4),
+         "dyaw_deg": round(math.degrees(wrap(float(pose[3]) - ref.yaw)), 3),
+         "distance": round(math.hypot(pose[0] - ref.x, pose[1] - ref.y), 4)}
+    if ref.z is not None and np.isfinite(pose[2]):
+        d["dz"] = round(float(pose[2] - ref.z), 4)
+    return d
+
+
+def write_photos(result: SurveyResult, directory):
+    """Each marker's and object's best crop as DIR/<place>_<what>.png; returns the paths."""
+    import os
+    os.makedirs(directory, exist_ok=True)
+    out = []
+    for e in list(result.estimates.values()) + result.candidates:
+        if e.photo is None:
+            continue
+        path = os.path.join(directory, f"{e.place}_{e.key}.png")
+        if not cv2.imwrite(path, e.photo):
+            from .errors import InputError
+            raise InputError(f"cannot write image: {path}")
+        out.append(path)
+    return out
