@@ -22,13 +22,16 @@ localizer's error, so σ is a lower bound (bench/survey.py measures the truth er
 With fewer than min_sightings the library's pose is kept and the report says which.
 """
 import math
+import os
 from dataclasses import dataclass, field, replace
 from types import SimpleNamespace
 from typing import Dict, List, Optional
 
 import cv2
 import numpy as np
+import yaml
 
+from .errors import InputError
 from .geometry import PoseError, estimate_pose
 from .library import Library, MarkerPose, PoseSigma
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetector, pattern_outline, rectify, \
@@ -416,15 +419,85 @@ def _difference(pose, ref):
 
 def write_photos(result: SurveyResult, directory):
     """Each marker's and object's best crop as DIR/<place>_<what>.png; returns the paths."""
-    import os
-    os.makedirs(directory, exist_ok=True)
+    try:
+        os.makedirs(directory, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"cannot create {directory}: {e.strerror}") from None
     out = []
     for e in list(result.estimates.values()) + result.candidates:
         if e.photo is None:
             continue
         path = os.path.join(directory, f"{e.place}_{e.key}.png")
         if not cv2.imwrite(path, e.photo):
-            from .errors import InputError
             raise InputError(f"cannot write image: {path}")
         out.append(path)
     return out
+
+
+def report_path(output):
+    """Where the report of a survey written to `output` goes by default."""
+    return os.path.splitext(output)[0] + ".report.yaml"
+
+
+def write(library, result, config, output, report_file=None, photos=None, truth=None,
+          extra=None):
+    """The surveyed library to `output`, its report (plus `extra` keys) to `report_file`
+    (default: report_path(output)) and, with `photos`, the photos there; returns the report."""
+    rep = report(result, config, truth)
+    rep.update(extra or {})
+    try:
+        surveyed_library(library, result).save(output)
+        with open(report_file or report_path(output), "w") as f:
+            yaml.safe_dump(rep, f, sort_keys=False)
+    except OSError as e:
+        raise InputError(f"cannot write {e.filename}: {e.strerror}") from None
+    if photos:
+        write_photos(result, photos)
+    return rep
+
+
+def world_truth(world, library):
+    """(place, key) -> (x, y, z, yaw) of each thing of the library's places that a simulator
+    world (sim/world.py) hangs: its trigger, room marker and objects, by their labels."""
+    out = {}
+    for o in world.objects:
+        place = library.places.get(o.place)
+        if place is None or o.label is None:
+            continue
+        key = ("marker" if o.label == place.trigger
+               else "second_marker" if o.label == ROOM_MARKER else o.label)
+        out[(o.place, key)] = (o.x, o.y, o.z, o.yaw)
+    return out
+
+
+def plot(result: SurveyResult, gridmap, scale=2):
+    """The survey on the map: the localized path (light), each library pose before (grey) and
+    surveyed (blue, joined to it), new candidate markers (magenta), marker places labelled."""
+    from .evaluation.report import map_canvas
+
+    img, px, arrow = map_canvas(gridmap, scale)
+    for a, b in zip(result.path, result.path[1:]):
+        cv2.line(img, px(*a), px(*b), (200, 200, 150), 1, cv2.LINE_AA)
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    for e in result.estimates.values():
+        if e.previous is not None:
+            arrow(e.previous.x, e.previous.y, e.previous.yaw, (150, 150, 150))
+        if e.surveyed:
+            if e.previous is not None:
+                cv2.line(img, px(e.previous.x, e.previous.y), px(*e.pose[:2]), (200, 60, 0), 1)
+            arrow(e.pose[0], e.pose[1], e.pose[3], (200, 60, 0))
+        if e.key == "marker":
+            x, y = (e.pose[:2] if e.surveyed else (e.previous.x, e.previous.y))
+            cv2.putText(img, e.place, px(x + 0.3, y + 0.3), font, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+    for c in result.candidates:
+        if c.surveyed:
+            arrow(c.pose[0], c.pose[1], c.pose[3], (255, 0, 255))
+            cv2.putText(img, c.place, px(c.pose[0] + 0.3, c.pose[1] + 0.3), font, 0.5,
+                        (255, 0, 255), 1, cv2.LINE_AA)
+    img = cv2.copyMakeBorder(img, 30, 0, 0, 0, cv2.BORDER_CONSTANT, value=(255, 255, 255))
+    for k, (text, color) in enumerate((("library before", (150, 150, 150)),
+                                       ("surveyed", (200, 60, 0)),
+                                       ("new marker", (255, 0, 255)),
+                                       ("localized path", (200, 200, 150)))):
+        cv2.putText(img, text, (10 + 150 * k, 20), font, 0.5, color, 1, cv2.LINE_AA)
+    return img

@@ -15,25 +15,14 @@ from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.sim.simulation import Simulation
 from kidnap_recovery.sim.world import World
 from kidnap_recovery.survey import Sighting, SurveyConfig, Surveyor, report, robust_fit, \
-    surveyed_library, write_photos
+    surveyed_library, world_truth, write_photos
 
 CONFIG = os.path.join(REPO, "config", "broun_hall")
 LIB = Library.load(os.path.join(CONFIG, "library.yaml"))
 WORLD = World.load(os.path.join(CONFIG, "world.yaml"))
 
 
-def truth_of(world):
-    """(place, key) -> (x, y, z, yaw) of each library thing in the world."""
-    out = {}
-    for o in world.objects:
-        if o.place is None:
-            continue
-        key = {"trigger": "marker", "room_marker": "second_marker"}.get(o.label, o.label)
-        out[(o.place, key)] = (o.x, o.y, o.z, o.yaw)
-    return out
-
-
-TRUTH = truth_of(WORLD)
+TRUTH = world_truth(WORLD, LIB)
 
 
 def perturbed(library, dxy=0.3, dyaw=math.radians(5), seed=0):

@@ -502,9 +502,9 @@ def legend(width, labels, colors, font_scale=0.45, margin=12):
     return strip
 
 
-def plot_map(gridmap, records, scale=2):
-    """The map with each trial's true pose (green) and recovered pose (blue; magenta: a
-    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth."""
+def map_canvas(gridmap, scale=2):
+    """(BGR image of the map, `scale` px a cell; px(x, y) -> its pixel; arrow(x, y, yaw,
+    colour) drawing a 0.6 m arrow on it)."""
     base = np.full(gridmap.data.shape, 200, np.uint8)
     base[gridmap.data == FREE] = 255
     base[gridmap.data == OCCUPIED] = 0
@@ -521,6 +521,13 @@ def plot_map(gridmap, records, scale=2):
         a = px(x, y)
         b = px(x + 0.6 * math.cos(yaw), y + 0.6 * math.sin(yaw))
         cv2.arrowedLine(img, a, b, color, 1, cv2.LINE_AA, tipLength=0.35)
+    return img, px, arrow
+
+
+def plot_map(gridmap, records, scale=2):
+    """The map with each trial's true pose (green) and recovered pose (blue; magenta: a
+    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth."""
+    img, px, arrow = map_canvas(gridmap, scale)
 
     for r in records:
         arrow(r["true_x"], r["true_y"], r["true_yaw"], (0, 160, 0))
