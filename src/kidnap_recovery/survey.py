@@ -32,11 +32,12 @@ import numpy as np
 import yaml
 
 from .errors import InputError
-from .geometry import PoseError, estimate_pose
+from .geometry import PoseError, estimate_pose, marker_corners, project_marker
 from .library import Library, MarkerPose, PoseSigma
-from .matching import ObjectMatcher, SceneFeatures, TriggerDetector, pattern_outline, rectify, \
-    roi_around, signed_area, to_gray
+from .matching import ObjectMatcher, SceneFeatures, TriggerDetector, pattern_outline, project, \
+    rectify, roi_around, signed_area, to_gray
 from .pose2d import wrap
+from .recovery import ScanMatcher
 
 ROOM_MARKER = "room_marker"
 # The median of a chi variable with 4 degrees of freedom: a sighting's Mahalanobis distance
@@ -45,6 +46,10 @@ CHI4_MEDIAN = 1.8324
 # Floors of a sighting's covariance (x, y, z m; yaw rad): PnP alone claims a millimetre near the
 # marker, and the printed size and the camera's calibration are not that good.
 SIGHTING_FLOOR = np.array([0.003, 0.003, 0.003, math.radians(0.2)])
+# A picture whose outline is within this share of its size (rms over its corners) of where it
+# would show on its marker's wall hangs there (on_wall). A picture on another wall, or a metre
+# off the plane, is off by a third or more.
+ON_WALL_PX = 0.08
 PHOTO_SHARPNESS_PX = 96  # sharpness is compared at this width, whatever the crop's size
 _AT_ORIGIN = SimpleNamespace(marker=MarkerPose(0.0, 0.0, 0.0), kind="hallway")
 
@@ -54,8 +59,11 @@ class SurveyConfig:
     """The gates and the fit. Defaults: a TurtleBot's 720p camera in a building like Broun Hall."""
     max_distance: float = 6.0  # m from the camera: a far marker's PnP range is metres wide
     max_incidence: float = math.radians(60)  # off the marker's normal
-    max_robot_sigma: float = 0.10  # m: the localizer's largest position σ
-    max_robot_yaw_sigma: float = math.radians(3.0)
+    # the localizer's largest position σ and its yaw σ: amcl's are its particles' spread,
+    # about 0.1 m and 2.5° while well localized in Broun Hall (its error is 1-3 cm), metres
+    # when lost
+    max_robot_sigma: float = 0.25  # m
+    max_robot_yaw_sigma: float = math.radians(10.0)
     assign_radius: float = 1.0  # m: a sighting this far from every library pose is a new one
     assign_yaw: float = math.radians(45.0)  # and one facing another way is another marker
     object_radius: float = 3.0  # m: an object this far from its marker is not its place's
@@ -123,13 +131,16 @@ def _key_path(key):
     return key if key in ("marker", "second_marker") else f"layout.{key}"
 
 
-def sight(detection, pattern, frame):
-    """The Sighting of a detected planar `pattern` (a library Pattern) in `frame`; PoseError when
-    PnP cannot pose it."""
+def sight(detection, pattern, frame, robot_pose=None, robot_covariance=None):
+    """The Sighting of a detected planar `pattern` (a library Pattern) in `frame`, the robot at
+    `robot_pose` with `robot_covariance` (default: the frame's); PoseError when PnP cannot pose
+    it."""
+    if robot_pose is None:
+        robot_pose, robot_covariance = frame.robot_pose, frame.robot_covariance
     est = estimate_pose(_AT_ORIGIN, detection, pattern, frame.camera, frame.mount)
     p = np.array([est.x, est.y])  # the robot in the marker's frame
     cov_pnp = np.asarray(est.covariance, float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
-    x, y, yaw = frame.robot_pose
+    x, y, yaw = robot_pose
     theta = float(wrap(yaw - est.yaw))
     c, s = math.cos(theta), math.sin(theta)
     rot, d_rot = np.array([[c, -s], [s, c]]), np.array([[-s, -c], [c, -s]])
@@ -138,8 +149,8 @@ def sight(detection, pattern, frame):
     j_robot[:2, 2] = -d_rot @ p
     j_pnp = np.zeros((3, 3))
     j_pnp[:2, :2], j_pnp[:2, 2], j_pnp[2, 2] = -rot, d_rot @ p, -1.0
-    cov_robot = (np.zeros((3, 3)) if frame.robot_covariance is None
-                 else np.asarray(frame.robot_covariance, float).reshape(3, 3))
+    cov_robot = (np.zeros((3, 3)) if robot_covariance is None
+                 else np.asarray(robot_covariance, float).reshape(3, 3))
     cov3 = j_robot @ cov_robot @ j_robot.T + j_pnp @ cov_pnp @ j_pnp.T
     cov = np.zeros((4, 4))
     cov[np.ix_([0, 1, 3], [0, 1, 3])] = cov3
@@ -147,6 +158,44 @@ def sight(detection, pattern, frame):
     cov += np.diag(SIGHTING_FLOOR ** 2)
     return Sighting(float(frame.stamp), np.array([xy[0], xy[1], est.details["marker_z"], theta]),
                     cov, float(est.distance), float(est.details["incidence"]))
+
+
+def on_wall(marker, pattern, corners, frame, robot_pose):
+    """The Sighting of a picture on its marker's wall, or None when it does not hang there: where
+    the ray through its centre pixel meets the plane of the marker sighted in the same frame
+    (`robot_pose` the one that sighting was made with), facing as the marker. A picture's range
+    from its own outline is only as good as its SIFT homography's scale, a percent or so (4 cm at
+    4 m, always short); the marker's plane and a pixel's bearing do better. It hangs there when
+    its outline (4x2 px) is where the picture would show at that pose, to ON_WALL_PX of its
+    size."""
+    corners = np.asarray(corners, float).reshape(4, 2)
+    centre_px = project(cv2.getPerspectiveTransform(np.float32(pattern_outline(1, 1)),
+                                                    np.float32(corners)), [[0.0, 0.0]])
+    cam = frame.camera
+    ray_cam = np.append((cam.undistort(centre_px)[0] - [cam.cx, cam.cy]) / [cam.fx, cam.fy], 1.0)
+    x, y, yaw = robot_pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    to_map = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    origin = np.array([x, y, 0.0]) + to_map @ frame.mount.translation
+    ray = to_map @ frame.mount.rotation @ ray_cam
+    normal = np.array([math.cos(marker.pose[3]), math.sin(marker.pose[3]), 0.0])
+    along = normal @ ray
+    if along >= 0:  # the ray runs parallel to the wall or away from its face
+        return None
+    point = origin + ray * (normal @ (marker.pose[:3] - origin)) / along
+    pose = MarkerPose(point[0], point[1], marker.pose[3], point[2])
+    predicted = project_marker(marker_corners(pattern), pose, point[2], robot_pose, cam,
+                               frame.mount)
+    size = math.sqrt(abs(signed_area(corners)))
+    if np.sqrt(np.mean(np.sum((predicted - corners) ** 2, axis=1))) > ON_WALL_PX * size:
+        return None
+    # the marker's uncertainty, and a pixel's bearing over the range
+    cov = marker.covariance.copy()
+    distance = float(np.linalg.norm(point - origin))
+    cov[:3, :3] += (distance / cam.fx) ** 2 * (np.eye(3) - np.outer(normal, normal))
+    incidence = math.acos(min(1.0, -along / np.hypot(*ray[:2])))  # across, as PnP's
+    return Sighting(marker.stamp, np.array([*point, marker.pose[3]]), cov,
+                    float(np.hypot(*(point - origin)[:2])), incidence)
 
 
 def outline_detection(oid, corners, size_px):
@@ -194,8 +243,10 @@ def sharpness(crop):
 class Surveyor:
     """Feed it frames (`add`), then `result()`; `photos`: keep each thing's best crop."""
 
-    def __init__(self, library: Library, config: Optional[SurveyConfig] = None, photos=False):
+    def __init__(self, library: Library, config: Optional[SurveyConfig] = None, photos=False,
+                 gridmap=None):
         self.library, self.config, self.photos = library, config or SurveyConfig(), photos
+        self.scan_matcher = None if gridmap is None else ScanMatcher(gridmap)
         patterns = list(library.triggers.values())
         self.patterns = dict(library.triggers)
         if library.room_marker is not None:
@@ -231,12 +282,17 @@ class Surveyor:
                     or math.sqrt(cov[2, 2]) > cfg.max_robot_yaw_sigma):
                 self._skip("localizer uncertain")
                 return []
-        self.path.append(tuple(frame.robot_pose[:2]))
         gray = to_gray(frame.image)
+        found = self.detector.detect(gray)
+        robot = self._robot(frame) if found else (frame.robot_pose, frame.robot_covariance)
+        if robot is None:
+            self._skip("scan disagrees with the localizer")
+            return []
+        self.path.append(tuple(robot[0][:2]))
         seen = []
-        for det in self.detector.detect(gray):
+        for det in found:
             pattern = self.patterns[det.id]
-            s = self._sighting(det, pattern, frame)
+            s = self._sighting(det, pattern, frame, robot)
             if s is None:
                 continue
             est = self._assign_marker(det.id, s)
@@ -248,28 +304,45 @@ class Surveyor:
                              cfg.roi_half_size_m)
             scene = SceneFeatures(gray, roi[:4], roi[4], sift=self._sift)
             for oid in self.library.places[est.place].objects:
-                seen += self._object(scene, oid, est, s, frame)
+                seen += self._object(scene, oid, est, s, frame, robot)
         return seen
 
-    def _sighting(self, det, pattern, frame):
+    def _robot(self, frame):
+        """(pose, covariance) of the robot at the frame: the localizer's, refined with the
+        frame's scan on the map where there are both (recovery.ScanMatcher: amcl's pose is
+        a particle cloud's mean, 1-3 cm and half a degree off, the scan's fit a few
+        millimetres and a tenth); None when the scan fits clearly better elsewhere."""
+        pose, cov = frame.robot_pose, frame.robot_covariance
+        if self.scan_matcher is None or frame.scan is None or cov is None:
+            return pose, cov
+        fit = self.scan_matcher.refine(pose, np.asarray(cov, float).reshape(3, 3), frame.scan)
+        if fit.alias is not None:
+            return None
+        return tuple(float(v) for v in fit.pose), fit.covariance
+
+    def _sighting(self, det, pattern, frame, robot):
         try:
-            s = sight(det, pattern, frame)
+            s = sight(det, pattern, frame, *robot)
         except PoseError:
             return None
         if s.distance > self.config.max_distance or s.incidence > self.config.max_incidence:
             return None
         return s
 
-    def _object(self, scene, oid, marker, marker_sighting, frame):
+    def _object(self, scene, oid, marker, marker_sighting, frame, robot):
         report = self.matcher.match(scene, oid)
         if not report.matched:
             return []
         obj = self.matcher.objects[oid]
         pattern = self.library.objects[oid]
         corners = np.asarray(report.details["corners"], float)
-        s = self._sighting(outline_detection(oid, corners, obj.size_px), pattern, frame)
-        if s is None or np.hypot(*(s.pose[:2] - marker_sighting.pose[:2])) > \
-                self.config.object_radius:
+        s = on_wall(marker_sighting, pattern, corners, frame, robot[0])
+        if s is None:  # not on the marker's wall: posed by its own outline
+            s = self._sighting(outline_detection(oid, corners, obj.size_px), pattern, frame,
+                               robot)
+            if s is None:
+                return []
+        if np.hypot(*(s.pose[:2] - marker_sighting.pose[:2])) > self.config.object_radius:
             return []
         est = self._nearest([self.estimates[(p.id, oid)] for p in self.library.places.values()
                              if oid in p.objects and p.layout and oid in p.layout], s)
@@ -351,6 +424,22 @@ def surveyed_library(library: Library, result: SurveyResult) -> Library:
                                second_marker=(None if p.second_marker is None
                                               else pose("second_marker", p.second_marker)),
                                layout=layout)
+    return replace(library, places=places)
+
+
+def perturbed_library(library: Library, dxy=0.3, dyaw=math.radians(5.0), seed=0) -> Library:
+    """The library with every marker and laid-out object moved `dxy` metres in a random
+    direction and turned by ±`dyaw`: a careless tape-measure survey, for tests and benchmarks."""
+    rng = np.random.default_rng(seed)
+
+    def move(m):
+        a = rng.uniform(0, 2 * math.pi)
+        return replace(m, x=m.x + dxy * math.cos(a), y=m.y + dxy * math.sin(a),
+                       yaw=float(wrap(m.yaw + dyaw * rng.choice((-1.0, 1.0)))))
+    places = {p.id: replace(p, marker=move(p.marker),
+                            second_marker=p.second_marker and move(p.second_marker),
+                            layout=p.layout and {o: move(m) for o, m in p.layout.items()})
+              for p in library.places.values()}
     return replace(library, places=places)
 
 

@@ -14,8 +14,8 @@ from kidnap_recovery.library import Library, LibraryError, MarkerPose
 from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.sim.simulation import Simulation
 from kidnap_recovery.sim.world import World
-from kidnap_recovery.survey import Sighting, SurveyConfig, Surveyor, report, robust_fit, \
-    surveyed_library, world_truth, write_photos
+from kidnap_recovery.survey import Sighting, SurveyConfig, Surveyor, perturbed_library, report, \
+    robust_fit, surveyed_library, world_truth, write_photos
 
 CONFIG = os.path.join(REPO, "config", "broun_hall")
 LIB = Library.load(os.path.join(CONFIG, "library.yaml"))
@@ -23,22 +23,6 @@ WORLD = World.load(os.path.join(CONFIG, "world.yaml"))
 
 
 TRUTH = world_truth(WORLD, LIB)
-
-
-def perturbed(library, dxy=0.3, dyaw=math.radians(5), seed=0):
-    """The library with every marker and laid-out object moved by dxy m and turned by dyaw."""
-    rng = np.random.default_rng(seed)
-
-    def move(m):
-        a = rng.uniform(0, 2 * math.pi)
-        return replace(m, x=m.x + dxy * math.cos(a), y=m.y + dxy * math.sin(a),
-                       yaw=float(wrap(m.yaw + dyaw * rng.choice((-1, 1)))))
-    places = {}
-    for p in library.places.values():
-        places[p.id] = replace(p, marker=move(p.marker),
-                               second_marker=p.second_marker and move(p.second_marker),
-                               layout={o: move(m) for o, m in (p.layout or {}).items()})
-    return replace(library, places=places)
 
 
 def frame(sim, pose, stamp=0.0, robot_pose=None, covariance=None):
@@ -70,7 +54,7 @@ def error(pose, truth):
 
 
 def test_a_perturbed_library_is_surveyed_back_to_the_truth_with_its_objects(at_a):
-    lib = perturbed(LIB)
+    lib = perturbed_library(LIB)
     sv = Surveyor(lib)
     for f in at_a:
         sv.add(f)
@@ -130,9 +114,9 @@ def test_frames_not_localized_or_badly_localized_are_skipped(sim, at_a):
     sv = Surveyor(LIB)
     wrong = (3.0, 2.0, math.pi)
     sv.add(replace_frame(at_a[4], robot_pose=None))
-    sv.add(replace_frame(at_a[4], robot_pose=wrong, robot_covariance=np.diag([0.04, 0.04, 0.01])))
+    sv.add(replace_frame(at_a[4], robot_pose=wrong, robot_covariance=np.diag([0.09, 0.01, 1e-4])))
     sv.add(replace_frame(at_a[4], robot_pose=wrong,
-                         robot_covariance=np.diag([1e-4, 1e-4, math.radians(5) ** 2])))
+                         robot_covariance=np.diag([1e-4, 1e-4, math.radians(12) ** 2])))
     assert sv.result().skipped == {"not localized": 1, "localizer uncertain": 2}
     assert not sv.result().estimates[("A", "marker")].sightings
 

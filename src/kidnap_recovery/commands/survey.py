@@ -34,7 +34,8 @@ def add_parser(sub):
                    "sighting, rectified, as DIR/<place>_<what>.png")
     p.add_argument("--report", metavar="REPORT.yaml",
                    help="the report (default: SURVEYED.report.yaml beside the output)")
-    p.add_argument("--map", help="map_server YAML: also plot the survey on it")
+    p.add_argument("--map", help="map_server YAML the robot was localized on: each frame's "
+                   "localizer pose is refined with its scan on it, and the survey plotted on it")
     p.add_argument("--plot", metavar="OUT.png",
                    help="the plot (with --map; default: SURVEYED.png beside the output)")
     p.add_argument("--poses", choices=("localizer", "truth"), default="localizer",
@@ -93,7 +94,7 @@ def run(args):
         raise InputError("--plot: needs --map (the survey is drawn on it)")
     config = SurveyConfig(min_sightings=args.min_sightings, max_distance=args.max_distance,
                           max_robot_sigma=args.max_robot_sigma)
-    surveyor = Surveyor(lib, config, photos=args.photos is not None)
+    surveyor = Surveyor(lib, config, photos=args.photos is not None, gridmap=grid)
     t0, first, last = time.perf_counter(), None, None
     for frame in read_frames(args.bag, image_topic=args.topic, every=args.every):
         if args.poses == "truth":
