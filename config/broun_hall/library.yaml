@@ -2,8 +2,9 @@
 # Units: metres, radians, map frame (REP 103). Object order is the voting order.
 # marker: the trigger's centre on its wall; yaw: the direction the marker faces; z: height of
 # its centre above the floor. layout: where each object hangs (its centre on its wall, z its height,
-# yaw the direction it faces), as the marker; optional. Images are relative to this file (made by
-# tools/make_library_images.py).
+# yaw the direction it faces), as the marker; optional. Any pose may carry `sigma: {x, y, yaw, z}`,
+# its standard deviations from `kidnap_recovery survey` (docs/survey.md). Images are relative to
+# this file (made by tools/make_library_images.py).
 name: broun_hall_west_wing_3f
 triggers:
   trigger: {image: images/trigger.png, width: 0.30, height: 0.60}
