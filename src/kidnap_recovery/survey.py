@@ -246,7 +246,9 @@ class Surveyor:
     def __init__(self, library: Library, config: Optional[SurveyConfig] = None, photos=False,
                  gridmap=None):
         self.library, self.config, self.photos = library, config or SurveyConfig(), photos
-        self.scan_matcher = None if gridmap is None else ScanMatcher(gridmap)
+        self.scan_matcher = None
+        if gridmap is not None:
+            self.set_map(gridmap)
         patterns = list(library.triggers.values())
         self.patterns = dict(library.triggers)
         if library.room_marker is not None:
@@ -265,6 +267,10 @@ class Surveyor:
                 self.estimates[(p.id, oid)] = Estimate(p.id, oid, (p.layout or {}).get(oid))
         self.candidates: List[Estimate] = []
         self.frames, self.skipped, self.path = 0, {}, []
+
+    def set_map(self, gridmap):
+        """The map the robot is localized on: each frame's pose is refined by its scan there."""
+        self.scan_matcher = ScanMatcher(gridmap)
 
     def _skip(self, reason):
         self.skipped[reason] = self.skipped.get(reason, 0) + 1

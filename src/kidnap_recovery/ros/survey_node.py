@@ -2,7 +2,8 @@
 localized; `kidnap_recovery survey --bag` is the same on a recorded drive.
 
 Subscribes: `image_raw` (sensor_msgs/Image), `camera_info`, `amcl_pose` (the localizer's
-covariance); TF map -> base at each image's stamp and base -> the camera's frame.
+covariance), `scan` and `map` (the latest scan refines the localizer's pose on the map); TF map
+-> base at each image's stamp, base -> the camera's and the laser's frames.
 Service: `~save` (std_srvs/Trigger) writes `~output` (the surveyed library), its report beside it
 (`~report`) and, with `~photos`, the photos; so does shutdown.
 Parameters: `~library` and `~output` (paths, required), `~report`, `~photos` (a directory),
@@ -15,14 +16,15 @@ from types import SimpleNamespace
 import numpy as np
 import rospy
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from sensor_msgs.msg import CameraInfo, Image
+from nav_msgs.msg import OccupancyGrid
+from sensor_msgs.msg import CameraInfo, Image, LaserScan
 from std_srvs.srv import Trigger, TriggerResponse
 
 from ..camera import CameraModel
 from ..errors import InputError
 from ..library import Library
 from ..survey import SurveyConfig, Surveyor, write
-from .conversions import ImageError, image_to_bgr
+from .conversions import ImageError, gridmap_from_msg, image_to_bgr
 from .recovery_inputs import Frames
 
 PLANAR = [0, 1, 5]  # x, y, yaw in a 6x6 pose covariance
@@ -42,12 +44,14 @@ class SurveyNode:
                              rospy.get_param("~base_frame", "base_footprint"))
         self.wake = threading.Condition()
         self.survey_lock = threading.Lock()
-        self.image = self.camera = self.covariance = None
+        self.image = self.camera = self.covariance = self.scan = None
         rospy.Subscriber("camera_info", CameraInfo, self.on_camera_info, queue_size=1)
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self.on_localizer, queue_size=5)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1)
+        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
         rospy.Subscriber("image_raw", Image, self.on_image, queue_size=1, buff_size=2 ** 25)
         rospy.Service("~save", Trigger, self.on_save)
-        rospy.on_shutdown(self.save)
+        rospy.on_shutdown(lambda: self.save(log_warnings=True))
 
     def on_camera_info(self, msg):
         try:
@@ -63,6 +67,19 @@ class SurveyNode:
         with self.wake:
             self.covariance = cov
 
+    def on_scan(self, msg):
+        with self.wake:
+            self.scan = msg
+
+    def on_map(self, msg):
+        try:
+            gridmap = gridmap_from_msg(msg)
+        except InputError as e:
+            rospy.logwarn(f"survey: map refused: {e}")
+            return
+        with self.survey_lock:
+            self.surveyor.set_map(gridmap)
+
     def on_image(self, msg):
         with self.wake:
             self.image = msg
@@ -73,11 +90,11 @@ class SurveyNode:
             with self.wake:
                 self.wake.wait_for(lambda: self.image is not None or rospy.is_shutdown(), 1.0)
                 msg, self.image = self.image, None
-                camera, covariance = self.camera, self.covariance
+                camera, covariance, scan = self.camera, self.covariance, self.scan
             if msg is not None:
-                self.survey(msg, camera, covariance)
+                self.survey(msg, camera, covariance, scan)
 
-    def survey(self, msg, camera, covariance):
+    def survey(self, msg, camera, covariance, scan):
         mount = self.frames.mount(msg.header.frame_id or (camera and camera.frame_id))
         if camera is None or mount is None:
             rospy.logwarn_throttle(10, "survey: waiting for camera_info and the camera's TF")
@@ -89,17 +106,19 @@ class SurveyNode:
             return
         pose = self.frames.pose(self.map_frame, msg.header.stamp, timeout=0.2)
         frame = SimpleNamespace(stamp=msg.header.stamp.to_sec(), image=image, camera=camera,
-                                mount=mount, scan=None, robot_pose=pose,
+                                mount=mount, scan=scan and self.frames.scan(scan),
+                                robot_pose=pose,
                                 robot_covariance=covariance, truth_pose=None)
         with self.survey_lock:
             self.surveyor.add(frame)
 
-    def save(self):
-        """Write the library, the report and the photos; returns the report's warnings."""
+    def save(self, log_warnings=False):
+        """Write the library, the report and the photos; returns the report. `log_warnings`:
+        name each thing too rarely seen in the log (the report lists them anyway)."""
         with self.survey_lock:
             rep = write(self.library, self.surveyor.result(), self.config, self.output,
                         self.report_file, self.photos)
-        for w in rep["warnings"]:
+        for w in rep["warnings"] if log_warnings else ():
             rospy.logwarn(f"survey: {w}")
         rospy.loginfo(f"survey: {rep['frames_used']} of {rep['frames']} frames used; wrote "
                       f"{self.output}")
