@@ -25,7 +25,7 @@ def add_parser(subparsers):
                                  "refinement, MCL) and kidnaps land in, e.g. the SLAM map "
                                  "`kidnap_recovery world` made the world from (default: the "
                                  "world's own map)")
-    p.add_argument("--trials", required=True, type=positive_int, help="kidnaps per campaign")
+    p.add_argument("--trials", required=True, type=_positive, help="kidnaps per campaign")
     p.add_argument("--seed", required=True, type=int, help="random seed")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     p.add_argument("--resolution", type=resolution_arg, metavar="WxH",
@@ -48,7 +48,7 @@ def add_parser(subparsers):
     p.set_defaults(func=run)
 
 
-def positive_int(text):
+def _positive(text):
     try:
         n = int(text)
     except ValueError:

@@ -16,7 +16,7 @@ import time
 
 from ..errors import InputError
 from ..survey import SurveyConfig
-from .evaluate import positive_int
+from .evaluate import _positive  # the same positive-integer option
 
 
 def add_parser(sub):
@@ -29,7 +29,7 @@ def add_parser(sub):
                    help="library to write, with the surveyed poses and their sigma")
     p.add_argument("--topic", help="image topic (default: /camera/image_raw, its compressed "
                                    "twin, or the bag's only image topic)")
-    p.add_argument("--every", type=positive_int, default=1, metavar="N",
+    p.add_argument("--every", type=_positive, default=1, metavar="N",
                    help="survey every N-th image (default 1)")
     p.add_argument("--photos", metavar="DIR", help="write each marker's and object's best "
                    "sighting, rectified, as DIR/<place>_<what>.png")
@@ -45,7 +45,7 @@ def add_parser(sub):
     p.add_argument("--world", help="the simulator's world the bag was recorded in: the report "
                    "gives each pose's error against its truth")
     defaults = SurveyConfig()
-    p.add_argument("--min-sightings", type=positive_int, default=defaults.min_sightings,
+    p.add_argument("--min-sightings", type=_positive, default=defaults.min_sightings,
                    metavar="N", help="fewer sightings keep the library's pose (default "
                    f"{defaults.min_sightings})")
     p.add_argument("--max-distance", type=_positive_float, default=defaults.max_distance,
