@@ -36,12 +36,17 @@ Interface (stable; the survey codes against it):
     record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
            localizer_config=None, camera=None, jpeg_quality=90, effects=True) -> RecordSummary
         Drives the simulated robot along the route, localized by the built-in localizer
-        (sim/drive.py), and writes TOPICS: what `rosbag record` of a live robot holds, and the
-        simulator's ground truth on /ground_truth (nav_msgs/Odometry, map -> base_footprint)
-        for scoring only. compressed: JPEG /camera/image_raw/compressed instead of the raw
-        /camera/image_raw (2.7 MB a 1280x720 frame).
+        (sim/drive.py; localizer_config: default config/localizer.yaml's), and writes what
+        `rosbag record` of the live robot holds (/tf, /tf_static, /scan, /amcl_pose,
+        /camera/camera_info and the images) and the simulator's ground truth on
+        /ground_truth/pose (geometry_msgs/PoseStamped of base_footprint in map), for scoring
+        only. compressed: JPEG
+        /camera/image_raw/compressed instead of the raw /camera/image_raw (2.7 MB a 1280x720
+        frame). Stamps start at START_STAMP; map -> odom is stamped with its scan (not
+        future-dated as amcl does: offline, the next one is in the bag).
 """
 import bisect
+import itertools
 import math
 import os
 import time
@@ -62,7 +67,7 @@ from ..pose2d import compose, inverse, wrap
 from ..recovery import Scan
 from ..sim.drive import drive
 from .conversions import (ImageError, bgr_to_image, camera_info_msg, image_to_bgr,
-                          laser_scan_msg, odometry_msg, planar_transform, pose_with_covariance,
+                          laser_scan_msg, planar_transform, pose_stamped, pose_with_covariance,
                           scan_from_msg, sensor_transforms, transform_stamped, xy_yaw_from_pose,
                           xy_yaw_from_transform)
 from .recovery_inputs import mount_from_transform
@@ -71,7 +76,9 @@ IMAGE_TOPICS = ("/camera/image_raw", "/camera/image_raw/compressed")
 IMAGE_TYPES = ("sensor_msgs/Image", "sensor_msgs/CompressedImage")
 SCAN_TOPIC = "/scan"
 LOCALIZER_TOPIC = "/amcl_pose"
-TRUTH_TOPICS = ("/ground_truth", "/simulator/ground_truth", "/ground_truth/pose")
+# the recording's, then the live simulator's ~ground_truth (nav_msgs/Odometry) as recorded
+TRUTH_TOPICS = ("/ground_truth/pose", "/simulator/ground_truth", "/ground_truth")
+TRUTH_TOPIC = TRUTH_TOPICS[0]
 MAP_FRAME = "map"
 MAX_SCAN_GAP = 0.25  # s: a scan further from the image than this was taken somewhere else
 MAX_TRUTH_GAP = 0.1  # s: truth further from the image than this is not interpolated across
@@ -321,13 +328,22 @@ def decode_image(msg, compressed):
 
 
 def read_frames(bag_path, image_topic=None, every=1):
-    """BagFrames of every `every`-th image of the bag (module docstring)."""
+    """BagFrames of every `every`-th image of the bag (module docstring). The bag and its topics
+    are checked here, at the call; each frame's camera_info, TF and image as it is read."""
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise InputError(f"every: expected a positive integer, got {every!r}")
     bag = open_bag(bag_path)
     try:
         reader = _Reader(bag, bag_path, image_topic)
-        topic = reader.image_topic
+    except BaseException:
+        bag.close()
+        raise
+    return _frames(reader, every)
+
+
+def _frames(reader, every):
+    path, topic = reader.path, reader.image_topic
+    try:
         count = 0
         for _, msg, t in reader._messages([topic]):
             count += 1
@@ -337,23 +353,30 @@ def read_frames(bag_path, image_topic=None, every=1):
             try:
                 image = decode_image(msg, reader.compressed)
             except ImageError as e:
-                raise BagError(bag_path, topic, f"image at {stamp:.3f} s: {e}") from None
+                raise BagError(path, topic, f"image at {stamp:.3f} s: {e}") from None
             camera = reader.camera(stamp)
             if (image.shape[1], image.shape[0]) != (camera.width, camera.height):
-                raise BagError(bag_path, reader.info_topic, f"camera_info is {camera.width}x"
+                raise BagError(path, reader.info_topic, f"camera_info is {camera.width}x"
                                f"{camera.height} but the image at {stamp:.3f} s is "
                                f"{image.shape[1]}x{image.shape[0]}")
             frame_id = (msg.header.frame_id or camera.frame_id).lstrip("/")
             base, transform = reader.mount(frame_id, "the camera's", reader.info_topic)
-            mount = _camera_mount(transform, bag_path)
+            mount = _camera_mount(transform, path)
             localizer = reader.localizer(stamp)
             yield BagFrame(stamp, image, camera, mount, reader.scan(stamp, base),
                            reader.robot_pose(stamp, base, localizer),
                            None if localizer is None else localizer[2], reader.truth(stamp))
         if count == 0:
-            raise BagError(bag_path, topic, "no messages")
+            raise BagError(path, topic, "no messages")
     finally:
-        bag.close()
+        reader.bag.close()
+
+
+def first_checked(frames):
+    """The frames with the first one read now: a bag whose first frame is bad (no TF, a
+    camera_info that does not fit) is refused before a command spends time on anything else."""
+    first = next(frames, None)
+    return iter(()) if first is None else itertools.chain([first], frames)
 
 
 def _camera_mount(transform, bag_path):
@@ -386,6 +409,10 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
     """Drive the route in the simulator and write the bag (module docstring)."""
     if not 1 <= jpeg_quality <= 100:
         raise InputError(f"JPEG quality: expected 1-100, got {jpeg_quality}")
+    if localizer_config is None:  # the package's tuned amcl parameters, as the launch files
+        from ..evaluation.campaigns import mcl_params
+
+        localizer_config = mcl_params()[0]
     frames = dict(FRAMES, laser=world.laser.frame_id,
                   optical=(camera or world.camera).frame_id)
     image_topic = IMAGE_TOPICS[1] if compressed else IMAGE_TOPICS[0]
@@ -394,8 +421,9 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
     samples = drive(world, route, camera_hz=camera_hz, seed=seed, gridmap=gridmap,
                     localizer_config=localizer_config, camera=camera, effects=effects)
     first = next(samples)  # validates the route and the rate before the file is created
+    active = out_path + ".active"  # as rosbag record: the name says it is not finished
     try:
-        bag = rosbag.Bag(out_path, "w")
+        bag = rosbag.Bag(active, "w")
     except (OSError, rosbag.ROSBagException) as e:
         raise InputError(f"{out_path}: cannot write: {_one_line(e)}") from None
     n_frames, last_t = 0, 0.0
@@ -405,14 +433,13 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
         mount = world.camera_mount
         bag.write("/tf_static", TFMessage(sensor_transforms(frames, laser, mount, static_stamp)),
                   static_stamp)
-        for s in _chain(first, samples):
+        for s in itertools.chain([first], samples):
             stamp = rospy.Time.from_sec(START_STAMP + s.t)
             last_t = s.t
             if s.kind == "tick":
                 bag.write("/tf", TFMessage([planar_transform(frames["odom"], frames["base"],
                                                              s.odom, stamp)]), stamp)
-                bag.write("/ground_truth", odometry_msg(frames["map"], frames["base"], s.truth,
-                                                        *s.velocity, stamp), stamp)
+                bag.write(TRUTH_TOPIC, pose_stamped(frames["map"], stamp, s.truth), stamp)
             elif s.kind == "scan":
                 bag.write("/scan", laser_scan_msg(laser, s.ranges, stamp, frames["laser"],
                                                   laser.rate), stamp)
@@ -432,17 +459,16 @@ def record(world, route, out_path, *, camera_hz, compressed, seed, gridmap=None,
                 bag.write(image_topic, _image_msg(s.image, stamp, frames["optical"], compressed,
                                                   jpeg_quality), stamp)
                 n_frames += 1
-    finally:
         bag.close()
+    except BaseException:
+        bag.close()
+        os.remove(active)  # a drive that stopped half-way is no recording of the route
+        raise
+    os.replace(active, out_path)
     return RecordSummary(out_path, n_frames, last_t, time.perf_counter() - t0,
                          os.path.getsize(out_path),
                          (image_topic, "/camera/camera_info", "/scan", "/tf", "/tf_static",
-                          "/amcl_pose", "/ground_truth"))
-
-
-def _chain(first, rest):
-    yield first
-    yield from rest
+                          "/amcl_pose", TRUTH_TOPIC))
 
 
 def _image_msg(img, stamp, frame_id, compressed, quality):
