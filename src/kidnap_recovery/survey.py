@@ -513,20 +513,43 @@ def _difference(pose, ref):
 
 
 def write_photos(result: SurveyResult, directory):
-    """Each marker's and object's best crop as DIR/<place>_<what>.png; returns the paths."""
+    """Each marker's and object's best crop as DIR/<place>_<what>.png; returns {(place, what):
+    path}."""
     try:
         os.makedirs(directory, exist_ok=True)
     except OSError as e:
         raise InputError(f"cannot create {directory}: {e.strerror}") from None
-    out = []
+    out = {}
     for e in list(result.estimates.values()) + result.candidates:
         if e.photo is None:
             continue
-        path = os.path.join(directory, f"{e.place}_{e.key}.png")
+        path = os.path.abspath(os.path.join(directory, f"{e.place}_{e.key}.png"))
         if not cv2.imwrite(path, e.photo):
             raise InputError(f"cannot write image: {path}")
-        out.append(path)
+        out[(e.place, e.key)] = path
     return out
+
+
+def with_photos(library: Library, result: SurveyResult, paths) -> Library:
+    """The library whose pictures are the robot's: each trigger's, the room marker's and each
+    object's best crop (`paths` from write_photos) over every place it was seen in, where it
+    was; the user's picture elsewhere."""
+    best = {}  # ("trigger", id) | ("room_marker", None) | ("object", id) -> (score, path)
+    for (place, key), path in paths.items():
+        if place not in library.places:
+            continue  # a new candidate: no picture of the library's
+        kind = {"marker": ("trigger", library.places[place].trigger),
+                "second_marker": (ROOM_MARKER, None)}.get(key, ("object", key))
+        score = result.estimates[(place, key)].photo_score
+        if kind not in best or score > best[kind][0]:
+            best[kind] = (score, path)
+
+    def photo(kind, pattern):
+        return replace(pattern, image=best[kind][1]) if kind in best else pattern
+    return replace(
+        library, triggers={k: photo(("trigger", k), t) for k, t in library.triggers.items()},
+        objects={k: photo(("object", k), o) for k, o in library.objects.items()},
+        room_marker=library.room_marker and photo((ROOM_MARKER, None), library.room_marker))
 
 
 def report_path(output):
@@ -535,19 +558,23 @@ def report_path(output):
 
 
 def write(library, result, config, output, report_file=None, photos=None, truth=None,
-          extra=None):
+          extra=None, use_photos=False):
     """The surveyed library to `output`, its report (plus `extra` keys) to `report_file`
-    (default: report_path(output)) and, with `photos`, the photos there; returns the report."""
+    (default: report_path(output)) and, with `photos`, the photos there (and, `use_photos`, as
+    the library's pictures); returns the report."""
     rep = report(result, config, truth)
     rep.update(extra or {})
+    surveyed = surveyed_library(library, result)
+    if photos:
+        paths = write_photos(result, photos)
+        if use_photos:
+            surveyed = with_photos(surveyed, result, paths)
     try:
-        surveyed_library(library, result).save(output)
+        surveyed.save(output)
         with open(report_file or report_path(output), "w") as f:
             yaml.safe_dump(rep, f, sort_keys=False)
     except OSError as e:
         raise InputError(f"cannot write {e.filename}: {e.strerror}") from None
-    if photos:
-        write_photos(result, photos)
     return rep
 
 

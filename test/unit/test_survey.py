@@ -171,7 +171,7 @@ def test_photos_are_the_best_sightings_rectified(tmp_path, at_a):
         sv.add(f)
     result = sv.result()
     paths = write_photos(result, str(tmp_path / "photos"))
-    names = sorted(os.path.basename(p) for p in paths)
+    names = sorted(os.path.basename(p) for p in paths.values())
     assert names == ["A_fiducial_1.png", "A_fire_alarm.png", "A_marker.png"]
     import cv2
     photo = cv2.imread(str(tmp_path / "photos" / "A_marker.png"))

@@ -61,7 +61,7 @@ def surveyed(drive):
     d, bag, lib = drive
     out = str(d / "surveyed.yaml")
     code = main(["survey", "--bag", bag, "--library", lib, "-o", out, "--map", MAP,
-                 "--world", WORLD, "--photos", str(d / "photos")])
+                 "--world", WORLD, "--photos", str(d / "photos"), "--use-photos"])
     return code, out
 
 
@@ -108,6 +108,25 @@ def test_the_plot_and_the_photos_are_written(drive, surveyed):
     assert {"B_marker.png", "F_marker.png", "F_second_marker.png", "F_door.png"} <= photos
     room = cv2.imread(str(d / "photos" / "F_second_marker.png"))
     assert room.shape[0] == pytest.approx(room.shape[1], rel=0.1)  # 0.3 x 0.3 m
+
+
+
+def test_with_use_photos_the_library_is_recognised_in_its_own_photos(drive, surveyed):
+    """The written library's pictures are the robot's crops (of what it saw) or the user's (the
+    rest), and a frame of room F is recognised with them: trigger, room marker and objects."""
+    from kidnap_recovery.recognition import Recognizer
+    from kidnap_recovery.sim.simulation import Simulation
+
+    d = drive[0]
+    lib = Library.load(surveyed[1])
+    photos = str(d / "photos")
+    assert os.path.dirname(lib.room_marker.image) == photos
+    assert os.path.dirname(lib.objects["turtlebot"].image) == photos
+    assert os.path.dirname(lib.objects["poster_1"].image) == os.path.join(CONFIG, "images")
+    sim = Simulation(World.load(WORLD), seed=5)
+    frame = sim.image(pose=(24.0, 12.3, math.pi / 2), yaw_rate=0.0)
+    rec = Recognizer(lib).recognize(frame)
+    assert rec.place is not None and rec.place.id == "F", rec.vote
 
 
 def test_too_few_sightings_keep_the_library_pose_and_exit_1(drive, tmp_path, capfd):

@@ -33,6 +33,9 @@ def add_parser(sub):
                    help="survey every N-th image (default 1)")
     p.add_argument("--photos", metavar="DIR", help="write each marker's and object's best "
                    "sighting, rectified, as DIR/<place>_<what>.png")
+    p.add_argument("--use-photos", action="store_true",
+                   help="with --photos: the written library's pictures are those photos (each "
+                        "trigger's, the room marker's and each object's best), not the user's")
     p.add_argument("--report", metavar="REPORT.yaml",
                    help="the report (default: SURVEYED.report.yaml beside the output)")
     p.add_argument("--map", help="map_server YAML the robot was localized on: each frame's "
@@ -81,6 +84,8 @@ def run(args):
     if args.world:
         from ..sim.world import World
         truth = world_truth(World.load(args.world), lib)
+    if args.use_photos and not args.photos:
+        raise InputError("--use-photos: needs --photos (the directory to keep them in)")
     if args.plot and grid is None:
         raise InputError("--plot: needs --map (the survey is drawn on it)")
     config = SurveyConfig(min_sightings=args.min_sightings, max_distance=args.max_distance,
@@ -101,7 +106,8 @@ def run(args):
     extra = {"bag": {"path": args.bag, "duration_s": round((last or 0) - (first or 0), 2),
                      "poses": args.poses},
              "survey_time_s": round(time.perf_counter() - t0, 2)}
-    rep = write(lib, result, config, args.output, args.report, args.photos, truth, extra)
+    rep = write(lib, result, config, args.output, args.report, args.photos, truth, extra,
+                args.use_photos)
     if grid is not None:
         plot_path = args.plot or os.path.splitext(args.output)[0] + ".png"
         if not cv2.imwrite(plot_path, plot(result, grid)):
