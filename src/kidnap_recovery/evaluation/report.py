@@ -502,11 +502,9 @@ def legend(width, labels, colors, font_scale=0.45, margin=12):
     return strip
 
 
-def plot_map(gridmap, records, scale=2, reference="true pose", wrong="confidently wrong"):
-    """The map with each trial's true pose (green) and recovered pose (blue; magenta: a
-    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth.
-    reference, wrong: the legend's names of the first and of the wrong poses (a replay compares
-    with the localizer's pose, not the truth)."""
+def map_canvas(gridmap, scale=2):
+    """(BGR image of the map, `scale` px a cell; px(x, y) -> its pixel; arrow(x, y, yaw,
+    colour) drawing a 0.6 m arrow on it)."""
     base = np.full(gridmap.data.shape, 200, np.uint8)
     base[gridmap.data == FREE] = 255
     base[gridmap.data == OCCUPIED] = 0
@@ -523,6 +521,15 @@ def plot_map(gridmap, records, scale=2, reference="true pose", wrong="confidentl
         a = px(x, y)
         b = px(x + 0.6 * math.cos(yaw), y + 0.6 * math.sin(yaw))
         cv2.arrowedLine(img, a, b, color, 1, cv2.LINE_AA, tipLength=0.35)
+    return img, px, arrow
+
+
+def plot_map(gridmap, records, scale=2, reference="true pose", wrong="confidently wrong"):
+    """The map with each trial's true pose (green) and recovered pose (blue; magenta: a
+    confidently wrong one; grey circle: a failure), joined by a line; the estimate is drawn over the truth.
+    reference, wrong: the legend's names of the first and of the wrong poses (a replay compares
+    with the localizer's pose, not the truth)."""
+    img, px, arrow = map_canvas(gridmap, scale)
 
     for r in records:
         arrow(r["true_x"], r["true_y"], r["true_yaw"], (0, 160, 0))
