@@ -139,7 +139,9 @@ def sight(detection, pattern, frame, robot_pose=None, robot_covariance=None):
         robot_pose, robot_covariance = frame.robot_pose, frame.robot_covariance
     est = estimate_pose(_AT_ORIGIN, detection, pattern, frame.camera, frame.mount)
     p = np.array([est.x, est.y])  # the robot in the marker's frame
-    cov_pnp = np.asarray(est.covariance, float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    # relative to what the camera sees: the library's survey error is what is being measured
+    view = est.details["view_covariance"]
+    cov_pnp = np.asarray(view, float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
     x, y, yaw = robot_pose
     theta = float(wrap(yaw - est.yaw))
     c, s = math.cos(theta), math.sin(theta)
