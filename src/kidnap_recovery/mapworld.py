@@ -221,6 +221,50 @@ def _collinear_extent(segments, foot, along, normal):
     return lo, hi
 
 
+def wall_spots(grid, walls, spacing, min_length):
+    """Where a marker could hang on the traced walls: one Wall (as wall_at gives it) about
+    every `spacing` metres along each straight stretch of wall at least `min_length` long that
+    faces the cleaned free space, the spots spread evenly over the stretch. A SLAM wall is
+    jagged: its traced segments are short, the straight stretches (wall_at's extent) longer."""
+    segments = walls.segments
+    e = segments[:, 2:] - segments[:, :2]
+    length = np.hypot(e[:, 0], e[:, 1])
+    out_m = 2.5 * grid.resolution  # beyond the quarter cell the trace sits inside the floor
+    stretches = []
+    for (x0, y0, _, _), (ex, ey), n in zip(segments, e, length):
+        if n < grid.resolution:
+            continue
+        mid = np.array([x0 + ex / 2, y0 + ey / 2])
+        normal = np.array([-ey, ex]) / n
+        if not _is_free(grid, walls.free, mid + out_m * normal):
+            normal = -normal
+            if not _is_free(grid, walls.free, mid + out_m * normal):
+                continue
+        wall = wall_at(segments, mid[0], mid[1], math.atan2(normal[1], normal[0]), "", "")
+        if wall.left + wall.right >= min_length:
+            foot = np.array([wall.x, wall.y])
+            stretches.append((wall.left + wall.right, foot - wall.left * wall.along,
+                              wall.along, wall.yaw))
+    stretches.sort(key=lambda s: -s[0])
+    spots = []
+    for total, start, along, yaw in stretches:
+        n = max(1, int(total // spacing))
+        for i in range(n):
+            p = start + (i + 0.5) * total / n * along
+            if any(math.hypot(p[0] - s.x, p[1] - s.y) < spacing / 2
+                   and abs(math.remainder(yaw - s.yaw, math.tau)) < math.pi / 4 for s in spots):
+                continue
+            wall = wall_at(segments, p[0], p[1], yaw, "", "")
+            if wall.left + wall.right >= min_length:
+                spots.append(wall)
+    return spots
+
+
+def _is_free(grid, free, point):
+    r, c = (int(v) for v in grid.world_to_cell(*point))
+    return grid.inside(r, c) and bool(free[r, c])
+
+
 def layout_along_wall(wall, trigger_width, widths):
     """Offsets (m along the wall from the marker, + to the right) of pictures of `widths` beside
     a trigger of trigger_width, OBJECT_GAP_M apart, each on the side with more wall left (so
@@ -239,6 +283,25 @@ def layout_along_wall(wall, trigger_width, widths):
         offsets.append(side * (used[side] + OBJECT_GAP_M + w / 2))
         used[side] += OBJECT_GAP_M + w
     return offsets
+
+
+def overhang(wall, width):
+    """Why a picture `width` wide centred on the wall's point does not fit on its straight
+    wall (it would hang round the wall's corner or off its end), or None if it fits."""
+    if min(wall.left, wall.right) >= width / 2:
+        return None
+    return (f"a {width:.2f} m wide picture at ({wall.x:.2f}, {wall.y:.2f}) reaches past the "
+            f"end of its wall ({wall.left:.2f} m of straight wall on one side, "
+            f"{wall.right:.2f} m on the other)")
+
+
+def hung_on(segments, pose, width, source, key):
+    """wall_at for a picture placed where the library says, which must fit on that wall."""
+    wall = wall_at(segments, pose.x, pose.y, pose.yaw, source, key)
+    why = overhang(wall, width)
+    if why is not None:
+        raise MapWorldError(source, key, why)
+    return wall
 
 
 def needed_length(trigger_width, widths):
@@ -349,7 +412,7 @@ def hang(library, segments, pictures):
                         _height(trig, m.z), wall.yaw, trig.width, trig.height, tex, gen))
         if p.second_marker is not None:
             s = p.second_marker
-            w2 = wall_at(segments, s.x, s.y, s.yaw, src, f"{key}.second_marker")
+            w2 = hung_on(segments, s, library.room_marker.width, src, f"{key}.second_marker")
             tex, gen = pictures.texture("room_marker", library.room_marker)
             out.append(Hung(f"{p.id}_room_marker", "room_marker", p.id, w2.x, w2.y,
                             _height(library.room_marker, s.z), w2.yaw, library.room_marker.width,
@@ -361,7 +424,7 @@ def hang(library, segments, pictures):
                             wall.yaw, pat.width, pat.height, tex, gen))
         for oid, pose in layout.items():
             pat = library.objects[oid]
-            w3 = wall_at(segments, pose.x, pose.y, pose.yaw, src, f"{key}.layout.{oid}")
+            w3 = hung_on(segments, pose, pat.width, src, f"{key}.layout.{oid}")
             tex, gen = pictures.texture(oid, pat)
             out.append(Hung(f"{p.id}_{oid}", oid, p.id, w3.x, w3.y, _height(pat, pose.z),
                             w3.yaw, pat.width, pat.height, tex, gen))

@@ -459,8 +459,9 @@ def _walkable(grid, solid):
 
 def _unfit_candidates(grid, candidates):
     """A function (candidate, objects) -> None if the trigger and those objects hang beside the
-    candidate's marker on its wall (and its second marker on a wall), else why not; the walls
-    are those `kidnap_recovery world` traces from this map."""
+    candidate's marker on its wall (its second marker and any objects its layout places on
+    their walls too), else why not; the walls are those `kidnap_recovery world` traces from
+    this map and the rule is `world`'s (mapworld.hang)."""
     try:
         segments = mapworld.trace_walls(grid).segments
     except mapworld.MapWorldError:
@@ -468,22 +469,34 @@ def _unfit_candidates(grid, candidates):
     pool = {**candidates.objects, **candidates.fiducials}
     walls = {}
 
-    def why(c, objects):
+    def wall_of(c):
+        """The marker's Wall, or why it has none (a second marker that does not fit, too)."""
         try:
-            if c.id not in walls:
-                walls[c.id] = mapworld.wall_at(segments, c.marker.x, c.marker.y, c.marker.yaw,
-                                               candidates.source, f"candidates.{c.id}.marker")
-                if c.second_marker is not None:
-                    s = c.second_marker
-                    mapworld.wall_at(segments, s.x, s.y, s.yaw, candidates.source,
-                                     f"candidates.{c.id}.second_marker")
+            wall = mapworld.wall_at(segments, c.marker.x, c.marker.y, c.marker.yaw,
+                                    candidates.source, f"candidates.{c.id}.marker")
+            if c.second_marker is not None:
+                mapworld.hung_on(segments, c.second_marker, candidates.room_marker.width,
+                                 candidates.source, f"candidates.{c.id}.second_marker")
+            return wall
         except mapworld.MapWorldError as e:
-            walls[c.id] = str(e).split(": ", 2)[-1]
+            return str(e).split(": ", 2)[-1]
+
+    def why(c, objects):
+        if c.id not in walls:
+            walls[c.id] = wall_of(c)
         wall = walls[c.id]
         if isinstance(wall, str):
             return wall
+        layout = c.layout or {}
+        for o in objects:
+            if o in layout:
+                try:
+                    mapworld.hung_on(segments, layout[o], pool[o].width, candidates.source,
+                                     f"candidates.{c.id}.layout.{o}")
+                except mapworld.MapWorldError as e:
+                    return str(e).split(": ", 2)[-1]
         trigger = candidates.triggers[c.trigger].width
-        widths = [pool[o].width for o in objects]
+        widths = [pool[o].width for o in objects if o not in layout]
         if mapworld.layout_along_wall(wall, trigger, widths) is None:
             return (f"its trigger and {len(widths)} objects need "
                     f"{mapworld.needed_length(trigger, widths):.2f} m along the wall at "

@@ -151,3 +151,34 @@ def test_a_place_layout_puts_its_objects_where_it_says(tmp_path):
     assert hung["poster"].y == pytest.approx(5.0) and hung["poster"].z == pytest.approx(1.5)
     assert abs(hung["poster"].x - ROOM[0]) < 0.05  # snapped onto the west wall
     assert abs(hung["door"].y - 3.0) < 1.0  # the rest beside the trigger
+
+
+def test_a_picture_reaching_round_a_corner_is_named(tmp_path):
+    """A picture the library places itself (a layout object, a room's second marker) must fit
+    on its straight wall: one reaching past the wall's end would hang round the corner."""
+    import types
+
+    from kidnap_recovery.library import MarkerPose
+    from kidnap_recovery.mapworld import Pictures, hang, hung_on, overhang
+
+    segments = trace_walls(slam_map()).segments
+    lib = library(tmp_path, {"W": {"trigger": "trigger", "kind": "hallway",
+                                   "marker": {"x": 0.0, "y": 3.0, "yaw": 0.0},
+                                   "objects": ["poster", "door"]}})
+    place = lib.places["W"]
+
+    def laid_at(y):
+        lib.places["W"] = types.SimpleNamespace(
+            **{k: getattr(place, k) for k in ("id", "trigger", "kind", "marker", "objects",
+                                              "second_marker")},
+            layout={"poster": MarkerPose(0.05, y, 0.0, 1.5)})
+        return hang(lib, segments, Pictures(str(tmp_path)))
+
+    # the west wall ends at the room's north-west corner (y = 6): a 0.6 m poster centred
+    # 0.2 m from it would reach round the corner; 0.5 m from it, it fits
+    with pytest.raises(MapWorldError, match=r"places.W.layout.poster: a 0.60 m wide picture "
+                                            r"at \(0.\d+, 5.80\) reaches past the end"):
+        laid_at(ROOM[3] - 0.2)
+    assert {h.label for h in laid_at(ROOM[3] - 0.5)} == {"trigger", "poster", "door"}
+    wall = hung_on(segments, MarkerPose(0.05, ROOM[3] - 0.5, 0.0, 1.5), 0.6, "m", "k")
+    assert overhang(wall, 0.6) is None and overhang(wall, 1.0) is not None

@@ -610,6 +610,22 @@ def test_a_place_whose_objects_do_not_fit_on_its_wall_is_named(tmp_path):
     assert "2.60 m along the wall" in m.report.unfit_candidates["B"]
 
 
+def test_a_layout_object_reaching_round_a_corner_is_unfit():
+    """A candidate's layout object must fit on its own wall, as `world` hangs it: the west
+    wall ends at the room's north-west corner (y = 6)."""
+    from slam_map import ROOM, slam_map
+
+    grid = slam_map()
+    corner = {"layout": {"poster": {"x": 0.0, "y": ROOM[3] - 0.2, "yaw": E}}}
+    c = cands({"R": (0.0, 3.0, E, ["poster", "door"], corner),
+               "S": (5.0, 0.0, N, ["poster", "bench"])})
+    c.objects["poster"] = dataclasses.replace(c.objects["poster"], width=0.6)
+    m = plan(grid, c, FOV, 0.6, (1.0, 4.0))
+    assert "R" not in m.library.places and "S" in m.library.places
+    assert "layout.poster" not in m.report.unfit_candidates["R"]  # the key is not the reason
+    assert "reaches past the end of its wall" in m.report.unfit_candidates["R"]
+
+
 def test_plot_labels_do_not_overlap_with_many_places():
     from kidnap_recovery.commands.mark import _Labels
 
