@@ -87,3 +87,33 @@ def test_library_show(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["matrix"]["door"] == {"A": 0, "B": 1, "C": 1, "D": 1, "E": 0, "F": 1}
     assert out["quality"]["min"] >= 0.6
+
+
+def test_library_show_stays_readable_with_many_places_and_long_ids(tmp_path, capsys):
+    """45 places with long ids: the summary first, then one place a line (no matrix wider than
+    the page); a small library keeps its matrix."""
+    import yaml
+
+    from kidnap_recovery.commands.library import WIDTH
+
+    ids = [f"north_wing_corridor_place_{i:02d}" for i in range(45)]
+    places = {p: {"trigger": "trigger", "kind": "hallway", "marker": {"x": i, "y": 0, "yaw": 0},
+                  "objects": [f"poster_{i}", f"poster_{(i + 1) % 45}"]}
+              for i, p in enumerate(ids)}
+    lib = tmp_path / "lib.yaml"
+    lib.write_text(yaml.safe_dump({
+        "triggers": {"trigger": {"width": 0.3, "height": 0.6}},
+        "objects": {f"poster_{i}": {"width": 0.4, "height": 0.5} for i in range(45)},
+        "places": places}))
+    assert main(["library", "show", str(lib), "--no-images"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert max(len(line) for line in lines) <= WIDTH
+    assert lines[1].startswith("quality: mean pairwise distance 0.9")
+    assert "smallest 0.6667" in lines[1]
+    row = next(i for i, line in enumerate(lines) if line.split()[:2] == [ids[7], "trigger:"])
+    assert lines[row].split() == [ids[7], "trigger:", "poster_7,", "poster_8"]
+    nearest = " ".join(lines[row + 1:row + 3]).split()  # wrapped under the place's objects
+    assert nearest == ["nearest:", ids[6], "0.6667,", ids[8], "0.6667"]
+    assert main(["library", "show", LIB, "--no-images"]) == 0
+    small = capsys.readouterr().out.splitlines()
+    assert small[2].split() == ["A", "B", "C", "D", "E", "F"]  # the matrix, as before

@@ -5,6 +5,7 @@ object hangs and how far from its marker; with the images, how findable each obj
 order."""
 import json
 import math
+import textwrap
 
 from ..gridmap import GridMap
 from ..library import Library
@@ -45,22 +46,12 @@ def show_library(args):
         return 0
     print(f"library {lib.name}: {len(places)} places, {len(lib.objects)} objects, "
           f"{len(lib.triggers)} trigger(s)")
-    w = max([len(o) for o in lib.objects] + [len("trigger")]) + 2
-    print("".ljust(w) + "".join(p.rjust(8) for p in places))
-    print("trigger".ljust(w) + "".join(lib.places[p].trigger[:7].rjust(8) for p in places))
-    for o, row in zip(lib.objects, matrix):
-        print(o.ljust(w) + "".join(str(v).rjust(8) for v in row))
-    print("\nset distances D = 1 - NS/(NA + NB - NS):")
-    print("".ljust(4) + "".join(p.rjust(8) for p in places))
-    for a in places:
-        cells = []
-        for b in places:
-            d = 0.0 if a == b else dist.get((a, b), dist.get((b, a)))
-            cells.append(f"{d:8.4f}")
-        print(a.ljust(4) + "".join(cells))
     if quality["mean"] is not None:
-        print(f"\nquality: mean pairwise distance {quality['mean']:.4f}, "
-              f"smallest {quality['min']:.4f}")
+        closest = [f"{a}-{b}" for (a, b), d in dist.items() if d <= quality["min"] + 1e-9]
+        print(textwrap.fill(f"quality: mean pairwise distance {quality['mean']:.4f}, smallest "
+                            f"{quality['min']:.4f} ({_listed(closest, 3)})", WIDTH,
+                            subsequent_indent="  "))
+    print_tables(lib, places, matrix, dist)
     if findable is not None:
         print_findability(findable)
     layout = layout_distances(lib)
@@ -69,6 +60,52 @@ def show_library(args):
         for pid, objs in layout.items():
             print(f"  {pid}: " + ", ".join(f"{o} {d:.2f}" for o, d in objs.items()))
     return 0
+
+
+WIDTH = 100  # characters: tables wider than this are printed one place a line instead
+NEAREST = 3  # places listed as a place's nearest when the distance matrix is too wide
+
+
+def print_tables(lib, places, matrix, dist):
+    """The place x object matrix and the set distances; when they would be wider than WIDTH
+    (many places, long ids), one place a line: its trigger and objects, its nearest places."""
+    label = max([len(o) for o in lib.objects] + [len("trigger")]) + 2
+    col = max([len(p) for p in places] + [7]) + 1
+
+    def distance(a, b):
+        return 0.0 if a == b else dist.get((a, b), dist.get((b, a)))
+
+    if label + col * len(places) <= WIDTH:
+        print("".ljust(label) + "".join(p.rjust(col) for p in places))
+        print("trigger".ljust(label) + "".join(lib.places[p].trigger[:col - 1].rjust(col)
+                                               for p in places))
+        for o, row in zip(lib.objects, matrix):
+            print(o.ljust(label) + "".join(str(v).rjust(col) for v in row))
+        print("\nset distances D = 1 - NS/(NA + NB - NS):")
+        row_label = max(len(p) for p in places) + 2
+        print("".ljust(row_label) + "".join(p.rjust(col) for p in places))
+        for a in places:
+            print(a.ljust(row_label) + "".join(f"{distance(a, b):{col}.4f}" for b in places))
+        return
+    print(textwrap.fill(f"places ({len(places)}, too many for a matrix {WIDTH} characters "
+                        f"wide), one a line: trigger: objects; then the {NEAREST} nearest "
+                        "places that share an object with it, by set distance "
+                        "D = 1 - NS/(NA + NB - NS)", WIDTH, initial_indent="\n"))
+    indent = " " * (max(len(p) for p in places) + 4)
+    for p in places:
+        place = lib.places[p]
+        print(textwrap.fill(f"{place.trigger}: {', '.join(place.objects) or '(none)'}",
+                            WIDTH, initial_indent=f"  {p}".ljust(len(indent)),
+                            subsequent_indent=indent, break_on_hyphens=False))
+        near = sorted((distance(p, q), q) for q in places if q != p and distance(p, q) < 1)
+        text = ("nearest: " + ", ".join(f"{q} {d:.4f}" for d, q in near[:NEAREST]) if near
+                else "shares no object with another place")
+        print(textwrap.fill(text, WIDTH, initial_indent=indent, subsequent_indent=indent))
+
+
+def _listed(items, most):
+    return ", ".join(items[:most]) + (f" and {len(items) - most} more pairs" if len(items) > most
+                                      else "")
 
 
 def layout_distances(lib):
