@@ -182,3 +182,26 @@ def test_a_picture_reaching_round_a_corner_is_named(tmp_path):
     assert {h.label for h in laid_at(ROOM[3] - 0.5)} == {"trigger", "poster", "door"}
     wall = hung_on(segments, MarkerPose(0.05, ROOM[3] - 0.5, 0.0, 1.5), 0.6, "m", "k")
     assert overhang(wall, 0.6) is None and overhang(wall, 1.0) is not None
+
+
+def test_wall_spots_line_every_straight_wall_facing_the_floor(walls):
+    """Where markers could go on a SLAM map: spots spread along each straight stretch long
+    enough, facing the floor, never two within half the spacing on one wall."""
+    from kidnap_recovery.mapworld import wall_spots
+
+    grid = slam_map()
+    spots = wall_spots(grid, walls, 3.0, 1.0)
+    for s in spots:
+        front = np.array([s.x, s.y]) + 0.3 * np.array([math.cos(s.yaw), math.sin(s.yaw)])
+        assert walls.free[grid.world_to_cell(*front)]  # faces the floor
+        assert s.left + s.right >= 1.0
+    south = [s for s in spots if abs(s.y - ROOM[1]) < 0.1 and abs(s.yaw - math.pi / 2) < 0.1]
+    assert len(south) == 3  # the room's 10 m south wall, every 3 m
+    assert np.diff(sorted(s.x for s in south)) == pytest.approx([10 / 3] * 2, abs=0.1)
+    block = [s for s in spots if BLOCK[0] - 0.1 < s.x < BLOCK[2] + 0.1
+             and BLOCK[1] - 0.1 < s.y < BLOCK[3] + 0.1]
+    assert len(block) == 4  # one on each of the unmapped block's 1.5 m faces, facing out
+    quarter = [math.degrees(s.yaw) / 90 for s in block]
+    assert sorted(round(q) % 4 for q in quarter) == [0, 1, 2, 3]  # out of each face
+    assert max(abs(q - round(q)) for q in quarter) * 90 < 2
+    assert not wall_spots(grid, walls, 3.0, 11.0)  # no straight wall is 11 m long
