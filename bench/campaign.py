@@ -1,12 +1,20 @@
 #!/usr/bin/env python3
-"""The goal campaign (issue 8) in Broun Hall at 1280x720; prints the README's table.
+"""The goal campaign (issue 8) in any building at 1280x720 (Broun Hall by default); prints the
+README's table.
 
 Runs, each into its own directory under --out:
   pnp/       random (in view), offcentre, covered, adversarial and mcl with the default PnP model
   thesis/    random and offcentre with the thesis's distance/arc model, for comparison
   anywhere/  random free poses, the robot turning to search
 
-    python3 bench/campaign.py [--random 200] [--seed 1] [--out /tmp/kidnap_campaign]
+    python3 bench/campaign.py [--building broun_hall] [--random 200] [--seed 1]
+        [--out /tmp/kidnap_campaign]
+    python3 bench/campaign.py --world W.yaml --library L.yaml [--map M.yaml] ...
+
+--building is a folder of config/: its world.yaml and library.yaml, or, for a building `world`
+made from its map (config/broun_hall_marked), its world_library.yaml (with the drawn pictures'
+photos) and map.yaml, the map the robot localizes against. The thesis's column is printed only
+for the thesis's own library.
 
 Each part is also one `kidnap_recovery evaluate` command (printed), since every campaign's trials
 depend only on the seed, the campaign and the trial number.
@@ -21,20 +29,31 @@ sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
 from kidnap_recovery.evaluation import command_line, evaluate  # noqa: E402
 from kidnap_recovery.evaluation.report import THESIS  # noqa: E402
+from kidnap_recovery.evaluation.views import is_thesis_library  # noqa: E402
+from kidnap_recovery.library import Library  # noqa: E402
 
 ROOT = os.path.join(HERE, "..")
-WORLD = os.path.relpath(os.path.join(ROOT, "config", "broun_hall", "world.yaml"))
-LIB = os.path.relpath(os.path.join(ROOT, "config", "broun_hall", "library.yaml"))
 
 
-def run(out, seed, counts, **kw):
+def building_files(name):
+    """(world, library, map or None) of config/<name>/."""
+    base = os.path.relpath(os.path.join(ROOT, "config", name))
+    world = os.path.join(base, "world.yaml")
+    made = os.path.join(base, "world_library.yaml")  # `world` made it from the map
+    if os.path.isfile(made):
+        return world, made, os.path.join(base, "map.yaml")
+    return world, os.path.join(base, "library.yaml"), None
+
+
+def run(files, out, seed, counts, **kw):
+    world, lib, map_path = files
     t0 = time.perf_counter()
-    s = evaluate(WORLD, LIB, max(counts.values()), seed, out, campaigns=list(counts),
-                 trials_per_campaign=counts, **kw)
+    s = evaluate(world, lib, max(counts.values()), seed, out, campaigns=list(counts),
+                 trials_per_campaign=counts, map_path=map_path, **kw)
     for c, n in counts.items():
-        print("  " + command_line(WORLD, LIB, n, seed, out, campaigns=[c],
+        print("  " + command_line(world, lib, n, seed, out, campaigns=[c],
                                   pose_model=kw.get("pose_model", "pnp"),
-                                  anywhere=kw.get("anywhere", False)))
+                                  anywhere=kw.get("anywhere", False), map_path=map_path))
     print(f"  ({time.perf_counter() - t0:.0f} s)", flush=True)
     return s
 
@@ -48,41 +67,57 @@ def main():
     ap.add_argument("--random", type=int, default=200, help="random in-view kidnaps")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default="/tmp/kidnap_campaign")
+    ap.add_argument("--building", default="broun_hall", help="a folder of config/")
+    ap.add_argument("--world", help="a world file instead of --building's (with --library)")
+    ap.add_argument("--library", help="the library for --world")
+    ap.add_argument("--map", help="map_server YAML the robot localizes against (with --world)")
     args = ap.parse_args()
+    if (args.world is None) != (args.library is None):
+        ap.error("--world and --library go together")
+    files = ((args.world, args.library, args.map) if args.world else
+             building_files(args.building))
+    name = (os.path.splitext(os.path.basename(args.world))[0] if args.world else
+            args.building)
+    thesis_column = is_thesis_library(Library.load(files[1]))
     n = args.random
     print("Commands:")
-    pnp = run(os.path.join(args.out, "pnp"), args.seed,
+    pnp = run(files, os.path.join(args.out, "pnp"), args.seed,
               {"random": n, "offcentre": max(8, n // 5), "covered": max(15, 3 * 15 * n // 200),
                "adversarial": max(21, 3 * 21 * n // 200), "mcl": n})
-    thesis = run(os.path.join(args.out, "thesis"), args.seed,
+    thesis = run(files, os.path.join(args.out, "thesis"), args.seed,
                  {"random": max(6, 3 * n // 10), "offcentre": max(8, n // 5)},
                  pose_model="thesis")
-    anywhere = run(os.path.join(args.out, "anywhere"), args.seed, {"random": max(6, n // 5)},
+    anywhere = run(files, os.path.join(args.out, "anywhere"), args.seed,
+                   {"random": max(6, n // 5)},
                    anywhere=True)
 
     c = pnp["campaigns"]
-    print(f"\n### Within the field of view, Broun Hall, 1280x720 ({pnp['trials']} random "
+    print(f"\n### Within the field of view, {name}, 1280x720 ({pnp['trials']} random "
           f"kidnaps, seed {args.seed})\n")
-    print("| measure | PnP (default) | thesis model | goal | thesis (real robot) |")
-    print("|---|---:|---:|---:|---|")
-    for name, g in pnp["goals"].items():
-        tg = thesis["goals"][name]
-        rate = name in ("recognition", "wrong place")
-        f = "{:.1%}" if rate else "{:.3f}"
-        print(f"| {name} | {fmt(g['value'], f)}{'' if g['met'] else ' (missed)'} | "
-              f"{fmt(tg['value'], f)} | {g['goal']} | {THESIS[name]} |")
-    print(f"| recovered (published) | {pnp['recovery_rate']:.1%} | "
-          f"{thesis['recovery_rate']:.1%} | | |")
-    print(f"| position error p95 / max (m) | {fmt(pnp['position_error_m']['p95'])} / "
-          f"{fmt(pnp['position_error_m']['max'])} | {fmt(thesis['position_error_m']['p95'])} / "
-          f"{fmt(thesis['position_error_m']['max'])} | | 1.38 max (§4.3.1) |")
-    print(f"| latency p95 (s) | {fmt(pnp['latency_s']['p95'])} | "
-          f"{fmt(thesis['latency_s']['p95'])} | | |")
+    real = " thesis (real robot) |" if thesis_column else ""
+    print(f"| measure | PnP (default) | thesis model | goal |{real}")
+    print("|---|---:|---:|---:|" + ("---|" if thesis_column else ""))
+
+    def row(label, *cells, thesis_figure=""):
+        print(f"| {label} | " + " | ".join(cells) + " |"
+              + (f" {thesis_figure} |" if thesis_column else ""))
+
+    for goal, g in pnp["goals"].items():
+        tg = thesis["goals"][goal]
+        f = "{:.1%}" if goal in ("recognition", "wrong place") else "{:.3f}"
+        row(goal, f"{fmt(g['value'], f)}{'' if g['met'] else ' (missed)'}", fmt(tg['value'], f),
+            str(g["goal"]), thesis_figure=THESIS[goal])
+    row("recovered (published)", f"{pnp['recovery_rate']:.1%}", f"{thesis['recovery_rate']:.1%}",
+        "")
+    row("position error p95 / max (m)", f"{fmt(pnp['position_error_m']['p95'])} / "
+        f"{fmt(pnp['position_error_m']['max'])}", f"{fmt(thesis['position_error_m']['p95'])} / "
+        f"{fmt(thesis['position_error_m']['max'])}", "", thesis_figure="1.38 max (§4.3.1)")
+    row("latency p95 (s)", fmt(pnp['latency_s']['p95']), fmt(thesis['latency_s']['p95']), "")
     print("\n| other campaign | trials | right place | failures | wrong places (published) |")
     print("|---|---:|---:|---:|---:|")
-    for name in ("offcentre", "covered", "adversarial"):
-        s = c[name]
-        print(f"| {name} | {s['trials']} | {s['recognition_rate']:.1%} | {s['failures']} | "
+    for campaign in ("offcentre", "covered", "adversarial"):
+        s = c[campaign]
+        print(f"| {campaign} | {s['trials']} | {s['recognition_rate']:.1%} | {s['failures']} | "
               f"{s['wrong_places']} ({s['wrong_places_published']}) |")
     a = anywhere["campaigns"]["random"]
     v = a.get("in_view", a)
