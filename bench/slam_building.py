@@ -1,62 +1,101 @@
 """The whole user path on a real SLAM map: map -> `mark` -> `world` -> `evaluate --map`.
 
-Candidates stand for what a user would list: one per traced wall segment at least LONG_WALL_M
-long and SPACING_M from the others (its middle, facing the free side, 1.2 m high), each with two
-objects of its own and one shared with the previous candidate (so places are alike, as real
-ones are); all pictures are drawn by `world`. The planner marks from the largest room's seed; the evaluation kidnaps the robot in
-front of each place (random campaign; with --anywhere at any free pose, turning to search) and
-localizes against the map itself.
+Candidates stand for what a user would list: a spot about every SPACING_M metres along every
+straight stretch of the traced walls that can hold a trigger and an object (mapworld.wall_spots:
+a SLAM wall is jagged, so its traced segments are short but its straight stretches are not),
+facing the floor, MARKER_Z high; each with two objects of its own and one shared with the
+previous candidate (so places are alike, as real ones are), as many of them as fit beside the
+trigger, the group centred on the spot; all pictures are drawn by `world`. The planner marks
+from the largest room's seed; the evaluation kidnaps the robot in front of each place (random
+campaign; with --anywhere at any free pose, turning to search) and localizes against the map
+itself.
 
     python3 bench/slam_building.py MAP.yaml --out DIR [--trials 40] [--seeds 1 2 3]
-        [--fov 2,10] [--angle 50] [--anywhere]
+        [--fov MIN,MAX] [--angle DEG] [--anywhere] [--jobs 1]
+    python3 bench/slam_building.py --willow willow-full.pgm --out DIR ...
 
-Prints the planner's figures and one row per seed (recognition, wrong places, position error).
+--willow: Willow Garage's map from ros-simulation/stage_ros (world/willow-full.pgm, BSD; kept
+out of this repository): `git --git-dir /work/.mirror/ros-simulation+stage_ros/repo show
+HEAD:world/willow-full.pgm > willow-full.pgm`, or from GitHub. 540 x 587 px for 54.0 x 58.7 m
+(willow-erratic.world's floorplan size), so 0.1 m per pixel. It is a probability image, not a
+trinary map_saver one: unknown is grey 206 (p = 0.19), walls are every shade darker, free space
+white. The bench writes DIR/willow.pgm upsampled to 0.05 m (the cell size gmapping gives) and
+DIR/willow.yaml with free_thresh 0.1 and occupied_thresh 0.2, so that every pixel darker than
+unknown is an obstacle (at map_server's default 0.65 the grey walls are unknown: the scan check
+then finds 35 % of the laser's beams off the map, on walls `world` made of unknown regions).
+
+Prints the planner's figures and one row per seed.
 """
 import argparse
+import dataclasses
 import json
 import math
 import os
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import yaml
 
 from kidnap_recovery import cli
 from kidnap_recovery.gridmap import GridMap
-from kidnap_recovery.mapworld import rooms_from, trace_walls
+from kidnap_recovery.mapworld import (OBJECT_GAP_M, WALL_END_MARGIN_M, MapWorldError,
+                                      layout_along_wall, rooms_from, trace_walls, wall_at,
+                                      wall_spots)
 
-LONG_WALL_M = 1.2
 SPACING_M = 3.0
-OBJECT_SIZES = ((0.3, 0.4), (0.4, 0.5), (0.25, 0.3), (0.35, 0.45))
+TRIGGER = (0.3, 0.6)
+MARKER_Z = 0.8
+OBJECT_SIZES = ((0.3, 0.4), (0.4, 0.5), (0.3, 0.3), (0.35, 0.45))
+# a trigger and one object side by side (mapworld's layout rule)
+MIN_WALL_M = TRIGGER[0] + OBJECT_GAP_M + min(w for w, _ in OBJECT_SIZES) + 2 * WALL_END_MARGIN_M
 
 
 def candidates(grid):
     walls = trace_walls(grid)
     spec, objects, shared = {}, {}, None
-    for x1, y1, x2, y2 in walls.segments:
-        length = math.hypot(x2 - x1, y2 - y1)
-        if length < LONG_WALL_M:
-            continue
-        mx, my = (x1 + x2) / 2, (y1 + y2) / 2
-        if any(math.hypot(mx - m["marker"]["x"], my - m["marker"]["y"]) < SPACING_M
-               for m in spec.values()):
-            continue
-        nx, ny = -(y2 - y1) / length, (x2 - x1) / length
-        r, c = grid.world_to_cell(mx + 0.3 * nx, my + 0.3 * ny)
-        if not (grid.inside(r, c) and walls.free[r, c]):
-            nx, ny = -nx, -ny
-        k = len(spec)
+    for k, spot in enumerate(wall_spots(grid, walls, SPACING_M, MIN_WALL_M)):
         own = [f"obj_{k}_{i}" for i in range(2)]
-        for i, o in enumerate(own):
-            w, h = OBJECT_SIZES[(k + i) % len(OBJECT_SIZES)]
-            objects[o] = {"width": w, "height": h}
-        spec[f"P{k}"] = {"kind": "hallway", "objects": own + ([shared] if shared else []),
-                         "marker": {"x": round(float(mx), 3), "y": round(float(my), 3),
-                                    "z": 1.2, "yaw": round(math.atan2(ny, nx), 4)}}
+        sizes = {o: OBJECT_SIZES[(k + i) % len(OBJECT_SIZES)] for i, o in enumerate(own)}
+        if shared is not None:
+            sizes[shared] = (objects[shared]["width"], objects[shared]["height"])
+        listed = list(sizes)  # as many of its objects as fit beside the trigger, its own first
+        while listed and not fits(walls, spot, [sizes[o][0] for o in listed]):
+            listed.pop()
+        if not listed:
+            continue
+        x, y = centred(spot, [sizes[o][0] for o in listed])
+        for o in own:
+            objects[o] = {"width": sizes[o][0], "height": sizes[o][1]}
+        spec[f"P{k}"] = {"kind": "hallway", "objects": listed,
+                         "marker": {"x": round(x, 3), "y": round(y, 3), "z": MARKER_Z,
+                                    "yaw": round(spot.yaw, 4)}}
         shared = own[0]
     return {"name": os.path.splitext(os.path.basename(grid.source))[0],
-            "triggers": {"trigger": {"width": 0.3, "height": 0.6}},
+            "triggers": {"trigger": {"width": TRIGGER[0], "height": TRIGGER[1]}},
             "fiducials": {f"fiducial_{i}": {"width": 0.3, "height": 0.3} for i in range(2, 12)},
             "objects": objects, "candidates": spec}
+
+
+def fits(walls, spot, widths):
+    x, y = centred(spot, widths)
+    try:
+        wall = wall_at(walls.segments, x, y, spot.yaw, "", "")
+    except MapWorldError:  # centred onto a jog of the stretch, no straight wall under it
+        return False
+    return layout_along_wall(wall, TRIGGER[0], widths) is not None
+
+
+def centred(spot, widths):
+    """The marker's point that centres it and its objects (laid out as `world` does) on the
+    spot, kept on the spot's straight wall."""
+    free = dataclasses.replace(spot, left=math.inf, right=math.inf)
+    offsets = layout_along_wall(free, TRIGGER[0], widths)
+    lo = min([-TRIGGER[0] / 2] + [o - w / 2 for o, w in zip(offsets, widths)])
+    hi = max([TRIGGER[0] / 2] + [o + w / 2 for o, w in zip(offsets, widths)])
+    margin = WALL_END_MARGIN_M
+    shift = float(np.clip(-(lo + hi) / 2, -spot.left + margin - lo, spot.right - margin - hi))
+    x, y = np.array([spot.x, spot.y]) + shift * spot.along
+    return float(x), float(y)
 
 
 def run(argv):
@@ -65,44 +104,74 @@ def run(argv):
         raise SystemExit(f"{' '.join(argv)}: exit {code}")
 
 
+def willow_map(pgm, out_dir):
+    """DIR/willow.yaml (and .pgm) from stage_ros's willow-full.pgm (the module's notes)."""
+    import cv2
+
+    image = cv2.imread(pgm, cv2.IMREAD_GRAYSCALE)
+    if image is None:
+        raise SystemExit(f"{pgm}: cannot read the image")
+    cv2.imwrite(os.path.join(out_dir, "willow.pgm"),
+                cv2.resize(image, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST))
+    path = os.path.join(out_dir, "willow.yaml")
+    with open(path, "w") as f:
+        yaml.safe_dump({"image": "willow.pgm", "resolution": 0.05, "origin": [0.0, 0.0, 0.0],
+                        "negate": 0, "occupied_thresh": 0.2, "free_thresh": 0.1}, f)
+    return path
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("map", help="map_server YAML")
+    ap.add_argument("map", nargs="?", help="map_server YAML")
+    ap.add_argument("--willow", metavar="PGM", help="stage_ros's willow-full.pgm instead of a map")
     ap.add_argument("--out", required=True, help="folder for the candidates, library, world")
     ap.add_argument("--trials", type=int, default=40)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--fov", default="2,10")
     ap.add_argument("--anywhere", action="store_true", help="evaluate --anywhere")
-    ap.add_argument("--angle", default="50",
-                    help="degrees: the evaluation's own off-axis limit (views.MAX_OFF_AXIS); a "
-                         "place accepted at 60 may have no pose the evaluation counts as seeing it")
+    ap.add_argument("--jobs", type=int, default=1, help="seeds evaluated at once")
+    ap.add_argument("--fov", help="the planner's MIN,MAX (m); default 2,10 (the random "
+                                  "campaign's distances), with --anywhere 1.8,12")
+    ap.add_argument("--angle", help="the planner's angle limit (degrees); default 50 (the "
+                                    "random campaign's off-axis limit, views.MAX_OFF_AXIS: a "
+                                    "place accepted at 60 may have no pose it counts as seeing "
+                                    "it), with --anywhere 60 (the thesis's)")
     args = ap.parse_args()
+    if (args.map is None) == (args.willow is None):
+        ap.error("give a map YAML or --willow PGM")
+    fov = args.fov or ("1.8,12" if args.anywhere else "2,10")
+    angle = args.angle or ("60" if args.anywhere else "50")
     os.makedirs(args.out, exist_ok=True)
-    grid = GridMap.load(args.map)
+    map_path = args.map or willow_map(args.willow, args.out)
+    grid = GridMap.load(map_path)
     cands = os.path.join(args.out, "candidates.yaml")
     with open(cands, "w") as f:
         yaml.safe_dump(candidates(grid), f, sort_keys=False)
     start = next(iter(rooms_from(grid, trace_walls(grid).free).values()))
     marked = os.path.join(args.out, "marked.yaml")
-    run(["mark", "--map", args.map, "--candidates", cands, "--fov", args.fov, "--angle",
-         args.angle, "--start", f"{start[0]},{start[1]}", "-o", marked,
+    run(["mark", "--map", map_path, "--candidates", cands, "--fov", fov, "--angle", angle,
+         "--start", f"{start[0]},{start[1]}", "-o", marked,
          "--plot", os.path.join(args.out, "marking.png")])
     world = os.path.join(args.out, "world.yaml")
-    run(["world", "--map", args.map, "--library", marked, "-o", world])
+    run(["world", "--map", map_path, "--library", marked, "-o", world])
     library = os.path.join(args.out, "world_library.yaml")
-    print("| seed | trials | recognised | wrong place | position error mean (m) | "
-          "heading error mean (°) |")
-    print("|---|---:|---:|---:|---:|---:|")
-    for seed in args.seeds:
-        out = os.path.join(args.out, f"eval_{seed}")
-        run(["evaluate", "--world", world, "--library", library, "--map", args.map,
-             "--trials", str(args.trials), "--seed", str(seed), "--out", out, "--json"]
-            + (["--anywhere"] if args.anywhere else []))
+    outs = [os.path.join(args.out, f"eval_{seed}") for seed in args.seeds]
+    commands = [["evaluate", "--world", world, "--library", library, "--map", map_path,
+                 "--trials", str(args.trials), "--seed", str(seed), "--out", out]
+                + (["--anywhere"] if args.anywhere else []) for seed, out in zip(args.seeds, outs)]
+    for c in commands:
+        print("kidnap_recovery " + " ".join(c), flush=True)
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        list(pool.map(run, commands))
+    print("| seed | trials | recovered | recognised | confidently wrong | wrong places | "
+          "position error mean (m) | heading error mean (°) |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    for seed, out in zip(args.seeds, outs):
         with open(os.path.join(out, "summary.json")) as f:
-            s = json.load(f)
-        pos, head = s["position_error_m"]["mean"], s.get("heading_error_deg", {}).get("mean")
-        print(f"| {seed} | {s['trials']} | {s['recognition_rate']:.1%} | "
-              f"{s['wrong_place_rate']:.1%} | {pos if pos is None else f'{pos:.3f}'} | "
+            s = json.load(f)["campaigns"]["random"]
+        pos, head = s["position_error_m"]["mean"], s["heading_error_deg"]["mean"]
+        print(f"| {seed} | {s['trials']} | {s['recovery_rate']:.1%} | "
+              f"{s['recognition_rate']:.1%} | {s['confidently_wrong']} | {s['wrong_places']} | "
+              f"{pos if pos is None else f'{pos:.3f}'} | "
               f"{head if head is None else f'{head:.2f}'} |")
 
 
