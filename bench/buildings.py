@@ -20,7 +20,10 @@ from kidnap_recovery.evaluation import command_line, evaluate  # noqa: E402
 
 CAMPAIGNS = ("random", "adversarial")
 ROWS = (  # label, figure of a campaign's summary, format
-    ("recognition", lambda s: s["recognition_rate"], "{:.1%}"),
+    ("recognition (trials with a place to name)", lambda s: s["recognition_rate"], "{:.1%}"),
+    ("trials with a place to name", lambda s: s["answerable"], "{:.0f}"),
+    ("right answers (the place, or none where none is to name)",
+     lambda s: s["right_answer_rate"], "{:.1%}"),
     ("wrong places", lambda s: s["wrong_places"], "{:.0f}"),
     ("wrong places published", lambda s: s["wrong_places_published"], "{:.0f}"),
     ("gross errors (> 0.5 m or 10°)", lambda s: s["gross_errors"], "{:.0f}"),

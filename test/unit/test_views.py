@@ -116,3 +116,17 @@ def test_the_plot_legend_wraps_many_long_place_ids():
     assert strip.shape[1] == 900 and strip.shape[0] > 8 * 22  # many rows
     ink = np.where((strip < 200).any(axis=2).any(axis=0))[0]
     assert ink.max() < 900 - 6  # nothing runs off the right edge
+
+
+def test_a_case_has_a_place_to_name_only_when_what_shows_singles_it_out(tmp_path):
+    base = os.path.join(REPO, "config", "broun_hall")
+    world = World.load(os.path.join(base, "world.yaml"))
+    library = Library.load(os.path.join(base, "library.yaml"))
+    cases = {c.name: c for c in views.adversarial_cases(world, library, str(tmp_path))}
+    told = {name: views.answerable(c, library) for name, c in cases.items()}
+    assert told["A without fire_alarm"] is False  # fiducial_1 alone: C's too
+    assert told["A without fiducial_1"] is False  # the fire alarm alone: B's and E's too
+    assert told["B without door"] is True  # the extinguisher is B's alone
+    assert told["E without fire_alarm"] is True  # poster 2 is E's alone
+    assert not any(told[c.name] for c in strays(cases.values()))
+    assert all(views.answerable(views.place_case(world, p), library) for p in library.places)

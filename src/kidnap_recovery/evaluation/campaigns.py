@@ -38,7 +38,7 @@ from ..sim.simulation import ROBOT_RADIUS
 from . import fiducial
 from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score
-from .views import (Case, EvaluationError, adversarial_cases, covered_cases,
+from .views import (Case, EvaluationError, adversarial_cases, answerable, covered_cases,
                     is_thesis_library, offcentre_places, place_case, sample_in_view, sees_case,
                     triggers_in_view)
 
@@ -223,6 +223,7 @@ class Evaluation:
             "trigger_distance_m": (math.hypot(case.target.x - cx, case.target.y - cy)
                                    if case.target is not None else None),
             "in_view": in_view,
+            "answerable": answerable(case, self.library),
             "views": views,
             "weight": vote.weight if vote else None,
             "confidence": vote.confidence if vote else None,

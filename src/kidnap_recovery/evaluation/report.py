@@ -54,7 +54,7 @@ THESIS = {  # the thesis's headline figures and where they are
 }
 CSV_FIELDS = (
     "campaign", "trial", "case", "true_place", "place", "outcome", "status", "published",
-    "in_view", "trigger_distance_m", "views", "weight", "confidence", "objects_tested", "true_x",
+    "in_view", "answerable", "trigger_distance_m", "views", "weight", "confidence", "objects_tested", "true_x",
     "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
@@ -364,13 +364,18 @@ def _cases_section(campaign, s, recs, in_thesis):
            f"{s['trials']} trials; confidently wrong: **{s['confidently_wrong']}** (wrong places "
            f"{s['wrong_places']}, published {s['wrong_places_published']}; gross errors "
            f"{s['gross_errors']}); the goal is none.\n",
-           "| Case | True place | Trials | Recognised (right place) | Failures | Wrong place "
-           "(named) |", "|---|---|---:|---:|---:|---:|"]
+           f"Right answers {_pct(s['right_answer_rate'])}: the right place, or none where the "
+           "pictures showing single out no place (a stray trigger; a covered object whose place's "
+           f"other objects another place holds too); recognition {_pct(s['recognition_rate'])} "
+           f"of the {s['answerable']} trials with a place to name.\n",
+           "| Case | True place | A place to name | Trials | Recognised (right place) | Failures "
+           "| Wrong place (named) |", "|---|---|---|---:|---:|---:|---:|"]
     cases = {}
     for r in recs:
         cases.setdefault(r["case"], []).append(r)
     for name, rows in cases.items():
-        out.append(f"| {name} | {rows[0]['true_place'] or 'none'} | {len(rows)} | "
+        out.append(f"| {name} | {rows[0]['true_place'] or 'none'} | "
+                   f"{'yes' if rows[0].get('answerable', True) else 'no'} | {len(rows)} | "
                    f"{sum(bool(r['place']) and r['place'] == r['true_place'] for r in rows)} | "
                    f"{sum(r['outcome'] == FAILURE for r in rows)} | "
                    f"{_wrong(rows)} |")

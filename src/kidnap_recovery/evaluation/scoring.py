@@ -8,6 +8,11 @@ or the right place but no pose / a pose the scan rejected). Wrong places and gro
 *confidently wrong* answers, worse than a failure: amcl would take them. Errors are scored on
 recovered trials only.
 
+Recognition is counted over the trials with a place to name (views.answerable): a stray
+trigger, or a place whose pictures still showing are all another place's too, has none, and
+naming no place is the right answer there, not a miss. `right_answer_rate` counts both over
+every trial: the right place, or none where there is none to name.
+
 Covariance coverage: the fraction of published poses at the right place (recovered and gross
 errors alike, so that an overconfident covariance cannot hide behind the gross-error count) whose
 truth lies inside the published covariance's 95 % ellipse: position (x, y) by the chi-square
@@ -149,11 +154,15 @@ def summarize(records):
     n = len(records)
     ok = [r for r in records if r["outcome"] == RECOVERED_OUTCOME]
     right = [r for r in records if r["place"] and r["place"] == r["true_place"]]
+    told = [r for r in records if r.get("answerable", True)]
+    refused = [r for r in records if not r.get("answerable", True) and not r["place"]]
     wrong = [r for r in records if r["outcome"] == WRONG_PLACE]
     lat = np.asarray([r["latency_s"] for r in records], dtype=float)
     out = {
         "trials": n,
-        "recognition_rate": _rate(len(right), n),
+        "recognition_rate": _rate(sum(r.get("answerable", True) for r in right), len(told)),
+        "answerable": len(told),
+        "right_answer_rate": _rate(len(right) + len(refused), n),
         "recovery_rate": _rate(len(ok), n),
         "wrong_place_rate": _rate(len(wrong), n),
         "wrong_places": len(wrong),

@@ -115,6 +115,22 @@ class Case:
     objects: list
 
 
+def answerable(case, library):
+    """Whether the case has a place to name: its own, when the pictures of it still showing
+    (not covered, not replaced by a look-alike) single it out, that is, no other place of its
+    trigger holds them all. A stray trigger has none; nor has Broun Hall's A with its fire
+    alarm covered (its fiducial alone is C's too). Where there is none, naming no place is the
+    right answer. A case without a trigger (a kidnap anywhere) has some place to find."""
+    if case.target is None:
+        return True
+    if case.place is None:
+        return False
+    place = library.places[case.place]
+    showing = {o.label for o in case.objects if o.label in place.objects}
+    return not any(showing <= set(q.objects) for q in library.branch(place.trigger)
+                   if q.id != place.id)
+
+
 def place_case(world, place_id, name=None):
     objs = [o for o in world.objects if o.place == place_id]
     trig = [o for o in objs if o.label == "trigger"]
