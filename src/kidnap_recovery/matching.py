@@ -404,18 +404,29 @@ class ViewRegion:
             return []
         return self._bf.knnMatch(descriptors, self._desc, k=2)
 
-    def landing(self, corners, size_m, tolerance_m, max_size_change=1.6):
-        """Why an outline (rectified px) is not the object where predicted, or None: its centre
-        more than tolerance_m from the predicted one on the wall, or its size on the wall off
-        by more than max_size_change (a look-alike on another wall, nearer or farther)."""
-        quad = np.asarray(corners, float)
-        off = float(np.linalg.norm(quad.mean(axis=0) - self.centre)) / self.px_per_m
-        if off > tolerance_m:
-            return f"landed {off:.2f} m from its predicted place (tolerance {tolerance_m:.2f} m)"
-        change = np.sqrt(abs(signed_area(quad)) / (size_m[0] * size_m[1])) / self.px_per_m
-        if not 1 / max_size_change <= change <= max_size_change:
-            return f"{change:.2f} times its size on the wall"
-        return None
+    def landing(self, corners, size_m, tolerance_m):
+        """Why an outline (rectified px) is not the object where predicted, or None
+        (landing_error)."""
+        quad = (np.asarray(corners, float) - self.centre) / self.px_per_m
+        return landing_error(quad, size_m, tolerance_m)
+
+
+MAX_SIZE_CHANGE = 1.6  # on the wall, between a match's outline and the object's size
+
+
+def landing_error(quad_m, size_m, tolerance_m):
+    """Why an outline (metres on the predicted object's wall plane, its centre at 0) is not the
+    object where predicted, or None: its centre more than tolerance_m from the predicted one, or
+    its size on the wall off by more than MAX_SIZE_CHANGE (a look-alike on another wall, nearer
+    or farther)."""
+    quad = np.asarray(quad_m, float)
+    off = float(np.linalg.norm(quad.mean(axis=0)))
+    if off > tolerance_m:
+        return f"landed {off:.2f} m from its predicted place (tolerance {tolerance_m:.2f} m)"
+    change = np.sqrt(abs(signed_area(quad)) / (size_m[0] * size_m[1]))
+    if not 1 / MAX_SIZE_CHANGE <= change <= MAX_SIZE_CHANGE:
+        return f"{change:.2f} times its size on the wall"
+    return None
 
 
 class _SiftObject:

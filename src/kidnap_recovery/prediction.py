@@ -10,6 +10,13 @@
         ─► the tolerance on the wall (metres) within which a match must land: how far the
            object's predicted place moves over the pose's 1-σ ellipse (3 σ), and a floor
 
+What hides an object is judged from every camera position the pose leaves open: the pose's
+1-σ points, and the pose turned about the marker by ARC_PER_M × its distance either way. Far
+from a small marker, its orientation, and so the robot's place on the arc about it, is the
+least certain part of PnP (the marker keeps its range and bearing, so outlines barely move):
+in Broun Hall at 9-10 m (seeds 1-5) it was off by 6-11° where its covariance claimed 2-4°,
+put the camera in the hallway's wall and took every object, the place's own too, for hidden.
+
 An object that cannot be tested from here neither confirms nor refutes its place (recognition.py).
 """
 import math
@@ -19,7 +26,7 @@ from typing import Dict, Optional, Tuple
 import cv2
 import numpy as np
 
-from .geometry import PoseError, _rz, estimate_pose, marker_axes, marker_corners
+from .geometry import PoseError, _arc_rotate, _rz, estimate_pose, marker_axes, marker_corners
 from .gridmap import OCCUPIED
 from .library import WALL_CLEARANCE_CELLS
 
@@ -30,6 +37,7 @@ MAX_ANGLE = math.radians(75)  # beyond it an object is edge-on: too small in eff
 MIN_TOLERANCE_M = 0.15  # a match may land this far from its predicted centre whatever the pose
 CAMERA_CLEARANCE = 0.5  # m: the rays for occlusion start this far from the camera
 MIN_IN_FRAME_PX = 150.0 ** 2  # ... or this many pixels of it (a door close by)
+ARC_PER_M = math.radians(1.2)  # the arc about the marker occlusion is judged over, per metre
 
 
 @dataclass
@@ -109,18 +117,24 @@ class ViewPredictor:
         to_ref = _se2_inverse(ref.marker.x, ref.marker.y, ref.marker.yaw)
         rel = [to_ref @ _se2(est.x, est.y, est.yaw)]
         rel += [to_ref @ _se2(est.x + d[0], est.y + d[1], est.yaw + d[2]) for d in offsets]
+        q = np.array([est.x, est.y, est.yaw, 0.0])
+        arc = [to_ref @ _se2(*_arc_rotate(q, ref.marker, s * ARC_PER_M * est.distance)[:3])
+               for s in (1.0, -1.0)]
         marker_z = est.details.get("marker_z", ref.marker.z)
         out = {}
         for p in laid:
             at = _se2(p.marker.x, p.marker.y, p.marker.yaw)
             poses = [_pose_of(at @ r) for r in rel]
+            seen_from = poses + [_pose_of(at @ r) for r in arc]
             for oid, o in p.layout.items():
                 z = o.z if o.z is not None else (p.marker.z if p.marker.z is not None
                                                  else marker_z)
-                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses)
+                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses, seen_from)
         return out
 
-    def _view(self, pid, oid, o, z, poses):
+    def _view(self, pid, oid, o, z, poses, seen_from):
+        """poses: the nominal pose and its 1-σ points; seen_from: those and the arc's ends
+        (module docstring)."""
         pattern = self.library.objects[oid]
         pose = poses[0]
         cam = self.camera
@@ -152,7 +166,7 @@ class ViewPredictor:
             status = OUT_OF_VIEW
         elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
             status = TOO_SMALL
-        elif self._hidden([self._camera_position(p) for p in poses], o, pattern):
+        elif self._hidden([self._camera_position(p) for p in seen_from], o, pattern):
             status = OCCLUDED
         else:
             tolerance = self._tolerance(o, z, poses, wall_to_px)

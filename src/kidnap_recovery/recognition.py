@@ -38,7 +38,7 @@ import cv2
 import numpy as np
 
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
-    ViewRegion, project, roi_around, to_gray
+    ViewRegion, landing_error, project, roi_around, to_gray
 from .detectability import Detectability
 from .prediction import ViewPredictor
 from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_binary, \
@@ -203,6 +203,13 @@ class Recognizer:
         return votes
 
 
+def _lands(view, other, size_m):
+    """Whether the object seen where `view` predicts it passes the landing check of `other`
+    (a view of it predicted by another place)."""
+    quad = project(np.linalg.inv(other.wall_to_px), view.corners)
+    return landing_error(quad, size_m, other.tolerance_m) is None
+
+
 def _view_key(oid, view):
     """Views of one object that share an outline (to 4 px) and a tolerance are one test."""
     return oid, tuple(np.round(view.corners.ravel() / 4).astype(int)), round(view.tolerance_m, 2)
@@ -279,8 +286,9 @@ class _Frame:
 
     def ideal(self, pid):
         """The certain, true reports for place `pid` from this view (voting.v_binary): a match
-        counts where `pid`'s view of the object is (places laid out alike share it), a miss
-        where it was testable, weighed by how findable it was."""
+        counts where `pid`'s view of the object is and for every holder where the landing
+        check would take it (places laid out alike share it, as a real match is shared), a
+        miss where it was testable, weighed by how findable it was."""
         truth = self.rec.library.places[pid]
 
         def test(oid):
@@ -288,9 +296,10 @@ class _Frame:
             if not views:
                 return Report(oid, oid in truth.objects, 1.0)
             if oid in truth.objects and pid in views and views[pid].testable:
-                key = _view_key(oid, views[pid])
+                pattern = self.rec.library.objects[oid]
                 return Report(oid, True, 1.0, counts_for=frozenset(
-                    p for p, v in views.items() if v.testable and _view_key(oid, v) == key))
+                    p for p, v in views.items() if v.testable
+                    and (p == pid or _lands(views[pid], v, (pattern.width, pattern.height)))))
             tested = {p: v for p, v in views.items() if v.testable}
             return Report(oid, oid in truth.objects and pid not in views, 1.0,
                           counts_for=frozenset(tested) | {
