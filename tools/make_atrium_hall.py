@@ -20,9 +20,18 @@ dependency only (the package, its tests and its nodes never import it):
 
     python3 -m pip install -r requirements-tools.txt
     python3 tools/make_atrium_hall.py
+    python3 tools/make_atrium_hall.py --survey   # how findable each bundled sample would be
+
+--survey prints, for every photograph scikit-image bundles, what the library quality report
+(`kidnap_recovery library show`) would say of it as a SURVEY_SIZE_M print: its photo's
+keypoints, how far and how obliquely it is found, its warning. The library's objects were
+chosen from it (docs/atrium_hall.md).
 """
+import argparse
 import os
 import sys
+import tempfile
+import zlib
 
 import cv2
 import numpy as np
@@ -37,6 +46,11 @@ LONG_SIDE = 512  # px of the prints' long side (the photos' too)
 WALL_BGR = (200, 212, 218)  # the atrium's wall (world.yaml's wall_color, as BGR)
 JPEG_QUALITY = 88
 SAMPLE = {"cameraman": "camera"}  # object id -> skimage.data name, where they differ
+# the photographs skimage.data bundles (no download), by their object ids
+SURVEY = ("astronaut", "brick", "cameraman", "cell", "chelsea", "clock", "coffee", "coins",
+          "colorwheel", "grass", "gravel", "horse", "hubble_deep_field", "immunohistochemistry",
+          "logo", "microaneurysms", "moon", "page", "retina", "rocket", "text")
+SURVEY_SIZE_M = (0.6, 0.5)
 
 
 def sample(name):
@@ -44,12 +58,19 @@ def sample(name):
     from skimage import data  # a tools dependency: imported only here
 
     img = getattr(data, name)()
+    if img.dtype == bool:  # a silhouette: black on white
+        img = np.where(img, 0, 255).astype(np.uint8)
     if img.ndim == 2:
         img = np.repeat(img[..., None], 3, axis=2)
     if img.shape[2] == 4:  # RGBA: on white paper
         a = img[..., 3:].astype(np.float32) / 255.0
         img = (img[..., :3] * a + 255.0 * (1.0 - a)).astype(np.uint8)
     return np.ascontiguousarray(img[..., ::-1])
+
+
+def photo_rng(oid):
+    """The random draws of the photo of `oid`'s print: its own, whatever the library's order."""
+    return np.random.default_rng([3000, zlib.crc32(oid.encode())])
 
 
 def print_of(img, width_m, height_m):
@@ -122,7 +143,46 @@ def photo_of_print(tex, width_m, rng):
     return np.clip(crop, 0, 255).astype(np.uint8)
 
 
+def survey():
+    """The quality report's figures of every bundled sample as a SURVEY_SIZE_M print."""
+    from kidnap_recovery import quality
+    from kidnap_recovery.camera import CameraModel
+    from kidnap_recovery.detectability import Detectability, measure
+    from kidnap_recovery.matching import ObjectMatcher
+
+    base = Library.load(os.path.join(BASE, "library.yaml"), check_images=False).to_dict()
+    w, h = SURVEY_SIZE_M
+    with tempfile.TemporaryDirectory() as tmp:
+        objects = {}
+        for oid in SURVEY:
+            tex = print_of(sample(SAMPLE.get(oid, oid)), w, h)
+            path = os.path.join(tmp, f"{oid}.jpg")
+            cv2.imwrite(path, photo_of_print(tex, w, photo_rng(oid)),
+                        [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
+            objects[oid] = {"image": path, "width": w, "height": h}
+        place = dict(next(iter(base["places"].values())), objects=list(SURVEY))
+        place.pop("layout", None)
+        place.pop("second_marker", None)
+        lib = Library.from_dict({**base, "objects": objects, "places": {"survey": {
+            **place, "kind": "hallway"}}}, source="<survey>", base_dir=BASE)
+        matcher, sift = ObjectMatcher(lib), cv2.SIFT_create()
+        model = Detectability({oid: measure(p, matcher, sift) for oid, p in lib.objects.items()})
+        fx = CameraModel.load_yaml(os.path.join(BASE, "camera.yaml")).fx
+        figures = quality.object_figures(lib, model, matcher, fx)
+    print(f"{w:g} x {h:g} m prints: keypoints, found head-on up to (m), up to an angle of (deg, "
+          "at 128 px); most findable first")
+    for oid, f in sorted(figures.items(), key=lambda kv: (-kv[1]["reach_m"], kv[0])):
+        print(f"  {oid:22s}{f['keypoints']:6d}{f['reach_m']:8.1f}"
+              f"{'' if f['max_angle_deg'] is None else f['max_angle_deg']:>6}"
+              f"  {'poor: ' + f['warning'].split(': ', 1)[1] if f['warning'] else ''}")
+
+
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--survey", action="store_true",
+                    help="print how findable each bundled sample is; write nothing")
+    if ap.parse_args().survey:
+        return survey()
     lib = Library.load(os.path.join(BASE, "library.yaml"), check_images=False)
     for d in ("textures", "images"):
         os.makedirs(os.path.join(BASE, d), exist_ok=True)
@@ -134,9 +194,9 @@ def main():
         cv2.imwrite(p.image, artwork.photograph(tex, np.random.default_rng(2000 + seed),
                                                 geometric=False),
                     [cv2.IMWRITE_PNG_COMPRESSION, 9])
-    for seed, (oid, p) in enumerate(lib.objects.items()):
+    for oid, p in lib.objects.items():
         tex = print_of(sample(SAMPLE.get(oid, oid)), p.width, p.height)
-        photo = photo_of_print(tex, p.width, np.random.default_rng(3000 + seed))
+        photo = photo_of_print(tex, p.width, photo_rng(oid))
         # the print's file is a photograph's: JPEG at a print shop's quality
         cv2.imwrite(os.path.join(BASE, "textures", f"{oid}.jpg"), tex,
                     [cv2.IMWRITE_JPEG_QUALITY, 95])

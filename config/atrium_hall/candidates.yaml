@@ -23,11 +23,9 @@ fiducials:
 objects:
   astronaut: {image: images/astronaut.jpg, width: 0.6, height: 0.6}
   coffee: {image: images/coffee.jpg, width: 0.75, height: 0.5}
-  chelsea: {image: images/chelsea.jpg, width: 0.6, height: 0.4}
-  rocket: {image: images/rocket.jpg, width: 0.75, height: 0.5}
+  chelsea: {image: images/chelsea.jpg, width: 0.75, height: 0.5}
   coins: {image: images/coins.jpg, width: 0.5, height: 0.4}
-  hubble_deep_field: {image: images/hubble_deep_field.jpg, width: 0.6, height: 0.52}
-  cameraman: {image: images/cameraman.jpg, width: 0.5, height: 0.5}
+  cameraman: {image: images/cameraman.jpg, width: 0.6, height: 0.6}
   immunohistochemistry: {image: images/immunohistochemistry.jpg, width: 0.5, height: 0.5}
   page: {image: images/page.jpg, width: 0.6, height: 0.3}
   moon: {image: images/moon.jpg, width: 0.6, height: 0.6}
@@ -38,12 +36,12 @@ objects:
   plant: {width: 0.6, height: 1.2}
 candidates:
   south_wall_west: {kind: hallway, marker: {x: 4.0, y: 0.0, z: 1.2, yaw: 1.57079633}, objects: [astronaut, coins]}
-  north_wall_east: {kind: hallway, marker: {x: 16.0, y: 20.0, z: 1.2, yaw: -1.57079633}, objects: [astronaut, moon]}
-  west_corridor_end: {kind: hallway, marker: {x: -8.0, y: 10.0, z: 1.2, yaw: 0.0}, objects: [coffee, rocket]}
-  south_corridor_end: {kind: hallway, marker: {x: 10.0, y: -8.0, z: 1.2, yaw: 1.57079633}, objects: [coffee, moon]}
-  north_corridor_end: {kind: hallway, marker: {x: 10.0, y: 28.0, z: 1.2, yaw: -1.57079633}, objects: [rocket, retina]}
+  north_wall_east: {kind: hallway, marker: {x: 16.0, y: 20.0, z: 1.2, yaw: -1.57079633}, objects: [astronaut, coffee, moon]}
+  west_corridor_end: {kind: hallway, marker: {x: -8.0, y: 10.0, z: 1.2, yaw: 0.0}, objects: [coffee, chelsea]}
+  south_corridor_end: {kind: hallway, marker: {x: 10.0, y: -8.0, z: 1.2, yaw: 1.57079633}, objects: [coffee, coins]}
+  north_corridor_end: {kind: hallway, marker: {x: 10.0, y: 28.0, z: 1.2, yaw: -1.57079633}, objects: [cameraman, chelsea]}
   east_wall_south: {kind: hallway, marker: {x: 20.0, y: 4.0, z: 1.2, yaw: 3.14159265}, objects: [chelsea, retina, coins]}
-  west_wall_north: {kind: hallway, marker: {x: 0.0, y: 16.0, z: 1.2, yaw: 0.0}, objects: [chelsea, hubble_deep_field]}
+  west_wall_north: {kind: hallway, marker: {x: 0.0, y: 16.0, z: 1.2, yaw: 0.0}, objects: [chelsea, astronaut]}
   room_201: {kind: room, room: '201', fov: [1.0, 10.0], marker: {x: 25.0, y: 17.5, z: 1.2, yaw: -1.57079633}, second_marker: {x: 22.0, y: 14.5, z: 1.2, yaw: 0.0}, objects: [cameraman, immunohistochemistry, page]}
   east_corridor_end: {kind: hallway, marker: {x: 28.0, y: 10.0, z: 1.2, yaw: 3.14159265}, objects: []}
   south_wall_east: {kind: hallway, marker: {x: 16.0, y: 0.0, z: 1.2, yaw: 1.57079633}, objects: [exit_sign]}

@@ -6,22 +6,22 @@
 # The objects are prints of photographs from scikit-image's sample
 # images; images/ are photos of those prints (made by tools/make_atrium_hall.py), not the prints.
 # Places share objects, as the thesis's do: a place is told by its SET of objects. moon and
-# retina have little texture (about 100-200 SIFT keypoints in their photos).
+# retina have little texture (about 100 SIFT keypoints in their photos); each place is told
+# apart by well-textured photos alone, chosen by the library quality report
+# (docs/world_format.md, "Atrium Hall"), and listed in the voting order it proposes.
 name: atrium_hall
 triggers:
   trigger: {image: images/trigger.png, width: 0.30, height: 0.60}
 room_marker: {image: images/room_marker.png, width: 0.30, height: 0.30}
 objects:
+  chelsea: {image: images/chelsea.jpg, width: 0.75, height: 0.50}
   astronaut: {image: images/astronaut.jpg, width: 0.60, height: 0.60}
   coffee: {image: images/coffee.jpg, width: 0.75, height: 0.50}
-  chelsea: {image: images/chelsea.jpg, width: 0.60, height: 0.40}
-  rocket: {image: images/rocket.jpg, width: 0.75, height: 0.50}
   coins: {image: images/coins.jpg, width: 0.50, height: 0.40}
-  hubble_deep_field: {image: images/hubble_deep_field.jpg, width: 0.60, height: 0.52}
-  cameraman: {image: images/cameraman.jpg, width: 0.50, height: 0.50}
+  cameraman: {image: images/cameraman.jpg, width: 0.60, height: 0.60}
   immunohistochemistry: {image: images/immunohistochemistry.jpg, width: 0.50, height: 0.50}
-  page: {image: images/page.jpg, width: 0.60, height: 0.30}
   moon: {image: images/moon.jpg, width: 0.60, height: 0.60}
+  page: {image: images/page.jpg, width: 0.60, height: 0.30}
   retina: {image: images/retina.jpg, width: 0.50, height: 0.50}
 places:
   south_wall_west:
@@ -32,38 +32,39 @@ places:
     layout:
       astronaut: {x: 3.1, y: 0.0, z: 1.4, yaw: 1.57079633}
       coins: {x: 4.85, y: 0.0, z: 1.35, yaw: 1.57079633}
-  north_wall_east:  # south_wall_west turned a half turn: astronaut where it has it, then moon
+  north_wall_east:  # south_wall_west turned a half turn: astronaut where it has it, then coffee
     trigger: trigger
     kind: hallway
     marker: {x: 16.0, y: 20.0, z: 1.2, yaw: -1.57079633}
-    objects: [astronaut, moon]
+    objects: [astronaut, coffee, moon]
     layout:
       astronaut: {x: 16.9, y: 20.0, z: 1.4, yaw: -1.57079633}
-      moon: {x: 15.15, y: 20.0, z: 1.4, yaw: -1.57079633}
+      coffee: {x: 15.15, y: 20.0, z: 1.4, yaw: -1.57079633}
+      moon: {x: 14.25, y: 20.0, z: 1.4, yaw: -1.57079633}
   west_corridor_end:
     trigger: trigger
     kind: hallway
     marker: {x: -8.0, y: 10.0, z: 1.2, yaw: 0.0}
-    objects: [coffee, rocket]
+    objects: [coffee, chelsea]
     layout:
       coffee: {x: -8.0, y: 9.05, z: 1.4, yaw: 0.0}
-      rocket: {x: -8.0, y: 10.95, z: 1.4, yaw: 0.0}
-  south_corridor_end:  # west_corridor_end turned a quarter turn: coffee, then moon
+      chelsea: {x: -8.0, y: 10.95, z: 1.4, yaw: 0.0}
+  south_corridor_end:  # west_corridor_end turned a quarter turn: coffee, then coins
     trigger: trigger
     kind: hallway
     marker: {x: 10.0, y: -8.0, z: 1.2, yaw: 1.57079633}
-    objects: [coffee, moon]
+    objects: [coffee, coins]
     layout:
       coffee: {x: 10.95, y: -8.0, z: 1.4, yaw: 1.57079633}
-      moon: {x: 9.05, y: -8.0, z: 1.4, yaw: 1.57079633}
+      coins: {x: 9.05, y: -8.0, z: 1.35, yaw: 1.57079633}
   north_corridor_end:
     trigger: trigger
     kind: hallway
     marker: {x: 10.0, y: 28.0, z: 1.2, yaw: -1.57079633}
-    objects: [rocket, retina]
+    objects: [cameraman, chelsea]
     layout:
-      rocket: {x: 9.05, y: 28.0, z: 1.4, yaw: -1.57079633}
-      retina: {x: 10.9, y: 28.0, z: 1.4, yaw: -1.57079633}
+      cameraman: {x: 9.05, y: 28.0, z: 1.4, yaw: -1.57079633}
+      chelsea: {x: 10.95, y: 28.0, z: 1.4, yaw: -1.57079633}
   east_wall_south:
     trigger: trigger
     kind: hallway
@@ -73,14 +74,14 @@ places:
       chelsea: {x: 20.0, y: 3.15, z: 1.4, yaw: 3.14159265}
       retina: {x: 20.0, y: 4.8, z: 1.4, yaw: 3.14159265}
       coins: {x: 20.0, y: 2.4, z: 1.35, yaw: 3.14159265}
-  west_wall_north:  # east_wall_south turned a half turn: chelsea, then the Hubble deep field
+  west_wall_north:  # east_wall_south turned a half turn: chelsea, then the astronaut
     trigger: trigger
     kind: hallway
     marker: {x: 0.0, y: 16.0, z: 1.2, yaw: 0.0}
-    objects: [chelsea, hubble_deep_field]
+    objects: [chelsea, astronaut]
     layout:
       chelsea: {x: 0.0, y: 16.85, z: 1.4, yaw: 0.0}
-      hubble_deep_field: {x: 0.0, y: 15.15, z: 1.4, yaw: 0.0}
+      astronaut: {x: 0.0, y: 15.15, z: 1.4, yaw: 0.0}
   room_201:
     trigger: trigger
     kind: room

@@ -40,34 +40,35 @@ objects:
   - {id: SW_trigger, label: trigger, place: south_wall_west, texture: textures/trigger.png, x: 4.0, y: 0.0, z: 1.2, yaw: 1.57079633, width: 0.3, height: 0.6}
   - {id: SW_astronaut, label: astronaut, place: south_wall_west, texture: textures/astronaut.jpg, x: 3.1, y: 0.0, z: 1.4, yaw: 1.57079633, width: 0.6, height: 0.6}
   - {id: SW_coins, label: coins, place: south_wall_west, texture: textures/coins.jpg, x: 4.85, y: 0.0, z: 1.35, yaw: 1.57079633, width: 0.5, height: 0.4}
-  # north_wall_east: its half-turn twin on the north wall
+  # north_wall_east: its half-turn twin on the north wall (the astronaut where it has it)
   - {id: NE_trigger, label: trigger, place: north_wall_east, texture: textures/trigger.png, x: 16.0, y: 20.0, z: 1.2, yaw: -1.57079633, width: 0.3, height: 0.6}
   - {id: NE_astronaut, label: astronaut, place: north_wall_east, texture: textures/astronaut.jpg, x: 16.9, y: 20.0, z: 1.4, yaw: -1.57079633, width: 0.6, height: 0.6}
-  - {id: NE_moon, label: moon, place: north_wall_east, texture: textures/moon.jpg, x: 15.15, y: 20.0, z: 1.4, yaw: -1.57079633, width: 0.6, height: 0.6}
+  - {id: NE_coffee, label: coffee, place: north_wall_east, texture: textures/coffee.jpg, x: 15.15, y: 20.0, z: 1.4, yaw: -1.57079633, width: 0.75, height: 0.5}
+  - {id: NE_moon, label: moon, place: north_wall_east, texture: textures/moon.jpg, x: 14.25, y: 20.0, z: 1.4, yaw: -1.57079633, width: 0.6, height: 0.6}
   # west_corridor_end
   - {id: WC_trigger, label: trigger, place: west_corridor_end, texture: textures/trigger.png, x: -8.0, y: 10.0, z: 1.2, yaw: 0.0, width: 0.3, height: 0.6}
   - {id: WC_coffee, label: coffee, place: west_corridor_end, texture: textures/coffee.jpg, x: -8.0, y: 9.05, z: 1.4, yaw: 0.0, width: 0.75, height: 0.5}
-  - {id: WC_rocket, label: rocket, place: west_corridor_end, texture: textures/rocket.jpg, x: -8.0, y: 10.95, z: 1.4, yaw: 0.0, width: 0.75, height: 0.5}
+  - {id: WC_chelsea, label: chelsea, place: west_corridor_end, texture: textures/chelsea.jpg, x: -8.0, y: 10.95, z: 1.4, yaw: 0.0, width: 0.75, height: 0.5}
   # south_corridor_end: the west corridor's end turned a quarter turn
   - {id: SC_trigger, label: trigger, place: south_corridor_end, texture: textures/trigger.png, x: 10.0, y: -8.0, z: 1.2, yaw: 1.57079633, width: 0.3, height: 0.6}
   - {id: SC_coffee, label: coffee, place: south_corridor_end, texture: textures/coffee.jpg, x: 10.95, y: -8.0, z: 1.4, yaw: 1.57079633, width: 0.75, height: 0.5}
-  - {id: SC_moon, label: moon, place: south_corridor_end, texture: textures/moon.jpg, x: 9.05, y: -8.0, z: 1.4, yaw: 1.57079633, width: 0.6, height: 0.6}
+  - {id: SC_coins, label: coins, place: south_corridor_end, texture: textures/coins.jpg, x: 9.05, y: -8.0, z: 1.35, yaw: 1.57079633, width: 0.5, height: 0.4}
   # north_corridor_end (the east corridor's end is bare)
   - {id: NC_trigger, label: trigger, place: north_corridor_end, texture: textures/trigger.png, x: 10.0, y: 28.0, z: 1.2, yaw: -1.57079633, width: 0.3, height: 0.6}
-  - {id: NC_rocket, label: rocket, place: north_corridor_end, texture: textures/rocket.jpg, x: 9.05, y: 28.0, z: 1.4, yaw: -1.57079633, width: 0.75, height: 0.5}
-  - {id: NC_retina, label: retina, place: north_corridor_end, texture: textures/retina.jpg, x: 10.9, y: 28.0, z: 1.4, yaw: -1.57079633, width: 0.5, height: 0.5}
+  - {id: NC_cameraman, label: cameraman, place: north_corridor_end, texture: textures/cameraman.jpg, x: 9.05, y: 28.0, z: 1.4, yaw: -1.57079633, width: 0.6, height: 0.6}
+  - {id: NC_chelsea, label: chelsea, place: north_corridor_end, texture: textures/chelsea.jpg, x: 10.95, y: 28.0, z: 1.4, yaw: -1.57079633, width: 0.75, height: 0.5}
   # east_wall_south: the atrium's east wall, south of the east corridor
   - {id: EW_trigger, label: trigger, place: east_wall_south, texture: textures/trigger.png, x: 20.0, y: 4.0, z: 1.2, yaw: 3.14159265, width: 0.3, height: 0.6}
-  - {id: EW_chelsea, label: chelsea, place: east_wall_south, texture: textures/chelsea.jpg, x: 20.0, y: 3.15, z: 1.4, yaw: 3.14159265, width: 0.6, height: 0.4}
+  - {id: EW_chelsea, label: chelsea, place: east_wall_south, texture: textures/chelsea.jpg, x: 20.0, y: 3.15, z: 1.4, yaw: 3.14159265, width: 0.75, height: 0.5}
   - {id: EW_retina, label: retina, place: east_wall_south, texture: textures/retina.jpg, x: 20.0, y: 4.8, z: 1.4, yaw: 3.14159265, width: 0.5, height: 0.5}
   - {id: EW_coins, label: coins, place: east_wall_south, texture: textures/coins.jpg, x: 20.0, y: 2.4, z: 1.35, yaw: 3.14159265, width: 0.5, height: 0.4}
   # west_wall_north: its half-turn twin on the west wall
   - {id: WW_trigger, label: trigger, place: west_wall_north, texture: textures/trigger.png, x: 0.0, y: 16.0, z: 1.2, yaw: 0.0, width: 0.3, height: 0.6}
-  - {id: WW_chelsea, label: chelsea, place: west_wall_north, texture: textures/chelsea.jpg, x: 0.0, y: 16.85, z: 1.4, yaw: 0.0, width: 0.6, height: 0.4}
-  - {id: WW_hubble_deep_field, label: hubble_deep_field, place: west_wall_north, texture: textures/hubble_deep_field.jpg, x: 0.0, y: 15.15, z: 1.4, yaw: 0.0, width: 0.6, height: 0.52}
+  - {id: WW_chelsea, label: chelsea, place: west_wall_north, texture: textures/chelsea.jpg, x: 0.0, y: 16.85, z: 1.4, yaw: 0.0, width: 0.75, height: 0.5}
+  - {id: WW_astronaut, label: astronaut, place: west_wall_north, texture: textures/astronaut.jpg, x: 0.0, y: 15.15, z: 1.4, yaw: 0.0, width: 0.6, height: 0.6}
   # room_201: the trigger on its north wall, the second (room) marker on its west wall
   - {id: R_trigger, label: trigger, place: room_201, texture: textures/trigger.png, x: 25.0, y: 17.5, z: 1.2, yaw: -1.57079633, width: 0.3, height: 0.6}
-  - {id: R_cameraman, label: cameraman, place: room_201, texture: textures/cameraman.jpg, x: 24.1, y: 17.5, z: 1.3, yaw: -1.57079633, width: 0.5, height: 0.5}
+  - {id: R_cameraman, label: cameraman, place: room_201, texture: textures/cameraman.jpg, x: 24.1, y: 17.5, z: 1.3, yaw: -1.57079633, width: 0.6, height: 0.6}
   - {id: R_immunohistochemistry, label: immunohistochemistry, place: room_201, texture: textures/immunohistochemistry.jpg, x: 25.9, y: 17.5, z: 1.3, yaw: -1.57079633, width: 0.5, height: 0.5}
   - {id: R_page, label: page, place: room_201, texture: textures/page.jpg, x: 26.75, y: 17.5, z: 1.4, yaw: -1.57079633, width: 0.6, height: 0.3}
   - {id: R_room_marker, label: room_marker, place: room_201, texture: textures/room_marker.png, x: 22.0, y: 14.5, z: 1.2, yaw: 0.0, width: 0.3, height: 0.3}

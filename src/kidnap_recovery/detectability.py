@@ -2,9 +2,13 @@
 viewing angle, measured once per library by matching renderings of its photo.
 
 For every object, size (the square root of its outline's area in the frame, px) and angle (a
-turn about its vertical axis): TRIALS synthetic views of its photo on a mottled wall, with the
+turn about its vertical axis): TRIALS synthetic views of its print on a mottled wall, with the
 blur, noise and a prediction error of a real frame, matched as recognition matches a predicted
-view (matching.ViewRegion). A miss where the object is rarely found says little (recognition.py
+view (matching.ViewRegion). The wall shows the print, not the library's photo of it, and only
+the photo is known: each view shows the photo passed once more through what sets a photo apart
+from its print (exposure and gamma, blur and noise: artwork.photograph; then JPEG), so the
+rendering is as far from the photo as the print is. Rendering the photo itself overrated plain
+photos (the moon, found head-on at 96 px in 3 of 4 views of its photo, 0 of 4 of its print). A miss where the object is rarely found says little (recognition.py
 weighs it so); a match with far fewer inliers than the object gets at that size is a part of it
 (a look-alike's shared title), not the object.
 
@@ -22,6 +26,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from .artwork import photograph
 from .matching import ViewRegion, read_gray
 
 SIZES_PX = (16, 24, 32, 48, 64, 96, 128, 192, 256)
@@ -29,8 +34,9 @@ ANGLES_DEG = (0, 30, 50, 65, 75)
 TRIALS = 3
 FOCAL_PX = 1000.0
 PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
+PRINT_JPEG_QUALITY = 88  # a camera's JPEG: the photo's second pass (module docstring)
 CACHE_SUFFIX = ".detectability.json"
-VERSION = 4  # bump when the measurement changes: every cache entry goes stale
+VERSION = 5  # bump when the measurement changes: every cache entry goes stale
 
 
 @dataclass
@@ -47,7 +53,7 @@ def _key(pattern):
     with open(pattern.image, "rb") as f:
         h.update(f.read())
     h.update(json.dumps([VERSION, pattern.width, pattern.height, SIZES_PX, ANGLES_DEG, TRIALS,
-                         FOCAL_PX, PREDICTION_ERROR_PX]).encode())
+                         FOCAL_PX, PREDICTION_ERROR_PX, PRINT_JPEG_QUALITY]).encode())
     return h.hexdigest()
 
 
@@ -57,9 +63,16 @@ def _wall(rng, w, h):
     return np.clip(190 + 8 * base, 0, 255).astype(np.uint8)
 
 
+def as_printed(photo, rng):
+    """What the wall shows, from the library's gray photo of it (module docstring)."""
+    shown = photograph(photo, rng, geometric=False)
+    ok, jpeg = cv2.imencode(".jpg", shown, [cv2.IMWRITE_JPEG_QUALITY, PRINT_JPEG_QUALITY])
+    return cv2.imdecode(jpeg, cv2.IMREAD_GRAYSCALE)
+
+
 def _view(oid, photo, size_m, size_px, angle, rng):
-    """A frame of the photo seen at `angle` (rad), size_px across, and the view predicted for
-    it (with a small error)."""
+    """A frame of the photo's print seen at `angle` (rad), size_px across, and the view
+    predicted for it (with a small error)."""
     w_m, h_m = size_m
     distance = FOCAL_PX * math.sqrt(w_m * h_m) / size_px
     corners_m = np.array([[-w_m / 2, -h_m / 2], [w_m / 2, -h_m / 2], [w_m / 2, h_m / 2],
@@ -72,7 +85,7 @@ def _view(oid, photo, size_m, size_px, angle, rng):
     ph, pw = photo.shape
     src = np.float32([[-0.5, -0.5], [pw - 0.5, -0.5], [pw - 0.5, ph - 0.5], [-0.5, ph - 0.5]])
     warp = cv2.getPerspectiveTransform(src, quad.astype(np.float32))
-    shown = cv2.warpPerspective(photo, warp, (side, side), flags=cv2.INTER_AREA)
+    shown = cv2.warpPerspective(as_printed(photo, rng), warp, (side, side), flags=cv2.INTER_AREA)
     mask = cv2.warpPerspective(np.full_like(photo, 255), warp, (side, side)) > 127
     frame[mask] = shown[mask]
     frame = cv2.GaussianBlur(frame, (0, 0), 0.7)

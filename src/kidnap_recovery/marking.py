@@ -401,8 +401,10 @@ class Marking:
     visible: Dict[str, np.ndarray]  # candidate id -> flat indices of the cells that see it
 
 
-def plan(grid, candidates, fov, threshold, start, max_fiducials=3):
-    """Run the flood marking sequence from start=(x, y); returns a Marking."""
+def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozenset()):
+    """Run the flood marking sequence from start=(x, y); returns a Marking. avoid: objects that
+    are poor choices (the library quality report's warnings): where a cell's candidates offer a
+    choice, those holding none of them are tried first, the others only when none passes."""
     fov.check()
     if not 0 < threshold <= 1:
         raise MarkingError(f"threshold: expected a set distance in (0, 1], got {threshold:g}")
@@ -435,7 +437,8 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3):
         seen_by[v] += 1
     unfit = _unfit_candidates(grid, candidates)
     chosen, reports, used, covered, owner, dead, misfits = _flood_mark(
-        grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit)
+        grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit,
+        frozenset(avoid))
 
     library = _library(candidates, [cands[k] for k in chosen], [r.objects for r in reports])
     report, status = _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen,
@@ -494,7 +497,8 @@ def _unfit_candidates(grid, candidates):
     return why
 
 
-def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit):
+def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit,
+                avoid):
     """The §3.1.2 sequence over the flood order: a decision at each cell not yet in view."""
     w = grid.width
     alive = seen_by.copy()  # candidates not given up that see each cell
@@ -531,9 +535,17 @@ def _flood_mark(grid, candidates, cands, vis, order, seen_by, threshold, max_fid
         here = [int(k) for k in pair_cand[lo:hi] if not dead[k]]
         cx, cy = (float(v) for v in grid.cell_to_world(cell // w, cell % w))
         here.sort(key=lambda k: (math.hypot(cands[k].marker.x - cx, cands[k].marker.y - cy), k))
-        # Each trigger branch is its own library (§3.1.4): a candidate is tested in its branch.
-        ch = _choose([(cands[k].objects, cands[k].trigger) for k in here], branches, threshold,
-                     used, [f for f in candidates.fiducials if f not in used], max_fiducials)
+        # Each trigger branch is its own library (§3.1.4): a candidate is tested in its branch;
+        # those holding no object to avoid first, all of them if none of those passes.
+        ch = None
+        for options in dict.fromkeys(
+                (tuple(k for k in here if avoid.isdisjoint(cands[k].objects)), tuple(here))):
+            ch = _choose([(cands[k].objects, cands[k].trigger) for k in options], branches,
+                         threshold, used, [f for f in candidates.fiducials if f not in used],
+                         max_fiducials)
+            if ch is not None:
+                here = list(options)
+                break
         if ch is None:
             # Failure is final: the library only grows, so these never pass later either.
             for k in here:

@@ -33,7 +33,7 @@ def library():
 
 def test_library_validates_against_the_map(capsys):
     assert main(["library", "show", LIB, "--map", MAP]) == 0
-    assert "8 places, 11 objects" in capsys.readouterr().out
+    assert "8 places, 9 objects" in capsys.readouterr().out
 
 
 def test_map_is_the_worlds(tmp_path):
@@ -134,3 +134,16 @@ def test_evaluation_in_atrium_hall_is_complete(tmp_path, capsys):
     assert "Thesis" not in report and "§4.3.1" not in report and "| B |" not in report
     for png in ("error_vs_distance.png", "map.png"):
         assert (out / png).stat().st_size > 1000
+
+
+def test_mark_warns_of_the_photos_with_little_texture(tmp_path, capsys):
+    out = tmp_path / "marked.yaml"
+    assert main(["mark", "--map", MAP, "--candidates", os.path.join(BASE, "candidates.yaml"),
+                 "--fov", "2,10", "--angle", "60", "--start", "4,6", "-o", str(out),
+                 "--prefer-detectable", "--camera", os.path.join(BASE, "camera.yaml")]) == 0
+    said = capsys.readouterr()
+    warned = {line.split()[1].rstrip(":") for line in said.out.splitlines()
+              if line.startswith("warning: ") and "keypoints" in line}
+    assert warned == {"moon", "retina"}
+    assert "measured" not in said.err  # the shipped cache beside the candidates serves
+    assert Library.load(str(out)).places

@@ -248,6 +248,18 @@ def test_corridor_distinct_objects_need_no_fiducial(tmp_path):
     assert back.extra["marking"]["fiducials_used"] == []
 
 
+def test_a_choice_goes_to_the_candidate_without_a_poor_object():
+    """Two candidates at the corridor's west end: the first (nearest in file order) holds the
+    moon, a poor choice; told to avoid it, the planner takes the other, and where only a
+    candidate with it passes, that one still."""
+    grid, _, start = corridor()
+    spec = {"Wm": (0.2, 1.2, E, ["moon", "poster_1"]), "Wc": (0.2, 1.2, E, ["coins", "poster_1"]),
+            "E": (28.2, 1.2, W, ["moon", "poster_2"])}
+    assert [p.id for p in plan(grid, cands(spec), FOV, 0.6, start).report.places] == ["Wm", "E"]
+    m = plan(grid, cands(spec), FOV, 0.6, start, avoid={"moon"})
+    assert [p.id for p in m.report.places] == ["Wc", "E"]
+
+
 def test_symmetric_loop_gets_fiducials_and_stays_distinct():
     grid, spec, start = loop()  # every corner holds only a door: the objects cannot separate
     c = cands(spec, fiducials=[f"f{i}" for i in range(1, 13)])

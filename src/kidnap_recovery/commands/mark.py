@@ -2,6 +2,7 @@
 import argparse
 import json
 import math
+import os
 
 import numpy as np
 
@@ -32,6 +33,11 @@ def add_parser(subparsers):
     p.add_argument("-o", "--output", required=True, help="library YAML to write")
     p.add_argument("--plot", metavar="PNG", help="picture of the flood and what each place covers")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--prefer-detectable", action="store_true",
+                   help="judge the objects with pictures as `library show` does, warn about "
+                        "poor ones and, where candidates offer a choice, prefer those without")
+    p.add_argument("--camera", metavar="YAML",
+                   help="camera_info YAML for --prefer-detectable's reach (default: a C920)")
     p.set_defaults(func=run)
 
 
@@ -49,7 +55,8 @@ def run(args):
     grid = GridMap.load(args.map)
     cands = Candidates.load(args.candidates)
     fov = FieldOfView(args.fov[0], args.fov[1], math.radians(args.angle))
-    m = plan(grid, cands, fov, args.threshold, args.start, args.max_fiducials)
+    poor = poor_objects(cands, args.camera) if args.prefer_detectable else {}
+    m = plan(grid, cands, fov, args.threshold, args.start, args.max_fiducials, avoid=poor)
     try:
         m.library.save(args.output)
     except OSError as e:
@@ -85,7 +92,35 @@ def run(args):
     for room, ids in r.rooms.items():
         if not ids:
             print(f"room {room}: no place chosen")
+    for warning in poor.values():
+        print(f"warning: {warning}")
+    for p in m.library.places.values():
+        held = [o for o in p.objects if o in poor]
+        if held:
+            print(f"warning: place {p.id} holds {', '.join(held)}: no candidate without "
+                  "passed there")
     return 0
+
+
+def poor_objects(cands, camera_file):
+    """object id -> the quality report's warning, for the candidates' objects with a picture
+    that it warns about (their detectability cached beside the candidates file)."""
+    from types import SimpleNamespace
+
+    from .. import quality
+    from ..camera import CameraModel
+    from ..detectability import Detectability
+    from ..matching import ObjectMatcher
+
+    camera = (CameraModel.load_yaml(camera_file) if camera_file
+              else CameraModel.from_sensor_geometry())
+    pictured = SimpleNamespace(
+        objects={o: p for o, p in cands.objects.items() if p.image is not None},
+        source=cands.source, base_dir=os.path.dirname(os.path.abspath(cands.source)))
+    matcher = ObjectMatcher(pictured)
+    figures = quality.object_figures(pictured, Detectability.for_library(pictured, matcher),
+                                     matcher, camera.fx)
+    return {o: f["warning"] for o, f in figures.items() if f["warning"]}
 
 
 def _label(place):
