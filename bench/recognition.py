@@ -2,11 +2,17 @@
 """Recognition time per frame: the Broun Hall library (6 places) against a generated 60-place
 one, at 640x480 and 1280x720, in the same run. Prints a markdown table.
 
-    python3 bench/recognition.py [--seeds 3]
+    python3 bench/recognition.py [--seeds 3] [--layout-frames 60]
 
 The 60-place library keeps A-F and adds 54 hallway places made of 2-4 objects drawn from the
 9 Broun Hall objects and 36 generated posters (images in a temporary directory); no place's
 set contains another's. Frames are synthetic scenes of A-F (kidnap_recovery.scenes).
+
+With the layout (predicted views, guided matching: the recognizer the node runs): each
+generated place copies the marker and the layout slots of one of A-F (in turn), its objects
+hung in those slots, so every one of them is predicted in the frame and tested where the early
+stop reaches it; the generated posters' detectability is poster_1's. Frames are the simulated
+Broun Hall at 1280x720 (bench/guided_recognition.py's poses, seed 1), the same for both.
 The thesis's recovery ran at 1.2 s per frame (§4.3.3). OpenCV runs on one thread; "CPU ms"
 is the process time per frame, which other load on the machine inflates less than the wall
 time.
@@ -22,6 +28,7 @@ import cv2
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # guided_recognition's poses
 from kidnap_recovery import artwork, scenes  # noqa: E402
 from kidnap_recovery.library import Library  # noqa: E402
 from kidnap_recovery.recognition import Recognizer  # noqa: E402
@@ -31,24 +38,85 @@ LIB = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", "
 FRAMES = {"640x480": (640, 480), "1280x720": (1280, 720)}
 
 
-def big_library(base, tmp, n_places=60, n_posters=36, seed=0):
-    rng = np.random.default_rng(seed)
+def _with_posters(base, tmp, n_posters):
+    """base's data with n_posters generated posters added (images in tmp)."""
     data = base.to_dict()
     for i in range(n_posters):
         path = os.path.join(tmp, f"poster_g{i:02d}.png")
         cv2.imwrite(path, artwork.poster(339, 480, 5000 + i))
         data["objects"][f"poster_g{i:02d}"] = {"image": path, "width": 0.6, "height": 0.85}
+    return data
+
+
+def _new_set(rng, pool, n, sets):
+    """n objects of pool whose set neither contains nor is contained in any of sets."""
+    while True:
+        cand = frozenset(rng.choice(pool, n, replace=False).tolist())
+        if not any(cand <= s or s <= cand for s in sets):
+            sets.append(cand)
+            return [o for o in pool if o in cand]
+
+
+def big_library(base, tmp, n_places=60, n_posters=36, seed=0):
+    rng = np.random.default_rng(seed)
+    data = _with_posters(base, tmp, n_posters)
     pool = list(data["objects"])
     sets = [frozenset(p.objects) for p in base.places.values()]
-    template = data["places"]["A"]
+    template = {k: v for k, v in data["places"]["A"].items() if k != "layout"}
     while len(data["places"]) < n_places:
-        cand = frozenset(rng.choice(pool, int(rng.integers(2, 5)), replace=False).tolist())
-        if any(cand <= s or s <= cand for s in sets):
-            continue
-        sets.append(cand)
         data["places"][f"G{len(data['places']):02d}"] = {
-            **template, "objects": [o for o in pool if o in cand]}
+            **template, "objects": _new_set(rng, pool, int(rng.integers(2, 5)), sets)}
     return Library.from_dict(data, source="<bench 60 places>", base_dir=tmp)
+
+
+def big_layout_library(base, tmp, n_places=60, n_posters=36, seed=0):
+    """A-F and places each laid out as one of A-F in turn, their objects hung in its layout's
+    slots (module docstring)."""
+    rng = np.random.default_rng(seed)
+    data = _with_posters(base, tmp, n_posters)
+    pool = list(data["objects"])
+    sets = [frozenset(p.objects) for p in base.places.values()]
+    templates = list(base.places.values())
+    while len(data["places"]) < n_places:
+        t = templates[len(data["places"]) % len(templates)]
+        slots = list(t.layout.values())
+        objects = _new_set(rng, pool, len(slots), sets)
+        data["places"][f"G{len(data['places']):02d}"] = {
+            **data["places"][t.id], "objects": objects,
+            "layout": {o: {"x": m.x, "y": m.y, "z": m.z, "yaw": m.yaw}
+                       for o, m in zip(objects, slots)}}
+    return Library.from_dict(data, source="<bench 60 places, laid out>", base_dir=tmp)
+
+
+def layout_rows(base, tmp, n_frames):
+    """Guided recognition, 6 against ~60 laid-out places, on the same rendered frames."""
+    from guided_recognition import CONFIG, poses
+    from kidnap_recovery.detectability import Detectability
+    from kidnap_recovery.matching import ObjectMatcher, to_gray
+    from kidnap_recovery.sim.renderer import Renderer
+    from kidnap_recovery.sim.world import World
+
+    world = World.load(os.path.join(CONFIG, "world.yaml"))
+    renderer = Renderer(world)
+    big = big_layout_library(base, tmp)
+    model = Detectability.for_library(base, ObjectMatcher(base))
+    table = {o: model.table.get(o, model.table["poster_1"]) for o in big.objects}
+    recs = {name: Recognizer(lib, camera=renderer.camera, mount=renderer.mount,
+                             gridmap=world.to_gridmap(), detectability=Detectability(table))
+            for name, lib in (("Broun Hall", base), ("generated", big))}
+    frames = [(pid, renderer.render(pose)) for pid, pose in poses(base, n_frames, 1)]
+    frames = [(p, f) for p, f in frames if recs["generated"].detector.detect(to_gray(f))]
+    means = {}
+    for name, lib in (("Broun Hall", base), ("generated", big)):
+        times, cpu, tested, correct, st = run(recs[name], frames)
+        means[name] = statistics.mean(times)
+        print(f"| {name}, layout | {len(lib.places)} | {len(lib.objects)} | 1280x720 rendered | "
+              f"{1000 * means[name]:.0f} | {1000 * max(times):.0f} | "
+              f"{1000 * statistics.mean(cpu):.0f} | "
+              f"{1000 * st['trigger']:.0f} / {1000 * st.get('describe', 0):.0f} / "
+              f"{1000 * (st.get('vote', 0) + st.get('confirm', 0)):.0f} | "
+              f"{statistics.mean(tested):.1f} | {correct}/{len(frames)} |")
+    return means["generated"] / means["Broun Hall"]
 
 
 def run(rec, frames):
@@ -68,6 +136,8 @@ def run(rec, frames):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=3, help="frames per place and size (default 3)")
+    ap.add_argument("--layout-frames", type=int, default=60,
+                    help="rendered poses for the layout rows (0: none; default 60)")
     args = ap.parse_args(argv)
     cv2.setNumThreads(1)  # one core, as on a robot busy with other nodes
     base = Library.load(LIB)
@@ -96,10 +166,13 @@ def main(argv=None):
                       f"{1000 * st['trigger']:.0f} / {1000 * st.get('describe', 0):.0f} / "
                       f"{1000 * (st.get('vote', 0) + st.get('confirm', 0)):.0f} | "
                       f"{statistics.mean(tested):.1f} | {correct}/{len(frames)} |")
+        ratio = layout_rows(base, tmp, args.layout_frames) if args.layout_frames else None
         print()
         for label in FRAMES:
             print(f"{label}: 60-place / 6-place time ratio "
                   f"{means['generated', label] / means['Broun Hall', label]:.2f}")
+        if ratio is not None:
+            print(f"1280x720 rendered, layout: 60-place / 6-place time ratio {ratio:.2f}")
 
 
 if __name__ == "__main__":

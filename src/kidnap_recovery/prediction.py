@@ -65,6 +65,17 @@ class PredictedView:
                 "distance_m": round(self.distance, 2), "tolerance_m": round(self.tolerance_m, 3)}
 
 
+@dataclass
+class Sighting:
+    """ViewPredictor.sighting(): the laid-out places, the robot relative to the reference
+    marker (nominal, then its 1-σ points), the arc's ends, the marker's height."""
+
+    places: list
+    relative: list
+    arc: list
+    marker_z: Optional[float]
+
+
 def _se2(x, y, yaw):
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]])
@@ -100,6 +111,16 @@ class ViewPredictor:
     def predict(self, detection, places) -> Optional[Dict[Tuple[str, str], PredictedView]]:
         """(place id, object id) -> PredictedView for every laid-out object of `places`; None
         when the detection gives no pose (then nothing can be predicted)."""
+        sighting = self.sighting(detection, places)
+        if sighting is None:
+            return None
+        return {(p.id, oid): self.view(sighting, p, oid) for p in sighting.places
+                for oid in p.layout}
+
+    def sighting(self, detection, places) -> Optional["Sighting"]:
+        """What every view of this detection shares: the robot's pose relative to the marker
+        (PnP), its 1-σ points and the arc's ends; None without a laid-out place or a pose.
+        Views are then predicted one by one (view()), as recognition needs them."""
         laid = [p for p in places if p.layout]
         if not laid:
             return None
@@ -120,17 +141,17 @@ class ViewPredictor:
         q = np.array([est.x, est.y, est.yaw, 0.0])
         arc = [to_ref @ _se2(*_arc_rotate(q, ref.marker, s * ARC_PER_M * est.distance)[:3])
                for s in (1.0, -1.0)]
-        marker_z = est.details.get("marker_z", ref.marker.z)
-        out = {}
-        for p in laid:
-            at = _se2(p.marker.x, p.marker.y, p.marker.yaw)
-            poses = [_pose_of(at @ r) for r in rel]
-            seen_from = poses + [_pose_of(at @ r) for r in arc]
-            for oid, o in p.layout.items():
-                z = o.z if o.z is not None else (p.marker.z if p.marker.z is not None
-                                                 else marker_z)
-                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses, seen_from)
-        return out
+        return Sighting(laid, rel, arc, est.details.get("marker_z", ref.marker.z))
+
+    def view(self, sighting, place, oid) -> PredictedView:
+        """The predicted view of `place`'s laid-out object `oid` in this sighting."""
+        at = _se2(place.marker.x, place.marker.y, place.marker.yaw)
+        poses = [_pose_of(at @ r) for r in sighting.relative]
+        seen_from = poses + [_pose_of(at @ r) for r in sighting.arc]
+        o = place.layout[oid]
+        z = o.z if o.z is not None else (place.marker.z if place.marker.z is not None
+                                         else sighting.marker_z)
+        return self._view(place.id, oid, o, z, poses, seen_from)
 
     def _view(self, pid, oid, o, z, poses, seen_from):
         """poses: the nominal pose and its 1-σ points; seen_from: those and the arc's ends

@@ -117,7 +117,7 @@ class Recognizer:
         frame = _Frame(self, gray, trig, places)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
-        ideal = frame.ideal if frame.views is not None else None
+        ideal = frame.ideal if frame.sighting is not None else None
         vote = match_then_vote(places, order, frame.test, self.threshold, ideal)
         t3 = time.perf_counter()
         place, confirmations, second = None, [], None
@@ -149,7 +149,7 @@ class Recognizer:
         if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
         vb = v_binary(places, order, leader, self.threshold,
-                      frame.ideal if frame.views is not None else None)
+                      frame.ideal if frame.sighting is not None else None)
         weight = weights_of(votes)[leader]
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
         if confidence < self.min_confidence:
@@ -223,12 +223,15 @@ class _Frame:
         self.rec, self.gray, self.trigger, self.places = rec, gray, trigger, places
         self._scene, self.roi, self.describe_time = None, None, 0.0
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
-        self.views = rec.predictor.predict(trigger, places) if rec.predictor else None
+        # views are predicted as they are needed (one per place and object), and kept
+        self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
+        self._predicted = {}
         self.untested = {}
         for oid in rec.library.voting_order(places):
-            views = self._views(oid)
-            if views and len(views) == len(self._holders(oid)) and not any(
-                    v.testable for v in views.values()):
+            laid = self._laid_out(oid)
+            if laid and len(laid) == len(self._holders(oid)) and not any(
+                    self._view(pid, oid).testable for pid in laid):
+                views = self._views(oid)
                 self.untested[oid] = Report(
                     oid, False, 0.5, {"predicted": {p: v.status for p, v in views.items()}},
                     counts_for=frozenset(), weights={})
@@ -236,11 +239,20 @@ class _Frame:
     def _holders(self, oid):
         return [p.id for p in self.places if oid in p.objects]
 
+    def _laid_out(self, oid):
+        """The holders of `oid` that say where it hangs (none without a sighting)."""
+        if self.sighting is None:
+            return []
+        return [p.id for p in self.places if oid in p.objects and oid in (p.layout or {})]
+
+    def _view(self, pid, oid):
+        if (pid, oid) not in self._predicted:
+            self._predicted[(pid, oid)] = self.rec.predictor.view(
+                self.sighting, self.rec.library.places[pid], oid)
+        return self._predicted[(pid, oid)]
+
     def _views(self, oid):
-        if self.views is None:
-            return {}
-        return {pid: self.views[(pid, oid)] for pid in self._holders(oid)
-                if (pid, oid) in self.views}
+        return {pid: self._view(pid, oid) for pid in self._laid_out(oid)}
 
     def scene(self):
         if self._scene is None:
