@@ -2,10 +2,11 @@
 """Recognition time with the layout (predicted views, guided matching) against the plain
 recognizer and one SIFT pass over the whole frame, interleaved on the same simulated frames.
 
-    python3 bench/guided_recognition.py [--frames 60] [--seeds 1 2 6]
+    python3 bench/guided_recognition.py [--frames 60] [--seeds 1 2 6] [--building broun_hall]
 
-Frames: the simulated Broun Hall at the world's camera (1280x720), the robot 2-10 m in front of
-a random place's trigger (room F included), facing it within the field of view. Prints the
+Frames: the simulated building (config/<building>, default Broun Hall) at the world's camera
+(1280x720), the robot 2.5-10 m in front of a random place's trigger (the room included),
+facing it within the field of view. Prints the
 p50/p95 of each per frame, their ratio to the full-frame SIFT pass, and how often each named
 the right place, a wrong one or none.
 """
@@ -26,7 +27,7 @@ from kidnap_recovery.recognition import Recognizer  # noqa: E402
 from kidnap_recovery.sim.renderer import Renderer  # noqa: E402
 from kidnap_recovery.sim.world import World  # noqa: E402
 
-CONFIG = os.path.join(HERE, "..", "config", "broun_hall")
+CONFIG = os.path.join(HERE, "..", "config", "broun_hall")  # bench/recognition.py's frames too
 
 
 def poses(lib, n, seed):
@@ -49,9 +50,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--frames", type=int, default=60, help="frames per seed")
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 6])
+    ap.add_argument("--building", default="broun_hall", help="a folder of config/")
     args = ap.parse_args()
-    lib = Library.load(os.path.join(CONFIG, "library.yaml"))
-    world = World.load(os.path.join(CONFIG, "world.yaml"))
+    config = os.path.join(HERE, "..", "config", args.building)
+    lib = Library.load(os.path.join(config, "library.yaml"))
+    world = World.load(os.path.join(config, "world.yaml"))
     renderer = Renderer(world)
     guided = Recognizer(lib, camera=renderer.camera, mount=renderer.mount,
                         gridmap=world.to_gridmap())
@@ -73,7 +76,8 @@ def main():
                 k = 2 if r.place is None else (0 if r.place.id == pid else 1)
                 outcome[name][k] += 1
     base = pct(times["sift"], 50)
-    print(f"{len(times['sift'])} frames with a trigger, seeds {args.seeds}, 1280x720\n")
+    print(f"{args.building}: {len(times['sift'])} frames with a trigger, seeds {args.seeds}, "
+          "1280x720\n")
     print("| | p50 (ms) | p95 (ms) | p50 / SIFT p50 | p95 / SIFT p50 | right | wrong | none |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
     for name in ("sift", "guided", "plain"):
