@@ -7,8 +7,11 @@ blur, noise and a prediction error of a real frame, matched as recognition match
 view (matching.ViewRegion). The wall shows the print, not the library's photo of it, and only
 the photo is known: each view shows the photo passed once more through what sets a photo apart
 from its print (exposure and gamma, blur and noise: artwork.photograph; then JPEG), so the
-rendering is as far from the photo as the print is. Rendering the photo itself overrated plain
-photos (the moon, found head-on at 96 px in 3 of 4 views of its photo, 0 of 4 of its print). A miss where the object is rarely found says little (recognition.py
+rendering is as far from the photo as the print is. Checked against the views of the old Atrium
+Hall's objects in 80 rendered frames: rendering the photo itself, the moon was given a match
+rate of 0.33 where it was found in 0.18 of its views (retina 0.17, found in none); with the
+print's pass 0.25 (found 0.12; retina 0.20, none). Plain photos are still overrated about 2 x:
+the rest of the gap is the frame's own (exposure, the camera below the print). A miss where the object is rarely found says little (recognition.py
 weighs it so); a match with far fewer inliers than the object gets at that size is a part of it
 (a look-alike's shared title), not the object.
 
