@@ -147,3 +147,23 @@ def test_mark_warns_of_the_photos_with_little_texture(tmp_path, capsys):
     assert warned == {"moon", "retina"}
     assert "measured" not in said.err  # the shipped cache beside the candidates serves
     assert Library.load(str(out)).places
+
+
+def test_places_laid_out_alike_share_a_match_in_the_ideal_vote_too(world, library):
+    """west_corridor_end's coffee hangs, relative to the trigger, within the landing tolerance
+    of north_wall_east's and south_corridor_end's (0.87-0.97 m to a side): a match counts for
+    all three, and so it does in V_binary; counted only for equal outlines there, the place's
+    confidence was capped at about 0.76 and it was never named."""
+    import math
+
+    from kidnap_recovery.recognition import Recognizer
+    from kidnap_recovery.sim.renderer import Renderer
+    renderer = Renderer(world)
+    rec = Recognizer(library, camera=renderer.camera, mount=renderer.mount,
+                     gridmap=world.to_gridmap())
+    m = library.places["west_corridor_end"].marker
+    r = rec.recognize(renderer.render((m.x + 4.3, m.y, math.pi)))
+    coffee = next(x for x in r.vote.reports + r.confirmations if x.object == "coffee")
+    assert coffee.matched and {"north_wall_east", "west_corridor_end"} <= coffee.counts_for
+    assert r.place is not None and r.place.id == "west_corridor_end"
+    assert r.vote.confidence >= 0.9

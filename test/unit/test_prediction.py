@@ -94,6 +94,28 @@ def test_occluded_when_the_map_hides_it(lib):
         moved.places["A"]])[("A", "fire_alarm")].status != OCCLUDED
 
 
+def test_far_away_nothing_hides_what_the_arc_about_the_marker_may_see(lib, monkeypatch):
+    """9.5 m from A, a post on the map a third of the way from the fire alarm to the camera
+    hides it from the estimated camera and its 1-σ points, not from the pose turned about the
+    marker by the arc PnP leaves open there: not occluded (with no arc it would be)."""
+    from kidnap_recovery import prediction
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    pose = facing(lib, "A", 9.5, 0.0, turn=0.0)
+    found = detector.detect(to_gray(renderer.render_clean(pose)))[0]
+    (cx, cy, _), _ = renderer.camera_pose(pose)
+    alarm = lib.places["A"].layout["fire_alarm"]
+    post = np.array([alarm.x, alarm.y]) + (np.array([cx, cy]) - [alarm.x, alarm.y]) / 3
+    grid = dataclasses.replace(GRID, data=GRID.data.copy())
+    rows, cols = np.mgrid[0:grid.height, 0:grid.width]
+    x, y = grid.cell_to_world(rows, cols)
+    grid.data[np.hypot(x - post[0], y - post[1]) < 0.25] = 100
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, grid)
+    assert predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].testable
+    monkeypatch.setattr(prediction, "ARC_PER_M", 0.0)
+    assert predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].status == OCCLUDED
+
+
 def test_an_object_out_of_view_is_not_tested(lib, guided):
     pose = facing(lib, "A", 2.5, 0.6, turn=0.25)
     r = guided.recognize(Renderer(WORLD).render(pose))
