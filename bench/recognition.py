@@ -109,14 +109,14 @@ def layout_rows(base, tmp, n_frames):
     means = {}
     for name, lib in (("Broun Hall", base), ("generated", big)):
         times, cpu, tested, correct, st = run(recs[name], frames)
-        means[name] = statistics.mean(times)
+        means[name] = statistics.mean(times), statistics.mean(cpu)
         print(f"| {name}, layout | {len(lib.places)} | {len(lib.objects)} | 1280x720 rendered | "
-              f"{1000 * means[name]:.0f} | {1000 * max(times):.0f} | "
-              f"{1000 * statistics.mean(cpu):.0f} | "
+              f"{1000 * means[name][0]:.0f} | {1000 * max(times):.0f} | "
+              f"{1000 * means[name][1]:.0f} | "
               f"{1000 * st['trigger']:.0f} / {1000 * st.get('describe', 0):.0f} / "
               f"{1000 * (st.get('vote', 0) + st.get('confirm', 0)):.0f} | "
               f"{statistics.mean(tested):.1f} | {correct}/{len(frames)} |")
-    return means["generated"] / means["Broun Hall"]
+    return [g / b for g, b in zip(means["generated"], means["Broun Hall"])]
 
 
 def run(rec, frames):
@@ -172,7 +172,8 @@ def main(argv=None):
             print(f"{label}: 60-place / 6-place time ratio "
                   f"{means['generated', label] / means['Broun Hall', label]:.2f}")
         if ratio is not None:
-            print(f"1280x720 rendered, layout: 60-place / 6-place time ratio {ratio:.2f}")
+            print(f"1280x720 rendered, layout: 60-place / 6-place time ratio {ratio[0]:.2f} "
+                  f"(CPU time {ratio[1]:.2f})")
 
 
 if __name__ == "__main__":
