@@ -93,5 +93,5 @@ def test_second_look_finds_the_place_whose_own_object_came_last():
     assert not Recognizer._best_supported(places, "P0", vote, [])
     reports = []
     second = Recognizer._second_look(rec, places, order, vote, reports,
-                                     SimpleNamespace(test=test, views=None))
+                                     SimpleNamespace(test=test, sighting=None))
     assert second["place"] == "P1" and [r.object for r in reports] == ["e"]
