@@ -10,17 +10,24 @@
         ─► the tolerance on the wall (metres) within which a match must land: how far the
            object's predicted place moves over the pose's 1-σ ellipse (3 σ), and a floor
 
+What hides an object is judged from every camera position the pose leaves open: the pose's
+1-σ points, and the pose turned about the marker by ARC_PER_M × its distance either way. Far
+from a small marker, its orientation, and so the robot's place on the arc about it, is the
+least certain part of PnP (the marker keeps its range and bearing, so outlines barely move):
+in Broun Hall at 9-10 m (seeds 1-5) it was off by 6-11° where its covariance claimed 2-4°,
+put the camera in the hallway's wall and took every object, the place's own too, for hidden.
+
 An object that cannot be tested from here neither confirms nor refutes its place (recognition.py).
 """
-import math
 import dataclasses
+import math
 from dataclasses import dataclass
 from typing import Dict, Optional, Tuple
 
 import cv2
 import numpy as np
 
-from .geometry import PoseError, _rz, estimate_pose, marker_axes, marker_corners
+from .geometry import PoseError, _arc_rotate, _rz, estimate_pose, marker_axes, marker_corners
 from .gridmap import OCCUPIED
 from .library import WALL_CLEARANCE_CELLS
 
@@ -31,6 +38,7 @@ MAX_ANGLE = math.radians(75)  # beyond it an object is edge-on: too small in eff
 MIN_TOLERANCE_M = 0.15  # a match may land this far from its predicted centre whatever the pose
 CAMERA_CLEARANCE = 0.5  # m: the rays for occlusion start this far from the camera
 MIN_IN_FRAME_PX = 150.0 ** 2  # ... or this many pixels of it (a door close by)
+ARC_PER_M = math.radians(1.2)  # the arc about the marker occlusion is judged over, per metre
 
 
 @dataclass
@@ -56,6 +64,19 @@ class PredictedView:
         return {"predicted": self.status or "in_view", "size_px": round(self.size_px, 1),
                 "angle_deg": round(math.degrees(self.angle), 1),
                 "distance_m": round(self.distance, 2), "tolerance_m": round(self.tolerance_m, 3)}
+
+
+@dataclass
+class Sighting:
+    """ViewPredictor.sighting(): the laid-out places, the robot relative to the reference
+    marker (nominal, then its 1-σ points), the arc's ends, the marker's height, and the
+    camera's mount as the fit found it (its pitch)."""
+
+    places: list
+    relative: list
+    arc: list
+    marker_z: Optional[float]
+    mount: object
 
 
 def _se2(x, y, yaw):
@@ -93,6 +114,16 @@ class ViewPredictor:
     def predict(self, detection, places) -> Optional[Dict[Tuple[str, str], PredictedView]]:
         """(place id, object id) -> PredictedView for every laid-out object of `places`; None
         when the detection gives no pose (then nothing can be predicted)."""
+        sighting = self.sighting(detection, places)
+        if sighting is None:
+            return None
+        return {(p.id, oid): self.view(sighting, p, oid) for p in sighting.places
+                for oid in p.layout}
+
+    def sighting(self, detection, places) -> Optional["Sighting"]:
+        """What every view of this detection shares: the robot's pose relative to the marker
+        (PnP), its 1-σ points and the arc's ends; None without a laid-out place or a pose.
+        Views are then predicted one by one (view()), as recognition needs them."""
         laid = [p for p in places if p.layout]
         if not laid:
             return None
@@ -116,18 +147,24 @@ class ViewPredictor:
         to_ref = _se2_inverse(ref.marker.x, ref.marker.y, ref.marker.yaw)
         rel = [to_ref @ _se2(est.x, est.y, est.yaw)]
         rel += [to_ref @ _se2(est.x + d[0], est.y + d[1], est.yaw + d[2]) for d in offsets]
-        marker_z = est.details.get("marker_z", ref.marker.z)
-        out = {}
-        for p in laid:
-            at = _se2(p.marker.x, p.marker.y, p.marker.yaw)
-            poses = [_pose_of(at @ r) for r in rel]
-            for oid, o in p.layout.items():
-                z = o.z if o.z is not None else (p.marker.z if p.marker.z is not None
-                                                 else marker_z)
-                out[(p.id, oid)] = self._view(p.id, oid, o, z, poses, seen_by)
-        return out
+        q = np.array([est.x, est.y, est.yaw, 0.0])
+        arc = [to_ref @ _se2(*_arc_rotate(q, ref.marker, s * ARC_PER_M * est.distance)[:3])
+               for s in (1.0, -1.0)]
+        return Sighting(laid, rel, arc, est.details.get("marker_z", ref.marker.z), seen_by)
 
-    def _view(self, pid, oid, o, z, poses, mount):
+    def view(self, sighting, place, oid) -> PredictedView:
+        """The predicted view of `place`'s laid-out object `oid` in this sighting."""
+        at = _se2(place.marker.x, place.marker.y, place.marker.yaw)
+        poses = [_pose_of(at @ r) for r in sighting.relative]
+        seen_from = poses + [_pose_of(at @ r) for r in sighting.arc]
+        o = place.layout[oid]
+        z = o.z if o.z is not None else (place.marker.z if place.marker.z is not None
+                                         else sighting.marker_z)
+        return self._view(place.id, oid, o, z, poses, seen_from, sighting.mount)
+
+    def _view(self, pid, oid, o, z, poses, seen_from, mount):
+        """poses: the nominal pose and its 1-σ points; seen_from: those and the arc's ends
+        (module docstring)."""
         pattern = self.library.objects[oid]
         pose = poses[0]
         cam = self.camera
@@ -159,7 +196,7 @@ class ViewPredictor:
             status = OUT_OF_VIEW
         elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
             status = TOO_SMALL
-        elif self._hidden([self._camera_position(p) for p in poses], o, pattern):
+        elif self._hidden([self._camera_position(p) for p in seen_from], o, pattern):
             status = OCCLUDED
         else:
             tolerance = self._tolerance(o, z, poses, wall_to_px, mount)

@@ -39,7 +39,7 @@ import numpy as np
 
 from .opencv_check import require_opencv
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
-    ViewRegion, project, roi_around, to_gray
+    ViewRegion, landing_error, project, roi_around, to_gray
 from .detectability import Detectability
 from .prediction import ViewPredictor
 from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_binary, \
@@ -119,7 +119,7 @@ class Recognizer:
         frame = _Frame(self, gray, trig, places)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
-        ideal = frame.ideal if frame.views is not None else None
+        ideal = frame.ideal if frame.sighting is not None else None
         vote = match_then_vote(places, order, frame.test, self.threshold, ideal)
         t3 = time.perf_counter()
         place, confirmations, second = None, [], None
@@ -151,7 +151,7 @@ class Recognizer:
         if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
         vb = v_binary(places, order, leader, self.threshold,
-                      frame.ideal if frame.views is not None else None)
+                      frame.ideal if frame.sighting is not None else None)
         weight = weights_of(votes)[leader]
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
         if confidence < self.min_confidence:
@@ -205,6 +205,13 @@ class Recognizer:
         return votes
 
 
+def _lands(view, other, size_m):
+    """Whether the object seen where `view` predicts it passes the landing check of `other`
+    (a view of it predicted by another place)."""
+    quad = project(np.linalg.inv(other.wall_to_px), view.corners)
+    return landing_error(quad, size_m, other.tolerance_m) is None
+
+
 def _view_key(oid, view):
     """Views of one object that share an outline (to 4 px) and a tolerance are one test."""
     return oid, tuple(np.round(view.corners.ravel() / 4).astype(int)), round(view.tolerance_m, 2)
@@ -218,12 +225,15 @@ class _Frame:
         self.rec, self.gray, self.trigger, self.places = rec, gray, trigger, places
         self._scene, self.roi, self.describe_time = None, None, 0.0
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
-        self.views = rec.predictor.predict(trigger, places) if rec.predictor else None
+        # views are predicted as they are needed (one per place and object), and kept
+        self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
+        self._predicted = {}
         self.untested = {}
         for oid in rec.library.voting_order(places):
-            views = self._views(oid)
-            if views and len(views) == len(self._holders(oid)) and not any(
-                    v.testable for v in views.values()):
+            laid = self._laid_out(oid)
+            if laid and len(laid) == len(self._holders(oid)) and not any(
+                    self._view(pid, oid).testable for pid in laid):
+                views = self._views(oid)
                 self.untested[oid] = Report(
                     oid, False, 0.5, {"predicted": {p: v.status for p, v in views.items()}},
                     counts_for=frozenset(), weights={})
@@ -231,11 +241,20 @@ class _Frame:
     def _holders(self, oid):
         return [p.id for p in self.places if oid in p.objects]
 
+    def _laid_out(self, oid):
+        """The holders of `oid` that say where it hangs (none without a sighting)."""
+        if self.sighting is None:
+            return []
+        return [p.id for p in self.places if oid in p.objects and oid in (p.layout or {})]
+
+    def _view(self, pid, oid):
+        if (pid, oid) not in self._predicted:
+            self._predicted[(pid, oid)] = self.rec.predictor.view(
+                self.sighting, self.rec.library.places[pid], oid)
+        return self._predicted[(pid, oid)]
+
     def _views(self, oid):
-        if self.views is None:
-            return {}
-        return {pid: self.views[(pid, oid)] for pid in self._holders(oid)
-                if (pid, oid) in self.views}
+        return {pid: self._view(pid, oid) for pid in self._laid_out(oid)}
 
     def scene(self):
         if self._scene is None:
@@ -281,8 +300,9 @@ class _Frame:
 
     def ideal(self, pid):
         """The certain, true reports for place `pid` from this view (voting.v_binary): a match
-        counts where `pid`'s view of the object is (places laid out alike share it), a miss
-        where it was testable, weighed by how findable it was."""
+        counts where `pid`'s view of the object is and for every holder where the landing
+        check would take it (places laid out alike share it, as a real match is shared), a
+        miss where it was testable, weighed by how findable it was."""
         truth = self.rec.library.places[pid]
 
         def test(oid):
@@ -290,9 +310,10 @@ class _Frame:
             if not views:
                 return Report(oid, oid in truth.objects, 1.0)
             if oid in truth.objects and pid in views and views[pid].testable:
-                key = _view_key(oid, views[pid])
+                pattern = self.rec.library.objects[oid]
                 return Report(oid, True, 1.0, counts_for=frozenset(
-                    p for p, v in views.items() if v.testable and _view_key(oid, v) == key))
+                    p for p, v in views.items() if v.testable
+                    and (p == pid or _lands(views[pid], v, (pattern.width, pattern.height)))))
             tested = {p: v for p, v in views.items() if v.testable}
             return Report(oid, oid in truth.objects and pid not in views, 1.0,
                           counts_for=frozenset(tested) | {

@@ -33,7 +33,7 @@ def library():
 
 def test_library_validates_against_the_map(capsys):
     assert main(["library", "show", LIB, "--map", MAP]) == 0
-    assert "8 places, 11 objects" in capsys.readouterr().out
+    assert "8 places, 9 objects" in capsys.readouterr().out
 
 
 def test_map_is_the_worlds(tmp_path):
@@ -134,3 +134,36 @@ def test_evaluation_in_atrium_hall_is_complete(tmp_path, capsys):
     assert "Thesis" not in report and "§4.3.1" not in report and "| B |" not in report
     for png in ("error_vs_distance.png", "map.png"):
         assert (out / png).stat().st_size > 1000
+
+
+def test_mark_warns_of_the_photos_with_little_texture(tmp_path, capsys):
+    out = tmp_path / "marked.yaml"
+    assert main(["mark", "--map", MAP, "--candidates", os.path.join(BASE, "candidates.yaml"),
+                 "--fov", "2,10", "--angle", "60", "--start", "4,6", "-o", str(out),
+                 "--prefer-detectable", "--camera", os.path.join(BASE, "camera.yaml")]) == 0
+    said = capsys.readouterr()
+    warned = {line.split()[1].rstrip(":") for line in said.out.splitlines()
+              if line.startswith("warning: ") and "keypoints" in line}
+    assert warned == {"moon", "retina"}
+    assert "measured" not in said.err  # the shipped cache beside the candidates serves
+    assert Library.load(str(out)).places
+
+
+def test_places_laid_out_alike_share_a_match_in_the_ideal_vote_too(world, library):
+    """west_corridor_end's coffee hangs, relative to the trigger, within the landing tolerance
+    of north_wall_east's and south_corridor_end's (0.87-0.97 m to a side): a match counts for
+    all three, and so it does in V_binary; counted only for equal outlines there, the place's
+    confidence was capped at about 0.76 and it was never named."""
+    import math
+
+    from kidnap_recovery.recognition import Recognizer
+    from kidnap_recovery.sim.renderer import Renderer
+    renderer = Renderer(world)
+    rec = Recognizer(library, camera=renderer.camera, mount=renderer.mount,
+                     gridmap=world.to_gridmap())
+    m = library.places["west_corridor_end"].marker
+    r = rec.recognize(renderer.render((m.x + 4.3, m.y, math.pi)))
+    coffee = next(x for x in r.vote.reports + r.confirmations if x.object == "coffee")
+    assert coffee.matched and {"north_wall_east", "west_corridor_end"} <= coffee.counts_for
+    assert r.place is not None and r.place.id == "west_corridor_end"
+    assert r.vote.confidence >= 0.9
