@@ -185,6 +185,10 @@ class ScanMatcher:
     GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
+    # the gate cut off more than this share of the posterior around the fit: it presses on the
+    # gate's edge, and the truncated posterior's small covariance there is the gate's, not the scan's
+    PRESSED_SHARE = 0.05
+    RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
 
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
@@ -230,7 +234,9 @@ class ScanMatcher:
         return float(np.mean(d <= self.hit_distance))
 
     def _log_likelihood(self, scan, beams):
-        """poses (N×3) -> the scan's log-likelihood at each (the beams taken as independent)."""
+        """(poses (N×3) -> the scan's log-likelihood at each, the beams taken as independent;
+        the log-likelihood of a perfect fit, every beam ending on an obstacle: no pose scores
+        more)."""
         # z_rand's density over the laser's range; a scan without a finite one: as the localizer
         norm = scan.range_max if np.isfinite(scan.range_max) else max(float(beams[0].max()), 1.0)
         log_floor = np.log(self.field.z_rand / norm)
@@ -239,7 +245,7 @@ class ScanMatcher:
             d = self._distances(np.atleast_2d(poses), scan, beams)
             pz = self.field.z_hit * np.exp(-d * d / (2 * self.SIGMA_HIT ** 2))
             return np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1)
-        return log_lik
+        return log_lik, len(beams[0]) * float(np.logaddexp(np.log(self.field.z_hit), log_floor))
 
     def information(self, log_lik, pose, reach):
         """The scan's information at `pose` by the curvature of its log-likelihood (the Laplace
@@ -263,15 +269,20 @@ class ScanMatcher:
         return (v * np.clip(w, 0.0, None)) @ v.T
 
     def _posterior(self, posterior, best, laplace, inside):
-        """(mean, covariance) of the posterior inside the gate, by importance sampling: drawn
-        around `best` with twice the σ of its Laplace approximation (the curvature alone misreads
-        a likelihood with a flat top, as between the two cells of a wall), weighted by the
-        posterior over the proposal; then once more from what that found, widened by √2."""
+        """(mean, covariance, share beyond the gate) of the posterior inside the gate, by
+        importance sampling: drawn around `best` with twice the σ of its Laplace approximation
+        (the curvature alone misreads a likelihood with a flat top, as between the two cells of
+        a wall), weighted by the posterior over the proposal; then once more from what that
+        found, widened by √2. The share beyond: of the untruncated posterior's weight there, the
+        part the gate cut off."""
         mean, proposal = best, 4.0 * laplace
         for _ in range(2):
             poses = self.rng.multivariate_normal(mean, proposal, size=self.samples)
             log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, np.linalg.inv(proposal))
-            log_w[~inside(poses)] = -np.inf
+            beyond = ~inside(poses)
+            w = np.exp(log_w - log_w.max())
+            cut = float(w[beyond].sum() / w.sum())
+            log_w[beyond] = -np.inf
             w = np.exp(log_w - log_w.max())
             w /= w.sum()
             dev = poses - best
@@ -280,7 +291,7 @@ class ScanMatcher:
             cov = (w[:, None] * (dev - mean_dev)).T @ (dev - mean_dev)
             mean = best + mean_dev
             proposal = 2.0 * cov + np.diag(self.MIN_SIGMA ** 2)
-        return mean, cov
+        return mean, cov, cut
 
     def _search(self, score, centre, spread, allowed, best=None, samples=None):
         """Cross-entropy search for the best score among poses `allowed` (N×3 -> mask) passes:
@@ -313,7 +324,7 @@ class ScanMatcher:
         if len(beams[0]) < 10:
             return ScanFit(mean, np.asarray(cov3, dtype=float), np.zeros((3, 3)), in_range)
         prior = np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2)
-        log_lik = self._log_likelihood(scan, beams)
+        log_lik, perfect = self._log_likelihood(scan, beams)
         reach = float(np.median(beams[0]))
 
         prior_inv = np.linalg.inv(prior)
@@ -327,33 +338,69 @@ class ScanMatcher:
         def inside(poses):
             return gate(poses) <= self.GATE_CHI2
 
-        best, _ = self._search(posterior, mean, prior, inside, best=mean)
+        best, best_post = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
         laplace = np.linalg.inv(prior_inv + self.information(log_lik, best, reach))
-        estimate, post = self._posterior(posterior, best, laplace, inside)
+        estimate, post, cut = self._posterior(posterior, best, laplace, inside)
+        estimate[2] = wrap(estimate[2])
         # what the scan added to the marker's information (the fusion read backwards)
         w, v = np.linalg.eigh(np.linalg.inv(post) - prior_inv)
         info = (v * np.clip(w, 0.0, None)) @ v.T
         cov = post + np.diag(self.MIN_SIGMA ** 2)
-        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there?
-        wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
-        alias, alias_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
-                                       lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide),
-                                       samples=self.samples // 2)
-        gain = alias_ll - log_lik(best)[0]
-        found = None
-        if alias is not None and gain > self.ALIAS_MARGIN:
-            alias[2] = wrap(alias[2])
-            # the scan's own uncertainty at the alias (boundless along what it does not see)
-            scan_cov = ScanFit(alias, None, self.information(log_lik, alias, reach),
+        fit = ScanFit(estimate, cov, info, in_range)
+
+        def alias(found, inside_gate):
+            # the scan's own uncertainty there (boundless along what it does not see)
+            scan_cov = ScanFit(found, None, self.information(log_lik, found, reach),
                                in_range).scan_covariance()
-            found = {"x": float(alias[0]), "y": float(alias[1]), "yaw": float(alias[2]),
-                     "log_likelihood_gain": float(gain),
-                     "mahalanobis2": float(gate(alias[None, :])[0]),
-                     "mahalanobis2_both": float(mahalanobis2(alias - mean,
-                                                             np.linalg.inv(prior + scan_cov)))}
-        estimate[2] = wrap(estimate[2])
-        return ScanFit(estimate, cov, info, in_range, found)
+            fit.alias = {"x": float(found[0]), "y": float(found[1]), "yaw": float(wrap(found[2])),
+                         "inside_gate": inside_gate,
+                         "log_likelihood_gain": float(log_lik(found)[0] - log_lik(best)[0]),
+                         "mahalanobis2": float(gate(found[None, :])[0]),
+                         "mahalanobis2_both": float(mahalanobis2(found - mean,
+                                                                 np.linalg.inv(prior + scan_cov)))}
+            return fit
+
+        # a rival inside the gate, beyond the estimate's own 3σ and the likelihood field's reach
+        # (two widths: nearer is the same fit's slope, and no gross error), about as likely: the
+        # scan cannot tell the two apart (the atrium's pillars, seen by a few beams, fit two poses
+        # 0.8 m apart), and the covariance around one says nothing of the other. Scored by what
+        # the estimate's own Gaussian does not explain (up to two gates' worth), so that the
+        # slopes of its peak do not draw the search back; a narrow peak is found by restarts
+        own_inv = np.linalg.inv(cov)
+        near = 4 * self.SIGMA_HIT * np.array([1.0, 1.0 / max(reach, 0.5)])
+
+        def own(poses):
+            return mahalanobis2(poses - estimate, own_inv)
+
+        def apart(poses):
+            dev = poses - estimate
+            return ((np.hypot(dev[:, 0], dev[:, 1]) > near[0]) | (np.abs(wrap(dev[:, 2])) > near[1])
+                    ) & (own(poses) > self.GATE_CHI2) & inside(poses)
+
+        rival_post = -np.inf
+        for _ in range(self.RIVAL_RESTARTS):
+            found, _ = self._search(
+                lambda q: posterior(q) + 0.5 * np.minimum(own(q), 2 * self.GATE_CHI2), mean,
+                prior, apart, samples=self.samples // self.RIVAL_RESTARTS)
+            if found is not None and posterior(found[None, :])[0] > rival_post:
+                rival, rival_post = found, posterior(found[None, :])[0]
+        if rival_post > best_post - self.ALIAS_MARGIN:
+            return alias(rival, True)
+        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there, or
+        # (the gate cut off a share of the posterior: the fit presses on its edge) better at all?
+        # Neither can be when the fit inside is within the margin of a perfect one.
+        pressed = cut > self.PRESSED_SHARE
+        if not pressed and perfect - log_lik(best)[0] <= self.ALIAS_MARGIN:
+            return fit
+        wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
+        far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
+                                   lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide),
+                                   samples=self.samples // 2)
+        gain = far_ll - log_lik(best)[0]
+        if far is not None and (gain > self.ALIAS_MARGIN or pressed and gain > 0):
+            return alias(far, False)
+        return fit
 
 
 def position_sigma(pose):
@@ -468,10 +515,15 @@ class Recoverer:
                                          f"marker, which measured {measured:.1f} m")
         agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
         alias = fit.alias if fit is not None else None
-        if alias is not None and alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
+        if alias is not None:
             away = math.hypot(alias["x"] - pose.x, alias["y"] - pose.y)
-            return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away far better, "
-                                          "beyond both the marker's and the scan's uncertainty")
+            if alias["inside_gate"]:
+                return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away about as "
+                                              "well, inside the marker's uncertainty")
+            if alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
+                return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away better, "
+                                              "beyond both the marker's and the scan's "
+                                              "uncertainty")
         if agreement is not None and agreement < self.min_scan_agreement:
             return pose, agreement, fit, (f"the scan contradicts the pose ({100 * agreement:.0f} "
                                           "% of beams on the map)")

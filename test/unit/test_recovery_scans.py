@@ -144,6 +144,54 @@ def test_a_corridor_alias_across_is_found_and_none_along(corridor):
     assert abs(across.pose[1] - 0.45) < 0.25  # stayed inside the gate
 
 
+# A row of identical pillars every 1.5 m, the hall's walls out of the laser's reach: the scan
+# fits every 1.5 m along the row equally well (Atrium Hall, seed 1, random trial 29: two poses
+# 0.8 m apart inside the marker's gate, and the right place published 0.79 m off, d² 1087).
+ROW = [pillar(1.5 * k, 2.0, 0.15) for k in range(-8, 9)]
+
+
+@pytest.fixture(scope="module")
+def pillar_row(tmp_path_factory):
+    return World.load(write_world(tmp_path_factory.mktemp("row"), [HALL] + ROW))
+
+
+def test_two_fits_inside_the_marker_uncertainty_are_a_rival_not_a_confident_pose(pillar_row):
+    truth = (0.0, 0.0, math.pi / 2)
+    cov = np.diag([0.6, 0.1, math.radians(2)]) ** 2  # a far marker: vague along the row
+    matcher = ScanMatcher(pillar_row.to_gridmap())
+    fit = matcher.refine((0.3, 0.0, math.pi / 2), cov, laser_scan(pillar_row, truth))
+    # the fit itself is sharp (σ 3 cm): only the rival says it may be 1.5 m off
+    assert (sigma(fit.covariance)[:2] < 0.05).all()
+    rival = fit.alias
+    assert rival is not None and rival["inside_gate"] and rival["mahalanobis2"] <= 14.16
+    assert min(abs(rival["x"] - 1.5), abs(rival["x"] + 1.5)) < 0.1
+
+
+def test_a_rival_inside_the_gate_publishes_nothing(pillar_row):
+    place = SimpleNamespace(id="P", marker=SimpleNamespace(x=0.0, y=14.9, yaw=-math.pi / 2))
+    est = estimate_at(0.3, 0.0, math.pi / 2, np.diag([0.6, 0.1, math.radians(2)]) ** 2,
+                      place.marker)
+    pose, _, fit, rejected = recoverer(pillar_row).scan_check(
+        place, est, laser_scan(pillar_row, (0.0, 0.0, math.pi / 2)))
+    assert rejected is not None and "about as well" in rejected and fit.alias["inside_gate"]
+
+
+def test_a_fit_pressing_on_the_gate_is_not_taken(corridor):
+    """12 beams across a corridor, the marker 0.2 m off across with σ 4 cm: the fit settles
+    against the gate's edge, where the gate and not the scan makes its covariance small. A fit
+    outside that is any better (here by less than ALIAS_MARGIN) is an alias."""
+    full = laser_scan(corridor, (0.0, 0.0, 0.0))
+    keep = np.arange(len(full.ranges)) % (len(full.ranges) // 12) == 0
+    few = Scan(np.where(keep, full.ranges, np.inf), full.angles, full.range_min,
+               full.range_max, full.mount)
+    fit = ScanMatcher(corridor.to_gridmap()).refine(
+        (0.0, 0.2, 0.0), np.diag([0.3, 0.04, math.radians(1)]) ** 2, few)
+    assert fit.beams == 12
+    alias = fit.alias
+    assert alias is not None and not alias["inside_gate"] and abs(alias["y"]) < 0.05
+    assert 0 < alias["log_likelihood_gain"] < ScanMatcher.ALIAS_MARGIN
+
+
 # -- what the recovery publishes -----------------------------------------------------------------
 def estimate_at(x, y, yaw, cov3, marker):
     return PoseEstimate(x, y, yaw, covariance_6x6(cov3), 0.0, 0.0, "pnp", {})
@@ -193,8 +241,8 @@ def test_an_alias_within_both_uncertainties_publishes_the_marker_pose(corridor, 
 
     def loose_alias(pose, cov3, scan):
         fit = refine(pose, cov3, scan)
-        fit.alias = {"x": 1.5, "y": 0.0, "yaw": 0.0, "log_likelihood_gain": 5.0,
-                     "mahalanobis2": 25.0, "mahalanobis2_both": 2.0}
+        fit.alias = {"x": 1.5, "y": 0.0, "yaw": 0.0, "inside_gate": False,
+                     "log_likelihood_gain": 5.0, "mahalanobis2": 25.0, "mahalanobis2_both": 2.0}
         return fit
     monkeypatch.setattr(rec.scan_matcher, "refine", loose_alias)
     pose, agreement, fit, rejected = rec.scan_check(place, est, laser_scan(corridor, (0, 0, 0)))
