@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from kidnap_recovery.gridmap import GridMap  # noqa: E402
 from kidnap_recovery.localizer import DEFAULT_COV, Localizer, LocalizerConfig  # noqa: E402
 from kidnap_recovery.pose2d import compose, inverse, wrap  # noqa: E402
-from kidnap_recovery.evaluation.scoring import mcl_outcome  # noqa: E402
+from kidnap_recovery.evaluation.scoring import mcl_outcome, symmetric_turns  # noqa: E402
 from kidnap_recovery.sim.robot import Robot, random_free_pose, wander  # noqa: E402
 from kidnap_recovery.sim.world import World  # noqa: E402
 
@@ -88,7 +88,7 @@ def tracking(world, gridmap, config, runs, distance=5.0, v=0.3):
 
 def global_localization(world, gridmap, config, runs, max_time=90.0, settle=3):
     """Per run: outcome (true, twin, wrong, none), sim time to settle, updates, compute."""
-    rows = []
+    rows, turns = [], symmetric_turns(world)
     for seed in range(runs):
         start = random_free_pose(gridmap, np.random.default_rng(100 + seed), clearance=0.5)
         run = Run(world, gridmap, config, start, 100 + seed)
@@ -106,7 +106,7 @@ def global_localization(world, gridmap, config, runs, max_time=90.0, settle=3):
                 settled_at = t
                 break
         outcome = ("none" if settled_at is None
-                   else mcl_outcome(run.now(last), run.robot.pose, world.bounds))
+                   else mcl_outcome(run.now(last), run.robot.pose, turns))
         rows.append((outcome, settled_at or t, run.loc.updates, run.compute))
     return rows
 

@@ -14,7 +14,8 @@ from kidnap_recovery.cli import main
 from kidnap_recovery.evaluation import Evaluation, score, summarize
 from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
 from kidnap_recovery.evaluation.scoring import (FAILURE, GROSS_ERROR, RECOVERED_OUTCOME,
-                                                WRONG_PLACE, goals)
+                                                WRONG_PLACE, goals, mcl_outcome,
+                                                symmetric_turns)
 from kidnap_recovery.evaluation.views import COVER_BGR, adversarial_cases, in_view, sees_case
 from kidnap_recovery.geometry import PoseEstimate
 from kidnap_recovery.library import Library
@@ -187,6 +188,23 @@ def test_mcl_sees_the_random_campaigns_kidnaps(world, library, tmp_path):
     assert pose == pose_mcl and (ranges == ranges_mcl).all()
     rec = ev.mcl_trial(0)
     assert rec["mcl_outcome"] in ("true", "twin", "wrong", "none") and rec["mcl_updates"] >= 1
+
+
+@pytest.mark.parametrize("building, turns", [("broun_hall", [180]),
+                                             ("atrium_hall", [180, 90, -90])])
+def test_a_global_localization_fooled_by_the_buildings_own_symmetry_is_a_twin(building, turns):
+    world = World.load(os.path.join(REPO, "config", building, "world.yaml"))
+    found = symmetric_turns(world)
+    assert [round(math.degrees(math.atan2(m[1, 0], m[0, 0]))) for m, _ in found] == turns
+    x0, y0, x1, y1 = world.bounds
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    truth = (cx + 4.0, cy + 1.0, 0.3)
+    quarter = (cx - 1.0, cy + 4.0, 0.3 + math.pi / 2)  # the truth a quarter turn about the centre
+    half = (cx - 4.0, cy - 1.0, 0.3 + math.pi)
+    assert mcl_outcome(truth, truth, found) == "true"
+    assert mcl_outcome(half, truth, found) == "twin"
+    assert mcl_outcome(quarter, truth, found) == ("twin" if 90 in turns else "wrong")
+    assert mcl_outcome((truth[0] + 1.0, truth[1], truth[2]), truth, found) == "wrong"
 
 
 def test_adversarial_cases_cover_strays_lookalikes_and_covered_objects(world, library,

@@ -21,6 +21,7 @@ Every trial draws its pose (and the scan taken there) from its own generator see
 (seed, campaign, trial), so the mcl campaign sees exactly the random campaign's poses and scans,
 and a campaign's figures do not depend on which other campaigns ran.
 """
+import functools
 import math
 import os
 import time
@@ -37,7 +38,7 @@ from ..sim.robot import random_free_pose, wander
 from ..sim.simulation import ROBOT_RADIUS
 from . import fiducial
 from .realistic import Profile
-from .scoring import STAGES, angle_deg, mcl_outcome, score
+from .scoring import STAGES, angle_deg, mcl_outcome, score, symmetric_turns
 from .views import (Case, EvaluationError, adversarial_cases, covered_cases,
                     is_thesis_library, offcentre_places, place_case, sample_in_view, sees_case,
                     triggers_in_view)
@@ -111,6 +112,11 @@ class Evaluation:
             seed = [self.seed, CAMPAIGNS.index(campaign)]
             self._sims[key] = (world, self.setup.simulation(world, seed))
         return self._sims[key][1]
+
+    @functools.cached_property
+    def twin_turns(self):
+        """The building's symmetric turns, where a global localization finds the truth's twin."""
+        return symmetric_turns(self.world)
 
     def rng(self, campaign, trial):
         return np.random.default_rng([self.seed, CAMPAIGNS.index(campaign), trial])
@@ -289,7 +295,7 @@ class Evaluation:
             ranges = sim.scan()
         truth = sim.robot.pose
         outcome = ("none" if settled_at is None
-                   else mcl_outcome(est.pose, truth, self.world.bounds))
+                   else mcl_outcome(est.pose, truth, self.twin_turns))
         return {"campaign": "mcl", "trial": i, "case": case.name, "true_place": case.place or "",
                 "true_x": pose[0], "true_y": pose[1], "true_yaw": pose[2],
                 "mcl_outcome": outcome, "mcl_time_s": settled_at if settled_at is not None else t,

@@ -398,8 +398,8 @@ def _mcl_section(s, random_recs, settings):
            f"{settings['mcl_time']:g} simulated seconds, "
            "since a single scan cannot tell the hallways apart. Settled: the heaviest cluster "
            "holds > 90 % of the weight, sd(x, y) < 0.22 m, sd(yaw) < 13°, three updates running. "
-           "True: within 0.5 m and 11° of the truth; twin: of its image turned a half turn about "
-           "the building's centre.\n",
+           "True: within 0.5 m and 11° of the truth; twin: of its image under a turn about the "
+           "building's centre that carries its walls onto its walls.\n",
            "| method | right pose | wrong pose | no answer | time to the answer (median) | "
            "motion needed |", "|---|---:|---:|---:|---:|---|"]
     c = s["counts"]

@@ -19,6 +19,8 @@ import numpy as np
 
 from ..pose2d import wrap
 from ..recovery import RECOVERED
+from ..sim.geometry import point_segment_distance
+from .views import floor_symmetries
 
 RECOVERED_OUTCOME, WRONG_PLACE, GROSS_ERROR, FAILURE = ("recovered", "wrong_place",
                                                         "gross_error", "failure")
@@ -111,18 +113,46 @@ def score(result, truth, true_places, camera_xy, library):
 
 
 MCL_TRUE = (0.5, math.radians(11))  # amcl-style cluster bins: "at the true pose" within these
+# a turn of the floor is a symmetry of the building when it carries this share of the walls
+# (sampled every WALL_STEP m) to within WALL_TOLERANCE m of a wall: Broun Hall's half turn 92 %,
+# Atrium Hall's quarter turns 90 % (its room breaks the rest), a turn that is none 3 %
+TWIN_WALL_SHARE, WALL_STEP, WALL_TOLERANCE = 0.8, 0.1, 0.15
 
 
-def mcl_outcome(pose, truth, bounds):
-    """A settled global localization's pose: "true", "twin" (the truth turned by a half turn
-    about the building's centre, which the ring of hallways looks the same as: world.yaml) or
-    "wrong"."""
+def symmetric_turns(world):
+    """(2×2 rotation, centre) of the turns of the floor (views.floor_symmetries: the half turn,
+    and the quarter turns when the walls' box is square) that carry the walls onto walls: a
+    global localization settled on the truth so turned was fooled by the building itself."""
+    seg = world.segments
+    start, along = seg[:, :2], seg[:, 2:4] - seg[:, :2]
+    steps = np.maximum(np.ceil(np.hypot(along[:, 0], along[:, 1]) / WALL_STEP), 1).astype(int)
+    pts = np.concatenate([a + np.outer(np.linspace(0.0, 1.0, n + 1), d)
+                          for a, d, n in zip(start, along, steps)])
+    turns = []
+    for _, matrix, centre in floor_symmetries(world):
+        if np.linalg.det(matrix) < 0:
+            continue  # a mirror: no pose of the robot sees the mirrored scan
+        image = (pts - centre) @ matrix.T + centre
+        off = point_segment_distance(image[:, 0:1], image[:, 1:2], seg.T).min(axis=1)
+        if np.mean(off <= WALL_TOLERANCE) >= TWIN_WALL_SHARE:
+            turns.append((matrix, centre))
+    return turns
+
+
+def mcl_outcome(pose, truth, turns):
+    """A settled global localization's pose: "true", "twin" (the truth under one of the
+    building's symmetric `turns`, symmetric_turns: Broun Hall's ring of hallways looks the same
+    turned a half turn, Atrium Hall a quarter turn) or "wrong"."""
     def near(a, b):
         return (math.hypot(a[0] - b[0], a[1] - b[1]) < MCL_TRUE[0]
                 and abs(wrap(a[2] - b[2])) < MCL_TRUE[1])
-    xmin, ymin, xmax, ymax = bounds
-    twin = (xmin + xmax - truth[0], ymin + ymax - truth[1], truth[2] + math.pi)
-    return "true" if near(pose, truth) else "twin" if near(pose, twin) else "wrong"
+
+    def turned(matrix, centre):
+        x, y = matrix @ (np.asarray(truth[:2], dtype=float) - centre) + centre
+        return x, y, truth[2] + math.atan2(matrix[1, 0], matrix[0, 0])
+    if near(pose, truth):
+        return "true"
+    return "twin" if any(near(pose, turned(*t)) for t in turns) else "wrong"
 
 
 def angle_deg(a):
