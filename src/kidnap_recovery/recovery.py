@@ -373,10 +373,12 @@ class ScanMatcher:
         def own(poses):
             return mahalanobis2(poses - estimate, own_inv)
 
-        def apart(poses):
+        def same_fit(poses):
             dev = poses - estimate
-            return ((np.hypot(dev[:, 0], dev[:, 1]) > near[0]) | (np.abs(wrap(dev[:, 2])) > near[1])
-                    ) & (own(poses) > self.GATE_CHI2) & inside(poses)
+            return (np.hypot(dev[:, 0], dev[:, 1]) <= near[0]) & (np.abs(wrap(dev[:, 2])) <= near[1])
+
+        def apart(poses):
+            return ~same_fit(poses) & (own(poses) > self.GATE_CHI2) & inside(poses)
 
         rival_post = -np.inf
         for _ in range(self.RIVAL_RESTARTS):
@@ -387,19 +389,29 @@ class ScanMatcher:
                 rival, rival_post = found, posterior(found[None, :])[0]
         if rival_post > best_post - self.ALIAS_MARGIN:
             return alias(rival, True)
-        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there, or
-        # (the gate cut off a share of the posterior: the fit presses on its edge) better at all?
-        # Neither can be when the fit inside is within the margin of a perfect one.
-        pressed = cut > self.PRESSED_SHARE
-        if not pressed and perfect - log_lik(best)[0] <= self.ALIAS_MARGIN:
+        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there? Not
+        # when the fit inside is within the margin of a perfect one
+        beyond = lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= self.GATE_CHI2 * self.ALIAS_SCALE ** 2)
+        if perfect - log_lik(best)[0] > self.ALIAS_MARGIN:
+            far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2, beyond,
+                                       samples=self.samples // 2)
+            if far is not None and far_ll - log_lik(best)[0] > self.ALIAS_MARGIN:
+                return alias(far, False)
+        # the gate cut off a share of the posterior: the fit presses on its edge (the marker's
+        # covariance too small), and the posterior's covariance there is the gate's, not the
+        # scan's. Where the posterior goes on rising past the edge: an alias, or, within the
+        # field's reach, the same fit slid past the edge, not taken, but the covariance reaches it
+        if cut <= self.PRESSED_SHARE:
             return fit
-        wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
-        far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
-                                   lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide),
-                                   samples=self.samples // 2)
-        gain = far_ll - log_lik(best)[0]
-        if far is not None and (gain > self.ALIAS_MARGIN or pressed and gain > 0):
-            return alias(far, False)
+        past, past_post = self._search(posterior, estimate, 4.0 * cov, beyond,
+                                       samples=self.samples // 2)
+        if past is None or past_post <= best_post:
+            return fit
+        if not same_fit(past[None, :])[0]:
+            return alias(past, False)
+        dev = past - estimate
+        dev[2] = wrap(dev[2])
+        fit.covariance = cov + np.outer(dev, dev)
         return fit
 
 
