@@ -185,9 +185,6 @@ class ScanMatcher:
     GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
-    # the gate cut off more than this share of the posterior around the fit: it presses on the
-    # gate's edge, and the truncated posterior's small covariance there is the gate's, not the scan's
-    PRESSED_SHARE = 0.05
     RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
 
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
@@ -269,20 +266,15 @@ class ScanMatcher:
         return (v * np.clip(w, 0.0, None)) @ v.T
 
     def _posterior(self, posterior, best, laplace, inside):
-        """(mean, covariance, share beyond the gate) of the posterior inside the gate, by
-        importance sampling: drawn around `best` with twice the σ of its Laplace approximation
-        (the curvature alone misreads a likelihood with a flat top, as between the two cells of
-        a wall), weighted by the posterior over the proposal; then once more from what that
-        found, widened by √2. The share beyond: of the untruncated posterior's weight there, the
-        part the gate cut off."""
+        """(mean, covariance) of the posterior inside the gate, by importance sampling: drawn
+        around `best` with twice the σ of its Laplace approximation (the curvature alone misreads
+        a likelihood with a flat top, as between the two cells of a wall), weighted by the
+        posterior over the proposal; then once more from what that found, widened by √2."""
         mean, proposal = best, 4.0 * laplace
         for _ in range(2):
             poses = self.rng.multivariate_normal(mean, proposal, size=self.samples)
             log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, np.linalg.inv(proposal))
-            beyond = ~inside(poses)
-            w = np.exp(log_w - log_w.max())
-            cut = float(w[beyond].sum() / w.sum())
-            log_w[beyond] = -np.inf
+            log_w[~inside(poses)] = -np.inf
             w = np.exp(log_w - log_w.max())
             w /= w.sum()
             dev = poses - best
@@ -291,7 +283,7 @@ class ScanMatcher:
             cov = (w[:, None] * (dev - mean_dev)).T @ (dev - mean_dev)
             mean = best + mean_dev
             proposal = 2.0 * cov + np.diag(self.MIN_SIGMA ** 2)
-        return mean, cov, cut
+        return mean, cov
 
     def _search(self, score, centre, spread, allowed, best=None, samples=None):
         """Cross-entropy search for the best score among poses `allowed` (N×3 -> mask) passes:
@@ -341,7 +333,7 @@ class ScanMatcher:
         best, best_post = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
         laplace = np.linalg.inv(prior_inv + self.information(log_lik, best, reach))
-        estimate, post, cut = self._posterior(posterior, best, laplace, inside)
+        estimate, post = self._posterior(posterior, best, laplace, inside)
         estimate[2] = wrap(estimate[2])
         # what the scan added to the marker's information (the fusion read backwards)
         w, v = np.linalg.eigh(np.linalg.inv(post) - prior_inv)
@@ -373,12 +365,10 @@ class ScanMatcher:
         def own(poses):
             return mahalanobis2(poses - estimate, own_inv)
 
-        def same_fit(poses):
-            dev = poses - estimate
-            return (np.hypot(dev[:, 0], dev[:, 1]) <= near[0]) & (np.abs(wrap(dev[:, 2])) <= near[1])
-
         def apart(poses):
-            return ~same_fit(poses) & (own(poses) > self.GATE_CHI2) & inside(poses)
+            dev = poses - estimate
+            moved = (np.hypot(dev[:, 0], dev[:, 1]) > near[0]) | (np.abs(wrap(dev[:, 2])) > near[1])
+            return moved & (own(poses) > self.GATE_CHI2) & inside(poses)
 
         rival_post = -np.inf
         for _ in range(self.RIVAL_RESTARTS):
@@ -389,29 +379,17 @@ class ScanMatcher:
                 rival, rival_post = found, posterior(found[None, :])[0]
         if rival_post > best_post - self.ALIAS_MARGIN:
             return alias(rival, True)
-        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there? Not
-        # when the fit inside is within the margin of a perfect one
-        beyond = lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= self.GATE_CHI2 * self.ALIAS_SCALE ** 2)
-        if perfect - log_lik(best)[0] > self.ALIAS_MARGIN:
-            far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2, beyond,
-                                       samples=self.samples // 2)
-            if far is not None and far_ll - log_lik(best)[0] > self.ALIAS_MARGIN:
-                return alias(far, False)
-        # the gate cut off a share of the posterior: the fit presses on its edge (the marker's
-        # covariance too small), and the posterior's covariance there is the gate's, not the
-        # scan's. Where the posterior goes on rising past the edge: an alias, or, within the
-        # field's reach, the same fit slid past the edge, not taken, but the covariance reaches it
-        if cut <= self.PRESSED_SHARE:
+        # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there? It
+        # cannot when the fit inside is within the margin of a perfect one (every beam on an
+        # obstacle), and the search is skipped
+        if perfect - log_lik(best)[0] <= self.ALIAS_MARGIN:
             return fit
-        past, past_post = self._search(posterior, estimate, 4.0 * cov, beyond,
-                                       samples=self.samples // 2)
-        if past is None or past_post <= best_post:
-            return fit
-        if not same_fit(past[None, :])[0]:
-            return alias(past, False)
-        dev = past - estimate
-        dev[2] = wrap(dev[2])
-        fit.covariance = cov + np.outer(dev, dev)
+        wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
+        far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
+                                   lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide),
+                                   samples=self.samples // 2)
+        if far is not None and far_ll - log_lik(best)[0] > self.ALIAS_MARGIN:
+            return alias(far, False)
         return fit
 
 
@@ -533,8 +511,8 @@ class Recoverer:
                 return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away about as "
                                               "well, inside the marker's uncertainty")
             if alias["mahalanobis2_both"] > self.scan_matcher.GATE_CHI2:
-                return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away better, "
-                                              "beyond both the marker's and the scan's "
+                return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away far "
+                                              "better, beyond both the marker's and the scan's "
                                               "uncertainty")
         if agreement is not None and agreement < self.min_scan_agreement:
             return pose, agreement, fit, (f"the scan contradicts the pose ({100 * agreement:.0f} "

@@ -176,22 +176,6 @@ def test_a_rival_inside_the_gate_publishes_nothing(pillar_row):
     assert rejected is not None and "about as well" in rejected and fit.alias["inside_gate"]
 
 
-def test_a_fit_pressing_on_the_gate_is_not_taken(corridor):
-    """12 beams across a corridor, the marker 0.2 m off across with σ 4 cm: the fit settles
-    against the gate's edge, where the gate and not the scan makes its covariance small. A fit
-    outside that is any better (here by less than ALIAS_MARGIN) is an alias."""
-    full = laser_scan(corridor, (0.0, 0.0, 0.0))
-    keep = np.arange(len(full.ranges)) % (len(full.ranges) // 12) == 0
-    few = Scan(np.where(keep, full.ranges, np.inf), full.angles, full.range_min,
-               full.range_max, full.mount)
-    fit = ScanMatcher(corridor.to_gridmap()).refine(
-        (0.0, 0.2, 0.0), np.diag([0.3, 0.04, math.radians(1)]) ** 2, few)
-    assert fit.beams == 12
-    alias = fit.alias
-    assert alias is not None and not alias["inside_gate"] and abs(alias["y"]) < 0.05
-    assert 0 < alias["log_likelihood_gain"] < ScanMatcher.ALIAS_MARGIN
-
-
 # -- what the recovery publishes -----------------------------------------------------------------
 def estimate_at(x, y, yaw, cov3, marker):
     return PoseEstimate(x, y, yaw, covariance_6x6(cov3), 0.0, 0.0, "pnp", {})
