@@ -207,8 +207,8 @@ def _never_wrong(s):
             f"{s['wrong_places']} (published {s['wrong_places_published']}) + gross errors "
             f"{s['gross_errors']} (the right place, a published pose more than "
             f"{GROSS_ERROR_M:g} m or {GROSS_ERROR_DEG:g}° off; not in the errors above). The scan "
-            f"fitted a pose outside the marker's uncertainty better (an alias, not taken) in "
-            f"{s['scan_aliases']} trials.\n",
+            f"fitted a pose outside the marker's uncertainty better, or another inside it as well "
+            f"(an alias, not taken) in {s['scan_aliases']} trials.\n",
             f"Covariance coverage over the {c['trials']} published poses at the right place: the "
             f"truth inside the published 95 % ellipse (x, y) in {_pct(c['position'])}, inside "
             f"its 95 % heading interval in {_pct(c['heading'])} (goal "
