@@ -4,7 +4,8 @@
           ─► pose from the trigger marker (PnP by default, or the thesis's model)
           ─► refined with the scan inside that estimate's uncertainty (ScanMatcher.refine), then
              checked: the scan taken at the pose must agree with the map, and must not fit a pose
-             outside the marker's uncertainty far better (an alias: reported, never taken)
+             outside the marker's uncertainty far better, nor another inside it as well (an
+             alias: reported, never taken)
           ─► RecoveryResult (status "recovered" with a pose and covariance, or why not)
 
 The thesis publishes the pose and lets amcl filter it; we check first, so that a wrong pose is
@@ -70,7 +71,8 @@ class ScanFit:
     pose: the most likely pose inside the marker's gate; covariance: the marker's and the scan's
     information fused at it; information: the scan's own (3×3, x y yaw) there; beams: the valid
     beams within the laser's range; alias: a pose outside the gate that fits the scan clearly
-    better (a dict), or None."""
+    better, or a rival inside it about as likely (a dict, `inside_gate` telling which), or
+    None."""
 
     pose: np.ndarray
     covariance: np.ndarray
@@ -177,7 +179,8 @@ class ScanMatcher:
     it sees: the pose and covariance published are the posterior's mean and covariance in the
     gate (importance-sampled), so along a featureless corridor the marker's uncertainty stays,
     and ScanFit.information is what the scan added to the marker's. A pose outside the gate that
-    fits the scan clearly better is an alias, reported and never taken.
+    fits the scan clearly better, or one inside it but apart from the estimate that is about as
+    likely (a rival: the scan cannot tell the two apart), is an alias, reported and never taken.
     """
 
     SIGMA_HIT = 0.08  # m: the likelihood field's width (the URG-04LX's ±30 mm and map cells)
