@@ -207,8 +207,8 @@ def _never_wrong(s):
             f"{s['wrong_places']} (published {s['wrong_places_published']}) + gross errors "
             f"{s['gross_errors']} (the right place, a published pose more than "
             f"{GROSS_ERROR_M:g} m or {GROSS_ERROR_DEG:g}° off; not in the errors above). The scan "
-            f"fitted a pose outside the marker's uncertainty better (an alias, not taken) in "
-            f"{s['scan_aliases']} trials.\n",
+            f"fitted a pose outside the marker's uncertainty better, or another inside it as well "
+            f"(an alias, not taken) in {s['scan_aliases']} trials.\n",
             f"Covariance coverage over the {c['trials']} published poses at the right place: the "
             f"truth inside the published 95 % ellipse (x, y) in {_pct(c['position'])}, inside "
             f"its 95 % heading interval in {_pct(c['heading'])} (goal "
@@ -403,8 +403,8 @@ def _mcl_section(s, random_recs, settings):
            f"{settings['mcl_time']:g} simulated seconds, "
            "since a single scan cannot tell the hallways apart. Settled: the heaviest cluster "
            "holds > 90 % of the weight, sd(x, y) < 0.22 m, sd(yaw) < 13°, three updates running. "
-           "True: within 0.5 m and 11° of the truth; twin: of its image turned a half turn about "
-           "the building's centre.\n",
+           "True: within 0.5 m and 11° of the truth; twin: of its image under a turn about the "
+           "building's centre that carries its walls onto its walls.\n",
            "| method | right pose | wrong pose | no answer | time to the answer (median) | "
            "motion needed |", "|---|---:|---:|---:|---:|---|"]
     c = s["counts"]
