@@ -28,124 +28,124 @@ places:
   A:
     trigger: trigger
     kind: hallway
-    marker: {x: 0.0, y: 1.5, yaw: 0.0, z: 0.8}
+    marker: {x: 0.0625, y: 1.5, yaw: -0.0, z: 0.8}
     objects: [fiducial_1, poster_3]
   L2:
     trigger: trigger
     kind: hallway
-    marker: {x: 4.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 4.5, y: 2.9375, yaw: -1.570796, z: 0.8}
     objects: [bench, recycling_bin]
   G:
     trigger: trigger
     kind: hallway
-    marker: {x: 1.5, y: 0.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 1.5006, y: 0.1041, yaw: 1.564931, z: 0.8}
     objects: [poster_3, fiducial_2]
   L1:
     trigger: trigger
     kind: hallway
-    marker: {x: 3.0, y: 4.5, yaw: 3.14159265, z: 0.8}
+    marker: {x: 2.9541, y: 4.4998, yaw: -3.136216, z: 0.8}
     objects: [water_fountain, clock]
   C:
     trigger: trigger
     kind: hallway
-    marker: {x: 1.5, y: 20.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 1.5006, y: 19.8959, yaw: -1.564931, z: 0.8}
     objects: [door]
   K:
     trigger: trigger
     kind: hallway
-    marker: {x: 15.0, y: 0.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 15.0, y: 0.0625, yaw: 1.570796, z: 0.8}
     objects: [notice_board, fire_extinguisher]
   M1:
     trigger: trigger
     kind: hallway
-    marker: {x: 12.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 12.5006, y: 2.9502, yaw: -1.559169, z: 0.8}
     objects: [first_aid_kit, map_board]
   M2:
     trigger: trigger
     kind: hallway
-    marker: {x: 17.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 17.5, y: 2.9375, yaw: -1.570796, z: 0.8}
     objects: [calendar, wet_floor_sign]
   L5:
     trigger: trigger
     kind: hallway
-    marker: {x: 3.0, y: 15.5, yaw: 3.14159265, z: 0.8}
+    marker: {x: 2.9375, y: 15.5, yaw: -3.141593, z: 0.8}
     objects: [bench, painting]
   B:
     trigger: trigger
     kind: hallway
-    marker: {x: 30.0, y: 1.5, yaw: 3.14159265, z: 0.8}
+    marker: {x: 29.9375, y: 1.5, yaw: -3.141593, z: 0.8}
     objects: [poster_3, fire_extinguisher, door]
   I:
     trigger: trigger
     kind: hallway
-    marker: {x: 0.0, y: 18.5, yaw: 0.0, z: 0.8}
+    marker: {x: 0.0625, y: 18.5, yaw: -0.0, z: 0.8}
     objects: [calendar, notice_board]
   L6:
     trigger: trigger
     kind: hallway
-    marker: {x: 4.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 4.4997, y: 17.0482, yaw: 1.577646, z: 0.8}
     objects: [first_aid_kit, wet_floor_sign]
   E:
     trigger: trigger
     kind: hallway
-    marker: {x: 15.0, y: 20.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 15.0, y: 19.9375, yaw: -1.570796, z: 0.8}
     objects: [poster_3, poster_2]
   L4:
     trigger: trigger
     kind: hallway
-    marker: {x: 25.5, y: 3.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 25.5003, y: 2.9518, yaw: -1.563947, z: 0.8}
     objects: [water_fountain, painting]
   H:
     trigger: trigger
     kind: hallway
-    marker: {x: 28.5, y: 0.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 28.4994, y: 0.1041, yaw: 1.576661, z: 0.8}
     objects: [painting, notice_board]
   L3:
     trigger: trigger
     kind: hallway
-    marker: {x: 27.0, y: 4.5, yaw: 0.0, z: 0.8}
+    marker: {x: 27.0625, y: 4.5, yaw: -0.0, z: 0.8}
     objects: [clock, first_aid_kit]
   M3:
     trigger: trigger
     kind: hallway
-    marker: {x: 12.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 12.5, y: 17.0625, yaw: 1.570796, z: 0.8}
     objects: [clock, painting]
   M4:
     trigger: trigger
     kind: hallway
-    marker: {x: 17.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 17.4994, y: 17.0498, yaw: 1.582424, z: 0.8}
     objects: [calendar, map_board]
   D:
     trigger: trigger
     kind: hallway
-    marker: {x: 28.5, y: 20.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 28.4994, y: 19.8959, yaw: -1.576661, z: 0.8}
     objects: [poster_1, water_fountain]
   J:
     trigger: trigger
     kind: hallway
-    marker: {x: 30.0, y: 18.5, yaw: 3.14159265, z: 0.8}
+    marker: {x: 29.9375, y: 18.5, yaw: -3.141593, z: 0.8}
     objects: [poster_3, calendar]
   F2:
     trigger: trigger
     kind: room
-    marker: {x: 24.0, y: 9.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 24.0007, y: 9.0851, yaw: 1.562828, z: 0.8}
     objects: [desk, bookshelf]
-    second_marker: {x: 20.5, y: 12.0, yaw: 0.0, z: 0.8}
+    second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
   F:
     trigger: trigger
     kind: room
-    marker: {x: 24.0, y: 15.0, yaw: -1.57079633, z: 0.8}
+    marker: {x: 24.0007, y: 14.9149, yaw: -1.562828, z: 0.8}
     objects: [door, road_block, chair_2, turtlebot]
-    second_marker: {x: 20.5, y: 12.0, yaw: 0.0, z: 0.8}
+    second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
   L7:
     trigger: trigger
     kind: hallway
-    marker: {x: 27.0, y: 15.5, yaw: 0.0, z: 0.8}
+    marker: {x: 27.0375, y: 15.5, yaw: -0.0, z: 0.8}
     objects: [recycling_bin, wet_floor_sign]
   L8:
     trigger: trigger
     kind: hallway
-    marker: {x: 25.5, y: 17.0, yaw: 1.57079633, z: 0.8}
+    marker: {x: 25.5, y: 17.0625, yaw: 1.570796, z: 0.8}
     objects: [map_board, clock]
 room_marker: {width: 0.3, height: 0.3, image: ../broun_hall/images/room_marker.png}
 marking:

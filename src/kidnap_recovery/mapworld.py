@@ -431,6 +431,30 @@ def hang(library, segments, pictures):
     return out
 
 
+def as_hung(library, hung):
+    """(the library with its markers' and laid-out objects' x, y, yaw where `hung` hangs them,
+    the largest move in metres). Snapping onto a traced wall moves a marker by up to a cell or
+    so; a library left at the old pose would carry that as an unstated survey error (the
+    evaluation's `ideal` profile means an exact library; `realistic` adds a stated one)."""
+    at = {h.id: h for h in hung}
+    moves = [0.0]
+
+    def moved(pose, hid):
+        h = at[hid]
+        moves.append(math.hypot(h.x - pose.x, h.y - pose.y))
+        return dataclasses.replace(pose, x=round(h.x, 4), y=round(h.y, 4), yaw=round(h.yaw, 6))
+
+    places = {}
+    for pid, p in library.places.items():
+        places[pid] = dataclasses.replace(
+            p, marker=moved(p.marker, f"{pid}_trigger"),
+            second_marker=(None if p.second_marker is None
+                           else moved(p.second_marker, f"{pid}_room_marker")),
+            layout=(None if not p.layout
+                    else {oid: moved(pose, f"{pid}_{oid}") for oid, pose in p.layout.items()}))
+    return dataclasses.replace(library, places=places), max(moves)
+
+
 def with_generated_images(library, pictures):
     """The library with the photos of the pictures drawn for it (None if none were drawn)."""
     if not pictures.generated:
@@ -452,7 +476,8 @@ class MapWorld:
     data: dict  # the world file's content
     walls: Walls
     hung: List[Hung]
-    library: Optional[object]  # the library with generated photos filled in, if any
+    library: Optional[object]  # the library as hung: poses on the walls, generated photos
+    moved_m: float  # the largest move of a library pose onto its wall
 
 
 def build(grid, library=None, out_dir=".", name=None, start=None):
@@ -476,6 +501,8 @@ def build(grid, library=None, out_dir=".", name=None, start=None):
         "robot": {"start": {"x": float(start[0]), "y": float(start[1]),
                             "yaw": float(start[2])}},
     }
-    lib = with_generated_images(library, pictures) if library is not None else None
-    return MapWorld(data, walls, hung, lib)
+    lib, moved = None, 0.0
+    if library is not None:
+        lib, moved = as_hung(with_generated_images(library, pictures) or library, hung)
+    return MapWorld(data, walls, hung, lib, moved)
 

@@ -85,6 +85,21 @@ def test_markers_and_objects_are_hung_on_the_nearest_wall(tmp_path):
     assert mw.data["rooms"] and all(h["generated"] for h in mw.data["objects"])
 
 
+def test_the_library_written_with_the_world_has_its_poses_where_they_hang(tmp_path):
+    """A marker given 0.1 m off the traced wall hangs on it; the library the evaluation uses
+    says so (else the `ideal` profile would carry an unstated survey error)."""
+    lib = library(tmp_path, {"W": {"trigger": "trigger", "kind": "hallway",
+                                   "marker": {"x": 0.1, "y": 3.0, "yaw": 0.05},
+                                   "objects": ["poster", "door"]}})
+    mw = build(slam_map(), lib, str(tmp_path))
+    trigger = next(h for h in mw.hung if h.label == "trigger")
+    marker = mw.library.places["W"].marker
+    assert (marker.x, marker.y, marker.yaw) == pytest.approx((trigger.x, trigger.y, trigger.yaw),
+                                                             abs=1e-4)
+    assert abs(trigger.x - 0.1) > 0.02  # it did move
+    assert mw.moved_m == pytest.approx(math.hypot(trigger.x - 0.1, trigger.y - 3.0), abs=1e-4)
+
+
 def test_a_marker_with_no_wall_near_it_is_named(tmp_path):
     lib = library(tmp_path, {"mid": {"trigger": "trigger", "kind": "hallway",
                                      "marker": {"x": 3.0, "y": 3.0, "yaw": 0.0},

@@ -64,6 +64,8 @@ def run(args):
           f"{len(mw.hung)} pictures; {time.perf_counter() - t0:.1f} s")
     generated = sorted({h.label for h in mw.hung if h.generated})
     if generated:
-        print(f"generated pictures (the library had none): {', '.join(generated)}; the library "
-              f"with their photos: {library_out}")
+        print(f"generated pictures (the library had none): {', '.join(generated)}")
+    if library_out:
+        print(f"the library as hung (poses on the traced walls, moved up to {mw.moved_m:.3f} m; "
+              f"photos): {library_out}")
     return 0
