@@ -189,6 +189,12 @@ class ScanMatcher:
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
     RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
+    # The map's own error, in cells: every beam is scored against the same walls, so where the
+    # map has a wall a cell off (rasterizing, a SLAM map, a world traced from one) all beams
+    # agree on the same wrong pose and their number does not shrink it. Without it the marked
+    # Broun Hall's refined poses were 0.057 m off with σ of about 1 cm (truth inside the 95 %
+    # ellipse 50-56 %).
+    MAP_SIGMA_CELLS = 1.0
 
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
@@ -196,6 +202,7 @@ class ScanMatcher:
         self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
                                interpolation=cv2.INTER_LINEAR).astype(float)
         self.fine_resolution = gridmap.resolution / 2
+        self.map_sigma = self.MAP_SIGMA_CELLS * gridmap.resolution
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
         self.rng = np.random.default_rng(seed)
@@ -341,7 +348,13 @@ class ScanMatcher:
         # what the scan added to the marker's information (the fusion read backwards)
         w, v = np.linalg.eigh(np.linalg.inv(post) - prior_inv)
         info = (v * np.clip(w, 0.0, None)) @ v.T
-        cov = post + np.diag(self.MIN_SIGMA ** 2)
+        # the published covariance: the scan's information with the map's error added, fused
+        # with the marker's (the map's error turns the heading by about σ over the beams' reach)
+        scan_cov = np.linalg.inv(info + np.eye(3) * ScanFit.UNCONSTRAINED)
+        map_cov = np.diag([self.map_sigma, self.map_sigma, self.map_sigma / reach]) ** 2
+        fused = np.linalg.inv(prior_inv + np.linalg.inv(scan_cov + map_cov))
+        # added to the sampled posterior (its flat tops and the gate's cut are kept)
+        cov = post + (fused - np.linalg.inv(prior_inv + info)) + np.diag(self.MIN_SIGMA ** 2)
         fit = ScanFit(estimate, cov, info, in_range)
 
         def alias(found, inside_gate):

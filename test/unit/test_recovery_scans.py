@@ -96,11 +96,13 @@ MARKER_COV = np.diag([0.3, 0.3, math.radians(3)]) ** 2
 
 def test_a_corridor_recovery_is_long_along_the_corridor(corridor):
     truth = (0.0, 0.0, 0.0)
-    fit = ScanMatcher(corridor.to_gridmap()).refine((0.2, 0.15, math.radians(2)), MARKER_COV,
-                                                    laser_scan(corridor, truth))
+    matcher = ScanMatcher(corridor.to_gridmap())
+    fit = matcher.refine((0.2, 0.15, math.radians(2)), MARKER_COV, laser_scan(corridor, truth))
     assert abs(fit.pose[1]) < 0.03 and abs(fit.pose[2]) < math.radians(1)  # across: pinned
     sx, sy, syaw = sigma(fit.covariance)
     assert sx > 0.25 and sy < 0.1 and sx > 3 * sy  # along: the marker's own uncertainty
+    # across: never surer than the map's own walls, however many beams agree
+    assert sy >= 0.9 * matcher.map_sigma > 0.9 * fit.scan_sigma()[1]
     assert syaw < math.radians(2)
     scan_sx, scan_sy, _ = fit.scan_sigma()
     # the scan alone says next to nothing along the corridor: under a quarter of the marker's
@@ -160,8 +162,9 @@ def test_two_fits_inside_the_marker_uncertainty_are_a_rival_not_a_confident_pose
     cov = np.diag([0.6, 0.1, math.radians(2)]) ** 2  # a far marker: vague along the row
     matcher = ScanMatcher(pillar_row.to_gridmap())
     fit = matcher.refine((0.3, 0.0, math.pi / 2), cov, laser_scan(pillar_row, truth))
-    # the fit itself is sharp (σ 3 cm): only the rival says it may be 1.5 m off
-    assert (sigma(fit.covariance)[:2] < 0.05).all()
+    # the fit itself is sharp (the map's cell and the scan's σ): only the rival says it may be
+    # 1.5 m off
+    assert (sigma(fit.covariance)[:2] < 0.08).all()
     rival = fit.alias
     assert rival is not None and rival["inside_gate"] and rival["mahalanobis2"] <= 14.16
     assert min(abs(rival["x"] - 1.5), abs(rival["x"] + 1.5)) < 0.1
