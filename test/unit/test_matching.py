@@ -12,7 +12,6 @@ from kidnap_recovery.library import Library
 from kidnap_recovery.matching import (ObjectMatcher, SceneFeatures, TriggerDetector,
                                       homography_inliers, match_confidence, quad_is_sane,
                                       ratio_pairs)
-from kidnap_recovery.quality import MIN_KEYPOINTS
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 
@@ -171,10 +170,8 @@ def test_failure_scale_from_the_trigger_limits_n_q(lib, matcher):
 
 
 def test_every_library_picture_is_feature_rich(lib, matcher, detector):
-    # the object photos are the simulated webcam's (kidnap_recovery photograph): as many as the
-    # quality report asks of a photo
     for oid, obj in matcher.objects.items():
-        assert len(obj.sizes) >= MIN_KEYPOINTS, oid
+        assert len(obj.sizes) >= 200, oid
     for pid, pat in detector.patterns.items():
         assert len(pat.points) >= 300, pid
 

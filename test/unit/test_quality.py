@@ -21,11 +21,9 @@ def test_show_reports_findability_of_the_shipped_library(capsys):
     assert "warning: place A is not told apart when its weakest object (fire_alarm)" in out
     assert "place F is not told apart" not in out  # four objects: one missed is no loss
     order = out.split("proposed voting order (most telling first): ")[1].split("\n")[0]
-    # the fire alarm (3 of the 6 places) and the door (4 of 6) split the places most evenly; the
-    # fiducial (2 of 6) is found farthest: which comes first is the detectability model's figures
-    # (with the photographed photos, the small fire alarm's photo is poorer)
-    assert order.split(", ")[0] in ("fire_alarm", "door", "fiducial_1")
-    assert set(order.split(", ")[:3]) >= {"fire_alarm", "door"}
+    # the fire alarm (3 of the 6 places) and the door (4 of 6) split the places most evenly and
+    # are found far; which comes first is the detectability model's figures
+    assert order.split(", ")[0] in ("fire_alarm", "door")
 
 
 def _library(tmp_path, pictures):
