@@ -1,6 +1,7 @@
 """`kidnap_recovery evaluate`: kidnap the simulated robot, recover, score against the truth."""
 import argparse
 import json
+import math
 import os
 
 from ..errors import InputError
@@ -56,6 +57,16 @@ def _positive(text):
     if n < 1:
         raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
     return n
+
+
+def _positive_number(text):
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
 
 
 def _parts(text):

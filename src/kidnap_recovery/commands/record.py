@@ -5,9 +5,9 @@ and writes what `rosbag record /camera/image_raw /camera/camera_info /scan /tf /
 /amcl_pose` of the real robot would hold, plus the simulator's truth on /ground_truth/pose
 (geometry_msgs/PoseStamped in map, for scoring only). Offline: no ROS master.
 """
-import math
 
 from ..errors import InputError
+from .evaluate import _positive_number
 from .render import resolution_arg
 
 
@@ -20,7 +20,7 @@ def add_parser(sub):
                         "(config/broun_hall/route.yaml)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bag", help="bag to write")
     p.add_argument("--map", help="map_server YAML the localizer uses (default: the world's own)")
-    p.add_argument("--camera-hz", type=_rate, default=2.0, metavar="HZ",
+    p.add_argument("--camera-hz", type=_positive_number, default=2.0, metavar="HZ",
                    help="camera frames per second (default 2; the scan is the laser's 10 Hz)")
     p.add_argument("--compressed", action="store_true",
                    help="JPEG /camera/image_raw/compressed (sensor_msgs/CompressedImage) instead "
@@ -31,19 +31,6 @@ def add_parser(sub):
                    help="camera video mode (default: the world's camera, 1280x720)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.set_defaults(func=run)
-
-
-def _rate(text):
-    import argparse
-
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number of frames per second, "
-                                         f"got {text!r}")
-    return value
 
 
 def run(args):

@@ -9,14 +9,13 @@ lacks as new candidate places) and, with --map, the survey on the map as a PNG. 
 fewer than --min-sightings times keep the library's pose, each named on stderr. Exit 1 when no
 marker could be surveyed. Offline: no ROS master.
 """
-import argparse
 import os
 import sys
 import time
 
 from ..errors import InputError
 from ..survey import SurveyConfig
-from .evaluate import _positive  # the same positive-integer option
+from .evaluate import _positive, _positive_number  # the same options
 
 
 def add_parser(sub):
@@ -51,23 +50,13 @@ def add_parser(sub):
     p.add_argument("--min-sightings", type=_positive, default=defaults.min_sightings,
                    metavar="N", help="fewer sightings keep the library's pose (default "
                    f"{defaults.min_sightings})")
-    p.add_argument("--max-distance", type=_positive_float, default=defaults.max_distance,
+    p.add_argument("--max-distance", type=_positive_number, default=defaults.max_distance,
                    metavar="M", help=f"drop sightings farther (default {defaults.max_distance:g} "
                    "m)")
-    p.add_argument("--max-robot-sigma", type=_positive_float, default=defaults.max_robot_sigma,
+    p.add_argument("--max-robot-sigma", type=_positive_number, default=defaults.max_robot_sigma,
                    metavar="M", help="drop frames whose localizer position sigma is larger "
                    f"(default {defaults.max_robot_sigma:g} m)")
     p.set_defaults(func=run)
-
-
-def _positive_float(text):
-    try:
-        v = float(text)
-    except ValueError:
-        v = 0.0
-    if not v > 0 or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
-    return v
 
 
 def run(args):
