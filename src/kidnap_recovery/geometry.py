@@ -42,7 +42,8 @@ RANGE_SIGMA_MODEL = (0.005, 0.01)
 # the robot turns about the marker, along its arc (rad);
 INCIDENCE_SIGMA_MODEL = math.radians(2.0)
 # the marker's pose as surveyed: its position, which moves the robot with it (m), and its facing,
-# which turns the robot about it (rad);
+# which turns the robot about it (rad) — a tape measure's, unless the library gives the survey's
+# own `sigma:` (kidnap_recovery survey writes it);
 SURVEY_SIGMA = (0.03, math.radians(2.0))
 # the camera's yaw on its mount and the principal point's column, which turn every bearing alike
 # (rad). The last two do not change where the marker's neighbours appear in the image (they are
@@ -449,18 +450,29 @@ def _arc_covariance(cov, q, cost, sigma, pts_m, scene, marker, camera, mount, si
     return cov
 
 
-def _model_covariance(radial, rho, in_map):
+def survey_sigma(marker):
+    """(σx, σy, σyaw) of a library marker's pose: its `sigma:` when surveyed, else
+    SURVEY_SIGMA's."""
+    s = marker.sigma
+    if s is None:
+        return SURVEY_SIGMA[0], SURVEY_SIGMA[0], SURVEY_SIGMA[1]
+    return s.x, s.y, s.yaw
+
+
+def _model_covariance(radial, rho, in_map, survey=None):
     """The (x, y, yaw) covariance of what the pixels leave out, for a robot `rho` from the
     marker in the unit direction `radial` (from the marker): of its pose relative to what the
-    camera sees, or (in_map) of its pose in the map."""
+    camera sees, or (in_map) of its pose in the map, the marker surveyed to `survey`
+    (survey_sigma)."""
     tangent = np.array([-radial[1], radial[0]])
     arc = np.array([*(rho * tangent), 1.0])  # turning about the marker by one radian
     range_sigma = RANGE_SIGMA_MODEL[0] + RANGE_SIGMA_MODEL[1] * rho
     cov = range_sigma ** 2 * np.outer([*radial, 0.0], [*radial, 0.0])
     turn = INCIDENCE_SIGMA_MODEL ** 2
     if in_map:
-        cov += np.diag([SURVEY_SIGMA[0] ** 2, SURVEY_SIGMA[0] ** 2, BEARING_SIGMA_MODEL ** 2])
-        turn += SURVEY_SIGMA[1] ** 2
+        sx, sy, syaw = survey
+        cov += np.diag([sx ** 2, sy ** 2, BEARING_SIGMA_MODEL ** 2])
+        turn += syaw ** 2
     return cov + turn * np.outer(arc, arc)
 
 
@@ -520,7 +532,7 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
     radial = np.array([x - marker.x, y - marker.y])
     rho = float(np.hypot(*radial))
     view_cov = cov + _model_covariance(radial / rho, rho, in_map=False)
-    cov += _model_covariance(radial / rho, rho, in_map=True)
+    cov += _model_covariance(radial / rho, rho, in_map=True, survey=survey_sigma(marker))
 
     distance, bearing = marker_sighting(best, marker, mount)
     incidence = abs(wrap(best[2] + mount.yaw + bearing + math.pi - marker.yaw))

@@ -1,4 +1,5 @@
 """Pose from the trigger marker: exact synthetic projections with known answers."""
+import dataclasses
 import math
 import os
 
@@ -10,7 +11,7 @@ from kidnap_recovery.calibration import ThesisCalibration
 from kidnap_recovery.camera import CameraModel, CameraMount
 from kidnap_recovery.geometry import (PoseError, SecondSighting, covariance_6x6, estimate_pose,
                                       select_pair, synthetic_detection, wrap)
-from kidnap_recovery.library import MarkerPose, Pattern, Place
+from kidnap_recovery.library import MarkerPose, Pattern, Place, PoseSigma
 
 CAM = CameraModel.from_sensor_geometry()
 MOUNT = CameraMount()
@@ -170,6 +171,25 @@ def test_pnp_covariance_is_consistent_with_its_errors():
         cov = np.array(est.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
         inside += float(e @ np.linalg.solve(cov, e)) < 7.81
     assert inside >= 0.8 * n
+
+
+def test_a_surveyed_marker_s_sigma_is_the_pose_s_survey_term():
+    """A marker surveyed to 5 mm / 0.2° (kidnap_recovery survey's sigma) publishes a tighter
+    pose than one taken as tape-measured (3 cm / 2°), and one surveyed loosely a wider one."""
+    pose = facing(HALL.marker, 5.0, 0.3)
+    det = see(HALL.marker, pose, noise=0.5)
+
+    def sigma_xy(marker):
+        place = Place("B", "trigger", "hallway", marker, ())
+        cov = np.array(estimate_pose(place, det, TRIGGER, CAM, MOUNT, "pnp").covariance)
+        return np.sqrt(np.diag(cov.reshape(6, 6))[[0, 1, 5]])
+
+    tape = sigma_xy(HALL.marker)
+    tight = sigma_xy(dataclasses.replace(HALL.marker, sigma=PoseSigma(0.005, 0.005,
+                                                                      math.radians(0.2))))
+    loose = sigma_xy(dataclasses.replace(HALL.marker, sigma=PoseSigma(0.1, 0.1,
+                                                                      math.radians(5))))
+    assert (tight < tape).all() and (tape < loose).all()
 
 
 def test_pnp_far_mirror_ambiguity_is_covered_not_hidden():
