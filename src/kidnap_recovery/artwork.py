@@ -370,6 +370,17 @@ def turtlebot(width, height, seed=27):
 
 
 # id -> drawing(width, height) for the Broun Hall library (config/broun_hall/library.yaml)
+POSTER_TITLES = {"poster_1": "ROBOT SEMINAR", "poster_2": "CAREER FAIR"}
+
+
+def lookalike(label, width, height, seed):
+    """A poster drawn like `label`'s (same title and style, other content), or None when `label`
+    is not one of the posters drawn here: a person takes it for the original, SIFT should not."""
+    if label not in POSTER_TITLES:
+        return None
+    return poster(width, height, seed, POSTER_TITLES[label])
+
+
 BROUN_HALL = {
     "trigger": trigger,
     "room_marker": room_marker,
@@ -377,8 +388,8 @@ BROUN_HALL = {
     "fire_alarm": fire_alarm,
     "fire_extinguisher": fire_extinguisher,
     "door": door,
-    "poster_1": lambda w, h: poster(w, h, 31, "ROBOT SEMINAR"),
-    "poster_2": lambda w, h: poster(w, h, 32, "CAREER FAIR"),
+    "poster_1": lambda w, h: poster(w, h, 31, POSTER_TITLES["poster_1"]),
+    "poster_2": lambda w, h: poster(w, h, 32, POSTER_TITLES["poster_2"]),
     "road_block": road_block,
     "chair_2": chair,
     "turtlebot": turtlebot,

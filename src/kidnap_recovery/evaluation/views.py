@@ -208,9 +208,6 @@ def _picture(like, id, x, y, yaw, texture=None, label=None):
                                label=label or like.label, place=None)
 
 
-POSTER_TITLES = {"poster_1": "ROBOT SEMINAR", "poster_2": "CAREER FAIR"}  # artwork.BROUN_HALL's
-
-
 def lookalike_texture(asset_dir, obj, seed):
     """A picture a person would take for `obj`'s but SIFT should not: a poster in the style (and
     with the title) of a generated poster, its content different; any other picture mirrored
@@ -219,11 +216,9 @@ def lookalike_texture(asset_dir, obj, seed):
     img = cv2.imread(obj.texture)
     path = os.path.join(asset_dir, f"lookalike_{obj.label}_{seed}.png")
     os.makedirs(asset_dir, exist_ok=True)
-    if obj.label in POSTER_TITLES:
-        h, w = img.shape[:2]
-        img = artwork.poster(w, h, seed, POSTER_TITLES[obj.label])
-    else:
-        img = cv2.flip(img, 1)
+    h, w = img.shape[:2]
+    drawn = artwork.lookalike(obj.label, w, h, seed)
+    img = cv2.flip(img, 1) if drawn is None else drawn
     cv2.imwrite(path, img)
     return path
 
