@@ -10,7 +10,7 @@ import pytest
 
 from kidnap_recovery.cli import main
 from kidnap_recovery.errors import InputError
-from kidnap_recovery.evaluation import Evaluation, fiducial
+from kidnap_recovery.evaluation import Evaluation, fiducial, summarize, views
 from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles, map_difference,
                                                   mapping_run)
 from kidnap_recovery.gridmap import OCCUPIED
@@ -122,11 +122,8 @@ def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
     person = s.figures[-1]
     trigger = next(o for o in world.objects if o.label == "trigger" and o.place == "F")
     # behind the person, looking at the trigger: the laser hits the legs, the camera sees them
-    back = np.array([person.x, person.y]) - 1.5 * (np.array([trigger.x, trigger.y])
-                                                   - [person.x, person.y]) / math.hypot(
-        trigger.x - person.x, trigger.y - person.y)
-    yaw = math.atan2(person.y - back[1], person.x - back[0])
-    pose = (*back, yaw)
+    pose = behind(person, trigger)
+    *back, yaw = pose
     sim, plain = s.simulation(s.world, seed=1), Simulation(world, seed=1)
     assert np.min(s.world.laser.true_ranges(s.world.segments, pose)[240:274]) < 1.6
     img, ref = sim.renderer.render_clean(pose), plain.renderer.render_clean(pose)
@@ -134,6 +131,37 @@ def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
     # the share of the trigger the person hides (the clear-view measure of bench/realistic.py)
     assert sim.renderer.hidden(pose, trigger) > 0.5
     assert sim.renderer.hidden((*back, yaw + math.pi), trigger) == 0.0  # behind the camera
+
+
+def behind(person, picture, distance=1.5):
+    """The pose `distance` m behind a person, looking past them at a picture."""
+    away = np.array([person.x - picture.x, person.y - picture.y])
+    x, y = np.array([person.x, person.y]) + distance * away / np.hypot(*away)
+    return x, y, math.atan2(person.y - y, person.x - x)
+
+
+def test_a_trigger_a_person_stands_in_front_of_leaves_no_place_to_name(world, library,
+                                                                      tmp_path):
+    profile = Profile.named("ideal", ["clutter"])
+    profile = dataclasses.replace(profile, sizes=dict(
+        profile.sizes, clutter=dict(profile.sizes["clutter"], walking=0.0)))
+    ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path), profile=profile)
+    case = views.place_case(ev.world, "F")
+    pose = behind(ev.setup.figures[-1], case.target)
+    sim = ev.sim(ev.world, "random")
+    walls = world.segments  # the legs in ev.world's are full height to in_view
+    assert views.in_view(sim.renderer, walls, pose, case.target) >= 0.999
+    assert views.in_view(sim.renderer, walls, pose, case.target, people=True) < 0.5
+    assert case.target.id in views.hidden_pictures(sim.renderer, case, pose)
+    assert views.answerable(case, library)
+    assert not views.answerable(case, library, {case.target.id})
+    # a trial there finds no trigger, and that is the right answer: none to name, not in view
+    ev.kidnap = lambda *_: (case, pose, sim.scan_at(pose, np.random.default_rng(0)), {})
+    r = ev.trial("random", 0, ev.recoverer())
+    assert r["status"] == "no_trigger" and r["trigger_hidden"] > 0.5
+    assert r["answerable"] is False and r["in_view"] is False
+    s = summarize([r])
+    assert s["answerable"] == 0 and s["right_answer_rate"] == 1.0
 
 
 def test_walking_people_move_between_kidnaps_and_are_seen_where_they_are(world, library):

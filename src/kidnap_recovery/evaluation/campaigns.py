@@ -40,8 +40,8 @@ from . import fiducial
 from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score, symmetric_turns
 from .views import (Case, EvaluationError, adversarial_cases, answerable, covered_cases,
-                    is_thesis_library, offcentre_places, place_case, sample_in_view, sees_case,
-                    triggers_in_view)
+                    hidden_pictures, is_thesis_library, offcentre_places, place_case,
+                    sample_in_view, sees_case, triggers_in_view)
 
 CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl", "fiducial")
 OFFCENTRE = {"thesis_place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
@@ -194,7 +194,7 @@ class Evaluation:
         case, pose, ranges, extra = self.kidnap(campaign, i, anywhere)
         sim = self.sim(case.world, campaign)
         sim.kidnap(pose)
-        latency, views, in_view = 0.0, 0, False
+        latency, views, in_view, told, trigger_hidden = 0.0, 0, False, False, None
         plan = SearchPlan(self.params.search, turns=anywhere)
         action = plan.start()
         while not isinstance(action, Finish):
@@ -203,14 +203,20 @@ class Evaluation:
                 ranges = sim.scan()
                 continue
             truth = sim.robot.pose  # where the frame is taken
+            frame = sim.image()  # first: the people walking are drawn where they are now
             if action.first is None:
                 views += 1
                 # what the camera looks at: any trigger partly in the picture is a right answer
                 seen = triggers_in_view(sim.renderer, case.world, truth, threshold=0.01)
                 in_view = in_view or self._in_view(sim, case, seen, truth)
-                result = recoverer.recover(sim.image(), self.scan(ranges))
+                # a place to name in some frame: its trigger not hidden by a person, ...
+                told = told or answerable(case, self.library,
+                                          hidden_pictures(sim.renderer, case, truth))
+                if case.target is not None:
+                    trigger_hidden = sim.renderer.hidden(truth, case.target)
+                result = recoverer.recover(frame, self.scan(ranges))
             else:  # the room's second sighting
-                result = recoverer.recover_second(action.first, sim.image(), action.rotation,
+                result = recoverer.recover_second(action.first, frame, action.rotation,
                                                   self.scan(ranges))
             latency += result.timings["total"]
             action = plan.send(result)
@@ -229,7 +235,8 @@ class Evaluation:
             "trigger_distance_m": (math.hypot(case.target.x - cx, case.target.y - cy)
                                    if case.target is not None else None),
             "in_view": in_view,
-            "answerable": answerable(case, self.library),
+            "answerable": told,
+            "trigger_hidden": trigger_hidden,
             "views": views,
             "weight": vote.weight if vote else None,
             "confidence": vote.confidence if vote else None,
@@ -246,12 +253,12 @@ class Evaluation:
         return record
 
     def _in_view(self, sim, case, seen, pose):
-        """In the goal population: the case's trigger and objects in view (anywhere: some
-        place's, within the campaigns' distance)."""
+        """In the goal population: the case's trigger and objects in view, past the walls and
+        the people in the frame (anywhere: some place's, within the campaigns' distance)."""
         if case.target is not None:
-            return sees_case(sim.renderer, case, pose)
+            return sees_case(sim.renderer, case, pose, people=True)
         return any(sees_case(sim.renderer, place_case(case.world, o.place), pose,
-                             self.distance[1]) for o in seen if o.place)
+                             self.distance[1], people=True) for o in seen if o.place)
 
     def _turn(self, sim, angle, dt=0.05):
         """Turn in place by `angle` (CCW > 0) at the node's search speed, then stand still as the

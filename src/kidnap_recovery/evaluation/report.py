@@ -54,8 +54,8 @@ THESIS = {  # the thesis's headline figures and where they are
 }
 CSV_FIELDS = (
     "campaign", "trial", "case", "true_place", "place", "outcome", "status", "published",
-    "in_view", "answerable", "trigger_distance_m", "views", "weight", "confidence", "objects_tested", "true_x",
-    "true_y", "true_yaw",
+    "in_view", "answerable", "trigger_hidden", "trigger_distance_m", "views", "weight",
+    "confidence", "objects_tested", "true_x", "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
     "marker_heading_error_deg", "position_d2", "heading_z", "marker_position_d2",
@@ -269,7 +269,8 @@ def _random_section(s, recs, settings):
     if "in_view" in s:
         v = s["in_view"]
         out.append(f"\nWithin the field of view at some view of the search (a trigger fully in "
-                   f"view, its objects at least half): {v['trials']} of {s['trials']} trials; "
+                   f"view, its objects at least half, past the walls and any person or box "
+                   f"in front): {v['trials']} of {s['trials']} trials; "
                    f"among them "
                    f"recognised {_pct(v['recognition_rate'])}, wrong place "
                    f"{_pct(v['wrong_place_rate'])}, position error mean "
@@ -374,8 +375,9 @@ def _cases_section(campaign, s, recs, in_thesis):
     for r in recs:
         cases.setdefault(r["case"], []).append(r)
     for name, rows in cases.items():
-        out.append(f"| {name} | {rows[0]['true_place'] or 'none'} | "
-                   f"{'yes' if rows[0].get('answerable', True) else 'no'} | {len(rows)} | "
+        told = sum(r.get("answerable", True) for r in rows)  # a person may hide the trigger
+        to_name = "yes" if told == len(rows) else "no" if not told else f"{told} of {len(rows)}"
+        out.append(f"| {name} | {rows[0]['true_place'] or 'none'} | {to_name} | {len(rows)} | "
                    f"{sum(bool(r['place']) and r['place'] == r['true_place'] for r in rows)} | "
                    f"{sum(r['outcome'] == FAILURE for r in rows)} | "
                    f"{_wrong(rows)} |")

@@ -2,8 +2,11 @@
 
 A wall picture is "in view" in proportion to the part of it inside the frame and not hidden by a
 wall (2-D rays to points along it: the walls are full height); a picture seen from behind or
-partly behind the camera is out of view. The goal population of a campaign ("within the field
-of view") is a trigger fully in view and each of its place's objects at least half in view.
+partly behind the camera is out of view. Kidnap poses are drawn by the walls alone; what a trial
+counts also takes away what stands in front (people and boxes: Renderer.hidden) in the frame it
+was given. The goal population of a campaign ("within the field of view") is a trigger fully in
+view and each of its place's objects at least half in view; a picture at least HIDDEN covered
+does not show, and a trigger that does not show leaves no place to name (answerable).
 """
 import dataclasses
 import math
@@ -20,6 +23,8 @@ from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.simulation import ROBOT_RADIUS
 
 OBJECT_IN_VIEW = 0.5  # share of a place's object that must be in the frame for "in view"
+HIDDEN = 0.5  # share of a picture a person or box must cover for it not to show (as an object
+# less than OBJECT_IN_VIEW in the frame): a trigger half hidden leaves too few ORB inliers
 MAX_OFF_AXIS = math.radians(50)  # off the marker's normal: beyond, a marker is seen too obliquely
 OCCLUSION_SAMPLES = 7
 COVER_BGR = (245, 245, 245)  # "covered by white paper" (§4.3.2)
@@ -29,8 +34,9 @@ class EvaluationError(InputError):
     """A campaign that cannot be set up (no pose sees the trigger, unknown place, ...)."""
 
 
-def in_view(renderer, segments, pose, obj):
-    """Share (0-1) of wall picture `obj` that the camera at base `pose` sees."""
+def in_view(renderer, segments, pose, obj, people=False):
+    """Share (0-1) of wall picture `obj` that the camera at base `pose` sees past the walls
+    (people: and past what stands in front of it, as drawn in the renderer's last frame)."""
     (cx, cy, _), _ = renderer.camera_pose(pose)
     cam = np.array([cx, cy])
     if (cam - [obj.x, obj.y]) @ obj.normal <= 0:
@@ -54,7 +60,8 @@ def in_view(renderer, segments, pose, obj):
     t, _, _ = cast_rays(cam, dirs, segments)
     dist = np.hypot(dirs[:, 0], dirs[:, 1])
     seen = np.mean(t >= 1.0 - 0.02 / np.maximum(dist, 1e-6))
-    return float(min(1.0, inside / area) * seen)
+    uncovered = 1.0 - renderer.hidden(pose, obj) if people else 1.0
+    return float(min(1.0, inside / area) * seen * uncovered)
 
 
 def triggers_in_view(renderer, world, pose, threshold=0.999):
@@ -63,16 +70,25 @@ def triggers_in_view(renderer, world, pose, threshold=0.999):
             and in_view(renderer, world.segments, pose, o) >= threshold]
 
 
-def sees_case(renderer, case, pose, max_distance=math.inf):
+def sees_case(renderer, case, pose, max_distance=math.inf, people=False):
     """True when the case's trigger is fully in view, no more than MAX_OFF_AXIS off its normal
-    (and no further than max_distance), and each of its objects at least half in view."""
+    (and no further than max_distance), and each of its objects at least half in view (people:
+    in_view's)."""
     segs, t = case.world.segments, case.target
     (cx, cy, _), _ = renderer.camera_pose(pose)
     d = math.hypot(t.x - cx, t.y - cy)
     off_axis = math.acos(min(1.0, ((cx - t.x) * t.normal[0] + (cy - t.y) * t.normal[1]) / d))
     return (d <= max_distance and off_axis <= MAX_OFF_AXIS
-            and in_view(renderer, segs, pose, t) >= 0.999
-            and all(in_view(renderer, segs, pose, o) >= OBJECT_IN_VIEW for o in case.objects))
+            and in_view(renderer, segs, pose, t, people) >= 0.999
+            and all(in_view(renderer, segs, pose, o, people) >= OBJECT_IN_VIEW
+                    for o in case.objects))
+
+
+def hidden_pictures(renderer, case, pose):
+    """The ids of the case's trigger and objects that something standing in front covers (at
+    least HIDDEN of each) in the renderer's last frame from `pose`."""
+    pictures = ([case.target] if case.target is not None else []) + list(case.objects)
+    return {o.id for o in pictures if renderer.hidden(pose, o) >= HIDDEN}
 
 
 def free_pose(sim, gridmap, x, y):
@@ -115,18 +131,20 @@ class Case:
     objects: list
 
 
-def answerable(case, library):
-    """Whether the case has a place to name: its own, when the pictures of it still showing
-    (not covered, not replaced by a look-alike) single it out, that is, no other place of its
-    trigger holds them all. A stray trigger has none; nor has Broun Hall's A with its fire
-    alarm covered (its fiducial alone is C's too). Where there is none, naming no place is the
-    right answer. A case without a trigger (a kidnap anywhere) has some place to find."""
+def answerable(case, library, hidden=()):
+    """Whether the case has a place to name: its own, when its trigger shows and the pictures
+    of it still showing (not covered, not replaced by a look-alike, not among the `hidden` ids:
+    hidden_pictures) single it out, that is, no other place of its trigger holds them all. A
+    stray trigger has none; nor has Broun Hall's A with its fire alarm covered (its fiducial
+    alone is C's too), nor a place whose trigger a person stands in front of. Where there is
+    none, naming no place is the right answer. A case without a trigger (a kidnap anywhere) has
+    some place to find."""
     if case.target is None:
         return True
-    if case.place is None:
+    if case.place is None or case.target.id in hidden:
         return False
     place = library.places[case.place]
-    showing = {o.label for o in case.objects if o.label in place.objects}
+    showing = {o.label for o in case.objects if o.label in place.objects and o.id not in hidden}
     return not any(showing <= set(q.objects) for q in library.branch(place.trigger)
                    if q.id != place.id)
 

@@ -86,6 +86,12 @@ class Renderer:
         """Pixels (Nx2) of map points (Nx3) seen from base pose; through camera.py's model."""
         return self.camera.project(self.world_to_camera(pose, points))
 
+    def hidden(self, pose, obj):
+        """The share of wall picture `obj`'s image that something standing in front of it
+        covers: nothing stands anywhere in a world of walls (realistic.SceneRenderer draws people
+        and boxes)."""
+        return 0.0
+
     # -- frames ---------------------------------------------------------------------------------
     def render(self, pose, dt=0.1, yaw_rate=0.0):
         """A webcam frame (BGR uint8) at base pose; dt since the last frame and the turn rate
