@@ -5,9 +5,9 @@ realistic part costs alone (issue 17).
 For every config/*/world.yaml with a library.yaml beside it, runs the random campaign under
 `ideal`, `realistic` and (unless --no-parts) each realistic part alone, for each seed; prints
 the tables (mean and min-max over the seeds) and writes OUT/summary.json and OUT/report.md.
-"Recognition, clear view" (with clutter): among the trials where no standing person or box
-hides more than a tenth of the trigger or half of an object in the frame (walking people are
-not counted: where they were at each frame is the run's).
+"Recognition, clear view" (with clutter): among the trials within the field of view past the
+people and boxes too (the evaluation's `in_view`: the trigger wholly seen, each object at least
+half, in the trial's own frame, walkers where it shows them).
 
     nice -n 10 python3 bench/realistic.py [--seeds 1,2,3,4,5] [--trials 200] [--out DIR]
                                           [--building NAME ...] [--no-parts]
@@ -30,9 +30,6 @@ sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
 from kidnap_recovery.evaluation import evaluate  # noqa: E402
 from kidnap_recovery.evaluation.realistic import PARTS, Profile  # noqa: E402
-from kidnap_recovery.evaluation.views import place_case  # noqa: E402
-from kidnap_recovery.library import Library  # noqa: E402
-from kidnap_recovery.sim.world import World  # noqa: E402
 
 ROOT = os.path.relpath(os.path.join(HERE, ".."))
 WRONG = (0.5, 10.0)  # a published pose this far off (m, degrees) is confidently wrong
@@ -76,30 +73,19 @@ def confidently_wrong(rows):
     return n
 
 
-def clear_view_recognition(rows, profile, world, library, seed, out_dir):
-    """Recognition among the trials where no person or box hides more than a tenth of the
-    trigger or half of an object (None without clutter)."""
+def clear_view_recognition(summary, profile):
+    """Recognition among the trials in the field of view past people and boxes too (None
+    without clutter; the whole campaign's when every trial was)."""
     if "clutter" not in profile.parts:
         return None
-    w, lib = World.load(world), Library.load(library)
-    setup = profile.apply(w, lib, w.camera, seed, out_dir)
-    renderer = setup.simulation(setup.world, seed).renderer
-    clear = []
-    for r in rows:
-        pose = (float(r["true_x"]), float(r["true_y"]), float(r["true_yaw"]))
-        case = place_case(setup.world, r["true_place"])
-        if (renderer.hidden(pose, case.target) <= 0.1
-                and all(renderer.hidden(pose, o) < 0.5 for o in case.objects)):
-            clear.append(r["place"] == r["true_place"])
-    return float(np.mean(clear)) if clear else None
+    return summary["campaigns"]["random"].get("in_view", summary)["recognition_rate"]
 
 
-def measures(summary, out_dir, profile, world, library, seed):
+def measures(summary, out_dir, profile):
     with open(os.path.join(out_dir, "trials.csv")) as f:
         rows = list(csv.DictReader(f))
     return {"recognition": summary["recognition_rate"],
-            "recognition, clear view": clear_view_recognition(rows, profile, world, library,
-                                                              seed, out_dir),
+            "recognition, clear view": clear_view_recognition(summary, profile),
             "wrong places": summary["wrong_places"],
             "confidently wrong": confidently_wrong(rows),
             "position error mean (m)": summary["position_error_m"]["mean"],
@@ -153,7 +139,7 @@ def run_all(args, campaign="random", run_parts=True):
                              profile=profile)
                 print(f"  {s['settings']['command']}  ({time.perf_counter() - t0:.0f} s)",
                       flush=True)
-                runs[seed] = (measures(s, out, profile, world, lib, seed)
+                runs[seed] = (measures(s, out, profile)
                               if campaign == "random"
                               else s["campaigns"][campaign]["side_by_side"])
             result[name][label] = runs

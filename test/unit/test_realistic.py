@@ -128,7 +128,7 @@ def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
     assert np.min(s.world.laser.true_ranges(s.world.segments, pose)[240:274]) < 1.6
     img, ref = sim.renderer.render_clean(pose), plain.renderer.render_clean(pose)
     assert np.abs(img[200:500, 600:680].astype(int) - ref[200:500, 600:680]).mean() > 20
-    # the share of the trigger the person hides (the clear-view measure of bench/realistic.py)
+    # the share of the trigger the person hides (views.hidden_pictures, the field of view)
     assert sim.renderer.hidden(pose, trigger) > 0.5
     assert sim.renderer.hidden((*back, yaw + math.pi), trigger) == 0.0  # behind the camera
 
