@@ -130,3 +130,8 @@ def test_a_case_has_a_place_to_name_only_when_what_shows_singles_it_out(tmp_path
     assert told["E without fire_alarm"] is True  # poster 2 is E's alone
     assert not any(told[c.name] for c in strays(cases.values()))
     assert all(views.answerable(views.place_case(world, p), library) for p in library.places)
+    # a person in front hides a picture as the paper covers it; hiding the trigger, everything
+    a, b = views.place_case(world, "A"), views.place_case(world, "B")
+    assert views.answerable(a, library, {"A_fire_alarm"}) is False
+    assert views.answerable(b, library, {"B_door"}) is True
+    assert views.answerable(b, library, {b.target.id}) is False
