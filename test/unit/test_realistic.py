@@ -239,6 +239,10 @@ def test_a_realistic_evaluation_on_a_few_trials(tmp_path, capsys):
     assert set(s["settings"]["profile"]["parts"]) == set(PARTS)
     assert "--profile realistic" in s["settings"]["command"]
     assert s["trials"] == 6 and s["recognition_rate"] >= 0.5  # not broken by the troubles
+    # seed 2 puts people in front of A's trigger and C's door: fewer trials have a place to name
+    assert s["answerable"] < s["trials"]
+    assert "trials with a place to name" in (out / "report.md").read_text()
+    assert "trigger_hidden" in (out / "trials.csv").read_text().splitlines()[0]
     assert "random (realistic)" in capsys.readouterr().out
     assert main(["evaluate", "--world", WORLD, "--library", LIB, "--trials", "2", "--seed", "2",
                  "--out", str(out), "--perturb", "survey,fog"]) == 2

@@ -181,7 +181,12 @@ def report_md(summary, by_campaign, settings, plots):
                    f"{_f(s['marker_heading_error_deg']['mean'], '{:.2f}')}°. Latency (s): p50 "
                    f"{_f(s['latency_s']['p50'])}, p95 {_f(s['latency_s']['p95'])}. Recovered "
                    f"{_pct(s['recovery_rate'])}. Statuses: "
-                   + ", ".join(f"{k} {v}" for k, v in s["statuses"].items()) + ".\n")
+                   + ", ".join(f"{k} {v}" for k, v in s["statuses"].items()) + "."
+                   + (f" Recognition is over the {s['answerable']} trials with a place to name "
+                      "(in the others a stray trigger, or the trigger or a deciding object "
+                      "covered or hidden by a person); the right answer, a place or none where "
+                      f"there is none, in {_pct(s['right_answer_rate'])} of all."
+                      if s.get("answerable", s["trials"]) < s["trials"] else "") + "\n")
         out += _never_wrong(s)
     for c, recs in by_campaign.items():
         if c in ("random",):
