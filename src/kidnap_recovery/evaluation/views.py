@@ -24,8 +24,8 @@ from ..sim.simulation import ROBOT_RADIUS
 
 OBJECT_IN_VIEW = 0.5  # share of a place's object that must be in the frame for "in view"
 # share of a picture a person or box must cover for it not to show, as an object less than
-# OBJECT_IN_VIEW in the frame (realistic profile, 6 runs: triggers hidden less were all found,
-# 4 of 6 at 0.5-0.7, none of 23 beyond)
+# OBJECT_IN_VIEW in the frame (realistic profile, 10 runs of 40: triggers hidden less were all
+# found, 5 of 7 at 0.5-0.7, none of 34 beyond)
 HIDDEN = 0.5
 MAX_OFF_AXIS = math.radians(50)  # off the marker's normal: beyond, a marker is seen too obliquely
 OCCLUSION_SAMPLES = 7
