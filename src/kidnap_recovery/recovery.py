@@ -26,6 +26,7 @@ from .localizer import LikelihoodField, beam_endpoints, select_beams
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
 from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
+from .sim.simulation import ROBOT_RADIUS
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
 RECOVERED = "recovered"
@@ -196,12 +197,31 @@ class ScanMatcher:
     # ellipse 50-56 %).
     MAP_SIGMA_CELLS = 1.0
 
+    # The beam model's two ways of missing the map (Probabilistic Robotics §6.3), told apart at
+    # the endpoint: a beam that ends in the open, short of the mapped walls, met something the
+    # map lacks (a box, a person's legs): likely (Z_SHORT), no evidence against the pose, so no
+    # pull toward a pose that lays the clutter on a wall; one that ends where the mapping run
+    # never saw free space (beyond the walls, off the map) went through a mapped wall: evidence
+    # against, only z_rand explains it. Without it a box and a person's legs in front of a
+    # corridor wall drew Broun Hall's refinement 0.71 m off (realistic profile, seed 1).
+    Z_SHORT = 0.1
+    OPEN_TOLERANCE = 0.1  # m: an endpoint this near a free cell is in the open (unseen specks)
+    # m: the robot's centre stands this far from any mapped obstacle, and in the open: no robot
+    # carrying a laser and a camera is thinner (a pose in a wall fits a scan of legs touching it)
+    CLEARANCE = 0.1
+
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
         self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
                                interpolation=cv2.INTER_LINEAR).astype(float)
         self.fine_resolution = gridmap.resolution / 2
+        not_free = np.where(gridmap.free, 0, 255).astype(np.uint8)
+        to_free = cv2.distanceTransform(not_free, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        self.open = cv2.resize((to_free * gridmap.resolution <= self.OPEN_TOLERANCE).astype(
+            np.uint8), (self.fine.shape[1], self.fine.shape[0]),
+            interpolation=cv2.INTER_NEAREST).astype(bool)
+        self._log_tables = {}
         self.map_sigma = self.MAP_SIGMA_CELLS * gridmap.resolution
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
@@ -213,25 +233,58 @@ class ScanMatcher:
     def _beams(self, scan, max_beams=None):
         if not np.isfinite(np.asarray(scan.mount, dtype=float)).all():
             return np.zeros(0), np.zeros(0)  # no laser pose (bad TF): nothing measured
-        ranges = np.asarray(scan.ranges, dtype=float)
-        return select_beams(ranges, np.asarray(scan.angles, dtype=float), scan.range_min,
+        ranges = np.array(scan.ranges, dtype=float)
+        angles = np.asarray(scan.angles, dtype=float)
+        # a beam ending on the robot's own footprint met its body or someone touching it, never a
+        # mapped wall (the robot stands in free space): it fits only a pose inside a wall
+        mx, my, myaw = (float(v) for v in scan.mount)
+        with np.errstate(invalid="ignore"):
+            ranges[np.hypot(mx + ranges * np.cos(myaw + angles),
+                            my + ranges * np.sin(myaw + angles)) < ROBOT_RADIUS] = np.nan
+        return select_beams(ranges, angles, scan.range_min,
                             scan.range_max - self.MAX_RANGE_TOLERANCE,
                             max_beams or self.max_beams)
+
+    def _fine_cells(self, x, y):
+        """(row, col, on the map) of map points in the half-cell grid."""
+        grid = self.field.map
+        col = np.floor((x - grid.origin[0]) / self.fine_resolution).astype(int)
+        row = np.floor((y - grid.origin[1]) / self.fine_resolution).astype(int)
+        inside = (col >= 0) & (row >= 0) & (col < self.fine.shape[1]) & (row < self.fine.shape[0])
+        return row, col, inside
+
+    def _at_endpoints(self, table, off_map, poses, scan, beams):
+        """`table`'s values (a half-cell grid) at the beams' endpoints, `off_map` off it."""
+        ranges, angles = beams
+        row, col, inside = self._fine_cells(*beam_endpoints(poses, ranges, angles, scan.mount))
+        out = np.full(row.shape, off_map, dtype=float)
+        out[inside] = table[row[inside], col[inside]]
+        return out
 
     def _distances(self, poses, scan, beams):
         """Distances of the beams' endpoints to the nearest obstacle, looked up in the field
         interpolated to half cells (bilinear between cell centres): a nearest-cell lookup reads
         zero across a whole wall two cells thick, a flat top that leaves the pose free to slide
         a cell either way."""
-        ranges, angles = beams
-        hx, hy = beam_endpoints(poses, ranges, angles, scan.mount)
-        grid = self.field.map
-        col = np.floor((hx - grid.origin[0]) / self.fine_resolution).astype(int)
-        row = np.floor((hy - grid.origin[1]) / self.fine_resolution).astype(int)
-        inside = (col >= 0) & (row >= 0) & (col < self.fine.shape[1]) & (row < self.fine.shape[0])
-        out = np.full(hx.shape, self.field.max_dist)
-        out[inside] = self.fine[row[inside], col[inside]]
-        return out
+        return self._at_endpoints(self.fine, self.field.max_dist, poses, scan, beams)
+
+    def standable(self, poses):
+        """Whether the robot can stand at each pose (N×3): its centre in the open, CLEARANCE
+        from any mapped obstacle."""
+        poses = np.atleast_2d(poses)
+        row, col, inside = self._fine_cells(poses[:, 0], poses[:, 1])
+        ok = np.zeros(len(poses), dtype=bool)
+        ok[inside] = ((self.fine[row[inside], col[inside]] >= self.CLEARANCE)
+                      & self.open[row[inside], col[inside]])
+        return ok
+
+    def _log_table(self, log_floor):
+        """Each half cell's log-likelihood of a beam ending there (hit, short or random)."""
+        if log_floor not in self._log_tables:
+            hit = self.field.z_hit * np.exp(-self.fine ** 2 / (2 * self.SIGMA_HIT ** 2))
+            self._log_tables[log_floor] = np.log(hit + self.Z_SHORT * self.open
+                                                 + math.exp(log_floor))
+        return self._log_tables[log_floor]
 
     def agreement(self, pose, scan: Scan):
         beams = self._beams(scan)
@@ -246,13 +299,13 @@ class ScanMatcher:
         more)."""
         # z_rand's density over the laser's range; a scan without a finite one: as the localizer
         norm = scan.range_max if np.isfinite(scan.range_max) else max(float(beams[0].max()), 1.0)
-        log_floor = np.log(self.field.z_rand / norm)
+        log_floor = float(np.log(self.field.z_rand / norm))
+        table = self._log_table(log_floor)
 
         def log_lik(poses):
-            d = self._distances(np.atleast_2d(poses), scan, beams)
-            pz = self.field.z_hit * np.exp(-d * d / (2 * self.SIGMA_HIT ** 2))
-            return np.logaddexp(np.log(pz + 1e-300), log_floor).sum(axis=1)
-        return log_lik, len(beams[0]) * float(np.logaddexp(np.log(self.field.z_hit), log_floor))
+            return self._at_endpoints(table, log_floor, np.atleast_2d(poses), scan,
+                                      beams).sum(axis=1)
+        return log_lik, len(beams[0]) * float(table.max())
 
     def information(self, log_lik, pose, reach):
         """The scan's information at `pose` by the curvature of its log-likelihood (the Laplace
@@ -338,7 +391,7 @@ class ScanMatcher:
             return log_lik(poses) - 0.5 * gate(poses)
 
         def inside(poses):
-            return gate(poses) <= self.GATE_CHI2
+            return (gate(poses) <= self.GATE_CHI2) & self.standable(poses)
 
         best, best_post = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
@@ -402,7 +455,8 @@ class ScanMatcher:
             return fit
         wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
         far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
-                                   lambda q: (gate(q) > self.GATE_CHI2) & (gate(q) <= wide),
+                                   lambda q: ((gate(q) > self.GATE_CHI2) & (gate(q) <= wide)
+                                              & self.standable(q)),
                                    samples=self.samples // 2)
         if far is not None and far_ll - log_lik(best)[0] > self.ALIAS_MARGIN:
             return alias(far, False)
