@@ -279,10 +279,12 @@ class ScanMatcher:
         return ok
 
     def _log_table(self, log_floor):
-        """Each half cell's log-likelihood of a beam ending there (hit, short or random)."""
+        """Each half cell's log-likelihood of a beam ending there: a hit's, or in the open a
+        short beam's where that is likelier (the larger, not the sum: near a wall the hit's
+        slope, and so the fit's precision, stay the likelihood field's)."""
         if log_floor not in self._log_tables:
             hit = self.field.z_hit * np.exp(-self.fine ** 2 / (2 * self.SIGMA_HIT ** 2))
-            self._log_tables[log_floor] = np.log(hit + self.Z_SHORT * self.open
+            self._log_tables[log_floor] = np.log(np.maximum(hit, self.Z_SHORT * self.open)
                                                  + math.exp(log_floor))
         return self._log_tables[log_floor]
 
