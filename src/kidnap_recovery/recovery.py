@@ -71,9 +71,9 @@ class ScanFit:
 
     pose: the most likely pose inside the marker's gate; covariance: the marker's and the scan's
     information fused at it; information: the scan's own (3×3, x y yaw) there; beams: the valid
-    beams within the laser's range; alias: a pose outside the gate that fits the scan clearly
-    better, or a rival inside it about as likely (a dict, `inside_gate` telling which), or
-    None."""
+    beams within the laser's range and beyond the robot's footprint; alias: a pose outside the
+    gate that fits the scan clearly better, or a rival inside it about as likely (a dict,
+    `inside_gate` telling which), or None."""
 
     pose: np.ndarray
     covariance: np.ndarray
@@ -173,7 +173,8 @@ class ScanMatcher:
     agreement(): the fraction of valid beams whose endpoint lies within `hit_distance` of a
     mapped obstacle: a pose the scan contradicts (walls where the map has none) scores low.
     refine(): the pose most likely given the marker's estimate (a Gaussian prior with its
-    covariance) and the scan (a likelihood field), searched only inside the marker's gate
+    covariance) and the scan (a likelihood field that tells a beam short of the map, clutter it
+    lacks, from one through a mapped wall: Z_SHORT), searched only inside the marker's gate
     (Mahalanobis distance² ≤ GATE_CHI2 under the prior): the marker says where the robot can be,
     the scan only where in there. The marker pins the distance; the scan pins what the marker
     measures poorly far away (the side-to-side position on its arc, the heading), and only what
