@@ -140,8 +140,7 @@ class SimulatorNode:
         self.tf.sendTransform(planar_transform(self.frames["odom"], base, robot.odom, stamp))
 
     def _publish_scan(self, stamp):
-        with self.lock:
-            ranges = self.sim.scan()
+        ranges = self.sim.scan()
         self.pub_scan.publish(laser_scan_msg(self.sim.laser, ranges, stamp, self.frames["laser"],
                                              self.scan_rate))
 
@@ -173,24 +172,26 @@ class SimulatorNode:
                 self.pub_clock.publish(Clock(clock=self.now()))
             stamp = self.now()
             t = stamp.to_sec()
+            # One tick under the lock: a kidnap lands between ticks, never between the truth,
+            # the scan and the frame pose that share this tick's stamp.
             with self.lock:
                 v, w, t_cmd = self.cmd
                 if t - t_cmd > self.cmd_timeout:
                     v = w = 0.0
                 self.sim.step(v, w, t - t_prev)
+                self._publish_motion(stamp)
+                if t >= next_scan:
+                    self._publish_scan(stamp)
+                    next_scan = max(next_scan + 1.0 / self.scan_rate, t)
+                if t >= next_image:
+                    try:  # a frame still rendering is dropped, as a busy USB bus does
+                        self.frames_q.put_nowait((stamp, self.sim.robot.pose, t - last_image,
+                                                  self.sim.robot.w))
+                        last_image = t
+                    except queue.Full:
+                        pass
+                    next_image = max(next_image + 1.0 / self.camera_rate, t)
             t_prev = t
-            self._publish_motion(stamp)
-            if t >= next_scan:
-                self._publish_scan(stamp)
-                next_scan = max(next_scan + 1.0 / self.scan_rate, t)
-            if t >= next_image:
-                try:  # a frame still rendering means this one is dropped, as a busy USB bus does
-                    self.frames_q.put_nowait((stamp, self.sim.robot.pose, t - last_image,
-                                              self.sim.robot.w))
-                    last_image = t
-                except queue.Full:
-                    pass
-                next_image = max(next_image + 1.0 / self.camera_rate, t)
             wall_next += wall_tick
             delay = wall_next - time.monotonic()
             if delay > 0:
