@@ -389,10 +389,15 @@ class ViewRegion:
     in all. Points are in
     the rectified image, whose pixels are `px_per_m` per metre on the wall, the object's centre
     at `centre`; `to_frame` maps them back to the frame. Matched exactly (brute force): a few
-    hundred keypoints need no index."""
+    hundred keypoints need no index.
+
+    described: a dict kept over one frame's regions (key: the warp, value: its keypoints), so
+    that a region warped exactly as one before it (objects of the same size in the same slot
+    of places laid out alike) is not described again: the same pixels give the same keypoints.
+    """
 
     def __init__(self, gray, view, size_m, photo_px_per_m, margin_m, max_pixels=25_000,
-                 sift=None):
+                 sift=None, described=None):
         w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
         ppm = min(photo_px_per_m, MAX_UPSAMPLE * view.px_per_m, np.sqrt(max_pixels / (w_m * h_m)))
         self.px_per_m = float(ppm)
@@ -402,16 +407,21 @@ class ViewRegion:
                             [0, 0, 1]])
         self.to_frame = view.wall_to_px @ to_wall
         self.centre = np.array([w_m / 2 * ppm - 0.5, h_m / 2 * ppm - 0.5])
-        src, to_src = gray, self.to_frame
-        shrink = 2 * ppm / view.px_per_m
+        shrink, to_src = 2 * ppm / view.px_per_m, self.to_frame
         if shrink < 1:  # a warp samples without smoothing: shrink the frame first (no aliasing)
-            src = cv2.resize(gray, None, fx=shrink, fy=shrink, interpolation=cv2.INTER_AREA)
             to_src = np.diag([shrink, shrink, 1.0]) @ self.to_frame
-        rect = cv2.warpPerspective(src, to_src, size, flags=cv2.INTER_CUBIC
-                                   | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
+        else:
+            shrink = None
+        described = {} if described is None else described
+        key = (size, shrink, to_src.tobytes())
+        if key not in described:
+            src = gray if shrink is None else cv2.resize(gray, None, fx=shrink, fy=shrink,
+                                                         interpolation=cv2.INTER_AREA)
+            rect = cv2.warpPerspective(src, to_src, size, flags=cv2.INTER_CUBIC
+                                       | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
+            described[key] = _keypoints(rect, sift or cv2.SIFT_create(), 1.0, (0, 0))
         self.roi = (0, 0, size[0], size[1])
-        self.points, self.min_size, self._desc = _keypoints(rect, sift or cv2.SIFT_create(),
-                                                            1.0, (0, 0))
+        self.points, self.min_size, self._desc = described[key]
         self.n = len(self.points)
         self._bf = cv2.BFMatcher(cv2.NORM_L2)
         # rectified px per photo px, for the object this region was made for

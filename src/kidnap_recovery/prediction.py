@@ -20,8 +20,9 @@ put the camera in the hallway's wall and took every object, the place's own too,
 An object that cannot be tested from here neither confirms nor refutes its place (recognition.py).
 """
 import dataclasses
+import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Dict, Optional, Tuple
 
 import cv2
@@ -60,6 +61,11 @@ class PredictedView:
     def testable(self):
         return self.status is None
 
+    @functools.cached_property
+    def px_to_wall(self):
+        """wall_to_px's inverse, inverted once (V_binary checks many landings against it)."""
+        return np.linalg.inv(self.wall_to_px)
+
     def to_dict(self):
         return {"predicted": self.status or "in_view", "size_px": round(self.size_px, 1),
                 "angle_deg": round(math.degrees(self.angle), 1),
@@ -77,6 +83,10 @@ class Sighting:
     arc: list
     marker_z: Optional[float]
     mount: object
+    # views already predicted, keyed by what they depend on (ViewPredictor.view): places laid
+    # out alike (the same marker pose and slot, an object of the same size) share one
+    views: dict = field(default_factory=dict)
+    robots: dict = field(default_factory=dict)  # marker pose -> the robot's poses, its cameras
 
 
 def _se2(x, y, yaw):
@@ -154,17 +164,24 @@ class ViewPredictor:
 
     def view(self, sighting, place, oid) -> PredictedView:
         """The predicted view of `place`'s laid-out object `oid` in this sighting."""
-        at = _se2(place.marker.x, place.marker.y, place.marker.yaw)
-        poses = [_pose_of(at @ r) for r in sighting.relative]
-        seen_from = poses + [_pose_of(at @ r) for r in sighting.arc]
-        o = place.layout[oid]
-        z = o.z if o.z is not None else (place.marker.z if place.marker.z is not None
-                                         else sighting.marker_z)
-        return self._view(place.id, oid, o, z, poses, seen_from, sighting.mount)
+        m, o, pattern = place.marker, place.layout[oid], self.library.objects[oid]
+        z = o.z if o.z is not None else (m.z if m.z is not None else sighting.marker_z)
+        key = (m.x, m.y, m.yaw, o.x, o.y, o.yaw, z, pattern.width, pattern.height)
+        if key not in sighting.views:
+            if (m.x, m.y, m.yaw) not in sighting.robots:  # the robot: once per marker
+                at = _se2(m.x, m.y, m.yaw)
+                poses = [_pose_of(at @ r) for r in sighting.relative]
+                cameras = [self._camera_position(p) for p in
+                           poses + [_pose_of(at @ r) for r in sighting.arc]]
+                sighting.robots[m.x, m.y, m.yaw] = poses, cameras
+            sighting.views[key] = self._view(place.id, oid, o, z,
+                                             *sighting.robots[m.x, m.y, m.yaw],
+                                             sighting.mount)
+        return dataclasses.replace(sighting.views[key], place=place.id, object=oid)
 
-    def _view(self, pid, oid, o, z, poses, seen_from, mount):
-        """poses: the nominal pose and its 1-σ points; seen_from: those and the arc's ends
-        (module docstring)."""
+    def _view(self, pid, oid, o, z, poses, cameras, mount):
+        """poses: the nominal pose and its 1-σ points; cameras: the camera's positions from
+        those and the arc's ends (module docstring)."""
         pattern = self.library.objects[oid]
         pose = poses[0]
         cam = self.camera
@@ -196,7 +213,7 @@ class ViewPredictor:
             status = OUT_OF_VIEW
         elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
             status = TOO_SMALL
-        elif self._hidden([self._camera_position(p) for p in seen_from], o, pattern):
+        elif self._hidden(cameras, o, pattern):
             status = OCCLUDED
         else:
             tolerance = self._tolerance(o, z, poses, wall_to_px, mount)
@@ -235,19 +252,25 @@ class ViewPredictor:
         normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
         along = np.array([-normal[1], normal[0]])
         front = (WALL_CLEARANCE_CELLS + 1) * grid.resolution
-        targets = [np.array([o.x, o.y]) + normal * front + along * k * pattern.width
-                   for k in (-0.4, 0.0, 0.4)]
-        for cam in cameras:
-            hidden = 0
-            for target in targets:
-                span = float(np.linalg.norm(target - cam[:2]))
-                if span <= CAMERA_CLEARANCE:
-                    continue
-                t = np.linspace(CAMERA_CLEARANCE / span, 1.0, max(2, int(span / (grid.resolution
-                                                                                  / 2))))
-                xs = cam[0] + t * (target[0] - cam[0])
-                ys = cam[1] + t * (target[1] - cam[1])
-                hidden += bool((grid.value_at(xs, ys) == OCCUPIED).any())
-            if hidden < 2:
-                return False
-        return True
+        targets = np.array([np.array([o.x, o.y]) + normal * front + along * k * pattern.width
+                            for k in (-0.4, 0.0, 0.4)])
+        cams = np.array([cam[:2] for cam in cameras])
+        # every ray (camera, target) at once, sampled every half cell as np.linspace would
+        start = np.repeat(cams, len(targets), axis=0)
+        end = np.tile(targets, (len(cams), 1))
+        span = np.array([float(np.linalg.norm(e - s)) for s, e in zip(start, end)])
+        looked = span > CAMERA_CLEARANCE
+        blocked = np.zeros(len(span), bool)
+        if looked.any():
+            start, end, span = start[looked], end[looked], span[looked]
+            n = np.maximum(2, (span / (grid.resolution / 2)).astype(int))
+            first = CAMERA_CLEARANCE / span
+            ray = np.repeat(np.arange(len(n)), n)
+            index = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
+            t = index * np.repeat((1.0 - first) / (n - 1), n) + first[ray]
+            t[np.cumsum(n) - 1] = 1.0
+            xs = start[ray, 0] + t * (end[ray, 0] - start[ray, 0])
+            ys = start[ray, 1] + t * (end[ray, 1] - start[ray, 1])
+            occupied = (grid.value_at(xs, ys) == OCCUPIED).astype(np.int8)
+            blocked[looked] = np.maximum.reduceat(occupied, np.cumsum(n) - n) > 0
+        return bool((blocked.reshape(len(cams), len(targets)).sum(axis=1) >= 2).all())

@@ -208,7 +208,7 @@ class Recognizer:
 def _lands(view, other, size_m):
     """Whether the object seen where `view` predicts it passes the landing check of `other`
     (a view of it predicted by another place)."""
-    quad = project(np.linalg.inv(other.wall_to_px), view.corners)
+    quad = project(other.px_to_wall, view.corners)
     return landing_error(quad, size_m, other.tolerance_m) is None
 
 
@@ -225,6 +225,7 @@ class _Frame:
         self.rec, self.gray, self.trigger, self.places = rec, gray, trigger, places
         self._scene, self.roi, self.describe_time = None, None, 0.0
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
+        self._described = {}  # warp -> keypoints: regions warped alike (matching.ViewRegion)
         # views are predicted as they are needed (one per place and object), and kept
         self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
         self._predicted = {}
@@ -334,7 +335,7 @@ class _Frame:
         margin = min(MAX_VIEW_MARGIN_M, view.tolerance_m + VIEW_MARGIN_M)
         t0 = time.perf_counter()
         region = ViewRegion(self.gray, view, size_m, obj.size_px[0] / pattern.width, margin,
-                            sift=self.rec._sift)
+                            sift=self.rec._sift, described=self._described)
         self.describe_time += time.perf_counter() - t0
         report = self.rec.matcher.match(
             region, oid, refuse=lambda c, n: (region.landing(c, size_m, view.tolerance_m)

@@ -205,3 +205,126 @@ def test_the_recoverer_predicts_views_and_reports_them(lib):
     assert alarm["predicted"]["A"] == OUT_OF_VIEW and alarm["predicted"]["B"] == "in_view"
     # without a map or camera nothing is predicted: the thesis's recognition
     assert Recoverer(lib, None, None).recognizer.predictor is None
+
+
+def _hidden_ray_by_ray(grid, cameras, o, pattern):
+    """prediction.ViewPredictor._hidden as it was written before it cast every ray at once:
+    one np.linspace per (camera, target), the reference the vectorised rays must equal."""
+    from kidnap_recovery.gridmap import OCCUPIED
+    from kidnap_recovery.library import WALL_CLEARANCE_CELLS
+    from kidnap_recovery.prediction import CAMERA_CLEARANCE
+    normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
+    along = np.array([-normal[1], normal[0]])
+    front = (WALL_CLEARANCE_CELLS + 1) * grid.resolution
+    targets = [np.array([o.x, o.y]) + normal * front + along * k * pattern.width
+               for k in (-0.4, 0.0, 0.4)]
+    for cam in cameras:
+        hidden = 0
+        for target in targets:
+            span = float(np.linalg.norm(target - cam[:2]))
+            if span <= CAMERA_CLEARANCE:
+                continue
+            t = np.linspace(CAMERA_CLEARANCE / span, 1.0, max(2, int(span / (grid.resolution / 2))))
+            xs = cam[0] + t * (target[0] - cam[0])
+            ys = cam[1] + t * (target[1] - cam[1])
+            hidden += bool((grid.value_at(xs, ys) == OCCUPIED).any())
+        if hidden < 2:
+            return False
+    return True
+
+
+def test_occlusion_cast_at_once_equals_ray_by_ray(lib):
+    """Every laid-out object of Broun Hall seen from 300 random camera spreads on the floor
+    (some within CAMERA_CLEARANCE of a target): the same verdict as one ray at a time."""
+    renderer = Renderer(WORLD, effects=CLEAN)
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, GRID)
+    rng = np.random.default_rng(3)
+    slots = [(lib.objects[oid], o) for p in lib.places.values() for oid, o in p.layout.items()]
+    free = np.argwhere(GRID.data == 0)
+    verdicts = []
+    for _ in range(300):
+        pattern, o = slots[int(rng.integers(len(slots)))]
+        if rng.random() < 0.1:  # right in front of it: some rays too short to look at
+            centre = np.array([o.x + 0.3 * math.cos(o.yaw), o.y + 0.3 * math.sin(o.yaw)])
+        else:
+            row, col = free[int(rng.integers(len(free)))]
+            centre = np.array(GRID.cell_to_world(row, col), float)
+        cameras = [np.array([*(centre + rng.normal(0, 0.3, 2)), 0.4]) for _ in range(9)]
+        expected = _hidden_ray_by_ray(GRID, cameras, o, pattern)
+        assert predictor._hidden(cameras, o, pattern) == expected
+        verdicts.append(expected)
+    assert 10 < sum(verdicts) < 290  # both verdicts were tried
+
+
+def _laid_out_like_d(lib):
+    """Broun Hall and a place G at D's marker, poster_2 (poster_1's size) in poster_1's slot."""
+    from kidnap_recovery.library import Library
+    data = lib.to_dict()
+    d = data["places"]["D"]
+    data["places"]["G"] = {**d, "objects": ["door", "poster_2"],
+                           "layout": {"door": d["layout"]["door"],
+                                      "poster_2": d["layout"]["poster_1"]}}
+    return Library.from_dict(data, source="<D twice>",
+                             base_dir=os.path.join(REPO, "config", "broun_hall"))
+
+
+def test_places_laid_out_alike_share_one_predicted_view(lib):
+    """G's poster_2 hangs where D's poster_1 does and is as large: one prediction for both,
+    the same in every field but the place's and the object's names."""
+    twin = _laid_out_like_d(lib)
+    renderer = Renderer(WORLD, effects=CLEAN)
+    found = TriggerDetector(list(lib.triggers.values())).detect(
+        to_gray(renderer.render_clean(facing(lib, "D", 5.0, 0.2))))[0]
+    predictor = ViewPredictor(twin, renderer.camera, renderer.mount, GRID)
+    sighting = predictor.sighting(found, twin.branch("trigger"))
+    shared = predictor.view(sighting, twin.places["G"], "poster_2")
+    own = predictor.view(sighting, twin.places["D"], "poster_1")
+    assert (shared.place, shared.object, own.place, own.object) == ("G", "poster_2", "D",
+                                                                    "poster_1")
+    for f in dataclasses.fields(own):
+        if f.name not in ("place", "object"):
+            assert np.array_equal(getattr(shared, f.name), getattr(own, f.name)), f.name
+    door = predictor.view(sighting, twin.places["D"], "door")
+    n = len(sighting.views)
+    assert np.array_equal(predictor.view(sighting, twin.places["G"], "door").corners,
+                          door.corners)
+    assert len(sighting.views) == n  # D's door: already predicted
+    # and the shared view is the one a predictor that never saw D's would make
+    alone = ViewPredictor(twin, renderer.camera, renderer.mount, GRID)
+    fresh = alone.view(alone.sighting(found, twin.branch("trigger")), twin.places["G"],
+                       "poster_2")
+    assert np.array_equal(fresh.corners, shared.corners) and fresh.status == shared.status
+
+
+def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided, monkeypatch):
+    """In front of D with G (laid out like D) in the library, poster_2's region in G's view is
+    poster_1's in D's: described once, and every object's report is the same as when each
+    region is described anew."""
+    from kidnap_recovery import matching, recognition
+    twin = _laid_out_like_d(lib)
+    renderer = Renderer(WORLD, effects=CLEAN)
+    gray = to_gray(renderer.render_clean(facing(lib, "D", 5.0, 0.2)))
+    rec = Recognizer(twin, camera=renderer.camera, mount=renderer.mount, gridmap=GRID,
+                     detector=guided.detector, detectability=guided.detectability)
+    trigger = rec.detector.detect(gray)[0]
+    described = []
+    keypoints = matching._keypoints
+    monkeypatch.setattr(matching, "_keypoints", lambda *a: described.append(1) or keypoints(*a))
+
+    def reports():
+        frame = recognition._Frame(rec, gray, trigger, twin.branch(trigger.id))
+        return [(x.object, x.matched, x.confidence, x.counts_for, x.weights, x.details)
+                for x in map(frame.test, ("poster_1", "poster_2", "door", "fire_alarm"))]
+
+    shared, n_shared = reports(), len(described)
+    regions = []
+    view_region = matching.ViewRegion
+
+    def anew(*a, described=None, **k):  # each region described for itself
+        regions.append(1)
+        return view_region(*a, **k)
+
+    monkeypatch.setattr(recognition, "ViewRegion", anew)
+    described.clear()
+    assert reports() == shared
+    assert len(described) == len(regions) == n_shared + 1  # poster_2's in G's view was shared
