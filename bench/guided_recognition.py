@@ -55,7 +55,9 @@ def main():
     config = os.path.join(HERE, "..", "config", args.building)
     lib = Library.load(os.path.join(config, "library.yaml"))
     world = World.load(os.path.join(config, "world.yaml"))
-    renderer = Renderer(world)
+    # the webcam's noise drawn from the seeds too: two runs (before and after a change) see
+    # the same frames
+    renderer = Renderer(world, rng=np.random.default_rng(args.seeds))
     guided = Recognizer(lib, camera=renderer.camera, mount=renderer.mount,
                         gridmap=world.to_gridmap())
     plain = Recognizer(lib, matcher=guided.matcher, detector=guided.detector)

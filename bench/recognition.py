@@ -97,7 +97,7 @@ def layout_rows(base, tmp, n_frames):
     from kidnap_recovery.sim.world import World
 
     world = World.load(os.path.join(CONFIG, "world.yaml"))
-    renderer = Renderer(world)
+    renderer = Renderer(world, rng=np.random.default_rng(1))  # the same frames every run
     big = big_layout_library(base, tmp)
     model = Detectability.for_library(base, ObjectMatcher(base))
     table = {o: model.table.get(o, model.table["poster_1"]) for o in big.objects}
