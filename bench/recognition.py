@@ -13,6 +13,8 @@ generated place copies the marker and the layout slots of one of A-F (in turn), 
 hung in those slots, so every one of them is predicted in the frame and tested where the early
 stop reaches it; the generated posters' detectability is poster_1's. Frames are the simulated
 Broun Hall at 1280x720 (bench/guided_recognition.py's poses, seed 1), the same for both.
+Each row's libraries run interleaved on the same frames, frame by frame (the order alternating),
+after one untimed warm-up frame each, so the machine's load weighs on both alike.
 The thesis's recovery ran at 1.2 s per frame (§4.3.3). OpenCV runs on one thread; "CPU ms"
 is the process time per frame, which other load on the machine inflates less than the wall
 time.
@@ -107,8 +109,8 @@ def layout_rows(base, tmp, n_frames):
     frames = [(pid, renderer.render(pose)) for pid, pose in poses(base, n_frames, 1)]
     frames = [(p, f) for p, f in frames if recs["generated"].detector.detect(to_gray(f))]
     means = {}
-    for name, lib in (("Broun Hall", base), ("generated", big)):
-        times, cpu, tested, correct, st = run(recs[name], frames)
+    for (name, lib), (times, cpu, tested, correct, st) in zip(
+            (("Broun Hall", base), ("generated", big)), run(list(recs.values()), frames)):
         means[name] = statistics.mean(times), statistics.mean(cpu)
         print(f"| {name}, layout | {len(lib.places)} | {len(lib.objects)} | 1280x720 rendered | "
               f"{1000 * means[name][0]:.0f} | {1000 * max(times):.0f} | "
@@ -119,18 +121,27 @@ def layout_rows(base, tmp, n_frames):
     return [g / b for g, b in zip(means["generated"], means["Broun Hall"])]
 
 
-def run(rec, frames):
-    times, cpu, tested, correct, stages = [], [], [], 0, {}
-    for place, image in frames:
-        c0 = time.process_time()
-        r = rec.recognize(image)
-        cpu.append(time.process_time() - c0)
-        times.append(r.timings["total"])
-        tested.append((r.vote.tested if r.vote else 0) + len(r.confirmations))
-        correct += r.place is not None and r.place.id == place
-        for k, v in r.timings.items():
-            stages.setdefault(k, []).append(v)
-    return times, cpu, tested, correct, {k: statistics.mean(v) for k, v in stages.items()}
+def run(recs, frames):
+    """Each recognizer on every frame, interleaved frame by frame (the order alternating) so
+    that the machine's load weighs on all alike, after one untimed frame each (warm-up).
+    Per recognizer: wall and CPU times, objects tested, frames right, mean time per stage."""
+    for rec in recs:
+        rec.recognize(frames[0][1])
+    out = [([], [], [], 0, {}) for _ in recs]
+    for i, (place, image) in enumerate(frames):
+        for k in (range(len(recs)) if i % 2 == 0 else reversed(range(len(recs)))):
+            times, cpu, tested, correct, stages = out[k]
+            c0 = time.process_time()
+            r = recs[k].recognize(image)
+            cpu.append(time.process_time() - c0)
+            times.append(r.timings["total"])
+            tested.append((r.vote.tested if r.vote else 0) + len(r.confirmations))
+            out[k] = times, cpu, tested, correct + (r.place is not None
+                                                    and r.place.id == place), stages
+            for key, v in r.timings.items():
+                stages.setdefault(key, []).append(v)
+    return [(t, c, n, ok, {k: statistics.mean(v) for k, v in st.items()})
+            for t, c, n, ok, st in out]
 
 
 def main(argv=None):
@@ -157,8 +168,8 @@ def main(argv=None):
         for label, size in FRAMES.items():
             frames = [(p, scenes.place_scene(base, p, size=size, seed=s).image)
                       for p in base.places for s in range(args.seeds)]
-            for name, lib in libs.items():
-                times, cpu, tested, correct, st = run(recs[name], frames)
+            for (name, lib), (times, cpu, tested, correct, st) in zip(
+                    libs.items(), run([recs[n] for n in libs], frames)):
                 means[name, label] = statistics.mean(times)
                 print(f"| {name} | {len(lib.places)} | {len(lib.objects)} | {label} | "
                       f"{1000 * means[name, label]:.0f} | {1000 * max(times):.0f} | "
