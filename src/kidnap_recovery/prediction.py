@@ -255,22 +255,33 @@ class ViewPredictor:
         targets = np.array([np.array([o.x, o.y]) + normal * front + along * k * pattern.width
                             for k in (-0.4, 0.0, 0.4)])
         cams = np.array([cam[:2] for cam in cameras])
-        # every ray (camera, target) at once, sampled every half cell as np.linspace would
-        start = np.repeat(cams, len(targets), axis=0)
-        end = np.tile(targets, (len(cams), 1))
-        span = np.array([float(np.linalg.norm(e - s)) for s, e in zip(start, end)])
-        looked = span > CAMERA_CLEARANCE
-        blocked = np.zeros(len(span), bool)
-        if looked.any():
-            start, end, span = start[looked], end[looked], span[looked]
-            n = np.maximum(2, (span / (grid.resolution / 2)).astype(int))
-            first = CAMERA_CLEARANCE / span
-            ray = np.repeat(np.arange(len(n)), n)
-            index = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
-            t = index * np.repeat((1.0 - first) / (n - 1), n) + first[ray]
-            t[np.cumsum(n) - 1] = 1.0
-            xs = start[ray, 0] + t * (end[ray, 0] - start[ray, 0])
-            ys = start[ray, 1] + t * (end[ray, 1] - start[ray, 1])
-            occupied = (grid.value_at(xs, ys) == OCCUPIED).astype(np.int8)
-            blocked[looked] = np.maximum.reduceat(occupied, np.cumsum(n) - n) > 0
-        return bool((blocked.reshape(len(cams), len(targets)).sum(axis=1) >= 2).all())
+        # the first camera alone first: most objects are seen from it, and then that is all
+        for group in (cams[:1], cams[1:]):
+            blocked = _blocked(grid, group, targets).reshape(len(group), len(targets))
+            if (blocked.sum(axis=1) < 2).any():
+                return False
+        return True
+
+
+def _blocked(grid, cams, targets):
+    """For every ray from one of `cams` to one of `targets` (camera-major), whether the map has
+    a wall on it past CAMERA_CLEARANCE: all rays at once, sampled every half cell exactly as one
+    np.linspace per ray would."""
+    start = np.repeat(cams, len(targets), axis=0)
+    end = np.tile(targets, (len(cams), 1))
+    span = np.array([math.sqrt(d @ d) for d in end - start])  # as np.linalg.norm, bit for bit
+    looked = span > CAMERA_CLEARANCE
+    blocked = np.zeros(len(span), bool)
+    if looked.any():
+        start, end, span = start[looked], end[looked], span[looked]
+        n = np.maximum(2, (span / (grid.resolution / 2)).astype(int))
+        first = CAMERA_CLEARANCE / span
+        ray = np.repeat(np.arange(len(n)), n)
+        index = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
+        t = index * np.repeat((1.0 - first) / (n - 1), n) + first[ray]
+        t[np.cumsum(n) - 1] = 1.0
+        xs = start[ray, 0] + t * (end[ray, 0] - start[ray, 0])
+        ys = start[ray, 1] + t * (end[ray, 1] - start[ray, 1])
+        occupied = (grid.value_at(xs, ys) == OCCUPIED).astype(np.int8)
+        blocked[looked] = np.maximum.reduceat(occupied, np.cumsum(n) - n) > 0
+    return blocked
