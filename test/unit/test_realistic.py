@@ -298,3 +298,19 @@ def test_relief_folds_the_listed_pictures_out_of_the_wall(world, library, tmp_pa
             assert turns == pytest.approx([0.0, fold])  # one half on the wall, one turned out
             assert left.width == right.width == o.width / 2
     assert setup(world, library, []).world.objects == world.objects
+
+
+def test_a_walker_steps_round_the_robot_never_through_it(world):
+    from kidnap_recovery.evaluation.realistic import LEG, CrowdSimulation, Walker
+    from kidnap_recovery.sim.simulation import ROBOT_RADIUS
+
+    robot = (10.0, 1.5, 0.0)
+    through = Walker((8.0, 1.5), (12.0, 1.5), 1.0, 0.0)  # walks straight across the robot
+    sim = CrowdSimulation(world, [through], 1.0, seed=1)
+    nearest = []
+    for _ in range(40):
+        sim.clock += 0.1
+        (x, y), = sim.positions(robot)
+        nearest.append(math.hypot(x - robot[0], y - robot[1]) - LEG[1] - LEG[0])
+    assert min(nearest) > ROBOT_RADIUS
+    assert max(nearest) > 1.0  # it did walk past

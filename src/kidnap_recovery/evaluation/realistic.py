@@ -40,7 +40,7 @@ from ..errors import InputError
 from ..gridmap import FREE, OCCUPIED, UNKNOWN
 from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.renderer import NEAR, Renderer
-from ..sim.simulation import Simulation
+from ..sim.simulation import ROBOT_RADIUS, Simulation
 
 PARTS = ("survey", "calibration", "mapping", "clutter", "lighting", "relief")
 PROFILES_FILE = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", "..",
@@ -443,6 +443,9 @@ def walking(world, people, rng, sizes, avoid=(), clearance=0.5):
     return standing, walkers
 
 
+PERSONAL_SPACE = ROBOT_RADIUS + 0.4  # m: a walker's centre from the robot's, passing it
+
+
 class CrowdSimulation(Simulation):
     """A Simulation with people walking: its clock runs with the robot's steps, and a kidnap's
     first scan comes `interval` s after the last; the laser sees the walkers' legs where they
@@ -452,26 +455,39 @@ class CrowdSimulation(Simulation):
         super().__init__(world, **kw)
         self.walkers, self.interval, self.clock = walkers, interval, 0.0
 
-    def positions(self):
-        return [w.at(self.clock) for w in self.walkers]
+    def positions(self, robot):
+        """Where the walkers are now, each stepping round the robot at `robot` (x, y, yaw)
+        rather than through it: PERSONAL_SPACE from its centre at the nearest."""
+        out = []
+        for walker in self.walkers:
+            x, y = walker.at(self.clock)
+            dx, dy = x - robot[0], y - robot[1]
+            d = math.hypot(dx, dy)
+            if d < PERSONAL_SPACE:
+                ux, uy = (dx / d, dy / d) if d > 1e-9 else (1.0, 0.0)
+                x, y = robot[0] + ux * PERSONAL_SPACE, robot[1] + uy * PERSONAL_SPACE
+            out.append((x, y))
+        return out
 
-    def segments(self):
-        return np.vstack([self.world.segments] + [leg for p in self.positions() for leg in legs(p)])
+    def segments(self, robot):
+        return np.vstack([self.world.segments] +
+                         [leg for p in self.positions(robot) for leg in legs(p)])
 
     def step(self, v, w, dt):
         self.clock += dt
         return super().step(v, w, dt)
 
     def scan(self):
-        return self.laser.scan(self.segments(), self.robot.pose, self.rng)
+        return self.laser.scan(self.segments(self.robot.pose), self.robot.pose, self.rng)
 
     def scan_at(self, pose, rng):
         self.clock += self.interval
-        return self.laser.scan(self.segments(), pose, rng)
+        return self.laser.scan(self.segments(pose), pose, rng)
 
     def image(self, pose=None, dt=0.1, yaw_rate=None):
+        robot = self.robot.pose if pose is None else pose
         self.renderer.walking = [Figure(x, y, *BODY, FIGURE_BGR[k % len(FIGURE_BGR)])
-                                 for k, (x, y) in enumerate(self.positions())]
+                                 for k, (x, y) in enumerate(self.positions(robot))]
         return super().image(pose, dt, yaw_rate)
 
 
