@@ -387,7 +387,9 @@ def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iteration
                 break
             delta /= 2
         q, res = trial, r_new
-        if np.max(np.abs(delta)) < 1e-9:
+        # 1e-7 m / rad is far below any error that counts, and about what the numeric Jacobian
+        # resolves: a finer stop only spends iterations to the cap (up to 181 residuals)
+        if np.max(np.abs(delta)) < 1e-7:
             break
     return q, res, jac
 
