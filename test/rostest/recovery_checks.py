@@ -232,7 +232,9 @@ class RecoveryChecks(unittest.TestCase):
         result = self.rec.results[-1]
         self.assertIn(result["status"], ("no_trigger", "not_recognised", "no_pose",
                                          "scan_rejected"))
-        self.assertEqual(self.rec.status.level, DiagnosticStatus.ERROR, self.rec.status.message)
+        # ~status follows ~result (recovery_node: result, then status): wait for it
+        wait_for(lambda: self.rec.status.level == DiagnosticStatus.ERROR, 2,
+                 f"ERROR on ~status (last: {self.rec.status.message})")
         self.assertIn("full turn", self.rec.status.message)
 
     def test_h_idle_it_takes_no_camera_frames(self):
