@@ -7,8 +7,16 @@
         (its outline), its size in px, the angle it is seen at, its distance, and a ray on the
         occupancy grid from the camera to it (the map, not the world, says what hides it)
         ─► testable, or not: out_of_view | occluded | too_small
-        ─► the tolerance on the wall (metres) within which a match must land: how far the
-           object's predicted place moves over the pose's 1-σ ellipse (3 σ), and a floor
+        ─► the tolerance on the wall (metres) within which a match must land: 3 σ of how far
+           the object's predicted place moves over the pose's 1-σ ellipse and of the survey of
+           where it hangs relative to its marker, and a floor
+
+The layout and the markers are surveyed on the map, each with its error (a library's `sigma:`,
+else a tape measure's, geometry.SURVEY_SIGMA): the object's place relative to its marker is
+off by both positions' errors and by the marker's facing turning the object's offset from it.
+The pose relative to the marker is blind to these. In the realistic profile (markers surveyed
+to 3 cm / 2°), a shared object 1.8 m from its marker landed 0.17 m from its true place's
+prediction, beyond the pose's 0.15 m, and only the other holder kept it.
 
 What hides an object is judged from every camera position the pose leaves open: the pose's
 1-σ points, and the pose turned about the marker by ARC_PER_M × its distance either way. Far
@@ -27,7 +35,8 @@ from typing import Dict, Optional, Tuple
 import cv2
 import numpy as np
 
-from .geometry import PoseError, _arc_rotate, _rz, estimate_pose, marker_axes, marker_corners
+from .geometry import PoseError, _arc_rotate, _rz, estimate_pose, marker_axes, marker_corners, \
+    survey_sigma
 from .gridmap import OCCUPIED
 from .library import WALL_CLEARANCE_CELLS
 
@@ -160,11 +169,12 @@ class ViewPredictor:
         o = place.layout[oid]
         z = o.z if o.z is not None else (place.marker.z if place.marker.z is not None
                                          else sighting.marker_z)
-        return self._view(place.id, oid, o, z, poses, seen_from, sighting.mount)
+        return self._view(place.id, oid, o, z, poses, seen_from, sighting.mount,
+                          layout_sigma(place.marker, o))
 
-    def _view(self, pid, oid, o, z, poses, seen_from, mount):
-        """poses: the nominal pose and its 1-σ points; seen_from: those and the arc's ends
-        (module docstring)."""
+    def _view(self, pid, oid, o, z, poses, seen_from, mount, surveyed_m):
+        """poses: the nominal pose and its 1-σ points; seen_from: those and the arc's ends;
+        surveyed_m: the σ of the object's place relative to its marker (module docstring)."""
         pattern = self.library.objects[oid]
         pose = poses[0]
         cam = self.camera
@@ -199,7 +209,7 @@ class ViewPredictor:
         elif self._hidden([self._camera_position(p) for p in seen_from], o, pattern):
             status = OCCLUDED
         else:
-            tolerance = self._tolerance(o, z, poses, wall_to_px, mount)
+            tolerance = self._tolerance(o, z, poses, wall_to_px, mount, surveyed_m)
         return PredictedView(pid, oid, quad, wall_to_px, ppm, size_px, angle, distance,
                              tolerance, min(1.0, in_frame / area), status)
 
@@ -212,16 +222,17 @@ class ViewPredictor:
     def _camera_position(self, pose):
         return np.array([pose[0], pose[1], 0.0]) + _rz(pose[2]) @ self.mount.translation
 
-    def _tolerance(self, o, z, poses, wall_to_px, mount):
-        """3 × the largest shift on the wall of the object's predicted centre over the pose's
-        1-σ points, read back through the nominal view; at least MIN_TOLERANCE_M."""
+    def _tolerance(self, o, z, poses, wall_to_px, mount, surveyed_m):
+        """3 σ of where the object lands on the wall: the largest shift of its predicted centre
+        over the pose's 1-σ points, read back through the nominal view, and `surveyed_m` (its
+        layout's σ relative to its marker); at least MIN_TOLERANCE_M."""
         centre = np.array([[o.x, o.y, z]])
         c = np.vstack([self._to_camera(centre, pose, mount) for pose in poses[1:]])
         if np.any(c[:, 2] <= 0.05):
             return math.inf  # the pose's spread reaches behind the object: anything goes
         px = self.camera.project(c).reshape(-1, 1, 2)
         shifts = np.linalg.norm(cv2.perspectiveTransform(px, cv2.invert(wall_to_px)[1]), axis=2)
-        return max(MIN_TOLERANCE_M, 3.0 * float(shifts.max(initial=0.0)))
+        return max(MIN_TOLERANCE_M, 3.0 * math.hypot(float(shifts.max(initial=0.0)), surveyed_m))
 
     def _hidden(self, cameras, o, pattern):
         """Whether walls on the map stand between the camera and most of the object (its two
@@ -251,3 +262,13 @@ class ViewPredictor:
             if hidden < 2:
                 return False
         return True
+
+
+def layout_sigma(marker, o):
+    """The σ (m) of where the layout pose `o` hangs relative to the library marker `marker`:
+    both surveyed positions' errors, and the marker's facing error turning the offset between
+    them (geometry.survey_sigma: a library's `sigma:`, else a tape measure's)."""
+    mx, my, myaw = survey_sigma(marker)
+    ox, oy, _ = survey_sigma(o)
+    offset = math.hypot(o.x - marker.x, o.y - marker.y)
+    return math.sqrt((mx ** 2 + my ** 2 + ox ** 2 + oy ** 2) / 2 + (offset * myaw) ** 2)

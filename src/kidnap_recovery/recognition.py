@@ -5,8 +5,8 @@
     match-then-vote over the trigger's branch in voting order, one object at a time, early stop
     winner below min_confidence: no recognition (better unsure than confidently wrong)
     confirmation: the vote goes on over the winner's objects the early stop left untested;
-        the winner must still lead alone, and hold more of the objects found than any other
-        place, else no recognition
+        the winner must still lead alone on all the evidence (no vote floored at zero), and
+        hold more of the objects found than any other place, else no recognition
 
 Why the confirmation (not in the thesis): the vote stops as soon as one place leads alone, so a
 single missed object can crown a wrong place at full confidence. With Table 10, a frame of A
@@ -16,6 +16,15 @@ costs only a FLANN query each (the frame is already described): C's absent door 
 back to zero and the frame is a failure. It is the same fuzzy vote, so a winner with one object
 hidden among several found (F's turtlebot out of view, B's door covered, §4.3.2) still stands.
 The reported weight and confidence stay the early-stopped vote's (the thesis's figures).
+The lead is judged on the sum of every report's vote, none floored at zero: the thesis floors
+votes for its weights, and a place whose own object failed before any was found forgets that
+failure, while the winner's failures in the confirmation count in full. With people, lighting
+and a lens in the way (the realistic profile), one miss of the winner's own object then handed
+the lead to a place that had failed earlier and forgotten it: Atrium Hall's north_wall_east,
+astronaut and coffee found, its low-texture moon missed, lost to west_corridor_end, whose own
+chelsea had failed first and which then shared the coffee (docs/evaluation.md). A miss is
+surer than a match (R near 1 against 0.8-0.9), so the leader's sum may be below zero: it must
+be above every other place's, and the support rule below still asks for evidence of its own.
 
 With the objects' layout and the camera (not in the thesis; docs/thesis_deviations.md):
 
@@ -23,8 +32,8 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
     an object no holder can show from here (out of view, hidden by the map, too small) is not
         tested: it neither confirms nor refutes (Recognition.untested)
     each other object is matched in each holder's predicted view, rectified (matching.ViewRegion),
-        and counts for a holder only if it landed where that holder predicts it; a miss weighs
-        by how findable the object was there (detectability.py)
+        and counts for a holder only if it landed where that holder predicts it (found in any
+        holder's view); a miss weighs by how findable the object was there (detectability.py)
     second look: when the winner fails its confirmation, the objects the early stop never
         reached are tested too, and a place that then leads alone and holds the most of the
         objects found is the answer
@@ -147,7 +156,7 @@ class Recognizer:
         tested = {r.object for r in list(vote.reports) + confirmations}
         confirmations += [frame.test(o) for o in order if o not in tested]
         votes = self._votes_after(places, vote, confirmations)
-        leader = sole_leader(votes)
+        leader = sole_leader(self._evidence(places, vote, confirmations), positive=False)
         if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
         vb = v_binary(places, order, leader, self.threshold,
@@ -161,10 +170,10 @@ class Recognizer:
     @classmethod
     def confirmed(cls, places, vote, confirmations, winner=None):
         """Whether the winner (the vote's, or `winner`) survives the confirmation (module
-        docstring): after the reports on its untested objects it still leads alone and holds the
-        most of the objects found."""
+        docstring): after the reports on its untested objects it still leads alone on all the
+        evidence and holds the most of the objects found."""
         winner = vote.winner if winner is None else winner
-        return (sole_leader(cls._votes_after(places, vote, confirmations)) == winner
+        return (sole_leader(cls._evidence(places, vote, confirmations), positive=False) == winner
                 and cls._best_supported(places, winner, vote, confirmations))
 
     @staticmethod
@@ -196,6 +205,15 @@ class Recognizer:
             return True
         predicted = report.details.get("predicted") or {}
         return predicted.get(place_id, "in_view") != "in_view"
+
+    @staticmethod
+    def _evidence(places, vote, reports):
+        """Every place's vote over the vote's reports and then `reports`, none floored at zero
+        (module docstring)."""
+        votes = {p.id: 0.0 for p in places}
+        for r in list(vote.reports) + list(reports):
+            update(votes, {p.id for p in places if r.object in p.objects}, r, floor=None)
+        return votes
 
     @staticmethod
     def _votes_after(places, vote, reports):
@@ -286,7 +304,14 @@ class _Frame:
             plain = self.rec.matcher.match(self.scene(), oid)
             for pid in free:
                 results[pid], weights[pid] = plain, 1.0
-        landed = frozenset(pid for pid, r in results.items() if r.matched)
+        landed = {pid for pid, r in results.items() if r.matched}
+        found = [results[pid] for pid in landed if pid in views]
+        for pid, view in views.items():  # found in another holder's view, where this one's is
+            if view.testable and pid not in landed and any(
+                    self._lands_found(r, oid, view) for r in found):
+                landed.add(pid)
+                per_view[pid].update(matched=True, shared=True)
+        landed = frozenset(landed)
         if landed:
             best = max((results[pid] for pid in landed), key=lambda r: r.details["n_inliers"])
             counts = landed
@@ -343,6 +368,17 @@ class _Frame:
             report.details["corners"] = project(region.to_frame,
                                                 report.details["corners"]).tolist()
         return report
+
+    def _lands_found(self, report, oid, view):
+        """Whether a match found in another holder's view passes `view`'s landing and inliers
+        checks: then it is this holder's as much. Each view is searched in its own rectified
+        region, and the survey moves them apart: a match that one region's search missed by
+        chance must not count against a holder it lands on (a frame of A whose fiducial was
+        found only in C's region, 6 inliers, took it from A and crowned C)."""
+        pattern = self.rec.library.objects[oid]
+        quad = project(np.linalg.inv(view.wall_to_px), np.asarray(report.details["corners"]))
+        return (landing_error(quad, (pattern.width, pattern.height), view.tolerance_m) is None
+                and self._too_few(oid, view, report.details["n_inliers"]) is None)
 
     def _too_few(self, oid, view, inliers):
         """Why `inliers` are too few for `oid` seen so (a part of it, such as a look-alike's

@@ -69,8 +69,10 @@ class VoteResult:
         }
 
 
-def update(votes, holders, report):
-    """Apply one report to `votes` (dict place -> vote) in place; `holders` hold the object."""
+def update(votes, holders, report, floor=0.0):
+    """Apply one report to `votes` (dict place -> vote) in place; `holders` hold the object.
+    Votes never go below `floor` (the thesis's 0; None: no floor, as the confirmation sums the
+    evidence, recognition.py)."""
     r, counts = report.confidence, report.counts_for
     weights = report.weights or {}
     for place in votes:
@@ -84,7 +86,7 @@ def update(votes, holders, report):
         else:  # a place without the object; an object tested nowhere moves nobody
             w = 0.0 if counts is not None and not counts else max(weights.values(), default=1.0)
             delta = w * (r - 1)
-        votes[place] = max(0.0, votes[place] + delta)
+        votes[place] = votes[place] + delta if floor is None else max(floor, votes[place] + delta)
 
 
 def weights_of(votes):
@@ -92,10 +94,11 @@ def weights_of(votes):
     return {p: (v / total if total > 0 else 0.0) for p, v in votes.items()}
 
 
-def sole_leader(votes):
-    """The place leading alone, or None on a tie or when every vote is zero."""
+def sole_leader(votes, positive=True):
+    """The place leading alone, or None on a tie or (positive: the thesis's votes) when every
+    vote is zero. Votes not floored (update's floor=None) may lead below zero."""
     best = max(votes.values(), default=0.0)
-    if best <= 0:
+    if positive and best <= 0 or not votes:
         return None
     leaders = [p for p, v in votes.items() if v >= best - TIE_EPS]
     return leaders[0] if len(leaders) == 1 else None
