@@ -205,3 +205,31 @@ def test_the_recoverer_predicts_views_and_reports_them(lib):
     assert alarm["predicted"]["A"] == OUT_OF_VIEW and alarm["predicted"]["B"] == "in_view"
     # without a map or camera nothing is predicted: the thesis's recognition
     assert Recoverer(lib, None, None).recognizer.predictor is None
+
+
+def test_the_landing_tolerance_holds_the_layouts_survey(lib):
+    """F's chair hangs 1.9 m from F's marker, each surveyed by tape measure (3 cm, 2°): where it
+    lands relative to the marker is uncertain by 7-8 cm whatever the pose, and the tolerance is
+    3 σ of it (the realistic profile's survey put a shared object 0.17 m from its true place's
+    prediction, beyond the pose's 0.15 m). A survey that knows better narrows it."""
+    from kidnap_recovery.library import PoseSigma
+    from kidnap_recovery.prediction import MIN_TOLERANCE_M, layout_sigma
+
+    f = lib.places["F"]
+    chair, door = f.layout["chair_2"], f.layout["door"]
+    sigma = layout_sigma(f.marker, chair)
+    assert sigma == pytest.approx(math.sqrt(2 * 0.03 ** 2 + (1.9 * math.radians(2)) ** 2))
+    assert layout_sigma(f.marker, door) < sigma  # 1.7 m: a shorter lever for the facing's error
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    found = detector.detect(to_gray(renderer.render_clean(facing(lib, "F", 6.0, 1.0, 0.0))))[0]
+    view = ViewPredictor(lib, renderer.camera, renderer.mount, GRID).predict(
+        found, [f])[("F", "chair_2")]
+    assert view.testable and view.tolerance_m >= 3 * sigma > MIN_TOLERANCE_M + 0.05
+    exact = PoseSigma(0.005, 0.005, math.radians(0.2))
+    surveyed = dataclasses.replace(f, marker=dataclasses.replace(f.marker, sigma=exact),
+                                   layout={o: dataclasses.replace(p, sigma=exact)
+                                           for o, p in f.layout.items()})
+    narrow = dataclasses.replace(lib, places={"F": surveyed})
+    assert ViewPredictor(narrow, renderer.camera, renderer.mount, GRID).predict(
+        found, [surveyed])[("F", "chair_2")].tolerance_m < view.tolerance_m - 0.05

@@ -2,6 +2,7 @@
 for each of A-F, no recognition without a trigger or without the place's objects, never a
 wrong place."""
 import json
+import math
 import os
 
 import cv2
@@ -177,3 +178,83 @@ def test_a_shared_object_found_where_the_others_could_not_test_it_singles_out_no
                                                        "D": "in_view", "F": "in_view"}},
                     counts_for=frozenset({"D"}))
     assert Recognizer._best_supported(places, "D", SimpleNamespace(reports=[door_b]), [])
+
+
+def _three_places():
+    """Atrium Hall's north_wall_east {astronaut, coffee, moon}, west_corridor_end {chelsea,
+    coffee} and south_wall_west {astronaut, coins}, no layout."""
+    from kidnap_recovery.library import Library
+    return Library.from_dict({
+        "triggers": {"t": {"width": 0.3, "height": 0.6}},
+        "objects": {o: {"width": 0.5, "height": 0.5}
+                    for o in ("chelsea", "astronaut", "coffee", "moon", "coins")},
+        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
+                       "objects": objs} for p, objs in
+                   {"NE": ["astronaut", "coffee", "moon"], "WC": ["chelsea", "coffee"],
+                    "SW": ["astronaut", "coins"]}.items()}},
+        check_images=False)
+
+
+def test_a_place_that_failed_first_does_not_forget_it_in_the_confirmation():
+    """Realistic profile, Atrium Hall: WC's chelsea fails first (its vote floored at zero, the
+    failure forgotten), the astronaut and the coffee are found and NE leads alone; its moon
+    missed in the confirmation took NE below WC's floored vote, and the frame was refused. On
+    all the evidence NE leads: WC failed its own chelsea."""
+    from kidnap_recovery.voting import Report, match_then_vote
+
+    lib = _three_places()
+    places = lib.branch("t")
+    seen = {"astronaut", "coffee"}
+    vote = match_then_vote(places, lib.voting_order(places),
+                           lambda o: Report(o, o in seen, 0.85 if o in seen else 1.0))
+    assert vote.winner == "NE" and [r.object for r in vote.reports] == [
+        "chelsea", "astronaut", "coffee"]
+    moon = Report("moon", False, 0.95)
+    floored = Recognizer._votes_after(places, vote, [moon])
+    assert floored["WC"] > floored["NE"]  # the floored vote would hand the lead to WC
+    assert Recognizer.confirmed(places, vote, [moon])
+
+
+def test_a_winner_whose_own_miss_outweighs_its_match_may_still_lead():
+    """A miss is surer than a match (R 1.0 against 0.87): Broun Hall's A seen with its fiducial
+    missed and its fire alarm found sums below zero, and every other place lower still."""
+    from kidnap_recovery.voting import Report, match_then_vote
+
+    from kidnap_recovery.library import Library
+    lib = Library.load(LIB)
+    places = lib.branch("trigger")
+    seen = {"fire_alarm"}
+    reports = {o: Report(o, o in seen, 0.87 if o in seen else 1.0,
+                         counts_for=frozenset({"A"}) if o in seen else None)
+               for o in lib.objects}
+    vote = match_then_vote(places, lib.voting_order(places), reports.get)
+    assert vote.winner == "A"
+    rest = [reports[o] for o in lib.voting_order(places)
+            if o not in {r.object for r in vote.reports}]
+    assert Recognizer._evidence(places, vote, rest)["A"] < 0
+    assert Recognizer.confirmed(places, vote, rest)
+
+
+def test_a_match_found_in_one_holders_view_counts_where_it_lands_for_another():
+    """Realistic profile, Broun Hall, a frame of A: the fiducial (A's and C's, laid out alike)
+    was found in C's rectified region only (6 inliers), 0.05 m from where A predicts it: it is
+    A's as much, within A's tolerance; 0.5 m away it is not."""
+    from types import SimpleNamespace
+    from kidnap_recovery.library import Library
+    from kidnap_recovery.recognition import _Frame
+
+    lib = Library.load(LIB)
+    pattern = lib.objects["fiducial_1"]
+    w, h = pattern.width, pattern.height
+    ppm = 100.0  # the predicted view: 100 px per metre on the wall, the object centred at 640,360
+    view = SimpleNamespace(wall_to_px=np.array([[ppm, 0, 640], [0, ppm, 360], [0, 0, 1.0]]),
+                           tolerance_m=0.2, size_px=ppm * math.sqrt(w * h), angle=0.0, visible=1.0)
+    frame = SimpleNamespace(rec=SimpleNamespace(library=lib, detectability=None))
+    frame._too_few = lambda *a: _Frame._too_few(frame, *a)
+
+    def found_at(dx):
+        corners = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
+        px = (corners + [dx, 0.0]) * ppm + [640, 360]
+        return SimpleNamespace(details={"corners": px.tolist(), "n_inliers": 6})
+    assert _Frame._lands_found(frame, found_at(0.05), "fiducial_1", view)
+    assert not _Frame._lands_found(frame, found_at(0.5), "fiducial_1", view)
