@@ -22,9 +22,12 @@ failure, while the winner's failures in the confirmation count in full. With peo
 and a lens in the way (the realistic profile), one miss of the winner's own object then handed
 the lead to a place that had failed earlier and forgotten it: Atrium Hall's north_wall_east,
 astronaut and coffee found, its low-texture moon missed, lost to west_corridor_end, whose own
-chelsea had failed first and which then shared the coffee (docs/evaluation.md). A miss is
-surer than a match (R near 1 against 0.8-0.9), so the leader's sum may be below zero: it must
-be above every other place's, and the support rule below still asks for evidence of its own.
+chelsea had failed first and which then shared the coffee (docs/evaluation.md). The sum must
+also be above zero, as the thesis's votes are: a place with one object found and the other
+missed for sure has as much against it as for it, whichever came first in the voting order. The
+floored vote took that from the order: it named A when A's fiducial failed before its fire
+alarm was found, and refused the stray trigger with E's fire alarm and no poster only because the
+poster came second; summed, a lead below zero named that stray trigger E (adversarial, seed 1).
 
 With the objects' layout and the camera (not in the thesis; docs/thesis_deviations.md):
 
@@ -156,7 +159,7 @@ class Recognizer:
         tested = {r.object for r in list(vote.reports) + confirmations}
         confirmations += [frame.test(o) for o in order if o not in tested]
         votes = self._votes_after(places, vote, confirmations)
-        leader = sole_leader(self._evidence(places, vote, confirmations), positive=False)
+        leader = sole_leader(self._evidence(places, vote, confirmations))
         if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
         vb = v_binary(places, order, leader, self.threshold,
@@ -173,7 +176,7 @@ class Recognizer:
         docstring): after the reports on its untested objects it still leads alone on all the
         evidence and holds the most of the objects found."""
         winner = vote.winner if winner is None else winner
-        return (sole_leader(cls._evidence(places, vote, confirmations), positive=False) == winner
+        return (sole_leader(cls._evidence(places, vote, confirmations)) == winner
                 and cls._best_supported(places, winner, vote, confirmations))
 
     @staticmethod

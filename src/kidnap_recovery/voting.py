@@ -94,11 +94,10 @@ def weights_of(votes):
     return {p: (v / total if total > 0 else 0.0) for p, v in votes.items()}
 
 
-def sole_leader(votes, positive=True):
-    """The place leading alone, or None on a tie or (positive: the thesis's votes) when every
-    vote is zero. Votes not floored (update's floor=None) may lead below zero."""
+def sole_leader(votes):
+    """The place leading alone, or None on a tie or when every vote is zero."""
     best = max(votes.values(), default=0.0)
-    if positive and best <= 0 or not votes:
+    if best <= 0:
         return None
     leaders = [p for p, v in votes.items() if v >= best - TIE_EPS]
     return leaders[0] if len(leaders) == 1 else None

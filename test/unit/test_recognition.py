@@ -215,24 +215,31 @@ def test_a_place_that_failed_first_does_not_forget_it_in_the_confirmation():
     assert Recognizer.confirmed(places, vote, [moon])
 
 
-def test_a_winner_whose_own_miss_outweighs_its_match_may_still_lead():
-    """A miss is surer than a match (R 1.0 against 0.87): Broun Hall's A seen with its fiducial
-    missed and its fire alarm found sums below zero, and every other place lower still."""
+def test_one_object_found_and_one_missed_is_no_confirmation_whichever_came_first():
+    """A miss is surer than a match (R 1.0 against 0.87). Adversarial campaign: a stray trigger
+    with E's fire alarm beside it and no poster; the fire alarm lands where E has it, the poster
+    is missed in the confirmation, and E is refused. A frame of A with its fiducial missed before
+    its fire alarm was found is the same evidence: the floored vote forgot the miss and named A.
+    On all the evidence both sum below zero: neither is confirmed."""
+    from kidnap_recovery.library import Library
     from kidnap_recovery.voting import Report, match_then_vote
 
-    from kidnap_recovery.library import Library
     lib = Library.load(LIB)
     places = lib.branch("trigger")
-    seen = {"fire_alarm"}
-    reports = {o: Report(o, o in seen, 0.87 if o in seen else 1.0,
-                         counts_for=frozenset({"A"}) if o in seen else None)
-               for o in lib.objects}
-    vote = match_then_vote(places, lib.voting_order(places), reports.get)
-    assert vote.winner == "A"
-    rest = [reports[o] for o in lib.voting_order(places)
-            if o not in {r.object for r in vote.reports}]
-    assert Recognizer._evidence(places, vote, rest)["A"] < 0
-    assert Recognizer.confirmed(places, vote, rest)
+    from kidnap_recovery.voting import sole_leader
+    for place, seen, floored_names in (("A", "fire_alarm", "A"), ("E", "fire_alarm", None)):
+        reports = {o: Report(o, o == seen, 0.87 if o == seen else 1.0,
+                             counts_for=frozenset({place}) if o == seen else None)
+                   for o in lib.objects}
+        order = lib.voting_order(places)
+        vote = match_then_vote(places, order, reports.get)
+        assert vote.winner == place
+        rest = [reports[o] for o in lib.places[place].objects
+                if o not in {r.object for r in vote.reports}]
+        assert Recognizer._evidence(places, vote, rest)[place] < 0
+        assert not Recognizer.confirmed(places, vote, rest)
+        # the floored vote took it from the order: it forgot A's early miss, not E's late one
+        assert sole_leader(Recognizer._votes_after(places, vote, rest)) == floored_names
 
 
 def test_a_match_found_in_one_holders_view_counts_where_it_lands_for_another():

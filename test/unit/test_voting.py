@@ -137,10 +137,9 @@ def test_layout_reports_count_only_where_they_apply():
     assert votes == {"A": 1.0, "C": 1.0, "B": 1.0}  # tested nowhere: nobody moves
 
 
-def test_unfloored_votes_keep_every_failure_and_may_lead_below_zero():
+def test_unfloored_votes_keep_every_failure():
     """The confirmation sums the evidence (recognition.py): without the floor a place keeps the
-    failure of its own object, and a leader below zero is still the leader; the thesis's votes
-    (floored) have none."""
+    failure of its own object; floored, it forgets it and ties."""
     from kidnap_recovery.voting import sole_leader, update
 
     floored, summed = {"P": 0.0, "Q": 0.0}, {"P": 0.0, "Q": 0.0}
@@ -150,6 +149,3 @@ def test_unfloored_votes_keep_every_failure_and_may_lead_below_zero():
     assert floored == {"P": pytest.approx(0.7), "Q": pytest.approx(0.7)}
     assert summed == {"P": pytest.approx(0.7), "Q": pytest.approx(-0.3)}
     assert sole_leader(floored) is None and sole_leader(summed) == "P"
-    below = {"P": -0.2, "Q": -0.9}
-    assert sole_leader(below) is None and sole_leader(below, positive=False) == "P"
-    assert sole_leader({"P": -0.2, "Q": -0.2}, positive=False) is None
