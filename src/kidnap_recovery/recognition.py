@@ -5,8 +5,8 @@
     match-then-vote over the trigger's branch in voting order, one object at a time, early stop
     winner below min_confidence: no recognition (better unsure than confidently wrong)
     confirmation: the vote goes on over the winner's objects the early stop left untested;
-        the winner must still lead alone on all the evidence (no vote floored at zero), and
-        hold more of the objects found than any other place, else no recognition
+        the winner must still lead alone (no other place's vote floored at zero), and hold
+        more of the objects found than any other place, else no recognition
 
 Why the confirmation (not in the thesis): the vote stops as soon as one place leads alone, so a
 single missed object can crown a wrong place at full confidence. With Table 10, a frame of A
@@ -16,18 +16,18 @@ costs only a FLANN query each (the frame is already described): C's absent door 
 back to zero and the frame is a failure. It is the same fuzzy vote, so a winner with one object
 hidden among several found (F's turtlebot out of view, B's door covered, §4.3.2) still stands.
 The reported weight and confidence stay the early-stopped vote's (the thesis's figures).
-The lead is judged on the sum of every report's vote, none floored at zero: the thesis floors
-votes for its weights, and a place whose own object failed before any was found forgets that
-failure, while the winner's failures in the confirmation count in full. With people, lighting
-and a lens in the way (the realistic profile), one miss of the winner's own object then handed
-the lead to a place that had failed earlier and forgotten it: Atrium Hall's north_wall_east,
-astronaut and coffee found, its low-texture moon missed, lost to west_corridor_end, whose own
-chelsea had failed first and which then shared the coffee (docs/evaluation.md). The sum must
-also be above zero, as the thesis's votes are: a place with one object found and the other
-missed for sure has as much against it as for it, whichever came first in the voting order. The
-floored vote took that from the order: it named A when A's fiducial failed before its fire
-alarm was found, and refused the stray trigger with E's fire alarm and no poster only because the
-poster came second; summed, a lead below zero named that stray trigger E (adversarial, seed 1).
+The winner's vote goes on as the thesis's (floored at zero); every other place's is the sum of
+all its reports, none floored: the floor lets a place whose own object failed before any was
+found forget that failure, while the winner's failures in the confirmation count in full. With
+people, lighting and a lens in the way (the realistic profile), one miss of the winner's own
+object then handed the lead to a place that had failed earlier and forgotten it: Atrium Hall's
+north_wall_east, astronaut and coffee found, its low-texture moon missed, fell to 0.58 against
+west_corridor_end's floored 0.70, though west_corridor_end had failed its own chelsea first
+(summed: -0.30). The winner keeps the thesis's floor: summed, one object found and one missed
+for sure is below zero (R near 1 against 0.8-0.9): requiring the winner's sum above zero
+lowered realistic recognition (Broun Hall, seeds 1-3: 65 / 52.5 / 50 % against 62.5 / 60 / 70 %
+before), and allowing a sum below zero named a stray trigger with E's fire alarm and no poster
+E (adversarial campaign, seed 1: 11 wrong places).
 
 With the objects' layout and the camera (not in the thesis; docs/thesis_deviations.md):
 
@@ -159,7 +159,7 @@ class Recognizer:
         tested = {r.object for r in list(vote.reports) + confirmations}
         confirmations += [frame.test(o) for o in order if o not in tested]
         votes = self._votes_after(places, vote, confirmations)
-        leader = sole_leader(self._evidence(places, vote, confirmations))
+        leader = sole_leader(votes)
         if leader is None or not self._best_supported(places, leader, vote, confirmations):
             return None
         vb = v_binary(places, order, leader, self.threshold,
@@ -173,10 +173,12 @@ class Recognizer:
     @classmethod
     def confirmed(cls, places, vote, confirmations, winner=None):
         """Whether the winner (the vote's, or `winner`) survives the confirmation (module
-        docstring): after the reports on its untested objects it still leads alone on all the
-        evidence and holds the most of the objects found."""
+        docstring): after the reports on its untested objects it still leads alone, no other
+        place forgetting its own failures, and holds the most of the objects found."""
         winner = vote.winner if winner is None else winner
-        return (sole_leader(cls._evidence(places, vote, confirmations)) == winner
+        votes = cls._evidence(places, vote, confirmations)
+        votes[winner] = cls._votes_after(places, vote, confirmations)[winner]
+        return (sole_leader(votes) == winner
                 and cls._best_supported(places, winner, vote, confirmations))
 
     @staticmethod

@@ -198,8 +198,8 @@ def _three_places():
 def test_a_place_that_failed_first_does_not_forget_it_in_the_confirmation():
     """Realistic profile, Atrium Hall: WC's chelsea fails first (its vote floored at zero, the
     failure forgotten), the astronaut and the coffee are found and NE leads alone; its moon
-    missed in the confirmation took NE below WC's floored vote, and the frame was refused. On
-    all the evidence NE leads: WC failed its own chelsea."""
+    missed in the confirmation took NE below WC's floored vote, and the frame was refused. WC
+    failed its own chelsea: summed, WC is far below NE."""
     from kidnap_recovery.voting import Report, match_then_vote
 
     lib = _three_places()
@@ -215,31 +215,26 @@ def test_a_place_that_failed_first_does_not_forget_it_in_the_confirmation():
     assert Recognizer.confirmed(places, vote, [moon])
 
 
-def test_one_object_found_and_one_missed_is_no_confirmation_whichever_came_first():
-    """A miss is surer than a match (R 1.0 against 0.87). Adversarial campaign: a stray trigger
-    with E's fire alarm beside it and no poster; the fire alarm lands where E has it, the poster
-    is missed in the confirmation, and E is refused. A frame of A with its fiducial missed before
-    its fire alarm was found is the same evidence: the floored vote forgot the miss and named A.
-    On all the evidence both sum below zero: neither is confirmed."""
+def test_the_winner_keeps_the_floor_a_stray_trigger_is_not_named_by_the_others_failures():
+    """Adversarial campaign: a stray trigger with E's fire alarm beside it and no poster. The fire
+    alarm lands where E has it; E's poster missed in the confirmation takes E's vote back to
+    zero. Summed, E is still the highest (-0.13: every other place failed or lost more), but a
+    winner with as much against it as for it is not named: the winner's vote stays floored,
+    only the others may not forget their failures."""
     from kidnap_recovery.library import Library
     from kidnap_recovery.voting import Report, match_then_vote
 
     lib = Library.load(LIB)
     places = lib.branch("trigger")
-    from kidnap_recovery.voting import sole_leader
-    for place, seen, floored_names in (("A", "fire_alarm", "A"), ("E", "fire_alarm", None)):
-        reports = {o: Report(o, o == seen, 0.87 if o == seen else 1.0,
-                             counts_for=frozenset({place}) if o == seen else None)
-                   for o in lib.objects}
-        order = lib.voting_order(places)
-        vote = match_then_vote(places, order, reports.get)
-        assert vote.winner == place
-        rest = [reports[o] for o in lib.places[place].objects
-                if o not in {r.object for r in vote.reports}]
-        assert Recognizer._evidence(places, vote, rest)[place] < 0
-        assert not Recognizer.confirmed(places, vote, rest)
-        # the floored vote took it from the order: it forgot A's early miss, not E's late one
-        assert sole_leader(Recognizer._votes_after(places, vote, rest)) == floored_names
+    reports = {o: Report(o, o == "fire_alarm", 0.87 if o == "fire_alarm" else 1.0,
+                         counts_for=frozenset({"E"}) if o == "fire_alarm" else None)
+               for o in lib.objects}
+    vote = match_then_vote(places, lib.voting_order(places), reports.get)
+    assert vote.winner == "E"
+    rest = [reports["poster_2"]]
+    summed = Recognizer._evidence(places, vote, rest)
+    assert max(summed, key=summed.get) == "E" and summed["E"] < 0
+    assert not Recognizer.confirmed(places, vote, rest)
 
 
 def test_a_match_found_in_one_holders_view_counts_where_it_lands_for_another():
