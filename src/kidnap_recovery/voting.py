@@ -69,8 +69,10 @@ class VoteResult:
         }
 
 
-def update(votes, holders, report):
-    """Apply one report to `votes` (dict place -> vote) in place; `holders` hold the object."""
+def update(votes, holders, report, floor=0.0):
+    """Apply one report to `votes` (dict place -> vote) in place; `holders` hold the object.
+    Votes never go below `floor` (the thesis's 0; None: no floor, as the confirmation sums the
+    evidence, recognition.py)."""
     r, counts = report.confidence, report.counts_for
     weights = report.weights or {}
     for place in votes:
@@ -84,7 +86,7 @@ def update(votes, holders, report):
         else:  # a place without the object; an object tested nowhere moves nobody
             w = 0.0 if counts is not None and not counts else max(weights.values(), default=1.0)
             delta = w * (r - 1)
-        votes[place] = max(0.0, votes[place] + delta)
+        votes[place] = votes[place] + delta if floor is None else max(floor, votes[place] + delta)
 
 
 def weights_of(votes):

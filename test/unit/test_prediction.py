@@ -297,9 +297,9 @@ def test_places_laid_out_alike_share_one_predicted_view(lib):
 
 
 def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided, monkeypatch):
-    """In front of D with G (laid out like D) in the library, poster_2's region in G's view is
-    poster_1's in D's: described once, and every object's report is the same as when each
-    region is described anew."""
+    """In front of D with G (laid out like D) in the library: every object's report is the same
+    as when each region is described anew, never described more often, and one warp met twice
+    in a frame is described once."""
     from kidnap_recovery import matching, recognition
     twin = _laid_out_like_d(lib)
     renderer = Renderer(WORLD, effects=CLEAN)
@@ -327,4 +327,40 @@ def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided,
     monkeypatch.setattr(recognition, "ViewRegion", anew)
     described.clear()
     assert reports() == shared
-    assert len(described) == len(regions) == n_shared + 1  # poster_2's in G's view was shared
+    assert len(described) == len(regions) >= n_shared
+    # one warp twice over a frame's shared dict: described once, the same keypoints
+    view = rec.predictor.view(rec.predictor.sighting(trigger, twin.branch(trigger.id)),
+                              twin.places["D"], "poster_1")
+    described.clear()
+    frame_regions = {}
+    first, second = (view_region(gray, view, (0.6, 0.85), 400, 0.2, described=frame_regions)
+                     for _ in range(2))
+    assert len(described) == 1 and first.points is second.points
+
+
+def test_the_landing_tolerance_holds_the_layouts_survey(lib):
+    """F's chair hangs 1.9 m from F's marker, each surveyed by tape measure (3 cm, 2°): where it
+    lands relative to the marker is uncertain by 7-8 cm whatever the pose, and the tolerance is
+    3 σ of it (the realistic profile's survey put a shared object 0.17 m from its true place's
+    prediction, beyond the pose's 0.15 m). A survey that knows better narrows it."""
+    from kidnap_recovery.library import PoseSigma
+    from kidnap_recovery.prediction import MIN_TOLERANCE_M, layout_sigma
+
+    f = lib.places["F"]
+    chair, door = f.layout["chair_2"], f.layout["door"]
+    sigma = layout_sigma(f.marker, chair)
+    assert sigma == pytest.approx(math.sqrt(2 * 0.03 ** 2 + (1.9 * math.radians(2)) ** 2))
+    assert layout_sigma(f.marker, door) < sigma  # 1.7 m: a shorter lever for the facing's error
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    found = detector.detect(to_gray(renderer.render_clean(facing(lib, "F", 6.0, 1.0, 0.0))))[0]
+    view = ViewPredictor(lib, renderer.camera, renderer.mount, GRID).predict(
+        found, [f])[("F", "chair_2")]
+    assert view.testable and view.tolerance_m >= 3 * sigma > MIN_TOLERANCE_M + 0.05
+    exact = PoseSigma(0.005, 0.005, math.radians(0.2))
+    surveyed = dataclasses.replace(f, marker=dataclasses.replace(f.marker, sigma=exact),
+                                   layout={o: dataclasses.replace(p, sigma=exact)
+                                           for o, p in f.layout.items()})
+    narrow = dataclasses.replace(lib, places={"F": surveyed})
+    assert ViewPredictor(narrow, renderer.camera, renderer.mount, GRID).predict(
+        found, [surveyed])[("F", "chair_2")].tolerance_m < view.tolerance_m - 0.05

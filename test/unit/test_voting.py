@@ -135,3 +135,17 @@ def test_layout_reports_count_only_where_they_apply():
     votes = {"A": 1.0, "C": 1.0, "B": 1.0}
     update(votes, {"A", "C"}, Report("o", False, 0.5, counts_for=frozenset(), weights={}))
     assert votes == {"A": 1.0, "C": 1.0, "B": 1.0}  # tested nowhere: nobody moves
+
+
+def test_unfloored_votes_keep_every_failure():
+    """The confirmation sums the evidence (recognition.py): without the floor a place keeps the
+    failure of its own object; floored, it forgets it and ties."""
+    from kidnap_recovery.voting import sole_leader, update
+
+    floored, summed = {"P": 0.0, "Q": 0.0}, {"P": 0.0, "Q": 0.0}
+    for votes, floor in ((floored, 0.0), (summed, None)):
+        update(votes, {"Q"}, Report("q", False, 1.0), floor=floor)  # Q's own object fails
+        update(votes, {"P", "Q"}, Report("s", True, 0.85), floor=floor)  # a shared one found
+    assert floored == {"P": pytest.approx(0.7), "Q": pytest.approx(0.7)}
+    assert summed == {"P": pytest.approx(0.7), "Q": pytest.approx(-0.3)}
+    assert sole_leader(floored) is None and sole_leader(summed) == "P"
