@@ -6,6 +6,6 @@
 set -e
 cd "$(dirname "$0")/../config/broun_hall_marked"
 rm -rf images textures
-kidnap_recovery mark --map map.yaml --candidates candidates.yaml --fov 1.8,14 --angle 60 \
+kidnap_recovery mark --map map.yaml --candidates candidates.yaml --fov 1.8,14 \
     --threshold 0.6 --start 2.2,1.5 -o library.yaml --plot marking.png
 kidnap_recovery world --map map.yaml --library library.yaml -o world.yaml

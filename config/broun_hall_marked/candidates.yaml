@@ -49,6 +49,7 @@ objects:
   painting: {width: 0.60, height: 0.50}
   bookshelf: {width: 0.90, height: 1.80}
   desk: {width: 1.20, height: 0.75}
+  whiteboard: {width: 0.90, height: 0.60}
 candidates:
   # the corners: south-west (the flood starts here, §4.1), south-east, north-west, north-east
   A: {kind: hallway, marker: {x: 0.0, y: 1.5, z: 0.8, yaw: 0.0}, objects: [fiducial_1, poster_3]}
@@ -56,7 +57,7 @@ candidates:
   B: {kind: hallway, marker: {x: 30.0, y: 1.5, z: 0.8, yaw: 3.14159265},
       objects: [poster_3, fire_extinguisher, door]}
   H: {kind: hallway, marker: {x: 28.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [painting, notice_board]}
-  C: {kind: hallway, marker: {x: 1.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [door]}
+  C: {kind: hallway, marker: {x: 1.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [door, whiteboard]}
   I: {kind: hallway, marker: {x: 0.0, y: 18.5, z: 0.8, yaw: 0.0}, objects: [calendar, notice_board]}
   D: {kind: hallway, marker: {x: 28.5, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [poster_1, water_fountain]}
   J: {kind: hallway, marker: {x: 30.0, y: 18.5, z: 0.8, yaw: 3.14159265}, objects: [poster_3, calendar]}
@@ -64,19 +65,19 @@ candidates:
   E: {kind: hallway, marker: {x: 15.0, y: 20.0, z: 0.8, yaw: -1.57079633}, objects: [poster_3, poster_2]}
   K: {kind: hallway, marker: {x: 15.0, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [notice_board, fire_extinguisher]}
   # the office blocks' walls by the corners, looking across the hallway
-  L1: {kind: hallway, marker: {x: 3.0, y: 4.5, z: 0.8, yaw: 3.14159265}, objects: [water_fountain, clock]}
-  L2: {kind: hallway, marker: {x: 4.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [bench, recycling_bin]}
-  L3: {kind: hallway, marker: {x: 27.0, y: 4.5, z: 0.8, yaw: 0.0}, objects: [clock, first_aid_kit]}
-  L4: {kind: hallway, marker: {x: 25.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [water_fountain, painting]}
-  L5: {kind: hallway, marker: {x: 3.0, y: 15.5, z: 0.8, yaw: 3.14159265}, objects: [bench, painting]}
-  L6: {kind: hallway, marker: {x: 4.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [first_aid_kit, wet_floor_sign]}
-  L7: {kind: hallway, marker: {x: 27.0, y: 15.5, z: 0.8, yaw: 0.0}, objects: [recycling_bin, wet_floor_sign]}
-  L8: {kind: hallway, marker: {x: 25.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [map_board, clock]}
+  L1: {kind: hallway, marker: {x: 3.0, y: 3.17, z: 0.8, yaw: 3.14159265}, objects: [water_fountain, clock]}
+  L2: {kind: hallway, marker: {x: 3.17, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [bench, recycling_bin]}
+  L3: {kind: hallway, marker: {x: 27.0, y: 3.17, z: 0.8, yaw: 0.0}, objects: [clock, first_aid_kit]}
+  L4: {kind: hallway, marker: {x: 26.83, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [water_fountain, painting]}
+  L5: {kind: hallway, marker: {x: 3.0, y: 16.83, z: 0.8, yaw: 3.14159265}, objects: [bench, painting]}
+  L6: {kind: hallway, marker: {x: 3.17, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [first_aid_kit, wet_floor_sign]}
+  L7: {kind: hallway, marker: {x: 27.0, y: 16.83, z: 0.8, yaw: 0.0}, objects: [recycling_bin, wet_floor_sign]}
+  L8: {kind: hallway, marker: {x: 26.83, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [map_board, clock]}
   # ... and by the T-junctions
-  M1: {kind: hallway, marker: {x: 12.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [first_aid_kit, map_board]}
-  M2: {kind: hallway, marker: {x: 17.5, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [calendar, wet_floor_sign]}
-  M3: {kind: hallway, marker: {x: 12.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [clock, painting]}
-  M4: {kind: hallway, marker: {x: 17.5, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [calendar, map_board]}
+  M1: {kind: hallway, marker: {x: 13.33, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [first_aid_kit, map_board]}
+  M2: {kind: hallway, marker: {x: 16.68, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [calendar, wet_floor_sign]}
+  M3: {kind: hallway, marker: {x: 13.33, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [clock, painting]}
+  M4: {kind: hallway, marker: {x: 16.68, y: 17.0, z: 0.8, yaw: 1.57079633}, objects: [calendar, map_board]}
   # room 368: its objects are low, so the camera reads them from 1 m (§4.1)
   F: {kind: room, room: 368, fov: [1.0, 14.0], marker: {x: 24.0, y: 15.0, z: 0.8, yaw: -1.57079633},
       second_marker: {x: 20.5, y: 12.0, z: 0.8, yaw: 0.0},

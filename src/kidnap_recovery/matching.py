@@ -43,6 +43,11 @@ from .voting import Report
 
 CONFIDENCE_R = 0.8  # the thesis's r
 LOWE_RATIO = 0.7
+# How obliquely TriggerDetector still finds a trigger, measured (docs/marking.md): at 2-3 m, in
+# 90-100 % of views up to 50 deg off the marker's normal, 73-92 % at 55, 57-73 % at 60, few at
+# 65. The marking planner counts a cell as seeing a marker, and the evaluation a trigger as in
+# view, only within it: one limit for the plan and for what the robot can detect.
+TRIGGER_MAX_OFF_AXIS_DEG = 50.0
 
 
 class ImageError(InputError):

@@ -6,11 +6,15 @@ import json
 import math
 import os
 
+import numpy as np
 import pytest
 import yaml
 
 from kidnap_recovery.cli import main
+from kidnap_recovery.evaluation.views import free_pose, in_view
 from kidnap_recovery.library import Library
+from kidnap_recovery.matching import TRIGGER_MAX_OFF_AXIS_DEG, TriggerDetector
+from kidnap_recovery.sim.simulation import Simulation
 from kidnap_recovery.sim.world import World
 
 from conftest import REPO
@@ -96,3 +100,36 @@ def test_kidnaps_anywhere_are_run_and_scored(tmp_path, capsys):
     assert summary["wrong_places_published"] == 0 and summary["gross_errors"] == 0
     assert summary["recovery_rate"] >= 2 / 3
     assert "any free pose, turning" in (out / "report.md").read_text()
+
+
+def test_planned_within_the_angle_the_trigger_detector_finds_a_trigger():
+    """The plan counts a cell as covered only where the trigger is seen within the detector's
+    limit; the limit is what the detector does: in the marked building, 3 m from each trigger,
+    it finds nearly every trigger 5 deg inside the limit, most at it, and few 15 deg beyond."""
+    assert _yaml(LIB)["marking"]["angle_deg"] == TRIGGER_MAX_OFF_AXIS_DEG
+    world, library = World.load(WORLD), Library.load(WORLD_LIB)
+    sim = Simulation(world, seed=1)
+    floor = world.to_gridmap()
+    detector = TriggerDetector(list(library.triggers.values()))
+
+    def found_share(angle_deg, distance=3.0):
+        found, views = 0, 0
+        for t in (o for o in world.objects if o.label == "trigger"):
+            for side in (-1, 1):
+                a = math.atan2(t.normal[1], t.normal[0]) + side * math.radians(angle_deg)
+                x, y = t.x + distance * math.cos(a), t.y + distance * math.sin(a)
+                pose = (x, y, math.atan2(t.y - y, t.x - x))
+                if not free_pose(sim, floor, x, y) or in_view(sim.renderer, world.segments,
+                                                               pose, t) < 0.999:
+                    continue
+                seen = sim.renderer.camera.project(
+                    sim.renderer.world_to_camera(pose, t.corners())).mean(axis=0)
+                views += 1
+                found += any(np.linalg.norm(d.corners.mean(axis=0) - seen) < 20
+                             for d in detector.detect(sim.image(pose, yaw_rate=0.0)))
+        assert views >= 20, angle_deg
+        return found / views
+
+    assert found_share(TRIGGER_MAX_OFF_AXIS_DEG - 5) >= 0.85
+    assert found_share(TRIGGER_MAX_OFF_AXIS_DEG) >= 0.6
+    assert found_share(TRIGGER_MAX_OFF_AXIS_DEG + 15) <= 0.3

@@ -16,10 +16,12 @@ import yaml
 
 from kidnap_recovery import cli
 from kidnap_recovery.errors import InputError
+from kidnap_recovery.evaluation import views
 from kidnap_recovery.gridmap import GridMap
 from kidnap_recovery.library import Library, MarkerPose, set_distance
 from kidnap_recovery.marking import (ALL_FAILED, COVERED, NO_CANDIDATE, THIN, UNFIT, Candidates,
                                      FieldOfView, choose_place, flood_order, plan, visible_cells)
+from kidnap_recovery.matching import TRIGGER_MAX_OFF_AXIS_DEG
 
 from conftest import REPO
 
@@ -524,6 +526,24 @@ def test_cli_writes_library_report_and_plot(tmp_path, capsys):
     assert 0 < report["coverage"] <= 1
     img = cv2.imread(str(png))
     assert img is not None and img.shape[1] > 1000  # two panels side by side
+
+
+def test_cli_plans_within_the_trigger_detectors_angle_by_default(tmp_path, capsys):
+    """Without --angle the plan counts a cell as seeing a marker only as obliquely as the
+    trigger detector finds one, the limit the evaluation's views use too; a wider --angle
+    covers more on paper and is warned about."""
+    start = write_inputs(tmp_path)
+    args = ["mark", "--map", str(tmp_path / "map.yaml"), "--candidates",
+            str(tmp_path / "cands.yaml"), "--fov", "2,14", "--start", f"{start[0]},{start[1]}",
+            "--json"]
+    assert cli.main(args + ["-o", str(tmp_path / "default.yaml")]) == 0
+    default = json.loads(capsys.readouterr().out)
+    marking = yaml.safe_load((tmp_path / "default.yaml").read_text())["marking"]
+    assert marking["angle_deg"] == TRIGGER_MAX_OFF_AXIS_DEG == math.degrees(views.MAX_OFF_AXIS)
+    assert cli.main(args + ["--angle", "60", "-o", str(tmp_path / "wide.yaml")]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out)["coverage"] > default["coverage"]
+    assert "warning: --angle 60 is beyond the trigger detector's 50 deg" in out.err
 
 
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):

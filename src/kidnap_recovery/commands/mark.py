@@ -3,11 +3,13 @@ import argparse
 import json
 import math
 import os
+import sys
 
 import numpy as np
 
 from ..errors import InputError
 from ..gridmap import GridMap
+from ..matching import TRIGGER_MAX_OFF_AXIS_DEG
 from ..marking import (ALL_FAILED, NO_CANDIDATE, NOT_FLOOR, REASONS, UNFIT, Candidates,
                        FieldOfView, plan)
 
@@ -22,8 +24,10 @@ def add_parser(subparsers):
     p.add_argument("--candidates", required=True, help="candidates YAML (docs/marking.md)")
     p.add_argument("--fov", required=True, type=pair_arg, metavar="MIN,MAX",
                    help="distances (m) at which the camera recognises a marked place")
-    p.add_argument("--angle", required=True, type=float, metavar="DEG",
-                   help="largest angle between a marker's facing direction and the view")
+    p.add_argument("--angle", type=float, default=TRIGGER_MAX_OFF_AXIS_DEG, metavar="DEG",
+                   help="largest angle between a marker's facing direction and the view "
+                        f"(default {TRIGGER_MAX_OFF_AXIS_DEG:g}: how obliquely the trigger "
+                        "detector still finds a trigger)")
     p.add_argument("--threshold", type=float, default=0.6, metavar="T",
                    help="smallest set distance between two places of a trigger (default 0.6)")
     p.add_argument("--start", required=True, type=pair_arg, metavar="X,Y",
@@ -67,6 +71,10 @@ def run(args):
         if not cv2.imwrite(args.plot, render(grid, cands, m)):
             raise InputError(f"--plot {args.plot}: cannot write (a .png path in a directory "
                              "that exists?)")
+    if args.angle > TRIGGER_MAX_OFF_AXIS_DEG:
+        print(f"warning: --angle {args.angle:g} is beyond the trigger detector's "
+              f"{TRIGGER_MAX_OFF_AXIS_DEG:g} deg: cells seeing a marker only that obliquely count "
+              "as covered, but the robot rarely finds the trigger from them", file=sys.stderr)
     r = m.report
     if args.json:
         print(json.dumps(r.to_dict(), indent=1))

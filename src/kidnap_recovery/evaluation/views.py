@@ -15,12 +15,13 @@ import numpy as np
 from .. import artwork
 from ..errors import InputError
 from ..gridmap import FREE
+from ..matching import TRIGGER_MAX_OFF_AXIS_DEG
 from ..pose2d import wrap
 from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.simulation import ROBOT_RADIUS
 
 OBJECT_IN_VIEW = 0.5  # share of a place's object that must be in the frame for "in view"
-MAX_OFF_AXIS = math.radians(50)  # off the marker's normal: beyond, a marker is seen too obliquely
+MAX_OFF_AXIS = math.radians(TRIGGER_MAX_OFF_AXIS_DEG)  # beyond, ORB rarely finds the trigger
 OCCLUSION_SAMPLES = 7
 COVER_BGR = (245, 245, 245)  # "covered by white paper" (§4.3.2)
 
