@@ -131,15 +131,12 @@ def main():
     ap.add_argument("--jobs", type=int, default=1, help="seeds evaluated at once")
     ap.add_argument("--fov", help="the planner's MIN,MAX (m); default 2,10 (the random "
                                   "campaign's distances), with --anywhere 1.8,12")
-    ap.add_argument("--angle", help="the planner's angle limit (degrees); default 50 (the "
-                                    "random campaign's off-axis limit, views.MAX_OFF_AXIS: a "
-                                    "place accepted at 60 may have no pose it counts as seeing "
-                                    "it), with --anywhere 60 (the thesis's)")
+    ap.add_argument("--angle", help="the planner's angle limit (degrees); default mark's: the "
+                                    "trigger detector's (matching.TRIGGER_MAX_OFF_AXIS_DEG)")
     args = ap.parse_args()
     if (args.map is None) == (args.willow is None):
         ap.error("give a map YAML or --willow PGM")
     fov = args.fov or ("1.8,12" if args.anywhere else "2,10")
-    angle = args.angle or ("60" if args.anywhere else "50")
     os.makedirs(args.out, exist_ok=True)
     map_path = args.map or willow_map(args.willow, args.out)
     grid = GridMap.load(map_path)
@@ -148,8 +145,9 @@ def main():
         yaml.safe_dump(candidates(grid), f, sort_keys=False)
     start = next(iter(rooms_from(grid, trace_walls(grid).free).values()))
     marked = os.path.join(args.out, "marked.yaml")
-    run(["mark", "--map", map_path, "--candidates", cands, "--fov", fov, "--angle", angle,
-         "--start", f"{start[0]},{start[1]}", "-o", marked,
+    run(["mark", "--map", map_path, "--candidates", cands, "--fov", fov,
+         *(["--angle", args.angle] if args.angle else []), "--start", f"{start[0]},{start[1]}",
+         "-o", marked,
          "--plot", os.path.join(args.out, "marking.png")])
     world = os.path.join(args.out, "world.yaml")
     run(["world", "--map", map_path, "--library", marked, "-o", world])

@@ -677,5 +677,20 @@ def test_plot_labels_do_not_overlap_with_many_places():
         boxes.append(box or (0, 0, 0, 0))
 
 
+def test_plot_labels_keep_off_the_markers_arrows():
+    """Two markers by a corner, each arrow pointing where its label would go first (right):
+    the labels go elsewhere, and every label stays clear of both arrows."""
+    from kidnap_recovery.commands.mark import _Labels
+
+    panel = np.full((200, 200, 3), 255, np.uint8)
+    points, tips = [(100, 100), (112, 106)], [(122, 100), (134, 106)]
+    arrows = list(zip(points, tips))
+    labels = _Labels(panel, points, arrows)
+    boxes = [labels.put(f"L{k}", p, 0.45, (0, 0, 0)) for k, p in enumerate(points)]
+    arrow_boxes = [(min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1]))
+                   for a, b in arrows]
+    assert all(_area(b, a) == 0 for b in boxes for a in arrow_boxes)
+
+
 def _area(a, b):
     return max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))

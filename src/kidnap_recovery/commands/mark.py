@@ -186,7 +186,12 @@ def render(grid, cands, m, panel_px=900):
     for panel in panels:
         start = m.library.extra["marking"]["start"]
         cv2.drawMarker(panel, px(*start), (0, 0, 255), cv2.MARKER_STAR, 18, 2)
-        labels = _Labels(panel, [px(c.marker.x, c.marker.y) for c in order])
+        tips = {c.id: (int(px(c.marker.x, c.marker.y)[0] + arrow * math.cos(c.marker.yaw)),
+                       int(px(c.marker.x, c.marker.y)[1] - arrow * math.sin(c.marker.yaw)))
+                for c in order if c.id in chosen}
+        labels = _Labels(panel, [px(c.marker.x, c.marker.y) for c in order],
+                         [(px(c.marker.x, c.marker.y), tips[c.id]) for c in order
+                          if c.id in chosen])
         for c in order:
             p0 = px(c.marker.x, c.marker.y)
             if c.id not in chosen:
@@ -194,9 +199,7 @@ def render(grid, cands, m, panel_px=900):
                 labels.put(c.id, p0, 0.35, (120, 120, 120), required=False)
                 continue
             col = tuple(int(v) for v in palette[chosen[c.id]] // 2)
-            tip = (int(p0[0] + arrow * math.cos(c.marker.yaw)),
-                   int(p0[1] - arrow * math.sin(c.marker.yaw)))
-            cv2.arrowedLine(panel, p0, tip, col, 2, cv2.LINE_AA, tipLength=0.35)
+            cv2.arrowedLine(panel, p0, tips[c.id], col, 2, cv2.LINE_AA, tipLength=0.35)
             cv2.circle(panel, p0, 5, col, -1, cv2.LINE_AA)
             if c.second_marker is not None:
                 q = px(c.second_marker.x, c.second_marker.y)
@@ -222,15 +225,17 @@ def render(grid, cands, m, panel_px=900):
 class _Labels:
     """Labels that do not overlap: each goes to the first spot around its point (right, left,
     above, below, the diagonals; then farther out, up to ten times as far) that is inside the
-    panel and clear of the labels and points placed before; a required label with no clear
-    spot takes the least crowded one, joined to its point by a line, and an optional one is
-    left out."""
+    panel and clear of the labels, points and arrows (from, to) placed before; a required
+    label with no clear spot takes the least crowded one, joined to its point by a line, and
+    an optional one is left out."""
 
     DIRECTIONS = ((1, 0), (-1, 0), (0, -1), (0, 1), (1, -1), (-1, -1), (1, 1), (-1, 1))
 
-    def __init__(self, panel, points):
+    def __init__(self, panel, points, arrows=()):
         self.panel = panel
-        self.boxes = [(x - 5, y - 5, x + 5, y + 5) for x, y in points]
+        self.boxes = [(x - 5, y - 5, x + 5, y + 5) for x, y in points] + [
+            (min(a[0], b[0]) - 3, min(a[1], b[1]) - 3, max(a[0], b[0]) + 3, max(a[1], b[1]) + 3)
+            for a, b in arrows]
 
     def put(self, text, point, scale, colour, required=True):
         """Draw `text` near `point`; returns its box (x0, y0, x1, y1), None if left out."""
