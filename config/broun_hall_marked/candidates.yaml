@@ -16,7 +16,14 @@
 #     painting and a map board instead; K carries objects (a bare place is told by none);
 #   - H and D carry objects of their own: with B's and C's they needed two fiducials, which
 #     `world` hangs on the side with more wall, round the corner out of their hallway's sight,
-#     and from there H looked like B in the vote.
+#     and from there H looked like B in the vote;
+#   - the L and M markers hang 0.2 m from the office blocks' corners (the trigger's half width
+#     and the wall's end margin), not 1.5 m: planned within the trigger detector's 50 deg
+#     (`mark`'s default angle), only from there do they see into the corners and the
+#     T-junctions, where the corners' own markers are nearer than 1.8 m;
+#   - C and G carry an object of their own (whiteboard, timetable): C's door alone was B's and
+#     F's too, so with B's other objects out of view the vote could name neither; G needed a
+#     second fiducial, whose generated picture shares fiducial_1's caption, and G was taken for A.
 name: broun_hall_west_wing_3f
 triggers:
   trigger: {image: ../broun_hall/images/trigger.png, width: 0.30, height: 0.60}
@@ -50,10 +57,11 @@ objects:
   bookshelf: {width: 0.90, height: 1.80}
   desk: {width: 1.20, height: 0.75}
   whiteboard: {width: 0.90, height: 0.60}
+  timetable: {width: 0.60, height: 0.80}
 candidates:
   # the corners: south-west (the flood starts here, §4.1), south-east, north-west, north-east
   A: {kind: hallway, marker: {x: 0.0, y: 1.5, z: 0.8, yaw: 0.0}, objects: [fiducial_1, poster_3]}
-  G: {kind: hallway, marker: {x: 1.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [poster_3]}
+  G: {kind: hallway, marker: {x: 1.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [poster_3, timetable]}
   B: {kind: hallway, marker: {x: 30.0, y: 1.5, z: 0.8, yaw: 3.14159265},
       objects: [poster_3, fire_extinguisher, door]}
   H: {kind: hallway, marker: {x: 28.5, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [painting, notice_board]}

@@ -8,7 +8,7 @@ objects:
   recycling_bin: {width: 0.5, height: 0.9}
   water_fountain: {width: 0.5, height: 1.0}
   clock: {width: 0.3, height: 0.3}
-  fiducial_2: {width: 0.3, height: 0.3}
+  timetable: {width: 0.6, height: 0.8}
   door: {width: 0.9, height: 2.0, image: ../broun_hall/images/door.png}
   whiteboard: {width: 0.9, height: 0.6}
   first_aid_kit: {width: 0.4, height: 0.3}
@@ -45,7 +45,7 @@ places:
     trigger: trigger
     kind: hallway
     marker: {x: 1.5, y: 0.0, yaw: 1.57079633, z: 0.8}
-    objects: [poster_3, fiducial_2]
+    objects: [poster_3, timetable]
   C:
     trigger: trigger
     kind: hallway
@@ -181,8 +181,8 @@ marking:
     covers: 2632
   - id: G
     kind: hallway
-    objects: [poster_3, fiducial_2]
-    fiducials_added: [fiducial_2]
+    objects: [poster_3, timetable]
+    fiducials_added: []
     at: [1.725, 1.925]
     min_distance: 0.6667
     total_distance: 2.6667
@@ -347,7 +347,7 @@ marking:
     min_distance: 0.6667
     total_distance: 21.3333
     covers: 2580
-  fiducials_used: [fiducial_1, fiducial_2]
+  fiducials_used: [fiducial_1]
   free_cells: 121760
   covered_cells: 118953
   coverage: 0.9769

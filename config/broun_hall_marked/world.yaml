@@ -203,8 +203,8 @@ objects:
   x: 1.5006, y: 0.1041, z: 0.8, yaw: 1.5649, width: 0.3, height: 0.6}
 - {id: G_poster_3, label: poster_3, place: G, texture: textures/poster_3.png, x: 2.0506,
   y: 0.1008, z: 0.8, yaw: 1.5649, width: 0.6, height: 0.85, generated: true}
-- {id: G_fiducial_2, label: fiducial_2, place: G, texture: textures/fiducial_2.png,
-  x: 2.6006, y: 0.0976, z: 0.8, yaw: 1.5649, width: 0.3, height: 0.3, generated: true}
+- {id: G_timetable, label: timetable, place: G, texture: textures/timetable.png, x: 2.7506,
+  y: 0.0967, z: 0.8, yaw: 1.5649, width: 0.6, height: 0.8, generated: true}
 - {id: C_trigger, label: trigger, place: C, texture: ../broun_hall/textures/trigger.png,
   x: 1.5006, y: 19.8959, z: 0.8, yaw: -1.5649, width: 0.3, height: 0.6}
 - {id: C_door, label: door, place: C, texture: ../broun_hall/textures/door.png, x: 2.2006,
