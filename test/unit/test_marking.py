@@ -16,10 +16,12 @@ import yaml
 
 from kidnap_recovery import cli
 from kidnap_recovery.errors import InputError
+from kidnap_recovery.evaluation import views
 from kidnap_recovery.gridmap import GridMap
 from kidnap_recovery.library import Library, MarkerPose, set_distance
 from kidnap_recovery.marking import (ALL_FAILED, COVERED, NO_CANDIDATE, THIN, UNFIT, Candidates,
                                      FieldOfView, choose_place, flood_order, plan, visible_cells)
+from kidnap_recovery.matching import TRIGGER_MAX_OFF_AXIS_DEG
 
 from conftest import REPO
 
@@ -526,6 +528,24 @@ def test_cli_writes_library_report_and_plot(tmp_path, capsys):
     assert img is not None and img.shape[1] > 1000  # two panels side by side
 
 
+def test_cli_plans_within_the_trigger_detectors_angle_by_default(tmp_path, capsys):
+    """Without --angle the plan counts a cell as seeing a marker only as obliquely as the
+    trigger detector finds one, the limit the evaluation's views use too; a wider --angle
+    covers more on paper and is warned about."""
+    start = write_inputs(tmp_path)
+    args = ["mark", "--map", str(tmp_path / "map.yaml"), "--candidates",
+            str(tmp_path / "cands.yaml"), "--fov", "2,14", "--start", f"{start[0]},{start[1]}",
+            "--json"]
+    assert cli.main(args + ["-o", str(tmp_path / "default.yaml")]) == 0
+    default = json.loads(capsys.readouterr().out)
+    marking = yaml.safe_load((tmp_path / "default.yaml").read_text())["marking"]
+    assert marking["angle_deg"] == TRIGGER_MAX_OFF_AXIS_DEG == math.degrees(views.MAX_OFF_AXIS)
+    assert cli.main(args + ["--angle", "60", "-o", str(tmp_path / "wide.yaml")]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out)["coverage"] > default["coverage"]
+    assert "warning: --angle 60 is beyond the trigger detector's 50 deg" in out.err
+
+
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     write_inputs(tmp_path)
     rc = cli.main(["mark", "--map", str(tmp_path / "map.yaml"), "--candidates",
@@ -655,6 +675,21 @@ def test_plot_labels_do_not_overlap_with_many_places():
         box = labels.put(f"candidate_{k}", p, 0.35, (0, 0, 0), required=False)
         assert box is None or sum(_area(box, b) for b in boxes) == 0
         boxes.append(box or (0, 0, 0, 0))
+
+
+def test_plot_labels_keep_off_the_markers_arrows():
+    """Two markers by a corner, each arrow pointing where its label would go first (right):
+    the labels go elsewhere, and every label stays clear of both arrows."""
+    from kidnap_recovery.commands.mark import _Labels
+
+    panel = np.full((200, 200, 3), 255, np.uint8)
+    points, tips = [(100, 100), (112, 106)], [(122, 100), (134, 106)]
+    arrows = list(zip(points, tips))
+    labels = _Labels(panel, points, arrows)
+    boxes = [labels.put(f"L{k}", p, 0.45, (0, 0, 0)) for k, p in enumerate(points)]
+    arrow_boxes = [(min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1]))
+                   for a, b in arrows]
+    assert all(_area(b, a) == 0 for b in boxes for a in arrow_boxes)
 
 
 def _area(a, b):
