@@ -73,13 +73,15 @@ class ScanFit:
     information fused at it; information: the scan's own (3×3, x y yaw) there; beams: the valid
     beams within the laser's range and beyond the robot's footprint; alias: a pose outside the
     gate that fits the scan clearly better, or a rival inside it about as likely (a dict,
-    `inside_gate` telling which), or None."""
+    `inside_gate` telling which), or None; standable: whether the robot fits on the map anywhere
+    inside the gate (when not, the marker's estimate is returned unrefined)."""
 
     pose: np.ndarray
     covariance: np.ndarray
     information: np.ndarray
     beams: int
     alias: Optional[dict] = None
+    standable: bool = True  # False: no pose inside the gate where the robot fits on the map
 
     UNCONSTRAINED = 1e-6  # information (1/m², 1/rad²) of what the scan does not see at all
 
@@ -336,11 +338,13 @@ class ScanMatcher:
         around `best` with twice the σ of its Laplace approximation (the curvature alone misreads
         a likelihood with a flat top, as between the two cells of a wall), weighted by the
         posterior over the proposal; then once more from what that found, widened by √2."""
-        mean, proposal = best, 4.0 * laplace
+        mean, proposal, cov = best, 4.0 * laplace, laplace
         for _ in range(2):
             poses = self.rng.multivariate_normal(mean, proposal, size=self.samples)
             log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, np.linalg.inv(proposal))
             log_w[~inside(poses)] = -np.inf
+            if not np.isfinite(log_w.max()):  # no draw where the robot can stand: keep the last
+                break
             w = np.exp(log_w - log_w.max())
             w /= w.sum()
             dev = poses - best
@@ -398,6 +402,9 @@ class ScanMatcher:
 
         best, best_post = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
+        if not inside(best[None, :])[0]:  # the search found nowhere to stand inside the gate
+            return ScanFit(mean, np.asarray(cov3, dtype=float), np.zeros((3, 3)), in_range,
+                           standable=False)
         laplace = np.linalg.inv(prior_inv + self.information(log_lik, best, reach))
         estimate, post = self._posterior(posterior, best, laplace, inside)
         estimate[2] = wrap(estimate[2])
@@ -572,6 +579,9 @@ class Recoverer:
                                           f"reaches ({scan.range_max:g} m)")
             measured = marker_sighting((pose.x, pose.y, pose.yaw), place.marker, self.mount)[0]
             pose, fit = self._refined(place, pose, scan)
+            if not fit.standable:
+                return pose, None, fit, ("nowhere within the marker's uncertainty can the robot "
+                                         "stand on the map")
             refined = marker_sighting((pose.x, pose.y, pose.yaw), place.marker, self.mount)[0]
             if abs(refined - measured) > MAX_DISTANCE_CHANGE * measured:
                 return pose, None, fit, (f"the scan fits best {refined:.1f} m from the "

@@ -85,3 +85,18 @@ def test_legs_touching_the_robot_do_not_move_it_into_a_wall(corridor):
         assert abs(fit.pose[1] - truth[1]) < 0.05, fit.pose
     assert not matcher.standable(np.array([0.0, 0.95, 0.0])).any()  # in the wall
     assert matcher.standable(np.array([0.0, 0.5, 0.0])).all()
+
+
+def test_an_estimate_with_nowhere_to_stand_in_its_gate_is_not_refined(room):
+    """A marker estimate 0.4 m outside the room's east wall, certain to 1 cm: no pose inside its
+    gate is one the robot could stand at. The scan has nothing to refine (the search and the
+    posterior's draws all fall outside; they had divided by zero and crashed the evaluation),
+    and the fit says so."""
+    truth = (2.5, 0.0, 0.0)
+    scan = scan_with(room, [], truth)
+    matcher = ScanMatcher(room.to_gridmap())
+    tight = np.diag([0.01, 0.01, math.radians(0.5)]) ** 2
+    fit = matcher.refine((3.4, 0.0, 0.0), tight, scan)
+    assert not fit.standable
+    assert not fit.information.any() and tuple(fit.pose) == (3.4, 0.0, 0.0)
+    assert matcher.refine(truth, tight, scan).standable
