@@ -2,8 +2,9 @@
 """The ideal and realistic profiles side by side, per building, over seeds; and what each
 realistic part costs alone (issue 17).
 
-For every config/*/world.yaml with a library.yaml beside it, runs the random campaign under
-`ideal`, `realistic` and (unless --no-parts) each realistic part alone, for each seed; prints
+For every config/*/world.yaml with a library beside it (world_library.yaml, else
+library.yaml), runs the random campaign under `ideal`, `realistic` and (unless --no-parts) each
+realistic part alone, for each seed; prints
 the tables (mean and min-max over the seeds) and writes OUT/summary.json and OUT/report.md.
 "Recognition, clear view" (with clutter): among the trials within the field of view past the
 people and boxes too (the evaluation's `in_view`: the trigger wholly seen, each object at least
@@ -43,12 +44,17 @@ MEASURES = ["recognition", "recognition, clear view", "wrong places", "confident
 
 
 def buildings(names=None):
-    """(name, world, library) of every shipped building with a library (or of those named)."""
+    """(name, world, library) of every shipped building with a library (or of those named):
+    the library `kidnap_recovery world` wrote beside its world (world_library.yaml: markers
+    where they hang, generated photos) where there is one, else library.yaml."""
     out = []
     for world in sorted(glob.glob(os.path.join(ROOT, "config", "*", "world.yaml"))):
-        lib = os.path.join(os.path.dirname(world), "library.yaml")
-        name = os.path.basename(os.path.dirname(world))
-        if os.path.isfile(lib) and (not names or name in names):
+        folder = os.path.dirname(world)
+        lib = next((p for p in (os.path.join(folder, f) for f in ("world_library.yaml",
+                                                                   "library.yaml"))
+                    if os.path.isfile(p)), "")
+        name = os.path.basename(folder)
+        if lib and (not names or name in names):
             out.append((name, world, lib))
     unknown = set(names or ()) - {b[0] for b in out}
     if unknown:
