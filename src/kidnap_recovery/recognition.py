@@ -228,11 +228,9 @@ class Recognizer:
         return votes
 
 
-def _lands(view, other, size_m):
-    """Whether the object seen where `view` predicts it passes the landing check of `other`
-    (a view of it predicted by another place)."""
-    quad = project(other.px_to_wall, view.corners)
-    return landing_error(quad, size_m, other.tolerance_m) is None
+def _lands(corners, view, size_m):
+    """Whether an object seen at `corners` (frame pixels) passes `view`'s landing check."""
+    return landing_error(project(view.px_to_wall, corners), size_m, view.tolerance_m) is None
 
 
 def _view_key(oid, view):
@@ -344,7 +342,7 @@ class _Frame:
                 pattern = self.rec.library.objects[oid]
                 return Report(oid, True, 1.0, counts_for=frozenset(
                     p for p, v in views.items() if v.testable
-                    and (p == pid or _lands(views[pid], v, (pattern.width, pattern.height)))))
+                    and (p == pid or _lands(views[pid].corners, v, (pattern.width, pattern.height)))))
             tested = {p: v for p, v in views.items() if v.testable}
             return Report(oid, oid in truth.objects and pid not in views, 1.0,
                           counts_for=frozenset(tested) | {
@@ -382,8 +380,7 @@ class _Frame:
         chance must not count against a holder it lands on (a frame of A whose fiducial was
         found only in C's region, 6 inliers, took it from A and crowned C)."""
         pattern = self.rec.library.objects[oid]
-        quad = project(np.linalg.inv(view.wall_to_px), np.asarray(report.details["corners"]))
-        return (landing_error(quad, (pattern.width, pattern.height), view.tolerance_m) is None
+        return (_lands(np.asarray(report.details["corners"]), view, (pattern.width, pattern.height))
                 and self._too_few(oid, view, report.details["n_inliers"]) is None)
 
     def _too_few(self, oid, view, inliers):

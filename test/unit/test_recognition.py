@@ -249,7 +249,8 @@ def test_a_match_found_in_one_holders_view_counts_where_it_lands_for_another():
     pattern = lib.objects["fiducial_1"]
     w, h = pattern.width, pattern.height
     ppm = 100.0  # the predicted view: 100 px per metre on the wall, the object centred at 640,360
-    view = SimpleNamespace(wall_to_px=np.array([[ppm, 0, 640], [0, ppm, 360], [0, 0, 1.0]]),
+    wall_to_px = np.array([[ppm, 0, 640], [0, ppm, 360], [0, 0, 1.0]])
+    view = SimpleNamespace(wall_to_px=wall_to_px, px_to_wall=np.linalg.inv(wall_to_px),
                            tolerance_m=0.2, size_px=ppm * math.sqrt(w * h), angle=0.0, visible=1.0)
     frame = SimpleNamespace(rec=SimpleNamespace(library=lib, detectability=None))
     frame._too_few = lambda *a: _Frame._too_few(frame, *a)
