@@ -5,6 +5,8 @@
         [--out /tmp/kidnap_buildings] [--jobs 1]
 
 Each seed's run is one `kidnap_recovery evaluate` command (printed), into --out/<building>/s<seed>;
+a building `kidnap_recovery world` made from its map (config/broun_hall_marked) runs with the
+library it wrote (world_library.yaml) against that map, as bench/campaign.py does;
 --jobs runs that many seeds at once (each in its own process).
 """
 import argparse
@@ -16,6 +18,8 @@ from functools import partial
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
+sys.path.insert(0, HERE)  # campaign.py's building files
+from campaign import building_files  # noqa: E402
 from kidnap_recovery.evaluation import command_line, evaluate  # noqa: E402
 
 CAMPAIGNS = ("random", "adversarial")
@@ -52,16 +56,15 @@ def main():
     ap.add_argument("--out", default="/tmp/kidnap_buildings")
     ap.add_argument("--jobs", type=int, default=1, help="seeds run at once")
     args = ap.parse_args()
-    base = os.path.relpath(os.path.join(HERE, "..", "config", args.building))
-    world, lib = os.path.join(base, "world.yaml"), os.path.join(base, "library.yaml")
+    world, lib, map_path = building_files(args.building)
     outs = [os.path.join(args.out, args.building, f"s{seed}") for seed in args.seeds]
     print("Commands:")
     for seed, out in zip(args.seeds, outs):
-        print("  " + command_line(world, lib, args.trials, seed, out, campaigns=CAMPAIGNS),
-              flush=True)
+        print("  " + command_line(world, lib, args.trials, seed, out, campaigns=CAMPAIGNS,
+                                  map_path=map_path), flush=True)
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        runs = list(pool.map(partial(evaluate, world, lib, args.trials, campaigns=CAMPAIGNS),
-                             args.seeds, outs))
+        runs = list(pool.map(partial(evaluate, world, lib, args.trials, campaigns=CAMPAIGNS,
+                                     map_path=map_path), args.seeds, outs))
     seeds = ", ".join(map(str, args.seeds))
     print(f"\n### {args.building}, 1280x720: {args.trials} trials per campaign, seeds {seeds}; "
           "mean (min–max over seeds)\n")

@@ -31,123 +31,198 @@ places:
     kind: hallway
     marker: {x: 0.0625, y: 1.5, yaw: -0.0, z: 0.8}
     objects: [fiducial_1, poster_3]
+    layout:
+      fiducial_1: {x: 0.0625, y: 1.9, yaw: -0.0, z: 0.8}
+      poster_3: {x: 0.0625, y: 2.45, yaw: -0.0, z: 0.8}
   L2:
     trigger: trigger
     kind: hallway
     marker: {x: 3.17, y: 2.9375, yaw: -1.570796, z: 0.8}
     objects: [bench, recycling_bin]
+    layout:
+      bench: {x: 4.17, y: 2.9375, yaw: -1.570796, z: 0.8}
+      recycling_bin: {x: 5.27, y: 2.9375, yaw: -1.570796, z: 0.8}
   L1:
     trigger: trigger
     kind: hallway
     marker: {x: 2.9613, y: 3.1698, yaw: -3.136216, z: 0.8}
     objects: [water_fountain, clock]
+    layout:
+      water_fountain: {x: 2.9586, y: 3.6698, yaw: -3.136216, z: 0.8}
+      clock: {x: 2.9559, y: 4.1698, yaw: -3.136216, z: 0.8}
   G:
     trigger: trigger
     kind: hallway
     marker: {x: 1.5006, y: 0.1041, yaw: 1.564931, z: 0.8}
     objects: [poster_3, timetable]
+    layout:
+      poster_3: {x: 2.0506, y: 0.1008, yaw: 1.564931, z: 0.8}
+      timetable: {x: 2.7506, y: 0.0967, yaw: 1.564931, z: 0.8}
   C:
     trigger: trigger
     kind: hallway
     marker: {x: 1.5006, y: 19.8959, yaw: -1.564931, z: 0.8}
     objects: [door, whiteboard]
+    layout:
+      door: {x: 2.2006, y: 19.9, yaw: -1.564931, z: 1.0}
+      whiteboard: {x: 3.2006, y: 19.9059, yaw: -1.564931, z: 0.8}
   M1:
     trigger: trigger
     kind: hallway
     marker: {x: 13.3305, y: 2.9598, yaw: -1.559169, z: 0.8}
     objects: [first_aid_kit, map_board]
+    layout:
+      first_aid_kit: {x: 12.8805, y: 2.9546, yaw: -1.559169, z: 0.8}
+      map_board: {x: 12.3305, y: 2.9482, yaw: -1.559169, z: 0.8}
   K:
     trigger: trigger
     kind: hallway
     marker: {x: 15.0, y: 0.0625, yaw: 1.570796, z: 0.8}
     objects: [notice_board, fire_extinguisher]
+    layout:
+      notice_board: {x: 15.7, y: 0.0625, yaw: 1.570796, z: 0.8}
+      fire_extinguisher: {x: 14.575, y: 0.0625, yaw: 1.570796, z: 0.8}
   M2:
     trigger: trigger
     kind: hallway
     marker: {x: 16.68, y: 2.9375, yaw: -1.570796, z: 0.8}
     objects: [calendar, wet_floor_sign]
+    layout:
+      calendar: {x: 17.18, y: 2.9375, yaw: -1.570796, z: 0.8}
+      wet_floor_sign: {x: 17.68, y: 2.9375, yaw: -1.570796, z: 0.8}
   B:
     trigger: trigger
     kind: hallway
     marker: {x: 29.9375, y: 1.5, yaw: -3.141593, z: 0.8}
     objects: [poster_3, fire_extinguisher, door]
+    layout:
+      poster_3: {x: 29.9375, y: 2.05, yaw: -3.141593, z: 0.8}
+      fire_extinguisher: {x: 29.9375, y: 2.625, yaw: -3.141593, z: 0.8}
+      door: {x: 29.9375, y: 3.35, yaw: -3.141593, z: 1.0}
   L5:
     trigger: trigger
     kind: hallway
     marker: {x: 2.9375, y: 16.83, yaw: -3.141593, z: 0.8}
     objects: [bench, painting]
+    layout:
+      bench: {x: 2.9375, y: 15.83, yaw: -3.141593, z: 0.8}
+      painting: {x: 2.9375, y: 14.68, yaw: -3.141593, z: 0.8}
   I:
     trigger: trigger
     kind: hallway
     marker: {x: 0.0625, y: 18.5, yaw: -0.0, z: 0.8}
     objects: [calendar, notice_board]
+    layout:
+      calendar: {x: 0.0625, y: 18.0, yaw: -0.0, z: 0.8}
+      notice_board: {x: 0.0625, y: 17.2, yaw: -0.0, z: 0.8}
   E:
     trigger: trigger
     kind: hallway
     marker: {x: 15.0, y: 19.9375, yaw: -1.570796, z: 0.8}
     objects: [poster_3, poster_2]
+    layout:
+      poster_3: {x: 15.55, y: 19.9375, yaw: -1.570796, z: 0.8}
+      poster_2: {x: 14.45, y: 19.9375, yaw: -1.570796, z: 0.8}
   L6:
     trigger: trigger
     kind: hallway
     marker: {x: 3.1697, y: 17.0391, yaw: 1.577646, z: 0.8}
     objects: [first_aid_kit, wet_floor_sign]
+    layout:
+      first_aid_kit: {x: 3.6197, y: 17.0422, yaw: 1.577646, z: 0.8}
+      wet_floor_sign: {x: 4.0697, y: 17.0453, yaw: 1.577646, z: 0.8}
   L4:
     trigger: trigger
     kind: hallway
     marker: {x: 26.8303, y: 2.9609, yaw: -1.563947, z: 0.8}
     objects: [water_fountain, painting]
+    layout:
+      water_fountain: {x: 26.3303, y: 2.9575, yaw: -1.563947, z: 0.8}
+      painting: {x: 25.6803, y: 2.953, yaw: -1.563947, z: 0.8}
   L3:
     trigger: trigger
     kind: hallway
     marker: {x: 27.0625, y: 3.17, yaw: -0.0, z: 0.8}
     objects: [clock, first_aid_kit]
+    layout:
+      clock: {x: 27.0625, y: 3.57, yaw: -0.0, z: 0.8}
+      first_aid_kit: {x: 27.0625, y: 4.02, yaw: -0.0, z: 0.8}
   H:
     trigger: trigger
     kind: hallway
     marker: {x: 28.4994, y: 0.1041, yaw: 1.576661, z: 0.8}
     objects: [painting, notice_board]
+    layout:
+      painting: {x: 27.9494, y: 0.1008, yaw: 1.576661, z: 0.8}
+      notice_board: {x: 27.0994, y: 0.0959, yaw: 1.576661, z: 0.8}
   M3:
     trigger: trigger
     kind: hallway
     marker: {x: 13.33, y: 17.0625, yaw: 1.570796, z: 0.8}
     objects: [clock, painting]
+    layout:
+      clock: {x: 12.93, y: 17.0625, yaw: 1.570796, z: 0.8}
+      painting: {x: 12.38, y: 17.0625, yaw: 1.570796, z: 0.8}
   M4:
     trigger: trigger
     kind: hallway
     marker: {x: 16.6795, y: 17.0403, yaw: 1.582424, z: 0.8}
     objects: [calendar, map_board]
+    layout:
+      calendar: {x: 17.1795, y: 17.0461, yaw: 1.582424, z: 0.8}
+      map_board: {x: 17.7795, y: 17.0531, yaw: 1.582424, z: 0.8}
   J:
     trigger: trigger
     kind: hallway
     marker: {x: 29.9375, y: 18.5, yaw: -3.141593, z: 0.8}
     objects: [poster_3, calendar]
+    layout:
+      poster_3: {x: 29.9375, y: 17.95, yaw: -3.141593, z: 0.8}
+      calendar: {x: 29.9375, y: 17.3, yaw: -3.141593, z: 0.8}
   F2:
     trigger: trigger
     kind: room
     marker: {x: 24.0007, y: 9.0851, yaw: 1.562828, z: 0.8}
     objects: [desk, bookshelf]
     second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
+    layout:
+      desk: {x: 23.1507, y: 9.0919, yaw: 1.562828, z: 0.8}
+      bookshelf: {x: 24.7007, y: 9.0795, yaw: 1.562828, z: 0.9}
   D:
     trigger: trigger
     kind: hallway
     marker: {x: 28.4994, y: 19.8959, yaw: -1.576661, z: 0.8}
     objects: [poster_1, water_fountain]
+    layout:
+      poster_1: {x: 27.9494, y: 19.8992, yaw: -1.576661, z: 0.8}
+      water_fountain: {x: 27.2994, y: 19.903, yaw: -1.576661, z: 0.8}
   F:
     trigger: trigger
     kind: room
     marker: {x: 24.0007, y: 14.9149, yaw: -1.562828, z: 0.8}
     objects: [door, road_block, chair_2, turtlebot]
     second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
+    layout:
+      door: {x: 23.3007, y: 14.9093, yaw: -1.562828, z: 1.0}
+      road_block: {x: 24.5507, y: 14.9193, yaw: -1.562828, z: 0.8}
+      chair_2: {x: 22.5007, y: 14.9029, yaw: -1.562828, z: 0.8}
+      turtlebot: {x: 25.1506, y: 14.9241, yaw: -1.562828, z: 0.8}
   L7:
     trigger: trigger
     kind: hallway
     marker: {x: 27.0375, y: 16.83, yaw: -0.0, z: 0.8}
     objects: [recycling_bin, wet_floor_sign]
+    layout:
+      recycling_bin: {x: 27.0375, y: 16.33, yaw: -0.0, z: 0.8}
+      wet_floor_sign: {x: 27.0375, y: 15.83, yaw: -0.0, z: 0.8}
   L8:
     trigger: trigger
     kind: hallway
     marker: {x: 26.83, y: 17.0625, yaw: 1.570796, z: 0.8}
     objects: [map_board, clock]
+    layout:
+      map_board: {x: 26.33, y: 17.0625, yaw: 1.570796, z: 0.8}
+      clock: {x: 25.83, y: 17.0625, yaw: 1.570796, z: 0.8}
 room_marker: {width: 0.3, height: 0.3, image: ../broun_hall/images/room_marker.png}
 marking:
   fov: [1.8, 14.0]

@@ -34,6 +34,7 @@ import numpy as np
 from . import artwork
 from .errors import InputError
 from .gridmap import OCCUPIED, UNKNOWN
+from .library import MarkerPose
 from .sim.geometry import point_segment_distance
 from .sim.world import WorldError
 
@@ -432,10 +433,13 @@ def hang(library, segments, pictures):
 
 
 def as_hung(library, hung):
-    """(the library with its markers' and laid-out objects' x, y, yaw where `hung` hangs them,
-    the largest move in metres). Snapping onto a traced wall moves a marker by up to a cell or
-    so; a library left at the old pose would carry that as an unstated survey error (the
-    evaluation's `ideal` profile means an exact library; `realistic` adds a stated one)."""
+    """(the library with its markers' x, y, yaw where `hung` hangs them and every object's
+    pose in its place's layout, the largest move of a given pose in metres). Snapping onto a
+    traced wall moves a marker by up to a cell or so; a library left at the old pose would carry
+    that as an unstated survey error (the evaluation's `ideal` profile means an exact library;
+    `realistic` adds a stated one). Objects the library gave no layout are written where they
+    were hung, as a user would measure them after hanging: the recognizer then predicts where
+    each should appear instead of searching round the trigger."""
     at = {h.id: h for h in hung}
     moves = [0.0]
 
@@ -444,14 +448,19 @@ def as_hung(library, hung):
         moves.append(math.hypot(h.x - pose.x, h.y - pose.y))
         return dataclasses.replace(pose, x=round(h.x, 4), y=round(h.y, 4), yaw=round(h.yaw, 6))
 
+    def where_hung(hid):
+        h = at[hid]
+        return MarkerPose(round(h.x, 4), round(h.y, 4), round(h.yaw, 6), round(h.z, 4))
+
     places = {}
     for pid, p in library.places.items():
+        given = p.layout or {}
         places[pid] = dataclasses.replace(
             p, marker=moved(p.marker, f"{pid}_trigger"),
             second_marker=(None if p.second_marker is None
                            else moved(p.second_marker, f"{pid}_room_marker")),
-            layout=(None if not p.layout
-                    else {oid: moved(pose, f"{pid}_{oid}") for oid, pose in p.layout.items()}))
+            layout={oid: (moved(given[oid], f"{pid}_{oid}") if oid in given
+                          else where_hung(f"{pid}_{oid}")) for oid in p.objects})
     return dataclasses.replace(library, places=places), max(moves)
 
 

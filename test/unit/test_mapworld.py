@@ -98,6 +98,13 @@ def test_the_library_written_with_the_world_has_its_poses_where_they_hang(tmp_pa
                                                              abs=1e-4)
     assert abs(trigger.x - 0.1) > 0.02  # it did move
     assert mw.moved_m == pytest.approx(math.hypot(trigger.x - 0.1, trigger.y - 3.0), abs=1e-4)
+    layout = mw.library.places["W"].layout  # the library gave none: written where hung
+    for h in mw.hung:
+        if h.label in ("poster", "door"):
+            pose = layout[h.label]
+            assert (pose.x, pose.y, pose.yaw, pose.z) == pytest.approx((h.x, h.y, h.yaw, h.z),
+                                                                       abs=1e-4)
+    assert set(layout) == {"poster", "door"}
 
 
 def test_a_marker_with_no_wall_near_it_is_named(tmp_path):

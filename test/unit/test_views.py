@@ -135,3 +135,23 @@ def test_a_case_has_a_place_to_name_only_when_what_shows_singles_it_out(tmp_path
     assert views.answerable(a, library, {"A_fire_alarm"}) is False
     assert views.answerable(b, library, {"B_door"}) is True
     assert views.answerable(b, library, {b.target.id}) is False
+
+
+def test_strays_in_a_building_traced_from_its_map_face_the_floor_and_are_seen(tmp_path):
+    """Walls `world` traces from a map have both faces a cell or two apart: a picture on the
+    far face facing the wall's back left the floor beyond it free in the grid, and the campaign
+    stopped at "no pose 2.0-8.0 m ... sees it" (the marked Broun Hall's L6 bare wall)."""
+    from kidnap_recovery.gridmap import GridMap
+    from kidnap_recovery.sim.geometry import cast_rays
+    from kidnap_recovery.sim.simulation import Simulation
+
+    base = os.path.join(REPO, "config", "broun_hall_marked")
+    world = World.load(os.path.join(base, "world.yaml"))
+    library = Library.load(os.path.join(base, "world_library.yaml"))
+    grid = GridMap.load(os.path.join(base, "map.yaml"))
+    rng = np.random.default_rng(1)
+    for c in strays(views.adversarial_cases(world, library, str(tmp_path), grid)):
+        t = c.target
+        hit, _, _ = cast_rays(np.array([t.x, t.y]) + 0.01 * t.normal, t.normal, world.segments)
+        assert hit[0] >= views.ROOM_IN_FRONT, c.name
+        views.sample_in_view(rng, Simulation(c.world), grid, c, distance=(2.0, 8.0))

@@ -317,6 +317,12 @@ def _fits(world, gridmap, site, trigger, objects):
     t = np.arange(0.3, ROOM_IN_FRONT, gridmap.resolution)
     if not np.all(gridmap.value_at(site.x + t * n[0], site.y + t * n[1]) == FREE):
         return False
+    # the face looks out, not into its wall: a thin wall's far face (a cell away) would leave
+    # the floor beyond it free in the grid while the picture faces the wall's back
+    hit, _, _ = cast_rays(np.array([site.x, site.y]) + 0.01 * n, n, world.segments,
+                          reach=ROOM_IN_FRONT)
+    if hit[0] < ROOM_IN_FRONT:
+        return False
     return not any(math.hypot(o.x - site.x, o.y - site.y) < BARE_RADIUS
                    and abs(wrap(o.yaw - site.yaw)) < 0.1 for o in world.objects)
 
