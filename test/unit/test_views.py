@@ -155,3 +155,11 @@ def test_strays_in_a_building_traced_from_its_map_face_the_floor_and_are_seen(tm
         hit, _, _ = cast_rays(np.array([t.x, t.y]) + 0.01 * t.normal, t.normal, world.segments)
         assert hit[0] >= views.ROOM_IN_FRONT, c.name
         views.sample_in_view(rng, Simulation(c.world), grid, c, distance=(2.0, 8.0))
+
+
+def test_the_error_plot_takes_a_stray_trigger_trial_recovered_from_a_real_place_in_view():
+    from kidnap_recovery.evaluation.report import plot_errors
+    base = {"outcome": "recovered", "distance_true_m": 3.0, "position_error_m": 0.02,
+            "heading_error_deg": 0.3}
+    records = [dict(base, true_place="A", place="A"), dict(base, true_place="", place="L6")]
+    assert plot_errors(records).shape[1] == 900  # L6 has a colour of its own

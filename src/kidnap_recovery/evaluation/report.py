@@ -469,7 +469,9 @@ def plot_errors(records):
     """Position and heading error against the true distance to the marker, one colour a place."""
     ok = [r for r in records if r["outcome"] == RECOVERED_OUTCOME and r["distance_true_m"]]
     img = np.full((740, 900, 3), 255, np.uint8)
-    places = sorted({r["true_place"] for r in records if r["true_place"]})
+    # a stray trigger's trial has no true place, but may recover from a real one also in view
+    places = sorted({r["true_place"] or r["place"] for r in ok} | {r["true_place"] for r in records
+                                                                  if r["true_place"]})
     colors = place_colors(len(places))
     dmax = max([r["distance_true_m"] for r in ok] + [1.0])
     for i, (key, label) in enumerate((("position_error_m", "position error (m)"),
@@ -479,7 +481,7 @@ def plot_errors(records):
         to_px = _panel(img, (90, top, 860, top + 270), dmax, ymax,
                        "distance to the trigger (m)", label)
         for r in ok:
-            color = colors[places.index(r["true_place"])]
+            color = colors[places.index(r["true_place"] or r["place"])]
             cv2.circle(img, to_px(r["distance_true_m"], r[key]), 3, color, -1, cv2.LINE_AA)
     return np.vstack([img, legend(img.shape[1], places, colors)])
 
