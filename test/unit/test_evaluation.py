@@ -106,6 +106,18 @@ def test_a_wrong_place_counts_as_wrong_not_as_a_large_error(library):
     assert s["per_place"]["B"]["wrong_places"] == 2
 
 
+def test_naming_another_place_whose_trigger_is_also_in_view_is_right(library):
+    """Two triggers by one corner: the robot named the other, and has its pose from it."""
+    truth = (24.0, 1.5, math.pi)
+    other = score(result(library, "C", pose=estimate(*truth, 6.1)), truth, {"B", "C"},
+                  (23.9, 1.5), library)
+    assert other["outcome"] == RECOVERED_OUTCOME
+    beside = dict(record(other, "B"), places_in_view="B;C")
+    elsewhere = dict(record(other, "B"), places_in_view="B")  # C's trigger is not in view
+    assert summarize([beside])["recognition_rate"] == 1.0
+    assert summarize([elsewhere])["recognition_rate"] == 0.0
+
+
 def test_a_gross_error_is_confidently_wrong_and_not_averaged_in(library):
     truth = (24.0, 1.5, math.pi)
     cov = np.diag([0.1, 0.1, 0.0, 0.0, 0.0, math.radians(2)]) ** 2

@@ -231,6 +231,7 @@ class Evaluation:
             "campaign": campaign, "trial": i, "case": case.name,
             "true_place": (case.place or "") if case.target is not None else
             (sorted(true_places)[0] if true_places else ""),
+            "places_in_view": ";".join(sorted(true_places)),
             "true_x": truth[0], "true_y": truth[1], "true_yaw": truth[2],
             "trigger_distance_m": (math.hypot(case.target.x - cx, case.target.y - cy)
                                    if case.target is not None else None),

@@ -15,7 +15,7 @@ import numpy as np
 from ..gridmap import FREE, OCCUPIED
 from . import fiducial
 from .scoring import (FAILURE, GOALS, GROSS_ERROR, GROSS_ERROR_DEG, GROSS_ERROR_M,
-                      RECOVERED_OUTCOME, WRONG_PLACE, goals, stats, summarize)
+                      RECOVERED_OUTCOME, WRONG_PLACE, goals, named_right, stats, summarize)
 
 # Thesis Table 11 (§4.3.1): place, vote weighting, confidence, distance, measured (mm), angle
 # error (deg), coordinate error (mm); D's fourth trial (15 m) failed.
@@ -53,7 +53,7 @@ THESIS = {  # the thesis's headline figures and where they are
     "latency p50 (s)": "1.199-1.332 per recovery (§4.3.3, Figure 22)",
 }
 CSV_FIELDS = (
-    "campaign", "trial", "case", "true_place", "place", "outcome", "status", "published",
+    "campaign", "trial", "case", "true_place", "places_in_view", "place", "outcome", "status", "published",
     "in_view", "answerable", "trigger_hidden", "trigger_distance_m", "views", "weight",
     "confidence", "objects_tested", "true_x", "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
@@ -383,7 +383,7 @@ def _cases_section(campaign, s, recs, in_thesis):
         told = sum(r.get("answerable", True) for r in rows)  # a person may hide the trigger
         to_name = "yes" if told == len(rows) else "no" if not told else f"{told} of {len(rows)}"
         out.append(f"| {name} | {rows[0]['true_place'] or 'none'} | {to_name} | {len(rows)} | "
-                   f"{sum(bool(r['place']) and r['place'] == r['true_place'] for r in rows)} | "
+                   f"{sum(bool(r['place']) and named_right(r) for r in rows)} | "
                    f"{sum(r['outcome'] == FAILURE for r in rows)} | "
                    f"{_wrong(rows)} |")
     if campaign == "covered" and in_thesis:

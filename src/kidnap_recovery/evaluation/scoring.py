@@ -178,12 +178,19 @@ def _rate(n, total):
     return n / total if total else None
 
 
+def named_right(record):
+    """The place named is the trial's, or another place whose trigger the camera also sees
+    (two triggers by one corner: naming either gives the robot its pose)."""
+    return (record["place"] == record["true_place"]
+            or record["place"] in record.get("places_in_view", "").split(";"))
+
+
 def summarize(records):
     """The figures of a list of trial records (each a dict holding score()'s keys, "true_place",
     "latency_s", "weight", "confidence" and the stage timings "t_<stage>")."""
     n = len(records)
     ok = [r for r in records if r["outcome"] == RECOVERED_OUTCOME]
-    right = [r for r in records if r["place"] and r["place"] == r["true_place"]]
+    right = [r for r in records if r["place"] and named_right(r)]
     told = [r for r in records if r.get("answerable", True)]
     refused = [r for r in records if not r.get("answerable", True) and not r["place"]]
     wrong = [r for r in records if r["outcome"] == WRONG_PLACE]
@@ -225,7 +232,8 @@ def summarize(records):
             v = [r[key] for r in rs if r[key] is not None]
             return float(np.mean(v)) if v else None
         out["per_place"][pid] = {
-            "trials": len(rows), "recognised": sum(r["place"] == pid for r in rows),
+            "trials": len(rows),
+            "recognised": sum(bool(r["place"]) and named_right(r) for r in rows),
             "recovered": len(good), "wrong_places": sum(r["outcome"] == WRONG_PLACE for r in rows),
             "gross_errors": sum(r["outcome"] == GROSS_ERROR for r in rows),
             "weight": mean("weight", [r for r in rows if r["place"] == pid]),
