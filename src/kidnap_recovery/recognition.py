@@ -65,6 +65,9 @@ MIN_INLIER_SHARE = 0.2
 
 # The place confidence a winner needs (Recognizer, Recoverer, the CLI and the node's default).
 MIN_CONFIDENCE = 0.9
+# Summed evidence this close to the best tied place's is a tie (Recognizer.tied_places): less
+# than one certain report, as one object a person stands in front of, tells the places apart
+TIE_MARGIN = 1.0
 
 
 @dataclass
@@ -191,14 +194,43 @@ class Recognizer:
         the model says the object was: the winner needs evidence of its own (at 9.7 m from C,
         its fiducial found and its door missed, the door's miss must not crown A, whose fire
         alarm is too small to tell)."""
+        support = Recognizer._support(places, list(vote.reports) + list(confirmations))
+        best = support[winner]
+        return all(n < best for pid, n in support.items() if pid != winner)
+
+    @staticmethod
+    def _support(places, reports):
+        """Each place's count of the objects found that may be its own (_may_support)."""
         support = {p.id: 0 for p in places}
-        for r in list(vote.reports) + list(confirmations):
+        for r in reports:
             if r.matched:
                 for p in places:
                     if r.object in p.objects and Recognizer._may_support(r, p.id):
                         support[p.id] += 1
-        best = support[winner]
-        return all(n < best for pid, n in support.items() if pid != winner)
+        return support
+
+    def tied_places(self, rec):
+        """The places the camera cannot tell apart when it named none (the scan may, recovery.py):
+        every object of the trigger's places tested (the second look ran) or predicted
+        untestable; each tied place holds the most objects found, at least one, and its summed
+        evidence (unfloored, _evidence) is within TIE_MARGIN of the best of them. Empty when a
+        place was recognised, or fewer than two are tied."""
+        if rec.place is not None or rec.vote is None or rec.trigger is None:
+            return []
+        places = self.library.branch(rec.trigger.id)
+        reports = list(rec.vote.reports) + list(rec.confirmations)
+        seen = {r.object for r in reports} | {r.object for r in rec.untested}
+        if not set(self.library.voting_order(places)) <= seen:
+            return []
+        support = self._support(places, reports)
+        most = max(support.values(), default=0)
+        if most < 1:
+            return []
+        evidence = self._evidence(places, rec.vote, rec.confirmations)
+        top = [pid for pid, n in support.items() if n == most]
+        lead = max(evidence[pid] for pid in top)
+        tied = [pid for pid in top if evidence[pid] >= lead - TIE_MARGIN]
+        return tied if len(tied) > 1 else []
 
     @staticmethod
     def _may_support(report, place_id):

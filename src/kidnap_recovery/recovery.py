@@ -39,6 +39,10 @@ NEEDS_SECOND = "needs_second_marker"
 # the marker pins its distance (PnP's own error is 1-5 %, evaluate): a scan fit that changes it
 # by more has slid along a look-alike hallway (doors every 4 m)
 MAX_DISTANCE_CHANGE = 0.1
+# A place the camera could not tell from others is told apart by the scan only if every other
+# one, and every other wall spot the trigger could hang on, fits at least this share of the beams
+# fewer (ScanMatcher.agreement): a person or a box the map lacks moves a few beams, not a fifth
+TIEBREAK_MARGIN = 0.2
 
 
 @dataclass
@@ -114,6 +118,8 @@ class RecoveryResult:
     timings: dict = field(default_factory=dict)
     turn: Optional[float] = None  # NEEDS_SECOND: the turn toward the second marker (rad, CCW)
     scan: Optional[ScanFit] = None  # what the scan said about the marker's estimate
+    # places the camera could not tell apart, and what the scan said of each (Recoverer)
+    tiebreak: Optional[dict] = None
 
     @property
     def ok(self):
@@ -160,6 +166,7 @@ class RecoveryResult:
                         {"beams": self.scan.beams, "sigma": self.scan.scan_sigma(),
                          "information": self.scan.information.round(6).tolist()}),
                "scan_alias": self.scan_alias,
+               "scan_tiebreak": self.tiebreak,
                "timings": {k: round(v, 4) for k, v in self.timings.items()}}
         if self.pose is not None:
             p = self.pose
@@ -225,6 +232,7 @@ class ScanMatcher:
             np.uint8), (self.fine.shape[1], self.fine.shape[0]),
             interpolation=cv2.INTER_NEAREST).astype(bool)
         self._log_tables = {}
+        self._wall_spots = None
         self.map_sigma = self.MAP_SIGMA_CELLS * gridmap.resolution
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
@@ -290,6 +298,74 @@ class ScanMatcher:
             self._log_tables[log_floor] = np.log(np.maximum(hit, self.Z_SHORT * self.open)
                                                  + math.exp(log_floor))
         return self._log_tables[log_floor]
+
+    WALL_STEP = 0.1  # m between the wall spots where a marker could hang (wall_spots)
+    # the wall's direction read from the map is this good (rad); the turns tried about it
+    WALL_TURNS = np.radians([-3.0, -1.5, 0.0, 1.5, 3.0])
+    ELSEWHERE_TRIES = 5  # the best coarse fits refined, at least 0.5 m apart
+
+    def wall_spots(self):
+        """Poses (N×3: x, y, the direction the face points to) where a marker could hang: the
+        map's obstacle cells next to free space, every WALL_STEP along a wall, facing away
+        from the obstacle (the gradient of the map blurred over a few cells); cached."""
+        if self._wall_spots is None:
+            grid = self.field.map
+            free, occupied = grid.free, grid.occupied
+            beside = np.zeros_like(free)
+            beside[1:] |= free[:-1]
+            beside[:-1] |= free[1:]
+            beside[:, 1:] |= free[:, :-1]
+            beside[:, :-1] |= free[:, 1:]
+            blur = cv2.GaussianBlur(occupied.astype(np.float32), (0, 0), 2.0)
+            gy, gx = np.gradient(blur)
+            rows, cols = np.nonzero(occupied & beside & (np.hypot(gx, gy) > 1e-3))
+            nx, ny = -gx[rows, cols], -gy[rows, cols]
+            step = max(1, int(round(self.WALL_STEP / grid.resolution)))
+            along = np.where(np.abs(ny) > np.abs(nx), cols, rows)  # thinned along the wall
+            keep = along % step == 0
+            x, y = grid.cell_to_world(rows[keep], cols[keep])
+            self._wall_spots = np.column_stack([x, y, np.arctan2(ny[keep], nx[keep])])
+        return self._wall_spots
+
+    def fit_elsewhere(self, pose, cov3, marker, scan):
+        """(pose, agreement) of the best fit of `scan` with the robot where it would be had the
+        marker it saw at `marker` (x, y, facing) hung on another wall spot, beyond where
+        refine()'s alias search looks (ALIAS_SCALE gates of the marker's estimate `pose`, with
+        its 3×3 covariance `cov3`); None without one where the robot can stand. Coarse (the
+        wall spots, a few turns, by agreement), then the best few refined by the scan alone."""
+        beams = self._beams(scan)
+        spots = self.wall_spots()
+        if len(beams[0]) < 10 or len(spots) == 0:
+            return None
+        dx, dy = pose[0] - marker[0], pose[1] - marker[1]
+        c, s = math.cos(marker[2]), math.sin(marker[2])
+        rel = np.array([c * dx + s * dy, -s * dx + c * dy, wrap(pose[2] - marker[2])])
+        yaw = (spots[:, 2][:, None] + self.WALL_TURNS[None, :]).ravel()
+        at = np.repeat(spots[:, :2], len(self.WALL_TURNS), axis=0)
+        hyps = np.column_stack([at[:, 0] + np.cos(yaw) * rel[0] - np.sin(yaw) * rel[1],
+                                at[:, 1] + np.sin(yaw) * rel[0] + np.cos(yaw) * rel[1],
+                                wrap(yaw + rel[2])])
+        wide = np.linalg.inv((np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2))
+                             * self.ALIAS_SCALE ** 2)
+        hyps = hyps[self.standable(hyps) & (mahalanobis2(hyps - np.asarray(pose, dtype=float),
+                                                         wide) > self.GATE_CHI2)]
+        if len(hyps) == 0:
+            return None
+        coarse = np.mean(self._distances(hyps, scan, beams) <= self.hit_distance, axis=1)
+        log_lik, _ = self._log_likelihood(scan, beams)
+        spread = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2
+        best, best_ll = None, -np.inf
+        tried = []
+        for i in np.argsort(-coarse):
+            if len(tried) == self.ELSEWHERE_TRIES:
+                break
+            if any(math.hypot(*(hyps[i, :2] - t)) < 0.5 for t in tried):
+                continue
+            tried.append(hyps[i, :2])
+            found, ll = self._search(log_lik, hyps[i], spread, self.standable, best=hyps[i].copy())
+            if ll > best_ll:
+                best, best_ll = found, ll
+        return best, self.agreement(best, scan)
 
     def agreement(self, pose, scan: Scan):
         beams = self._beams(scan)
@@ -510,7 +586,18 @@ class Recoverer:
             vote = rec.vote
             why = ("no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
-            return self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0)
+            tiebreak, checked = self._scan_tiebreak(rec, scan, timings)
+            if checked is not None:
+                place = self.library.places[tiebreak["place"]]
+                pose, agreement, fit = checked
+                others = ", ".join(p for p in tiebreak["candidates"] if p != place.id)
+                return replace(self._done(RECOVERED, f"place {place.id}: told apart by the scan "
+                                          f"from {others}", replace(rec, place=place), pose,
+                                          agreement, timings, t0, fit), tiebreak=tiebreak)
+            if tiebreak is not None:
+                why += f"; {tiebreak['why']}"
+            return replace(self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0),
+                           tiebreak=tiebreak)
         if self.room_detector is not None and rec.place.kind == "room":
             try:
                 turn = room_turn(rec.place, rec.trigger, self.library.triggers[rec.trigger.id],
@@ -562,6 +649,69 @@ class Recoverer:
                               agreement, timings, t0, fit)
         return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0,
                           fit)
+
+    def _scan_tiebreak(self, rec, scan, timings):
+        """What the scan says of the places the camera could not tell apart
+        (Recognizer.tied_places; not in the thesis, docs/thesis_deviations.md), or None when
+        there are none or no scan: (a dict with the candidates, each one's check, the place told
+        apart (or None) and why not; that place's (pose, agreement, ScanFit) or None). Each tied place's pose comes from the trigger with its own
+        marker and is refined and checked as a recognised place's is (scan_check). A place is
+        named only when its check passes, every other tied place's is rejected with
+        TIEBREAK_MARGIN fewer beams on the map, and nowhere else a marker could hang (the map's
+        other wall spots, seen as the trigger is) fits as well either: a stray trigger on a twin
+        of the place's wall, where the laser sees what it sees at the place, must not be named."""
+        if self.scan_matcher is None or scan is None or self.room_detector is not None:
+            return None, None
+        tied = self.recognizer.tied_places(rec)
+        if not tied:
+            return None, None
+        t0 = time.perf_counter()
+        pattern = self.library.triggers[rec.trigger.id]
+        checks, checked = {}, {}
+        out = {"candidates": tied, "checks": checks, "place": None}
+        for pid in tied:
+            place = self.library.places[pid]
+            try:
+                pose = estimate_pose(place, rec.trigger, pattern, self.camera, self.mount,
+                                     model=self.pose_model, calibration=self.calibration)
+            except PoseError as e:
+                checks[pid] = {"rejected": str(e), "agreement": None}
+                continue
+            marker_pose = pose
+            pose, agreement, fit, rejected = self.scan_check(place, pose, scan)
+            if agreement is None:  # rejected before it was scored
+                agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+            checks[pid] = {"rejected": rejected, "agreement": agreement}
+            checked[pid] = (pose, agreement, fit, marker_pose)
+        timings["scan_tiebreak"] = time.perf_counter() - t0
+        passed = [pid for pid in tied if pid in checked and checks[pid]["rejected"] is None]
+        if len(passed) != 1:
+            out["why"] = (f"the scan fits {', '.join(passed)} alike" if passed else
+                          f"the scan fits none of {', '.join(tied)}")
+            return out, None
+        (winner,) = passed
+        pose, agreement, fit, marker_pose = checked[winner]
+        close = [pid for pid in tied if pid != winner and (checks[pid]["agreement"] or 0.0)
+                 > agreement - TIEBREAK_MARGIN]
+        if close:
+            out["why"] = (f"the scan fits {winner}, and {', '.join(close)} nearly as well")
+            return out, None
+        marker = self.library.places[winner].marker
+        cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
+        elsewhere = self.scan_matcher.fit_elsewhere(
+            (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
+            (marker.x, marker.y, marker.yaw), scan)
+        timings["scan_tiebreak"] = time.perf_counter() - t0
+        if elsewhere is not None:
+            out["elsewhere"] = {"x": float(elsewhere[0][0]), "y": float(elsewhere[0][1]),
+                                "yaw": float(elsewhere[0][2]), "agreement": elsewhere[1]}
+            if elsewhere[1] > agreement - TIEBREAK_MARGIN:
+                out["why"] = (f"the scan fits {winner}, and as well a pose at "
+                              f"({elsewhere[0][0]:.1f}, {elsewhere[0][1]:.1f}) in front of a wall "
+                              "with no marker (a trigger there would look the same)")
+                return out, None
+        out.update(place=winner, why=None)
+        return out, (pose, agreement, fit)
 
     def scan_check(self, place, pose, scan):
         """(pose, agreement, ScanFit, why the scan rejects it or None): the marker's estimate

@@ -245,6 +245,10 @@ class Evaluation:
             "est_y": result.pose.y if result.pose else None,
             "est_yaw": result.pose.yaw if result.pose else None,
             "scan_agreement": result.scan_agreement, "reason": result.reason,
+            # the places the camera could not tell apart, and the one the scan told (or none)
+            "scan_tiebreak": (None if result.tiebreak is None else
+                              f"{' '.join(result.tiebreak['candidates'])} -> "
+                              f"{result.tiebreak['place'] or 'none'}"),
             "latency_s": latency,
             **{f"t_{k}": result.timings.get(k) for k in STAGES},
             "offset_m": None, "rotation_deg": None, **extra,

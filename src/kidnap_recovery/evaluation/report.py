@@ -59,7 +59,7 @@ CSV_FIELDS = (
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
     "marker_heading_error_deg", "position_d2", "heading_z", "marker_position_d2",
-    "confidently_wrong", "scan_agreement", "scan_beams", "scan_alias",
+    "confidently_wrong", "scan_agreement", "scan_beams", "scan_alias", "scan_tiebreak",
     "offset_m", "rotation_deg", "latency_s", "t_recognition_trigger", "t_recognition_describe",
     "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "mcl_outcome",
     "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",

@@ -201,6 +201,10 @@ def summarize(records):
         "gross_errors": sum(r["outcome"] == GROSS_ERROR for r in records),
         "confidently_wrong": sum(r["outcome"] in (WRONG_PLACE, GROSS_ERROR) for r in records),
         "scan_aliases": sum(bool(r.get("scan_alias")) for r in records),
+        # ties the camera left (Recoverer._scan_tiebreak), and those the scan told apart
+        "scan_tiebreaks": sum(bool(r.get("scan_tiebreak")) for r in records),
+        "told_by_scan": sum(bool(r.get("place")) and bool(r.get("scan_tiebreak"))
+                            for r in records),
         "covariance_coverage": covariance_coverage(records),
         "statuses": {s: sum(r["status"] == s for r in records)
                      for s in sorted({r["status"] for r in records})},
