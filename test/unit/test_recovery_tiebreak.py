@@ -1,0 +1,134 @@
+"""Places the camera cannot tell apart, told apart by the scan (Recoverer._scan_tiebreak): named
+only when one place's pose fits the map, the others' clearly do not, and the scan fits in front
+of no other wall spot; refused when two fit (a symmetric building) or none does (a stray
+trigger), and when a stray trigger on a twin of the place's wall sees what the place sees."""
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from kidnap_recovery import recovery
+from kidnap_recovery.geometry import PoseEstimate, covariance_6x6
+from kidnap_recovery.recognition import Recognition
+from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, Recoverer, Scan
+from kidnap_recovery.sim.world import World
+from kidnap_recovery.voting import VoteResult
+
+from sim_helpers import write_world
+
+# the robot 3 m in front of the trigger it sees, facing it (what PnP says, in the marker's frame)
+IN_FRONT = (3.0, 0.0, -math.pi)
+MARKER_COV = np.diag([0.05, 0.05, math.radians(1.0)]) ** 2
+# a room wide at its west end, a 3 m wide hallway at its east end: nothing alike at either end
+WIDE_AND_NARROW = [[-6, -3], [0, -3], [0, -1.5], [6, -1.5], [6, 1.5], [0, 1.5], [0, 3], [-6, 3],
+                   [-6, -3]]
+# a 12 x 6 m hall, the same under a half turn
+HALL = [[-6, -3], [6, -3], [6, 3], [-6, 3], [-6, -3]]
+# two 3 m wide hallways on a wide middle, the same under a half turn
+DUMBBELL = [[-9, -1.5], [-3, -1.5], [-3, -3], [3, -3], [3, -1.5], [9, -1.5], [9, 1.5], [3, 1.5],
+            [3, 3], [-3, 3], [-3, 1.5], [-9, 1.5], [-9, -1.5]]
+
+
+def marker(x, y, yaw):
+    return SimpleNamespace(x=x, y=y, yaw=yaw, z=None)
+
+
+def seen_from(m):
+    """The robot pose IN_FRONT of marker `m` (x, y, yaw)."""
+    c, s = math.cos(m[2]), math.sin(m[2])
+    return (m[0] + c * IN_FRONT[0] - s * IN_FRONT[1], m[1] + s * IN_FRONT[0] + c * IN_FRONT[1],
+            recovery.wrap(m[2] + IN_FRONT[2]))
+
+
+class TiedRecognizer:
+    """The camera's answer: a trigger, no place, and `tied` places it cannot tell apart."""
+
+    def __init__(self, tied):
+        self.tied = tied
+
+    def recognize(self, image):
+        vote = VoteResult(self.tied[0], 1.0, 1.0, False, 2, [], [])
+        return Recognition(SimpleNamespace(id="t"), vote, None)
+
+    def tied_places(self, rec):
+        return list(self.tied)
+
+
+@pytest.fixture
+def building(tmp_path, monkeypatch):
+    """(walls, {place: marker pose}) -> (Recoverer, the scan taken at a pose)."""
+    def make(walls, markers):
+        world = World.load(write_world(tmp_path, [walls]))
+        places = {pid: SimpleNamespace(id=pid, kind="corridor", marker=marker(*m), objects=())
+                  for pid, m in markers.items()}
+        library = SimpleNamespace(places=places, triggers={"t": None}, room_marker=None)
+
+        def estimate_pose(place, detection, pattern, camera, mount, **kw):
+            x, y, yaw = seen_from((place.marker.x, place.marker.y, place.marker.yaw))
+            return PoseEstimate(x, y, yaw, covariance_6x6(MARKER_COV), 3.0, 0.0, "pnp", {})
+        monkeypatch.setattr(recovery, "estimate_pose", estimate_pose)
+        rec = Recoverer(library, world.camera, world.camera_mount, world.to_gridmap(),
+                        recognizer=TiedRecognizer(list(markers)))
+        laser = world.laser
+
+        def scan_at(pose):
+            return Scan(laser.scan(world.segments, pose, np.random.default_rng(1)), laser.angles,
+                        laser.range_min, laser.range_max, (laser.x, laser.y, laser.yaw))
+        return rec, scan_at
+    return make
+
+
+def test_a_tie_whose_one_pose_fits_the_map_is_named(building):
+    markers = {"Q": (-6.0, 0.0, 0.0), "P": (6.0, 0.0, math.pi)}
+    rec, scan_at = building(WIDE_AND_NARROW, markers)
+    result = rec.recover(None, scan_at(seen_from(markers["P"])))
+    assert result.status == RECOVERED and result.place == "P", result.reason
+    assert result.reason == "place P: told apart by the scan from Q"
+    assert result.recognition.place.id == "P" and result.pose.model == "pnp+scan"
+    checks = result.tiebreak["checks"]
+    assert checks["P"]["rejected"] is None and checks["Q"]["rejected"] is not None
+    assert checks["Q"]["agreement"] < checks["P"]["agreement"] - recovery.TIEBREAK_MARGIN
+    assert result.to_dict()["scan_tiebreak"]["place"] == "P"
+    # from Q's end the laser sees the middle of a square room, alike turned a quarter: refused
+    from_q = rec.recover(None, scan_at(seen_from(markers["Q"])))
+    assert from_q.place is None and "in front of a wall with no marker" in from_q.reason
+
+
+def test_a_tie_whose_poses_both_fit_is_refused(building):
+    markers = {"P": (6.0, 0.0, math.pi), "Q": (-6.0, 0.0, 0.0)}
+    rec, scan_at = building(HALL, markers)
+    result = rec.recover(None, scan_at(seen_from(markers["P"])))
+    assert result.status == NOT_RECOGNISED and result.place is None
+    assert "the scan fits P, Q alike" in result.reason
+    assert result.tiebreak["place"] is None and result.pose is None
+
+
+def test_a_stray_trigger_whose_candidates_all_fail_is_refused(building):
+    markers = {"P": (6.0, 0.0, math.pi), "Q": (-6.0, 0.0, 0.0)}
+    rec, scan_at = building(WIDE_AND_NARROW, markers)
+    # a trigger on the west room's north wall, which no place has
+    result = rec.recover(None, scan_at(seen_from((-2.0, 3.0, -math.pi / 2))))
+    assert result.status == NOT_RECOGNISED and result.place is None
+    assert "the scan fits none of P, Q" in result.reason
+
+
+def test_a_stray_trigger_on_a_twin_of_the_place_wall_is_refused(building):
+    """The west hallway's end wall is the east one's twin: the scan there fits P's pose as well
+    as it would at P, and Q's not at all. Only the other wall spots tell it might be a trigger
+    nobody hung at P."""
+    markers = {"P": (9.0, 0.0, math.pi), "Q": (0.0, 3.0, -math.pi / 2)}
+    rec, scan_at = building(DUMBBELL, markers)
+    stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
+    assert stray.status == NOT_RECOGNISED and stray.place is None
+    assert stray.tiebreak["checks"]["P"]["rejected"] is None  # P's pose alone would pass
+    assert "in front of a wall with no marker" in stray.reason
+    assert math.hypot(stray.tiebreak["elsewhere"]["x"] + 6.0, stray.tiebreak["elsewhere"]["y"]) < 0.3
+    # at P itself the laser cannot tell either: the same scan, refused alike
+    assert rec.recover(None, scan_at(seen_from(markers["P"]))).place is None
+
+
+def test_no_tie_without_a_scan_or_a_map(building):
+    rec, scan_at = building(WIDE_AND_NARROW, {"Q": (-6.0, 0.0, 0.0), "P": (6.0, 0.0, math.pi)})
+    result = rec.recover(None, None)
+    assert result.status == NOT_RECOGNISED and result.tiebreak is None
