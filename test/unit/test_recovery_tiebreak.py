@@ -132,3 +132,34 @@ def test_no_tie_without_a_scan_or_a_map(building):
     rec, scan_at = building(WIDE_AND_NARROW, {"Q": (-6.0, 0.0, 0.0), "P": (6.0, 0.0, math.pi)})
     result = rec.recover(None, None)
     assert result.status == NOT_RECOGNISED and result.tiebreak is None
+
+
+# -- the tie (Recognizer.tied_places) -------------------------------------------------------------
+def recognition_of(lib, found, skip=()):
+    """Every object of Broun Hall's branch tested: `found` matched, the rest surely missed."""
+    from kidnap_recovery.voting import Report
+    order = lib.voting_order(lib.branch("trigger"))
+    reports = [Report(o, o in found, 0.95) for o in order if o not in skip]
+    return Recognition(SimpleNamespace(id="trigger"),
+                       VoteResult("A", 0.0, 0.0, False, len(reports), [], reports), None)
+
+
+def tied(lib, rec):
+    from kidnap_recovery.recognition import Recognizer
+    recognizer = Recognizer.__new__(Recognizer)  # the tie needs only the library
+    recognizer.library = lib
+    return recognizer.tied_places(rec)
+
+
+def test_one_found_object_and_one_sure_miss_each_is_a_tie(lib):
+    # A (fiducial_1, fire_alarm) and C (fiducial_1, door): the fiducial found, the rest missed
+    assert tied(lib, recognition_of(lib, {"fiducial_1"})) == ["A", "C"]
+
+
+def test_a_place_holding_more_found_objects_is_no_tie(lib):
+    assert tied(lib, recognition_of(lib, {"fiducial_1", "fire_alarm"})) == []
+
+
+def test_nothing_found_or_an_object_untested_is_no_tie(lib):
+    assert tied(lib, recognition_of(lib, set())) == []
+    assert tied(lib, recognition_of(lib, {"fiducial_1"}, skip={"door"})) == []
