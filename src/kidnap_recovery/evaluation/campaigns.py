@@ -28,7 +28,7 @@ import time
 
 import numpy as np
 
-from .. import yamlfile
+from .. import quality, yamlfile
 from ..localizer import Localizer, LocalizerConfig
 from ..policy.params import RecoveryParams
 from ..policy.search import Finish, Look, SearchPlan
@@ -114,6 +114,18 @@ class Evaluation:
         return self._sims[key][1]
 
     @functools.cached_property
+    def poor_objects(self):
+        """The labels of the objects the library's quality report warns about
+        (quality.object_figures; none without a detectability model). A place told apart only
+        by one of them is answerable, but barely: summary.json splits its misses out."""
+        recognizer = self._recognizer
+        if recognizer is None or recognizer.detectability is None:
+            return frozenset()
+        figures = quality.object_figures(self.setup.library, recognizer.detectability,
+                                         recognizer.matcher, self.setup.camera.fx)
+        return frozenset(o for o, f in figures.items() if f["warning"])
+
+    @functools.cached_property
     def twin_turns(self):
         """The building's symmetric turns, where a global localization finds the truth's twin."""
         return symmetric_turns(self.world)
@@ -195,6 +207,7 @@ class Evaluation:
         sim = self.sim(case.world, campaign)
         sim.kidnap(pose)
         latency, views, in_view, told, trigger_hidden = 0.0, 0, False, False, None
+        told_well = False  # told apart by an object the quality report does not warn about
         plan = SearchPlan(self.params.search, turns=anywhere)
         action = plan.start()
         while not isinstance(action, Finish):
@@ -210,8 +223,10 @@ class Evaluation:
                 seen = triggers_in_view(sim.renderer, case.world, truth, threshold=0.01)
                 in_view = in_view or self._in_view(sim, case, seen, truth)
                 # a place to name in some frame: its trigger not hidden by a person, ...
-                told = told or answerable(case, self.library,
-                                          hidden_pictures(sim.renderer, case, truth))
+                hidden = hidden_pictures(sim.renderer, case, truth)
+                told = told or answerable(case, self.library, hidden)
+                told_well = told_well or answerable(case, self.library, hidden | {
+                    o.id for o in case.objects if o.label in self.poor_objects})
                 if case.target is not None:
                     trigger_hidden = sim.renderer.hidden(truth, case.target)
                 result = recoverer.recover(frame, self.scan(ranges))
@@ -236,6 +251,7 @@ class Evaluation:
                                    if case.target is not None else None),
             "in_view": in_view,
             "answerable": told,
+            "answerable_by_detectable": told_well,
             "trigger_hidden": trigger_hidden,
             "views": views,
             "weight": vote.weight if vote else None,

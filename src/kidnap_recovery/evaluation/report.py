@@ -54,7 +54,7 @@ THESIS = {  # the thesis's headline figures and where they are
 }
 CSV_FIELDS = (
     "campaign", "trial", "case", "true_place", "place", "outcome", "status", "published",
-    "in_view", "answerable", "trigger_hidden", "trigger_distance_m", "views", "weight",
+    "in_view", "answerable", "answerable_by_detectable", "trigger_hidden", "trigger_distance_m", "views", "weight",
     "confidence", "objects_tested", "true_x", "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
@@ -186,7 +186,14 @@ def report_md(summary, by_campaign, settings, plots):
                       "(in the others a stray trigger, or the trigger or a deciding object "
                       "covered or hidden by a person); the right answer, a place or none where "
                       f"there is none, in {_pct(s['right_answer_rate'])} of all."
-                      if s.get("answerable", s["trials"]) < s["trials"] else "") + "\n")
+                      if s.get("answerable", s["trials"]) < s["trials"] else "")
+                   + (f" Of the misses, {s['misses_without_detectable_telling_object']} had "
+                      "nothing left to tell the place apart but objects the library's quality "
+                      "report calls poor (recognition where a detectable one was left: "
+                      f"{_pct(s['recognition_rate_by_detectable'])})."
+                      if s.get("misses_without_detectable_telling_object") else "")
+                   + (f" {s['told_by_scan']} of {s['scan_tiebreaks']} ties the camera left "
+                      "were told apart by the scan." if s.get("scan_tiebreaks") else "") + "\n")
         out += _never_wrong(s)
     for c, recs in by_campaign.items():
         if c in ("random",):

@@ -187,11 +187,19 @@ def summarize(records):
     told = [r for r in records if r.get("answerable", True)]
     refused = [r for r in records if not r.get("answerable", True) and not r["place"]]
     wrong = [r for r in records if r["outcome"] == WRONG_PLACE]
+    named = {id(r) for r in right}
     lat = np.asarray([r["latency_s"] for r in records], dtype=float)
     out = {
         "trials": n,
         "recognition_rate": _rate(sum(r.get("answerable", True) for r in right), len(told)),
         "answerable": len(told),
+        # a diagnostic, not the goal's figure: the misses where what was left of the place to
+        # tell it apart was only objects the library's quality report calls poor
+        "misses_without_detectable_telling_object": sum(
+            not r.get("answerable_by_detectable", True) for r in told if id(r) not in named),
+        "recognition_rate_by_detectable": _rate(
+            sum(r.get("answerable_by_detectable", True) for r in told if id(r) in named),
+            sum(r.get("answerable_by_detectable", True) for r in told)),
         "right_answer_rate": _rate(len(right) + len(refused), n),
         "recovery_rate": _rate(len(ok), n),
         "wrong_place_rate": _rate(len(wrong), n),
