@@ -61,8 +61,8 @@ CSV_FIELDS = (
     "marker_heading_error_deg", "position_d2", "heading_z", "marker_position_d2",
     "confidently_wrong", "scan_agreement", "scan_beams", "scan_alias", "scan_tiebreak",
     "offset_m", "rotation_deg", "latency_s", "t_recognition_trigger", "t_recognition_describe",
-    "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "mcl_outcome",
-    "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",
+    "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "t_scan_tiebreak",
+    "mcl_outcome", "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",
     "mcl_heading_error_deg", "peer_id", "peer_outcome", "peer_position_error_m",
     "peer_heading_error_deg", "peer_time_s", "reason")
 PLACE_BGR = [(200, 80, 0), (0, 140, 255), (40, 170, 40), (40, 40, 220), (180, 60, 180),

@@ -33,7 +33,7 @@ GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0  # a published pose this far off is c
 CHI2_2DOF_95, NORMAL_95 = 5.991, 1.960  # the 95 % ellipse (x, y) and interval (yaw)
 COVERAGE_GOAL = (0.90, 0.98)  # of the 95 % ellipse: neither overconfident nor needlessly wide
 STAGES = ("recognition_trigger", "recognition_describe", "recognition_vote",
-          "recognition_confirm", "pose", "scan")
+          "recognition_confirm", "pose", "scan", "scan_tiebreak")
 
 # issue 8's goals, within the field of view at 1280x720: (summary key, statistic, bound, sense)
 GOALS = {
