@@ -70,7 +70,8 @@ class Outputs:
 
     def _recovered(self, result, refinement):
         p = result.pose
-        self.status(OK, f"recovered: place {result.place} (confidence "
+        # the reason is "place X", or says the scan told X apart from places the camera could not
+        self.status(OK, f"recovered: {result.reason} (confidence "
                         f"{100 * result.recognition.vote.confidence:.1f} %), pose "
                         f"{self._where(p)} in {result.timings['total']:.2f} s",
                     place=result.place, x=p.x, y=p.y, yaw=p.yaw, refinement=refinement)
