@@ -669,22 +669,28 @@ class Recoverer:
         pattern = self.library.triggers[rec.trigger.id]
         checks, checked = {}, {}
         out = {"candidates": tied, "checks": checks, "place": None}
+        passed = []
         for pid in tied:
             place = self.library.places[pid]
             try:
                 pose = estimate_pose(place, rec.trigger, pattern, self.camera, self.mount,
                                      model=self.pose_model, calibration=self.calibration)
-            except PoseError as e:
+            except PoseError as e:  # unchecked, so not ruled out
                 checks[pid] = {"rejected": str(e), "agreement": None}
-                continue
+                out["why"] = f"{pid} has no pose from the trigger to check ({e})"
+                timings["scan_tiebreak"] = time.perf_counter() - t0
+                return out, None
             marker_pose = pose
             pose, agreement, fit, rejected = self.scan_check(place, pose, scan)
             if agreement is None:  # rejected before it was scored
                 agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
             checks[pid] = {"rejected": rejected, "agreement": agreement}
             checked[pid] = (pose, agreement, fit, marker_pose)
+            if rejected is None:
+                passed.append(pid)
+            if len(passed) > 1:  # the rest cannot change the answer
+                break
         timings["scan_tiebreak"] = time.perf_counter() - t0
-        passed = [pid for pid in tied if pid in checked and checks[pid]["rejected"] is None]
         if len(passed) != 1:
             out["why"] = (f"the scan fits {', '.join(passed)} alike" if passed else
                           f"the scan fits none of {', '.join(tied)}")
