@@ -163,3 +163,18 @@ def test_a_place_holding_more_found_objects_is_no_tie(lib):
 def test_nothing_found_or_an_object_untested_is_no_tie(lib):
     assert tied(lib, recognition_of(lib, set())) == []
     assert tied(lib, recognition_of(lib, {"fiducial_1"}, skip={"door"})) == []
+
+
+def test_a_tied_place_without_a_pose_is_not_ruled_out(building, monkeypatch):
+    from kidnap_recovery.geometry import PoseError
+    markers = {"P": (6.0, 0.0, math.pi), "Q": (-6.0, 0.0, 0.0)}
+    rec, scan_at = building(WIDE_AND_NARROW, markers)
+    posed = recovery.estimate_pose
+
+    def no_pose_for_q(place, *args, **kw):
+        if place.id == "Q":
+            raise PoseError("the marker is seen from behind")
+        return posed(place, *args, **kw)
+    monkeypatch.setattr(recovery, "estimate_pose", no_pose_for_q)
+    result = rec.recover(None, scan_at(seen_from(markers["P"])))
+    assert result.place is None and "Q has no pose from the trigger" in result.reason
