@@ -53,16 +53,17 @@ THESIS = {  # the thesis's headline figures and where they are
     "latency p50 (s)": "1.199-1.332 per recovery (§4.3.3, Figure 22)",
 }
 CSV_FIELDS = (
-    "campaign", "trial", "case", "true_place", "places_in_view", "place", "outcome", "status", "published",
-    "in_view", "answerable", "trigger_hidden", "trigger_distance_m", "views", "weight",
+    "campaign", "trial", "case", "true_place", "places_in_view", "place", "outcome", "status",
+    "published", "in_view", "answerable", "answerable_by_detectable", "trigger_hidden",
+    "trigger_distance_m", "views", "weight",
     "confidence", "objects_tested", "true_x", "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
     "marker_heading_error_deg", "position_d2", "heading_z", "marker_position_d2",
-    "confidently_wrong", "scan_agreement", "scan_beams", "scan_alias",
+    "confidently_wrong", "scan_agreement", "scan_beams", "scan_alias", "scan_tiebreak",
     "offset_m", "rotation_deg", "latency_s", "t_recognition_trigger", "t_recognition_describe",
-    "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "mcl_outcome",
-    "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",
+    "t_recognition_vote", "t_recognition_confirm", "t_pose", "t_scan", "t_scan_tiebreak",
+    "mcl_outcome", "mcl_time_s", "mcl_updates", "mcl_compute_s", "mcl_position_error_m",
     "mcl_heading_error_deg", "peer_id", "peer_outcome", "peer_position_error_m",
     "peer_heading_error_deg", "peer_time_s", "reason")
 PLACE_BGR = [(200, 80, 0), (0, 140, 255), (40, 170, 40), (40, 40, 220), (180, 60, 180),
@@ -186,7 +187,14 @@ def report_md(summary, by_campaign, settings, plots):
                       "(in the others a stray trigger, or the trigger or a deciding object "
                       "covered or hidden by a person); the right answer, a place or none where "
                       f"there is none, in {_pct(s['right_answer_rate'])} of all."
-                      if s.get("answerable", s["trials"]) < s["trials"] else "") + "\n")
+                      if s.get("answerable", s["trials"]) < s["trials"] else "")
+                   + (f" Of the misses, {s['misses_without_detectable_telling_object']} had "
+                      "nothing left to tell the place apart but objects the library's quality "
+                      "report calls poor (recognition where a detectable one was left: "
+                      f"{_pct(s['recognition_rate_by_detectable'])})."
+                      if s.get("misses_without_detectable_telling_object") else "")
+                   + (f" {s['told_by_scan']} of {s['scan_tiebreaks']} ties the camera left "
+                      "were told apart by the scan." if s.get("scan_tiebreaks") else "") + "\n")
         out += _never_wrong(s)
     for c, recs in by_campaign.items():
         if c in ("random",):

@@ -33,7 +33,7 @@ GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0  # a published pose this far off is c
 CHI2_2DOF_95, NORMAL_95 = 5.991, 1.960  # the 95 % ellipse (x, y) and interval (yaw)
 COVERAGE_GOAL = (0.90, 0.98)  # of the 95 % ellipse: neither overconfident nor needlessly wide
 STAGES = ("recognition_trigger", "recognition_describe", "recognition_vote",
-          "recognition_confirm", "pose", "scan")
+          "recognition_confirm", "pose", "scan", "scan_tiebreak")
 
 # issue 8's goals, within the field of view at 1280x720: (summary key, statistic, bound, sense)
 GOALS = {
@@ -194,11 +194,19 @@ def summarize(records):
     told = [r for r in records if r.get("answerable", True)]
     refused = [r for r in records if not r.get("answerable", True) and not r["place"]]
     wrong = [r for r in records if r["outcome"] == WRONG_PLACE]
+    named = {id(r) for r in right}
     lat = np.asarray([r["latency_s"] for r in records], dtype=float)
     out = {
         "trials": n,
         "recognition_rate": _rate(sum(r.get("answerable", True) for r in right), len(told)),
         "answerable": len(told),
+        # a diagnostic, not the goal's figure: the misses where what was left of the place to
+        # tell it apart was only objects the library's quality report calls poor
+        "misses_without_detectable_telling_object": sum(
+            not r.get("answerable_by_detectable", True) for r in told if id(r) not in named),
+        "recognition_rate_by_detectable": _rate(
+            sum(r.get("answerable_by_detectable", True) for r in told if id(r) in named),
+            sum(r.get("answerable_by_detectable", True) for r in told)),
         "right_answer_rate": _rate(len(right) + len(refused), n),
         "recovery_rate": _rate(len(ok), n),
         "wrong_place_rate": _rate(len(wrong), n),
@@ -208,6 +216,10 @@ def summarize(records):
         "gross_errors": sum(r["outcome"] == GROSS_ERROR for r in records),
         "confidently_wrong": sum(r["outcome"] in (WRONG_PLACE, GROSS_ERROR) for r in records),
         "scan_aliases": sum(bool(r.get("scan_alias")) for r in records),
+        # ties the camera left (Recoverer._scan_tiebreak), and those the scan told apart
+        "scan_tiebreaks": sum(bool(r.get("scan_tiebreak")) for r in records),
+        "told_by_scan": sum(bool(r.get("place")) and bool(r.get("scan_tiebreak"))
+                            for r in records),
         "covariance_coverage": covariance_coverage(records),
         "statuses": {s: sum(r["status"] == s for r in records)
                      for s in sorted({r["status"] for r in records})},
