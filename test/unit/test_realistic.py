@@ -151,8 +151,9 @@ def test_a_trigger_a_person_stands_in_front_of_leaves_no_place_to_name(world, li
     sim = ev.sim(ev.world, "random")
     walls = world.segments  # the legs in ev.world's are full height to in_view
     assert views.in_view(sim.renderer, walls, pose, case.target) >= 0.999
-    assert views.in_view(sim.renderer, walls, pose, case.target, people=True) < 0.5
-    assert case.target.id in views.hidden_pictures(sim.renderer, case, pose)
+    cover = views.Cover(sim.renderer, pose)
+    assert views.in_view(sim.renderer, walls, pose, case.target, cover) < 0.5
+    assert case.target.id in views.hidden_pictures(cover, case)
     assert views.answerable(case, library)
     assert not views.answerable(case, library, {case.target.id})
     # a trial there finds no trigger, and that is the right answer: none to name, not in view

@@ -39,7 +39,7 @@ from ..sim.simulation import ROBOT_RADIUS
 from . import fiducial
 from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score, symmetric_turns
-from .views import (Case, EvaluationError, adversarial_cases, answerable, covered_cases,
+from .views import (Case, Cover, EvaluationError, adversarial_cases, answerable, covered_cases,
                     hidden_pictures, is_thesis_library, offcentre_places, place_case,
                     sample_in_view, sees_case, triggers_in_view)
 
@@ -208,12 +208,12 @@ class Evaluation:
                 views += 1
                 # what the camera looks at: any trigger partly in the picture is a right answer
                 seen = triggers_in_view(sim.renderer, case.world, truth, threshold=0.01)
-                in_view = in_view or self._in_view(sim, case, seen, truth)
+                cover = Cover(sim.renderer, truth)
+                in_view = in_view or self._in_view(sim, case, seen, truth, cover)
                 # a place to name in some frame: its trigger not hidden by a person, ...
-                told = told or answerable(case, self.library,
-                                          hidden_pictures(sim.renderer, case, truth))
+                told = told or answerable(case, self.library, hidden_pictures(cover, case))
                 if case.target is not None:
-                    trigger_hidden = sim.renderer.hidden(truth, case.target)
+                    trigger_hidden = cover(case.target)
                 result = recoverer.recover(frame, self.scan(ranges))
             else:  # the room's second sighting
                 result = recoverer.recover_second(action.first, frame, action.rotation,
@@ -252,13 +252,14 @@ class Evaluation:
         record.update(score(result, truth, true_places, (cx, cy), self.library))
         return record
 
-    def _in_view(self, sim, case, seen, pose):
+    def _in_view(self, sim, case, seen, pose, cover):
         """In the goal population: the case's trigger and objects in view, past the walls and
-        the people in the frame (anywhere: some place's, within the campaigns' distance)."""
+        the people in the frame (`cover`; anywhere: some place's, within the campaigns'
+        distance)."""
         if case.target is not None:
-            return sees_case(sim.renderer, case, pose, people=True)
+            return sees_case(sim.renderer, case, pose, cover=cover)
         return any(sees_case(sim.renderer, place_case(case.world, o.place), pose,
-                             self.distance[1], people=True) for o in seen if o.place)
+                             self.distance[1], cover=cover) for o in seen if o.place)
 
     def _turn(self, sim, angle, dt=0.05):
         """Turn in place by `angle` (CCW > 0) at the node's search speed, then stand still as the

@@ -37,9 +37,23 @@ class EvaluationError(InputError):
     """A campaign that cannot be set up (no pose sees the trigger, unknown place, ...)."""
 
 
-def in_view(renderer, segments, pose, obj, people=False):
+class Cover:
+    """The share of each picture that what stands in front covers in the renderer's last frame
+    from `pose` (Renderer.hidden), each picture's computed once: a trial asks it of one frame's
+    trigger and objects for the field of view, for what is left to name and for the record."""
+
+    def __init__(self, renderer, pose):
+        self.renderer, self.pose, self._shares = renderer, pose, {}
+
+    def __call__(self, obj):
+        if obj.id not in self._shares:
+            self._shares[obj.id] = self.renderer.hidden(self.pose, obj)
+        return self._shares[obj.id]
+
+
+def in_view(renderer, segments, pose, obj, cover=None):
     """Share (0-1) of wall picture `obj` that the camera at base `pose` sees past the walls
-    (people: and past what stands in front of it, as drawn in the renderer's last frame)."""
+    (cover, a Cover of the frame from `pose`: and past what stands in front of it)."""
     (cx, cy, _), _ = renderer.camera_pose(pose)
     cam = np.array([cx, cy])
     if (cam - [obj.x, obj.y]) @ obj.normal <= 0:
@@ -63,7 +77,7 @@ def in_view(renderer, segments, pose, obj, people=False):
     t, _, _ = cast_rays(cam, dirs, segments)
     dist = np.hypot(dirs[:, 0], dirs[:, 1])
     seen = np.mean(t >= 1.0 - 0.02 / np.maximum(dist, 1e-6))
-    uncovered = 1.0 - renderer.hidden(pose, obj) if people else 1.0
+    uncovered = 1.0 - cover(obj) if cover is not None else 1.0
     return float(min(1.0, inside / area) * seen * uncovered)
 
 
@@ -73,25 +87,25 @@ def triggers_in_view(renderer, world, pose, threshold=0.999):
             and in_view(renderer, world.segments, pose, o) >= threshold]
 
 
-def sees_case(renderer, case, pose, max_distance=math.inf, people=False):
+def sees_case(renderer, case, pose, max_distance=math.inf, cover=None):
     """True when the case's trigger is fully in view, no more than MAX_OFF_AXIS off its normal
-    (and no further than max_distance), and each of its objects at least half in view (people:
+    (and no further than max_distance), and each of its objects at least half in view (cover:
     in_view's)."""
     segs, t = case.world.segments, case.target
     (cx, cy, _), _ = renderer.camera_pose(pose)
     d = math.hypot(t.x - cx, t.y - cy)
     off_axis = math.acos(min(1.0, ((cx - t.x) * t.normal[0] + (cy - t.y) * t.normal[1]) / d))
     return (d <= max_distance and off_axis <= MAX_OFF_AXIS
-            and in_view(renderer, segs, pose, t, people) >= 0.999
-            and all(in_view(renderer, segs, pose, o, people) >= OBJECT_IN_VIEW
+            and in_view(renderer, segs, pose, t, cover) >= 0.999
+            and all(in_view(renderer, segs, pose, o, cover) >= OBJECT_IN_VIEW
                     for o in case.objects))
 
 
-def hidden_pictures(renderer, case, pose):
+def hidden_pictures(cover, case):
     """The ids of the case's trigger and objects that something standing in front covers (at
-    least HIDDEN of each) in the renderer's last frame from `pose`."""
+    least HIDDEN of each) in the frame of `cover` (a Cover)."""
     pictures = ([case.target] if case.target is not None else []) + list(case.objects)
-    return {o.id for o in pictures if renderer.hidden(pose, o) >= HIDDEN}
+    return {o.id for o in pictures if cover(o) >= HIDDEN}
 
 
 def free_pose(sim, gridmap, x, y):
