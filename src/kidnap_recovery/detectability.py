@@ -39,7 +39,7 @@ FOCAL_PX = 1000.0
 PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
 PRINT_JPEG_QUALITY = 88  # a camera's JPEG: the photo's second pass (module docstring)
 CACHE_SUFFIX = ".detectability.json"
-VERSION = 5  # bump when the measurement changes: every cache entry goes stale
+VERSION = 6  # bump when the measurement changes: every cache entry goes stale
 
 
 @dataclass
@@ -114,7 +114,7 @@ def measure(pattern, matcher, sift, seed=0):
             for _ in range(TRIALS):
                 frame, view = _view(pattern.id, photo, size_m, size_px, math.radians(angle), rng)
                 region = ViewRegion(frame, view, size_m, obj.size_px[0] / pattern.width, 0.2,
-                                    sift=sift)
+                                    sift=sift, photo_mean=obj.mean)
                 r = matcher.match(region, pattern.id,
                                   refuse=lambda c, n: region.landing(c, size_m, 0.15))
                 if r.matched:

@@ -402,7 +402,7 @@ class ViewRegion:
     """
 
     def __init__(self, gray, view, size_m, photo_px_per_m, margin_m, max_pixels=25_000,
-                 sift=None, described=None):
+                 sift=None, described=None, photo_mean=None):
         w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
         ppm = min(photo_px_per_m, MAX_UPSAMPLE * view.px_per_m, np.sqrt(max_pixels / (w_m * h_m)))
         self.px_per_m = float(ppm)
@@ -418,12 +418,17 @@ class ViewRegion:
         else:
             shrink = None
         described = {} if described is None else described
-        key = (size, shrink, to_src.tobytes())
+        key = (size, shrink, to_src.tobytes(), photo_mean and round(photo_mean))
         if key not in described:
             src = gray if shrink is None else cv2.resize(gray, None, fx=shrink, fy=shrink,
                                                          interpolation=cv2.INTER_AREA)
             rect = cv2.warpPerspective(src, to_src, size, flags=cv2.INTER_CUBIC
                                        | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
+            if photo_mean is not None:
+                half = np.array(size_m) / 2 * ppm
+                x0, y0 = np.maximum(np.round(self.centre - half).astype(int), 0)
+                x1, y1 = np.round(self.centre + half).astype(int) + 1
+                rect = exposed_as(rect, (x0, y0, x1, y1), photo_mean)
             described[key] = _keypoints(rect, sift or cv2.SIFT_create(), 1.0, (0, 0))
         self.roi = (0, 0, size[0], size[1])
         self.points, self.min_size, self._desc = described[key]
@@ -443,6 +448,21 @@ class ViewRegion:
         (landing_error)."""
         quad = (np.asarray(corners, float) - self.centre) / self.px_per_m
         return landing_error(quad, size_m, tolerance_m)
+
+
+# the gain exposed_as may give a region: past it the region is too dark or too bright to mend
+EXPOSURE_GAINS = (0.5, 3.0)
+
+
+def exposed_as(rect, box, mean, gains=EXPOSURE_GAINS):
+    """`rect` under the gain that gives its part `box` (x0, y0, x1, y1) the grey-level mean
+    `mean` (the photo's): SIFT drops keypoints of low absolute contrast, so a picture under a
+    dimmer light than its photo's loses the keypoints its photo has (docs/thesis_deviations.md,
+    "Exposure of the predicted view")."""
+    x0, y0, x1, y1 = box
+    seen = float(rect[y0:y1, x0:x1].mean()) if x1 > x0 and y1 > y0 else 0.0
+    gain = float(np.clip(mean / max(seen, 1.0), *gains))
+    return cv2.convertScaleAbs(rect, alpha=gain)
 
 
 MAX_SIZE_CHANGE = 1.6  # on the wall, between a match's outline and the object's size
@@ -472,6 +492,7 @@ class _SiftObject:
         if desc is None or len(kps) < 4:
             raise ImageError(f"object '{pattern.id}' has too few SIFT features: {pattern.image}")
         self.id, self.size_px = pattern.id, (gray.shape[1], gray.shape[0])
+        self.mean = float(gray.mean())  # grey level (ViewRegion's exposure)
         self.size_m = (pattern.width, pattern.height)
         self.points = np.float32([k.pt for k in kps])
         self.sizes = np.float32([k.size for k in kps])

@@ -363,7 +363,8 @@ class _Frame:
         margin = min(MAX_VIEW_MARGIN_M, view.tolerance_m + VIEW_MARGIN_M)
         t0 = time.perf_counter()
         region = ViewRegion(self.gray, view, size_m, obj.size_px[0] / pattern.width, margin,
-                            sift=self.rec._sift, described=self._described)
+                            sift=self.rec._sift, described=self._described,
+                            photo_mean=obj.mean)
         self.describe_time += time.perf_counter() - t0
         report = self.rec.matcher.match(
             region, oid, refuse=lambda c, n: (region.landing(c, size_m, view.tolerance_m)

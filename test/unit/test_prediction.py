@@ -173,6 +173,29 @@ def test_a_match_of_the_wrong_size_on_the_wall_is_refused(lib, guided):
     assert region.landing(quad + [0.3 * region.px_per_m, 0], (0.9, 2.0), 0.15).startswith("landed")
 
 
+def test_a_view_under_a_dimmer_light_is_exposed_as_its_photo(lib, guided):
+    """A poster under 0.4 of the light loses the keypoints of low contrast and its match; the
+    region given the photo's mean grey level gets them back (matching.exposed_as)."""
+    from kidnap_recovery.matching import ViewRegion
+    renderer = Renderer(WORLD, effects=CLEAN)
+    pose = facing(lib, "D", 5.0, 0.0)
+    image = to_gray(renderer.render_clean(pose))
+    trigger = guided.detector.detect(image)[0]
+    view = guided.predictor.predict(trigger, [lib.places["D"]])[("D", "poster_1")]
+    obj, pattern = guided.matcher.objects["poster_1"], lib.objects["poster_1"]
+    size_m, ppm = (pattern.width, pattern.height), obj.size_px[0] / pattern.width
+    dim = np.round(image * 0.4).astype(np.uint8)
+
+    def region(gray, mean=None):
+        return ViewRegion(gray, view, size_m, ppm, 0.2, photo_mean=mean)
+
+    bright, dark, mended = region(image), region(dim), region(dim, obj.mean)
+    assert dark.n < 0.3 * bright.n and mended.n > 0.8 * bright.n, (bright.n, dark.n, mended.n)
+    inliers = [guided.matcher.match(r, "poster_1").details["n_inliers"]
+               for r in (bright, dark, mended)]
+    assert inliers[1] < 0.3 * inliers[0] and inliers[2] > 0.8 * inliers[0], inliers
+
+
 def test_the_matcher_leaves_opencvs_random_stream_alone(lib, guided):
     image = Renderer(WORLD).render(facing(lib, "B", 5.0, 0.0))
 
