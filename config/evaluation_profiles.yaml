@@ -5,10 +5,13 @@
 # change what another draws. What each part does: docs/evaluation.md, "Profiles".
 # Units: metres, degrees, fractions (0-1), grey-level gains.
 parts:
-  survey:                    # the library's marker poses measured by hand (a tape measure)
+  survey:                    # the library's marker and object poses measured by hand (a tape measure)
     sigma_xy: 0.03           # m, per axis, of each marker's (and second marker's) x, y
     sigma_z: 0.02            # m, of its height
     sigma_yaw_deg: 2.0       # of the direction it faces
+    layout_sigma_xy: 0.03    # m, per axis, of each layout object's x, y (0 0 0: the layout as hung)
+    layout_sigma_z: 0.02     # m, of its height
+    layout_sigma_yaw_deg: 2.0  # of the direction it faces
   calibration:               # the camera model the recovery is given is not the camera
     focal_pct: 2.0           # fx and fy off together by up to this (uniform)
     aspect_pct: 0.2          # and their ratio fx/fy by up to this
@@ -32,6 +35,7 @@ parts:
     walk_speed: 1.2          # m/s
     walk_length: 6.0         # m at most, and 0.5 m short of any wall or obstacle
     walk_interval: 30.0      # s they walk on between two kidnaps
+    restand: true            # the standing people drawn again at each kidnap (false: once a run)
   lighting:                  # not the light the library's photos were taken in
     exposure: 0.75           # gain on the whole frame
     white_balance_bgr: [0.9, 1.0, 1.1]

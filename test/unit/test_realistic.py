@@ -16,6 +16,7 @@ from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles,
 from kidnap_recovery.gridmap import OCCUPIED
 from kidnap_recovery.library import Library
 from kidnap_recovery.pose2d import wrap
+from kidnap_recovery.sim.geometry import point_segment_distance
 from kidnap_recovery.sim.simulation import Simulation
 from kidnap_recovery.sim.world import World
 
@@ -75,6 +76,36 @@ def test_survey_moves_markers_by_its_sizes_and_is_seeded(world, library):
     assert a.world is world and a.camera is world.camera
 
 
+def _layout_offsets(lib, library):
+    return np.array([[o.x - library.places[k].layout[oid].x, o.z - library.places[k].layout[oid].z,
+                      math.degrees(o.yaw - library.places[k].layout[oid].yaw)]
+                     for k, p in lib.places.items() for oid, o in (p.layout or {}).items()])
+
+
+def test_survey_moves_the_layouts_objects_on_their_own_stream(world, library):
+    a = setup(world, library, ["survey"])
+    off = _layout_offsets(a.library, library)
+    assert len(off) >= 5 and np.all(off != 0) and np.all(np.abs(off) < [0.15, 0.1, 10])
+    assert np.array_equal(off, _layout_offsets(setup(world, library, ["survey"]).library, library))
+    # an object several places hold was measured once: the same pose in each
+    shared = {}
+    for p in a.library.places.values():
+        for oid, o in (p.layout or {}).items():
+            truth = next(q.layout[oid] for q in library.places.values()
+                         if q.layout and oid in q.layout and q.layout[oid] == library.places[
+                             p.id].layout[oid])
+            shared.setdefault((oid, truth), set()).add(o)
+    assert all(len(poses) == 1 for poses in shared.values())
+    # off with zero sizes, and the markers' draws the same either way
+    profile = Profile.named("ideal", ["survey"])
+    still = dataclasses.replace(profile, sizes=dict(profile.sizes, survey=dict(
+        profile.sizes["survey"], layout_sigma_xy=0.0, layout_sigma_z=0.0,
+        layout_sigma_yaw_deg=0.0))).apply(world, library, world.camera, 3)
+    assert not np.any(_layout_offsets(still.library, library))
+    assert np.array_equal(_marker_offsets(still.library, library),
+                          _marker_offsets(a.library, library))
+
+
 def test_calibration_gives_the_recovery_another_camera(world, library):
     s, again = setup(world, library, ["calibration"]), setup(world, library, ["calibration"])
     cam, true = s.camera, world.camera
@@ -114,10 +145,11 @@ def test_mapping_run_map_differs_from_the_worlds_as_listed(world, library):
 
 
 def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
-    s = setup(world, library, ["clutter"], walking=0.0)
+    s = setup(world, library, ["clutter"], walking=0.0, restand=False)
     assert len(s.figures) == 8 + 2 * len(library.places) and not s.walkers
     assert np.array_equal(s.world.segments,
-                          setup(world, library, ["clutter"], walking=0.0).world.segments)
+                          setup(world, library, ["clutter"], walking=0.0,
+                                restand=False).world.segments)
     assert s.gridmap().data.tobytes() == world.to_gridmap().data.tobytes()  # the map lacks it
     person = s.figures[-1]
     trigger = next(o for o in world.objects if o.label == "trigger" and o.place == "F")
@@ -144,7 +176,7 @@ def test_a_trigger_a_person_stands_in_front_of_leaves_no_place_to_name(world, li
                                                                       tmp_path):
     profile = Profile.named("ideal", ["clutter"])
     profile = dataclasses.replace(profile, sizes=dict(
-        profile.sizes, clutter=dict(profile.sizes["clutter"], walking=0.0)))
+        profile.sizes, clutter=dict(profile.sizes["clutter"], walking=0.0, restand=False)))
     ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path), profile=profile)
     case = views.place_case(ev.world, "F")
     pose = behind(ev.setup.figures[-1], case.target)
@@ -196,11 +228,36 @@ def test_walking_people_move_between_kidnaps_and_are_seen_where_they_are(world, 
                                       - math.atan2(leg[1], leg[0])))))
         assert ranges[k] < np.hypot(*leg) + 0.1
         sim.image(pose)
-        assert (x, y) in [(f.x, f.y) for f in sim.renderer.walking]
+        assert (x, y) in [(f.x, f.y) for f in sim.renderer.crowd]
     assert np.ptp(np.array(places), axis=0).max() > 0.5
     # the map lacks them, and the robot's world (the bumper's, the in-view checks') too
     assert len(s.world.segments) == len(setup(world, library, ["clutter"],
                                               people_per_place=0).world.segments)
+
+
+def test_standing_people_are_drawn_again_at_each_kidnap(world, library):
+    s = setup(world, library, ["clutter"], walking=0.0)
+    assert len(s.figures) == 8 and s.standing is not None  # the boxes; the people are the crowd's
+    pose = (6.5, 1.5, math.pi)
+
+    def kidnaps(n):
+        sim = s.simulation(s.world, seed=1)
+        out = []
+        for _ in range(n):
+            sim.scan_at(pose, np.random.default_rng(0))
+            out.append(list(sim.standing_now))
+        return sim, out
+
+    sim, drawn = kidnaps(3)
+    assert drawn == kidnaps(3)[1]  # seeded
+    assert drawn[0] != drawn[1] != drawn[2]
+    assert all(len(d) == 2 * len(library.places) for d in drawn)  # walking 0: all stand
+    assert min(np.hypot(x - pose[0], y - pose[1]) for d in drawn for x, y in d) >= 0.58
+    # the laser sees the last kidnap's legs, the camera their figures
+    x, y = drawn[-1][0]
+    assert np.min(point_segment_distance(x, y, sim.segments(pose).T)) < 0.1
+    sim.image(pose)
+    assert (x, y) in [(f.x, f.y) for f in sim.renderer.crowd]
 
 
 def test_lighting_darkens_and_tints(world, library):

@@ -7,15 +7,16 @@
 the world's own map. Each part of `realistic` (sizes in config/evaluation_profiles.yaml) spoils
 one of these, drawing from its own random stream (seed, part):
 
-survey       the library's marker and second-marker poses as a tape measure gives them; the
-             world keeps the true ones (the library has no object poses to survey)
+survey       the library's marker and second-marker poses as a tape measure gives them, and its
+             layout's object poses (each object on its own); the world keeps the true ones
 calibration  the recovery's camera model: focal length and principal point off, no lens
              distortion (the frames are rendered with one), the mount off
 mapping      the map from a simulated mapping run (mapping_run) of the building with furniture
              along its walls and its doors in the other state: range noise, lost returns and
              sparse beams dot the walls, the space behind furniture stays unknown
 clutter      boxes on the floor and people in front of the triggers, some standing, some walking
-             to and fro (between two kidnaps they walk on): the laser sees the boxes and the
+             to and fro (between two kidnaps they walk on, and the standing ones are drawn
+             again where `restand` is on): the laser sees the boxes and the
              people's legs, the camera sees each as a flat upright rectangle facing it (drawn over
              the frame where no wall is nearer; a box's picture is not drawn)
 lighting     another exposure and white balance than the library's photos, and the ceiling lamp
@@ -59,7 +60,9 @@ class ProfileError(InputError):
 
 # -- the profiles file ---------------------------------------------------------------------------
 _SIZES = {  # part -> key -> kind: the keys a part takes and what each must be (_Checker.value)
-    "survey": {"sigma_xy": "length", "sigma_z": "length", "sigma_yaw_deg": "angle"},
+    "survey": {"sigma_xy": "length", "sigma_z": "length", "sigma_yaw_deg": "angle",
+               "layout_sigma_xy": "length", "layout_sigma_z": "length",
+               "layout_sigma_yaw_deg": "angle"},
     "calibration": {"focal_pct": "percent", "aspect_pct": "percent", "principal_px": "pixels",
                     "distortion": "list5",
                     "mount_sigma_xyz": "length", "mount_sigma_yaw_deg": "angle",
@@ -68,7 +71,8 @@ _SIZES = {  # part -> key -> kind: the keys a part takes and what each must be (
                 "pose_sigma": "length", "dropout": "fraction", "furniture": "count0",
                 "flip_doors": "bool"},
     "clutter": {"boxes": "count0", "people_per_place": "count0", "walking": "fraction",
-                "walk_speed": "speed", "walk_length": "length", "walk_interval": "duration"},
+                "walk_speed": "speed", "walk_length": "length", "walk_interval": "duration",
+                "restand": "bool"},
     "lighting": {"exposure": "gain", "white_balance_bgr": "gains3", "lamps_off": "fraction",
                  "lamp_radius": "length", "lamp_dim": "fraction"},
     "relief": {"objects": "names", "fold_deg": "fold"},
@@ -166,8 +170,10 @@ class Profile:
                 "source": os.path.relpath(self.source) if os.path.isfile(self.source)
                 else self.source}
 
-    def rng(self, seed, part):
-        return np.random.default_rng([int(seed), 17, PARTS.index(part)])
+    def rng(self, seed, part, *stream):
+        """The part's random stream (`stream`: one of its own, that switching the part's other
+        draws on or off does not shift)."""
+        return np.random.default_rng([int(seed), 17, PARTS.index(part), *stream])
 
     def apply(self, world, library, camera, seed, asset_dir="."):
         """The Setup of an evaluation with this profile (asset_dir: where the pictures it cuts
@@ -184,7 +190,7 @@ class Profile:
                 camera, mount, rng["calibration"], self.sizes["calibration"])
         furniture = (along_walls(world, rng["mapping"], self.sizes["mapping"]["furniture"])
                      if "mapping" in on else [])
-        boxes, people, walkers = [], [], []
+        boxes, people, walkers, crowd = [], [], [], None
         if "clutter" in on:
             c = self.sizes["clutter"]
             boxes = along_walls(world, rng["clutter"], c["boxes"],
@@ -192,6 +198,10 @@ class Profile:
             people = people_in_front(world, rng["clutter"], c["people_per_place"],
                                      avoid=furniture + boxes)
             people, walkers = walking(world, people, rng["clutter"], c, avoid=furniture + boxes)
+            if c["restand"]:  # the standing people are the crowd's, drawn again at each kidnap
+                crowd = Standing(world, furniture + boxes, c["people_per_place"],
+                                 1.0 - c["walking"], [int(seed), 17, PARTS.index("clutter"), 2])
+                people = []
         obstacles = ([b.segments for b in furniture + boxes]
                      + [leg for p in people for leg in legs(p)])
         robot_world = with_obstacles(world, obstacles)
@@ -203,14 +213,14 @@ class Profile:
         return Setup(
             profile=self, building=world, world=robot_world, drawn_segments=world.segments,
             drawn_colors=world.segment_colors,
-            library=(surveyed(library, rng["survey"], self.sizes["survey"]) if "survey" in on
-                     else library),
+            library=(surveyed(library, rng["survey"], self.sizes["survey"],
+                              self.rng(seed, "survey", 1)) if "survey" in on else library),
             camera=recovery_camera, mount=mount, render_camera=render_camera,
             map_world=(mapped_world(world, furniture, self.sizes["mapping"]) if "mapping" in on
                        else None),
             map_seed=[int(seed), 17, PARTS.index("mapping"), 1], figures=figures, lamps=lamps,
             lighting=self.sizes["lighting"] if "lighting" in on else None, walkers=walkers,
-            walk_interval=self.sizes["clutter"]["walk_interval"])
+            walk_interval=self.sizes["clutter"]["walk_interval"], standing=crowd)
 
 
 @dataclasses.dataclass
@@ -246,6 +256,7 @@ class Setup:
     lighting: dict
     walkers: list = dataclasses.field(default_factory=list)
     walk_interval: float = 0.0  # s the walkers walk on between two kidnaps
+    standing: object = None  # a Standing: the standing people drawn again at each kidnap
 
     def gridmap(self):
         """The map the recovery localizes against: the building's own (without the
@@ -264,9 +275,11 @@ class Setup:
                                     segment_colors=self.drawn_colors)
         lens = np.any(camera.distortion)
         pinhole = dataclasses.replace(camera, distortion=np.zeros(5)) if lens else camera
-        sim = (CrowdSimulation(drawn, self.walkers, self.walk_interval, seed=seed, camera=pinhole)
-               if self.walkers else Simulation(drawn, seed=seed, camera=pinhole))
-        if self.figures or self.walkers or self.lighting or lens:
+        crowded = self.walkers or self.standing is not None
+        sim = (CrowdSimulation(drawn, self.walkers, self.walk_interval, self.standing, seed=seed,
+                               camera=pinhole)
+               if crowded else Simulation(drawn, seed=seed, camera=pinhole))
+        if self.figures or crowded or self.lighting or lens:
             r = sim.renderer
             sim.renderer = SceneRenderer(drawn, self, camera, effects=r.webcam.effects,
                                          rng=r.webcam.rng)
@@ -285,11 +298,23 @@ def surveyed_pose(pose, rng, sizes):
         z=None if pose.z is None else pose.z + rng.normal(0, sizes["sigma_z"]))
 
 
-def surveyed(library, rng, sizes):
-    """The library with every marker pose off by the survey's error."""
+def surveyed(library, rng, sizes, layout_rng):
+    """The library with every marker pose off by the survey's error, and every object pose of
+    its layout by the layout's (layout_sigma_*, drawn from `layout_rng`: the markers' draws stay
+    those of a library without a layout). An object several places hold is measured once."""
+    layout_sizes = {k: sizes[f"layout_{k}"] for k in ("sigma_xy", "sigma_z", "sigma_yaw_deg")}
+    measured = {}
+
+    def object_pose(oid, pose):
+        key = (oid, pose.x, pose.y, pose.z, pose.yaw)
+        if key not in measured:
+            measured[key] = surveyed_pose(pose, layout_rng, layout_sizes)
+        return measured[key]
+
     places = {pid: dataclasses.replace(
         p, marker=surveyed_pose(p.marker, rng, sizes),
-        second_marker=p.second_marker and surveyed_pose(p.second_marker, rng, sizes))
+        second_marker=p.second_marker and surveyed_pose(p.second_marker, rng, sizes),
+        layout=p.layout and {oid: object_pose(oid, pose) for oid, pose in p.layout.items()})
         for pid, p in library.places.items()}
     return dataclasses.replace(library, places=places)
 
@@ -378,9 +403,10 @@ def _closest(seg, x, y):
     return p + u * e
 
 
-def people_in_front(world, rng, per_place, avoid=(), clearance=0.5):
+def people_in_front(world, rng, per_place, avoid=(), clearance=0.5, keep_clear=None):
     """Standing people: per_place of them 1.5-8 m in front of each place's trigger, up to 1.2 m
-    to its side, at least `clearance` from walls and obstacles. (x, y) each."""
+    to its side, at least `clearance` from walls and obstacles (and keep_clear, ((x, y), r):
+    r from that point). (x, y) each."""
     obstacles = np.vstack([world.segments] + [b.segments for b in avoid])
     out = []
     for t in (o for o in world.objects if o.label == "trigger" and o.place):
@@ -391,7 +417,9 @@ def people_in_front(world, rng, per_place, avoid=(), clearance=0.5):
             d, u = rng.uniform(1.5, 8.0), rng.uniform(-1.2, 1.2)
             p = np.array([t.x, t.y]) + d * t.normal + u * t.right
             if (np.min(point_segment_distance(p[0], p[1], obstacles.T)) < clearance
-                    or any(math.hypot(*(p - q)) < 0.8 for q in out)):
+                    or any(math.hypot(*(p - q)) < 0.8 for q in out)
+                    or (keep_clear is not None
+                        and math.hypot(*(p - keep_clear[0])) < keep_clear[1])):
                 continue
             out.append(p)
             placed += 1
@@ -446,19 +474,39 @@ def walking(world, people, rng, sizes, avoid=(), clearance=0.5):
 PERSONAL_SPACE = ROBOT_RADIUS + 0.4  # m: a walker's centre from the robot's, passing it
 
 
-class CrowdSimulation(Simulation):
-    """A Simulation with people walking: its clock runs with the robot's steps, and a kidnap's
-    first scan comes `interval` s after the last; the laser sees the walkers' legs where they
-    are, the camera their figures (set on the renderer before each frame)."""
+class Standing:
+    """The standing people of a crowd drawn again at each kidnap (clutter's `restand`): as
+    people_in_front draws them, per_place in front of each place's trigger, each standing with
+    probability `share` (the walkers are the others), none within PERSONAL_SPACE of the robot;
+    kidnap k's from its own random stream (seed + [k]), so the same run draws the same people."""
 
-    def __init__(self, world, walkers, interval, **kw):
+    def __init__(self, world, avoid, per_place, share, seed):
+        self.world, self.avoid, self.per_place = world, avoid, per_place
+        self.share, self.seed = share, list(seed)
+
+    def at_kidnap(self, k, robot):
+        rng = np.random.default_rng(self.seed + [int(k)])
+        people = people_in_front(self.world, rng, self.per_place, avoid=self.avoid,
+                                 keep_clear=(robot[:2], PERSONAL_SPACE))
+        return [p for p in people if rng.random() < self.share]
+
+
+class CrowdSimulation(Simulation):
+    """A Simulation with people walking (and standing people drawn again at each kidnap: a
+    Standing): its clock runs with the robot's steps, and a kidnap's first scan comes
+    `interval` s after the last; the laser sees the people's legs where they are, the camera
+    their figures (set on the renderer before each frame)."""
+
+    def __init__(self, world, walkers, interval, standing=None, **kw):
         super().__init__(world, **kw)
         self.walkers, self.interval, self.clock = walkers, interval, 0.0
+        self.standing, self.kidnaps, self.standing_now = standing, 0, []
 
     def positions(self, robot):
-        """Where the walkers are now, each stepping round the robot at `robot` (x, y, yaw)
-        rather than through it: PERSONAL_SPACE from its centre at the nearest."""
-        out = []
+        """Where the people are now: the standing ones where this kidnap put them, the walkers
+        each stepping round the robot at `robot` (x, y, yaw) rather than through it:
+        PERSONAL_SPACE from its centre at the nearest."""
+        out = list(self.standing_now)
         for walker in self.walkers:
             x, y = walker.at(self.clock)
             dx, dy = x - robot[0], y - robot[1]
@@ -481,13 +529,17 @@ class CrowdSimulation(Simulation):
         return self.laser.scan(self.segments(self.robot.pose), self.robot.pose, self.rng)
 
     def scan_at(self, pose, rng):
+        """A kidnap's first scan: the walkers walked on, the standing people stand elsewhere."""
         self.clock += self.interval
+        if self.standing is not None:
+            self.standing_now = self.standing.at_kidnap(self.kidnaps, pose)
+        self.kidnaps += 1
         return self.laser.scan(self.segments(pose), pose, rng)
 
     def image(self, pose=None, dt=0.1, yaw_rate=None):
         robot = self.robot.pose if pose is None else pose
-        self.renderer.walking = [Figure(x, y, *BODY, FIGURE_BGR[k % len(FIGURE_BGR)])
-                                 for k, (x, y) in enumerate(self.positions(robot))]
+        self.renderer.crowd = [Figure(x, y, *BODY, FIGURE_BGR[k % len(FIGURE_BGR)])
+                               for k, (x, y) in enumerate(self.positions(robot))]
         return super().image(pose, dt, yaw_rate)
 
 
@@ -643,11 +695,11 @@ class SceneRenderer(Renderer):
     def __init__(self, world, setup, camera, **kw):
         super().__init__(world, camera=camera, **kw)
         self.setup = setup
-        self.walking = []  # the walkers' figures where they are now (CrowdSimulation sets them)
+        self.crowd = []  # the crowd's figures where they are now (CrowdSimulation sets them)
 
     @property
     def figures(self):
-        return self.setup.figures + self.walking
+        return self.setup.figures + self.crowd
 
     def render_clean(self, pose):
         img = super().render_clean(pose)
