@@ -151,9 +151,14 @@ def select_beams(ranges, angles, range_min, range_max, max_beams):
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(ranges) & (ranges >= max(range_min, 0.0)) & (ranges < range_max)
     ok &= np.isfinite(angles)
-    idx = np.flatnonzero(ok)
-    if len(idx) > max_beams:
-        idx = idx[np.round(np.linspace(0, len(idx) - 1, max_beams)).astype(int)]
+    return evenly_spread(ranges[ok], angles[ok], max_beams)
+
+
+def evenly_spread(ranges, angles, max_beams):
+    """At most max_beams of the beams (ranges, angles), evenly spread over them."""
+    if len(ranges) <= max_beams:
+        return ranges, angles
+    idx = np.round(np.linspace(0, len(ranges) - 1, max_beams)).astype(int)
     return ranges[idx], angles[idx]
 
 

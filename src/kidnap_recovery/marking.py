@@ -32,10 +32,10 @@ import numpy as np
 
 from . import mapworld, yamlfile
 from .errors import InputError
-from .pose2d import wrap
-from .sim.simulation import ROBOT_RADIUS
+from .footprint import ROBOT_RADIUS
 from .library import (PLACE_KINDS, WALL_CLEARANCE_CELLS, Library, LibraryError, MarkerPose,
                       Pattern, Place, Validator, check_marker, set_distance)
+from .pose2d import wrap
 from .yamlfile import shown
 
 # Distances are ratios of small integers: compare with a tolerance so 0.6 passes 0.6.

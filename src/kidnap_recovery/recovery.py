@@ -20,13 +20,13 @@ from typing import Optional
 import cv2
 import numpy as np
 
+from .footprint import ROBOT_RADIUS
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
                        marker_sighting, room_turn)
-from .localizer import LikelihoodField, beam_endpoints, select_beams
+from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_beams
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
 from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
-from .sim.simulation import ROBOT_RADIUS
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
 RECOVERED = "recovered"
@@ -193,11 +193,11 @@ class ScanMatcher:
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
     RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
-    # The map's own error, in cells: every beam is scored against the same walls, so where the
-    # map has a wall a cell off (rasterizing, a SLAM map, a world traced from one) all beams
-    # agree on the same wrong pose and their number does not shrink it. Without it the marked
-    # Broun Hall's refined poses were 0.057 m off with σ of about 1 cm (truth inside the 95 %
-    # ellipse 50-56 %).
+    # The map's own error, in cells, when its maker does not state it (map_sigma): every beam
+    # is scored against the same walls, so where the map has a wall a cell off (a SLAM map, a
+    # world traced from one) all beams agree on the same wrong pose and their number does not
+    # shrink it. Without it the marked Broun Hall's refined poses were 0.057 m off with σ of
+    # about 1 cm (truth inside the 95 % ellipse 50-56 %).
     MAP_SIGMA_CELLS = 1.0
 
     # The beam model's two ways of missing the map (Probabilistic Robotics §6.3), told apart at
@@ -213,7 +213,10 @@ class ScanMatcher:
     # carrying a laser and a camera is thinner (a pose in a wall fits a scan of legs touching it)
     CLEARANCE = 0.1
 
-    def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0):
+    def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0,
+                 map_sigma=None):
+        """map_sigma: the σ (m) of where the map's walls are, when known (the evaluation's own
+        maps: evaluation/realistic.py map_sigma); default MAP_SIGMA_CELLS cells."""
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
         self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
@@ -225,7 +228,8 @@ class ScanMatcher:
             np.uint8), (self.fine.shape[1], self.fine.shape[0]),
             interpolation=cv2.INTER_NEAREST).astype(bool)
         self._log_tables = {}
-        self.map_sigma = self.MAP_SIGMA_CELLS * gridmap.resolution
+        self.map_sigma = (self.MAP_SIGMA_CELLS * gridmap.resolution if map_sigma is None
+                          else float(map_sigma))
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
         self.rng = np.random.default_rng(seed)
@@ -233,9 +237,11 @@ class ScanMatcher:
     # float32 ranges at range_max read a hair under a float64 range_max: no-returns all the same
     MAX_RANGE_TOLERANCE = 1e-4  # m
 
-    def _beams(self, scan, max_beams=None):
+    def _beams(self, scan):
+        """(the beams scored, at most max_beams evenly spread; how many valid beams the scan
+        has: within the laser's range and beyond the robot's footprint)."""
         if not np.isfinite(np.asarray(scan.mount, dtype=float)).all():
-            return np.zeros(0), np.zeros(0)  # no laser pose (bad TF): nothing measured
+            return (np.zeros(0), np.zeros(0)), 0  # no laser pose (bad TF): nothing measured
         ranges = np.array(scan.ranges, dtype=float)
         angles = np.asarray(scan.angles, dtype=float)
         # a beam ending on the robot's own footprint met its body or someone touching it, never a
@@ -244,9 +250,9 @@ class ScanMatcher:
         with np.errstate(invalid="ignore"):
             ranges[np.hypot(mx + ranges * np.cos(myaw + angles),
                             my + ranges * np.sin(myaw + angles)) < ROBOT_RADIUS] = np.nan
-        return select_beams(ranges, angles, scan.range_min,
-                            scan.range_max - self.MAX_RANGE_TOLERANCE,
-                            max_beams or self.max_beams)
+        valid = select_beams(ranges, angles, scan.range_min,
+                             scan.range_max - self.MAX_RANGE_TOLERANCE, ranges.size)
+        return evenly_spread(*valid, self.max_beams), len(valid[0])
 
     def _fine_cells(self, x, y):
         """(row, col, on the map) of map points in the half-cell grid."""
@@ -292,7 +298,7 @@ class ScanMatcher:
         return self._log_tables[log_floor]
 
     def agreement(self, pose, scan: Scan):
-        beams = self._beams(scan)
+        beams, _ = self._beams(scan)
         if len(beams[0]) == 0:
             return None  # nothing measured: the scan cannot confirm or contradict
         d = self._distances(np.array([pose], dtype=float), scan, beams)
@@ -381,8 +387,7 @@ class ScanMatcher:
         """The marker's estimate (x, y, yaw) and its 3×3 covariance, refined with the scan; the
         input back unchanged (and no information) when the scan has too few beams."""
         mean = np.asarray(pose, dtype=float)
-        beams = self._beams(scan)
-        in_range = len(self._beams(scan, max_beams=len(np.ravel(scan.ranges)))[0])
+        beams, in_range = self._beams(scan)
         if len(beams[0]) < 10:
             return ScanFit(mean, np.asarray(cov3, dtype=float), np.zeros((3, 3)), in_range)
         prior = np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2)
@@ -484,7 +489,8 @@ class Recoverer:
 
     def __init__(self, library, camera, mount, gridmap=None, pose_model="pnp", calibration=None,
                  min_confidence=MIN_CONFIDENCE, min_scan_agreement=0.6, refine=True, recognizer=None,
-                 **recognizer_args):
+                 map_sigma=None, **recognizer_args):
+        """map_sigma: the map's own error (m), if known (ScanMatcher)."""
         self.library, self.camera, self.mount = library, camera, mount
         self.pose_model, self.calibration = pose_model, calibration
         self.min_scan_agreement = min_scan_agreement
@@ -492,7 +498,8 @@ class Recoverer:
         self.recognizer = recognizer or Recognizer(library, min_confidence=min_confidence,
                                                    camera=camera, mount=mount, gridmap=gridmap,
                                                    **recognizer_args)
-        self.scan_matcher = ScanMatcher(gridmap) if gridmap is not None else None
+        self.scan_matcher = (ScanMatcher(gridmap, map_sigma=map_sigma) if gridmap is not None
+                             else None)
         self.refine = refine
         # the thesis's room model takes the room marker from a second frame (§3.4.2)
         self.room_detector = (TriggerDetector([library.room_marker])

@@ -14,7 +14,7 @@ from kidnap_recovery.evaluation import Evaluation, fiducial, summarize, views
 from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles, map_difference,
                                                   mapping_run)
 from kidnap_recovery.gridmap import OCCUPIED
-from kidnap_recovery.library import Library
+from kidnap_recovery.library import Library, PoseSigma
 from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.sim.simulation import Simulation
 from kidnap_recovery.sim.world import World
@@ -51,10 +51,25 @@ def test_the_profiles_file_names_every_part():
 
 def test_ideal_changes_nothing(world, library):
     s = setup(world, library, [])
-    assert s.library is library and s.camera is world.camera and s.render_camera is world.camera
+    assert s.camera is world.camera and s.render_camera is world.camera
     assert s.mount == world.camera_mount and s.world is world
     assert s.map_world is None and not s.figures and not s.lamps and s.lighting is None
     assert np.array_equal(s.gridmap().data, world.to_gridmap().data)
+    # the library's poses are the world's, and it says so (σ 0); the map's error is none
+    assert not _marker_offsets(s.library, library).any()
+    exact = PoseSigma(0.0, 0.0, 0.0, 0.0)
+    assert all(p.marker.sigma == exact for p in s.library.places.values())
+    assert s.library.places["F"].second_marker.sigma == exact
+    assert s.map_sigma() == 0.0
+
+
+def test_ideal_keeps_a_surveyed_marker_sigma(world, library):
+    own = PoseSigma(0.01, 0.02, 0.003)
+    place = library.places["A"]
+    surveyed_lib = dataclasses.replace(library, places=dict(
+        library.places, A=dataclasses.replace(place, marker=dataclasses.replace(
+            place.marker, sigma=own))))
+    assert setup(world, surveyed_lib, []).library.places["A"].marker.sigma == own
 
 
 def _marker_offsets(lib, library):
@@ -69,6 +84,11 @@ def test_survey_moves_markers_by_its_sizes_and_is_seeded(world, library):
     assert np.array_equal(off, _marker_offsets(b.library, library))  # the same seed
     assert np.all(off != 0) and np.all(np.abs(off[:, 0]) < 0.15) and np.all(np.abs(off[:, 1]) < 10)
     assert a.library.places["F"].second_marker != library.places["F"].second_marker
+    # and the library states the survey's σ, the recovery's covariance holds it
+    sizes = a.profile.sizes["survey"]
+    assert a.library.places["A"].marker.sigma == PoseSigma(
+        sizes["sigma_xy"], sizes["sigma_xy"], math.radians(sizes["sigma_yaw_deg"]),
+        sizes["sigma_z"])
     other = setup(world, library, ["survey"], seed=4)
     assert not np.array_equal(off, _marker_offsets(other.library, library))
     # the world (the truth) keeps its markers; the other parts are off
@@ -81,7 +101,8 @@ def test_calibration_gives_the_recovery_another_camera(world, library):
     assert (cam.fx, cam.cx, s.mount) == (again.camera.fx, again.camera.cx, again.mount)
     assert 0 < abs(cam.fx / true.fx - 1) <= 0.02 and 0 < abs(cam.cy - true.cy) <= 10
     assert not np.any(cam.distortion) and np.any(s.render_camera.distortion)
-    assert s.mount != world.camera_mount and s.library is library
+    assert s.mount != world.camera_mount
+    assert not _marker_offsets(s.library, library).any()  # the survey is not this part
     # the frames are rendered through the lens: straight walls bend
     sim = s.simulation(world, seed=1)
     plain = Simulation(world, seed=1)
@@ -111,6 +132,19 @@ def test_mapping_run_map_differs_from_the_worlds_as_listed(world, library):
                                 pose_sigma=0.0, spacing=1.0, beams=720))
     assert (map_difference(no_range, truth)["wall_cells_missing"]
             < d["wall_cells_missing"])  # the run's sizes make the difference
+
+
+def test_mapping_run_states_its_walls_error(world, library):
+    s = setup(world, library, ["mapping"])
+    sigma = s.map_sigma()
+    pose_sigma = s.profile.sizes["mapping"]["pose_sigma"]
+    # a stretch of wall is mapped by several stops: less than one stop's error, more than none
+    assert pose_sigma / 4 < sigma < pose_sigma
+    assert np.array_equal(mapping_run(s.map_world, np.random.default_rng(s.map_seed),
+                                      s.profile.sizes["mapping"]).data, s.gridmap().data)
+    exact = mapping_run(s.map_world, np.random.default_rng(s.map_seed),
+                        dict(s.profile.sizes["mapping"], pose_sigma=0.0), with_sigma=True)[1]
+    assert exact == 0.0
 
 
 def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):

@@ -110,6 +110,18 @@ def test_a_corridor_recovery_is_long_along_the_corridor(corridor):
     assert fit.alias is None and fit.beams > 400
 
 
+def test_a_stated_map_error_replaces_the_default_cell(corridor):
+    grid = corridor.to_gridmap()
+    truth, start = (0.0, 0.0, 0.0), (0.2, 0.15, math.radians(2))
+    assert ScanMatcher(grid).map_sigma == ScanMatcher.MAP_SIGMA_CELLS * grid.resolution
+    scan = laser_scan(corridor, truth)
+    default = ScanMatcher(grid).refine(start, MARKER_COV, scan)
+    exact = ScanMatcher(grid, map_sigma=0.0).refine(start, MARKER_COV, scan)
+    # the world's own map: across the corridor only the scan's own spread is left
+    assert sigma(exact.covariance)[1] < 0.8 * sigma(default.covariance)[1]
+    assert abs(exact.pose[1]) < 0.03
+
+
 def test_pillars_in_range_pin_the_pose_far_beyond_the_marker(atrium):
     truth = (0.0, -3.0, math.pi / 2)  # looking north between the pillars: all four in range
     fit = ScanMatcher(atrium.to_gridmap()).refine((0.15, -2.9, math.radians(91)), MARKER_COV,

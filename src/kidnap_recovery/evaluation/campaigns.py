@@ -89,6 +89,9 @@ class Evaluation:
         self.world = self.setup.world
         own = self.world.to_gridmap()
         self.gridmap = gridmap if gridmap is not None else self.setup.gridmap()
+        # how far its walls are from the building's, when the evaluation made the map; a user's
+        # map is taken as a SLAM map (the ScanMatcher's default)
+        self.map_sigma = None if gridmap is not None else self.setup.map_sigma()
         self.floor = own if gridmap is None else gridmap.restricted_to(own)  # kidnaps land here
         self._recognizer = None
         self._sims, self._cases = {}, {}
@@ -100,7 +103,8 @@ class Evaluation:
         p = self.params.publish
         rec = Recoverer(self.setup.library, self.setup.camera, self.setup.mount, self.gridmap,
                         pose_model=self.pose_model, recognizer=self._recognizer,
-                        min_confidence=p.min_confidence, min_scan_agreement=p.min_scan_agreement)
+                        min_confidence=p.min_confidence, min_scan_agreement=p.min_scan_agreement,
+                        map_sigma=self.map_sigma)
         self._recognizer = rec.recognizer
         return rec
 

@@ -28,6 +28,7 @@ The furniture and clutter are laser obstacles (World.segments) the renderer does
 walls: the robot's world is the drawn world plus them.
 """
 import dataclasses
+import functools
 import math
 import os
 
@@ -38,6 +39,7 @@ from .. import yamlfile
 from ..camera import CameraMount
 from ..errors import InputError
 from ..gridmap import FREE, OCCUPIED, UNKNOWN
+from ..library import PoseSigma
 from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.renderer import NEAR, Renderer
 from ..sim.simulation import ROBOT_RADIUS, Simulation
@@ -204,7 +206,7 @@ class Profile:
             profile=self, building=world, world=robot_world, drawn_segments=world.segments,
             drawn_colors=world.segment_colors,
             library=(surveyed(library, rng["survey"], self.sizes["survey"]) if "survey" in on
-                     else library),
+                     else as_built(library)),
             camera=recovery_camera, mount=mount, render_camera=render_camera,
             map_world=(mapped_world(world, furniture, self.sizes["mapping"]) if "mapping" in on
                        else None),
@@ -252,8 +254,21 @@ class Setup:
         obstacles), or the mapping run's."""
         if self.map_world is None:
             return self.building.to_gridmap()
+        return self._mapped[0]
+
+    def map_sigma(self):
+        """The σ (m) of where gridmap()'s walls are, as it is made (the ScanMatcher's map
+        error). The world's own map: 0, its error is inside the likelihood's flat top (a wall
+        is the band of cells whose centres lie within half its thickness of the wall's line:
+        the line always runs between the band's outer cell centres, where the likelihood field
+        reads 0). The mapping run's: each stop's walls are off by where the mapper thinks it
+        stood, a wall cell by the mean over the stops that saw it (mapping_run)."""
+        return 0.0 if self.map_world is None else self._mapped[1]
+
+    @functools.cached_property
+    def _mapped(self):
         return mapping_run(self.map_world, np.random.default_rng(self.map_seed),
-                           self.profile.sizes["mapping"])
+                           self.profile.sizes["mapping"], with_sigma=True)
 
     def simulation(self, world, seed):
         """A Simulation of `world` (the robot's world, or one altered from it): the laser and
@@ -286,10 +301,30 @@ def surveyed_pose(pose, rng, sizes):
 
 
 def surveyed(library, rng, sizes):
-    """The library with every marker pose off by the survey's error."""
+    """The library with every marker pose off by the survey's error, and saying so: each
+    marker's `sigma:` is the survey's (as `kidnap_recovery survey` writes one), so that the
+    recovery's covariance holds the error it has, not a guess at it."""
+    sigma = PoseSigma(sizes["sigma_xy"], sizes["sigma_xy"], math.radians(sizes["sigma_yaw_deg"]),
+                      sizes["sigma_z"])
+
+    def measured(pose):
+        return dataclasses.replace(surveyed_pose(pose, rng, sizes), sigma=sigma)
+    return _with_markers(library, measured)
+
+
+def as_built(library):
+    """The library of a world made from it (the ideal profile): its marker poses are the
+    world's, and a marker that states no `sigma:` says so (σ 0) instead of being taken for a
+    tape measure's survey."""
+    exact = PoseSigma(0.0, 0.0, 0.0, 0.0)
+    return _with_markers(library, lambda pose: pose if pose.sigma is not None
+                         else dataclasses.replace(pose, sigma=exact))
+
+
+def _with_markers(library, change):
+    """The library with `change` applied to every marker and second-marker pose."""
     places = {pid: dataclasses.replace(
-        p, marker=surveyed_pose(p.marker, rng, sizes),
-        second_marker=p.second_marker and surveyed_pose(p.second_marker, rng, sizes))
+        p, marker=change(p.marker), second_marker=p.second_marker and change(p.second_marker))
         for pid, p in library.places.items()}
     return dataclasses.replace(library, places=places)
 
@@ -524,12 +559,18 @@ def mapped_world(world, furniture, sizes):
                                            for d in world.doors))
 
 
-def mapping_run(world, rng, sizes, resolution=0.05):
+WALL_STRETCH = 0.5  # m: the stretch of a mapped wall whose stops' errors a scan averages
+
+
+def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
     """The occupancy grid a mapping run of `world` makes: stops every `spacing` m over the free
     space (jittered), a full turn of `beams` beams at each, with range noise, lost returns and
     the mapper's own pose error; a cell is occupied where returns land more often than beams
     pass through it, free where beams only pass, unknown where none came. The same extent as
-    World.to_gridmap(), so the two compare cell by cell."""
+    World.to_gridmap(), so the two compare cell by cell. with_sigma: (grid, the σ (m) of where
+    its walls are): a stop's returns land off by its pose error (σ, and σ/10 rad turning them
+    by their RMS range), a stretch of wall by the mean of the errors of the stops that mapped
+    it (those with a return within WALL_STRETCH); the RMS over the wall cells."""
     grid = world.to_gridmap(resolution)
     truth = grid.data.copy()
     laser = world.laser
@@ -546,6 +587,12 @@ def mapping_run(world, rng, sizes, resolution=0.05):
     dirs = np.column_stack([np.cos(angles), np.sin(angles)])
     hits = np.zeros(truth.shape, np.int32)
     passes = np.zeros(truth.shape, np.int32)
+    # per cell, the stops with a return within WALL_STRETCH of it (a scan's beams land on a
+    # stretch of wall mapped by all of them) and the sum of their error variances
+    stops_hit = np.zeros(truth.shape, np.int32)
+    offset_var = np.zeros(truth.shape)
+    k = int(round(WALL_STRETCH / resolution))
+    disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
     step = resolution / 2
     for sx, sy in stops:
         t, _, _ = cast_rays((sx, sy), dirs, world.segments)
@@ -564,12 +611,23 @@ def mapping_run(world, rng, sizes, resolution=0.05):
         px = ox + d[:, 0:1] * n[None, :]
         py = oy + d[:, 1:2] * n[None, :]
         _accumulate(grid, passes, px[along], py[along])
-        _accumulate(grid, hits, ox + d[returned, 0] * r[returned],
-                    oy + d[returned, 1] * r[returned])
+        hx, hy = ox + d[returned, 0] * r[returned], oy + d[returned, 1] * r[returned]
+        _accumulate(grid, hits, hx, hy)
+        if with_sigma:  # the cells near this stop's returns, and its error's variance there
+            mine = np.zeros(truth.shape, np.int32)
+            _accumulate(grid, mine, hx, hy)
+            near = cv2.dilate((mine > 0).astype(np.uint8), disk) > 0
+            stops_hit[near] += 1
+            reach = float(np.sqrt(np.mean(r[returned] ** 2))) if returned.any() else 0.0
+            offset_var[near] += sizes["pose_sigma"] ** 2 * (1 + (reach / 10) ** 2)
     data = np.full(truth.shape, UNKNOWN, np.int8)
     data[passes > 0] = FREE
     data[(hits > 0) & (hits >= 0.5 * passes)] = OCCUPIED
-    return dataclasses.replace(grid, data=data, source=f"{world.source} (mapping run)")
+    mapped = dataclasses.replace(grid, data=data, source=f"{world.source} (mapping run)")
+    if not with_sigma:
+        return mapped
+    wall = (data == OCCUPIED) & (stops_hit > 0)
+    return mapped, float(np.sqrt(np.mean(offset_var[wall] / stops_hit[wall] ** 2)))
 
 
 def _accumulate(grid, counts, x, y):

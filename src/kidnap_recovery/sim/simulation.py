@@ -7,11 +7,10 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..footprint import ROBOT_RADIUS
 from .geometry import point_segment_distance
 from .renderer import Renderer
 from .robot import Robot, random_free_pose
-
-ROBOT_RADIUS = 0.18  # m, a Kobuki base
 
 
 class Simulation:
