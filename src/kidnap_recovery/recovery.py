@@ -216,7 +216,8 @@ class ScanMatcher:
     def __init__(self, gridmap, hit_distance=0.15, max_beams=90, samples=300, rounds=4, seed=0,
                  map_sigma=None):
         """map_sigma: the σ (m) of where the map's walls are, when known (the evaluation's own
-        maps: evaluation/realistic.py map_sigma); default MAP_SIGMA_CELLS cells."""
+        maps: evaluation/realistic.py map_sigma): one for the whole map, or one per cell (an
+        array of the map's shape, NaN away from walls); default MAP_SIGMA_CELLS cells."""
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
         self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
@@ -228,8 +229,9 @@ class ScanMatcher:
             np.uint8), (self.fine.shape[1], self.fine.shape[0]),
             interpolation=cv2.INTER_NEAREST).astype(bool)
         self._log_tables = {}
-        self.map_sigma = (self.MAP_SIGMA_CELLS * gridmap.resolution if map_sigma is None
-                          else float(map_sigma))
+        if map_sigma is None:
+            map_sigma = self.MAP_SIGMA_CELLS * gridmap.resolution
+        self.map_sigma = map_sigma if np.ndim(map_sigma) else float(map_sigma)
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
         self.rng = np.random.default_rng(seed)
@@ -286,6 +288,20 @@ class ScanMatcher:
         ok[inside] = ((self.fine[row[inside], col[inside]] >= self.CLEARANCE)
                       & self.open[row[inside], col[inside]])
         return ok
+
+    def _map_sigma_at(self, pose, scan, beams):
+        """The map's error where the beams end from `pose`: its one σ, or the RMS of its
+        per-cell σ there (of the whole map's walls when no beam ends near one)."""
+        if not np.ndim(self.map_sigma):
+            return self.map_sigma
+        grid = self.field.map
+        row, col = grid.world_to_cell(*beam_endpoints(np.atleast_2d(pose), *beams, scan.mount))
+        inside = grid.inside(row, col)
+        there = self.map_sigma[row[inside], col[inside]]
+        there = there[np.isfinite(there)]
+        if there.size == 0:
+            there = self.map_sigma[np.isfinite(self.map_sigma)]
+        return float(np.sqrt(np.mean(np.square(there)))) if there.size else 0.0
 
     def _log_table(self, log_floor):
         """Each half cell's log-likelihood of a beam ending there: a hit's, or in the open a
@@ -419,7 +435,8 @@ class ScanMatcher:
         # the published covariance: the scan's information with the map's error added, fused
         # with the marker's (the map's error turns the heading by about σ over the beams' reach)
         scan_cov = np.linalg.inv(info + np.eye(3) * ScanFit.UNCONSTRAINED)
-        map_cov = np.diag([self.map_sigma, self.map_sigma, self.map_sigma / reach]) ** 2
+        map_sigma = self._map_sigma_at(best, scan, beams)
+        map_cov = np.diag([map_sigma, map_sigma, map_sigma / reach]) ** 2
         fused = np.linalg.inv(prior_inv + np.linalg.inv(scan_cov + map_cov))
         # added to the sampled posterior (its flat tops and the gate's cut are kept)
         cov = post + (fused - np.linalg.inv(prior_inv + info)) + np.diag(self.MIN_SIGMA ** 2)

@@ -136,15 +136,19 @@ def test_mapping_run_map_differs_from_the_worlds_as_listed(world, library):
 
 def test_mapping_run_states_its_walls_error(world, library):
     s = setup(world, library, ["mapping"])
-    sigma = s.map_sigma()
+    grid, sigma = s.gridmap(), s.map_sigma()
+    assert sigma.shape == grid.data.shape
+    walls = np.isfinite(sigma)
+    assert walls[grid.data == OCCUPIED].all() and not walls[grid.data != OCCUPIED].all()
     pose_sigma = s.profile.sizes["mapping"]["pose_sigma"]
     # a stretch of wall is mapped by several stops: less than one stop's error, more than none
-    assert pose_sigma / 4 < sigma < pose_sigma
+    rms = math.sqrt(np.mean(sigma[walls] ** 2))
+    assert pose_sigma / 4 < rms < pose_sigma and sigma[walls].max() > rms
     assert np.array_equal(mapping_run(s.map_world, np.random.default_rng(s.map_seed),
-                                      s.profile.sizes["mapping"]).data, s.gridmap().data)
+                                      s.profile.sizes["mapping"]).data, grid.data)
     exact = mapping_run(s.map_world, np.random.default_rng(s.map_seed),
                         dict(s.profile.sizes["mapping"], pose_sigma=0.0), with_sigma=True)[1]
-    assert exact == 0.0
+    assert np.nanmax(exact) == 0.0
 
 
 def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):

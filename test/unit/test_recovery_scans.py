@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, marker_sighting
+from kidnap_recovery.gridmap import OCCUPIED
 from kidnap_recovery.recognition import Recognition
 from kidnap_recovery.recovery import (Recoverer, RecoveryResult, Scan, ScanMatcher, mahalanobis2,
                                       scans_alike)
@@ -120,6 +121,15 @@ def test_a_stated_map_error_replaces_the_default_cell(corridor):
     # the world's own map: across the corridor only the scan's own spread is left
     assert sigma(exact.covariance)[1] < 0.8 * sigma(default.covariance)[1]
     assert abs(exact.pose[1]) < 0.03
+    # a σ per cell: the one where the beams end counts, not the one elsewhere
+    walls = grid.data == OCCUPIED
+    field = np.where(walls, 0.05, np.nan)
+    far = np.where(walls, 0.0, np.nan)
+    far[:, : far.shape[1] // 10] = 0.05  # only the corridor's far end, out of the laser's reach
+    per_cell = ScanMatcher(grid, map_sigma=field).refine(start, MARKER_COV, scan)
+    elsewhere = ScanMatcher(grid, map_sigma=far).refine(start, MARKER_COV, scan)
+    assert sigma(per_cell.covariance)[1] == pytest.approx(sigma(default.covariance)[1], rel=0.1)
+    assert sigma(elsewhere.covariance)[1] == pytest.approx(sigma(exact.covariance)[1], rel=0.1)
 
 
 def test_pillars_in_range_pin_the_pose_far_beyond_the_marker(atrium):

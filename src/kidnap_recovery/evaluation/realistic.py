@@ -261,8 +261,8 @@ class Setup:
         error). The world's own map: 0, its error is inside the likelihood's flat top (a wall
         is the band of cells whose centres lie within half its thickness of the wall's line:
         the line always runs between the band's outer cell centres, where the likelihood field
-        reads 0). The mapping run's: each stop's walls are off by where the mapper thinks it
-        stood, a wall cell by the mean over the stops that saw it (mapping_run)."""
+        reads 0). The mapping run's: per cell (mapping_run), each stop's walls off by where the
+        mapper thinks it stood, a stretch of wall by the mean over the stops that saw it."""
         return 0.0 if self.map_world is None else self._mapped[1]
 
     @functools.cached_property
@@ -560,6 +560,7 @@ def mapped_world(world, furniture, sizes):
 
 
 WALL_STRETCH = 0.5  # m: the stretch of a mapped wall whose stops' errors a scan averages
+WALL_REACH = 0.1  # m: how far from a mapped wall cell a beam that hit that wall may end
 
 
 def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
@@ -568,9 +569,10 @@ def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
     the mapper's own pose error; a cell is occupied where returns land more often than beams
     pass through it, free where beams only pass, unknown where none came. The same extent as
     World.to_gridmap(), so the two compare cell by cell. with_sigma: (grid, the σ (m) of where
-    its walls are): a stop's returns land off by its pose error (σ, and σ/10 rad turning them
-    by their RMS range), a stretch of wall by the mean of the errors of the stops that mapped
-    it (those with a return within WALL_STRETCH); the RMS over the wall cells."""
+    its walls are, per cell: NaN away from them): a stop's returns land off by its pose error
+    (σ, and σ/10 rad turning them by their RMS range), a stretch of wall by the mean of the
+    errors of the stops that mapped it (those with a return within WALL_STRETCH); each wall
+    cell's σ reaches the cells a beam ending on that wall may end in (WALL_REACH)."""
     grid = world.to_gridmap(resolution)
     truth = grid.data.copy()
     laser = world.laser
@@ -627,7 +629,13 @@ def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
     if not with_sigma:
         return mapped
     wall = (data == OCCUPIED) & (stops_hit > 0)
-    return mapped, float(np.sqrt(np.mean(offset_var[wall] / stops_hit[wall] ** 2)))
+    sigma = np.zeros(truth.shape, np.float32)
+    sigma[wall] = np.sqrt(offset_var[wall] / stops_hit[wall] ** 2)
+    reach = int(round(WALL_REACH / resolution))
+    spread = cv2.dilate(sigma, cv2.getStructuringElement(cv2.MORPH_ELLIPSE,
+                                                         (2 * reach + 1, 2 * reach + 1)))
+    near = cv2.dilate(wall.astype(np.uint8), np.ones((2 * reach + 1,) * 2, np.uint8)) > 0
+    return mapped, np.where(near, spread, np.nan)
 
 
 def _accumulate(grid, counts, x, y):
