@@ -29,6 +29,7 @@ The furniture and clutter are laser obstacles (World.segments) the renderer does
 walls: the robot's world is the drawn world plus them.
 """
 import dataclasses
+import functools
 import math
 import os
 
@@ -39,6 +40,7 @@ from .. import yamlfile
 from ..camera import CameraMount
 from ..errors import InputError
 from ..gridmap import FREE, OCCUPIED, UNKNOWN
+from ..library import PoseSigma
 from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.renderer import NEAR, Renderer
 from ..sim.simulation import ROBOT_RADIUS, Simulation
@@ -214,7 +216,8 @@ class Profile:
             profile=self, building=world, world=robot_world, drawn_segments=world.segments,
             drawn_colors=world.segment_colors,
             library=(surveyed(library, rng["survey"], self.sizes["survey"],
-                              self.rng(seed, "survey", 1)) if "survey" in on else library),
+                              self.rng(seed, "survey", 1)) if "survey" in on
+                     else as_built(library)),
             camera=recovery_camera, mount=mount, render_camera=render_camera,
             map_world=(mapped_world(world, furniture, self.sizes["mapping"]) if "mapping" in on
                        else None),
@@ -263,8 +266,21 @@ class Setup:
         obstacles), or the mapping run's."""
         if self.map_world is None:
             return self.building.to_gridmap()
+        return self._mapped[0]
+
+    def map_sigma(self):
+        """The σ (m) of where gridmap()'s walls are, as it is made (the ScanMatcher's map
+        error). The world's own map: 0, its error is inside the likelihood's flat top (a wall
+        is the band of cells whose centres lie within half its thickness of the wall's line:
+        the line always runs between the band's outer cell centres, where the likelihood field
+        reads 0). The mapping run's: per cell (mapping_run), each stop's walls off by where the
+        mapper thinks it stood, a stretch of wall by the mean over the stops that saw it."""
+        return 0.0 if self.map_world is None else self._mapped[1]
+
+    @functools.cached_property
+    def _mapped(self):
         return mapping_run(self.map_world, np.random.default_rng(self.map_seed),
-                           self.profile.sizes["mapping"])
+                           self.profile.sizes["mapping"], with_sigma=True)
 
     def simulation(self, world, seed):
         """A Simulation of `world` (the robot's world, or one altered from it): the laser and
@@ -299,9 +315,15 @@ def surveyed_pose(pose, rng, sizes):
 
 
 def surveyed(library, rng, sizes, layout_rng):
-    """The library with every marker pose off by the survey's error, and every object pose of
-    its layout by the layout's (layout_sigma_*, drawn from `layout_rng`: the markers' draws stay
-    those of a library without a layout). An object several places hold is measured once."""
+    """The library with every marker pose off by the survey's error, and saying so: each
+    marker's `sigma:` is the survey's (as `kidnap_recovery survey` writes one), so that the
+    recovery's covariance holds the error it has, not a guess at it. Every object pose of its
+    layout is off by the layout's error (layout_sigma_*, drawn from `layout_rng`: the markers'
+    draws stay those of a library without a layout); an object several places hold is measured
+    once. The layout's σ is left unstated: the recovery then takes a tape measure's, the size
+    the profile draws."""
+    sigma = PoseSigma(sizes["sigma_xy"], sizes["sigma_xy"], math.radians(sizes["sigma_yaw_deg"]),
+                      sizes["sigma_z"])
     layout_sizes = {k: sizes[f"layout_{k}"] for k in ("sigma_xy", "sigma_z", "sigma_yaw_deg")}
     measured = {}
 
@@ -311,10 +333,27 @@ def surveyed(library, rng, sizes, layout_rng):
             measured[key] = surveyed_pose(pose, layout_rng, layout_sizes)
         return measured[key]
 
+    def marker(pose):
+        return dataclasses.replace(surveyed_pose(pose, rng, sizes), sigma=sigma)
+    return _with_poses(library, marker, object_pose)
+
+
+def as_built(library):
+    """The library of a world made from it (the ideal profile): its marker poses are the
+    world's, and a marker that states no `sigma:` says so (σ 0) instead of being taken for a
+    tape measure's survey."""
+    exact = PoseSigma(0.0, 0.0, 0.0, 0.0)
+    return _with_poses(library, lambda pose: pose if pose.sigma is not None
+                       else dataclasses.replace(pose, sigma=exact))
+
+
+def _with_poses(library, marker, layout_object=None):
+    """The library with `marker` applied to every marker and second-marker pose, in the places'
+    order, and layout_object(object id, pose) to every object pose of a layout."""
     places = {pid: dataclasses.replace(
-        p, marker=surveyed_pose(p.marker, rng, sizes),
-        second_marker=p.second_marker and surveyed_pose(p.second_marker, rng, sizes),
-        layout=p.layout and {oid: object_pose(oid, pose) for oid, pose in p.layout.items()})
+        p, marker=marker(p.marker), second_marker=p.second_marker and marker(p.second_marker),
+        layout=(p.layout and {oid: layout_object(oid, pose) for oid, pose in p.layout.items()}
+                if layout_object else p.layout))
         for pid, p in library.places.items()}
     return dataclasses.replace(library, places=places)
 
@@ -576,12 +615,20 @@ def mapped_world(world, furniture, sizes):
                                            for d in world.doors))
 
 
-def mapping_run(world, rng, sizes, resolution=0.05):
+WALL_STRETCH = 0.5  # m: the stretch of a mapped wall whose stops' errors a scan averages
+WALL_REACH = 0.1  # m: how far from a mapped wall cell a beam that hit that wall may end
+
+
+def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
     """The occupancy grid a mapping run of `world` makes: stops every `spacing` m over the free
     space (jittered), a full turn of `beams` beams at each, with range noise, lost returns and
     the mapper's own pose error; a cell is occupied where returns land more often than beams
     pass through it, free where beams only pass, unknown where none came. The same extent as
-    World.to_gridmap(), so the two compare cell by cell."""
+    World.to_gridmap(), so the two compare cell by cell. with_sigma: (grid, the σ (m) of where
+    its walls are, per cell: NaN away from them): a stop's returns land off by its pose error
+    (σ, and σ/10 rad turning them by their RMS range), a stretch of wall by the mean of the
+    errors of the stops that mapped it (those with a return within WALL_STRETCH); each wall
+    cell's σ reaches the cells a beam ending on that wall may end in (WALL_REACH)."""
     grid = world.to_gridmap(resolution)
     truth = grid.data.copy()
     laser = world.laser
@@ -598,6 +645,12 @@ def mapping_run(world, rng, sizes, resolution=0.05):
     dirs = np.column_stack([np.cos(angles), np.sin(angles)])
     hits = np.zeros(truth.shape, np.int32)
     passes = np.zeros(truth.shape, np.int32)
+    # per cell, the stops with a return within WALL_STRETCH of it (a scan's beams land on a
+    # stretch of wall mapped by all of them) and the sum of their error variances
+    stops_hit = np.zeros(truth.shape, np.int32)
+    offset_var = np.zeros(truth.shape)
+    k = int(round(WALL_STRETCH / resolution))
+    disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
     step = resolution / 2
     for sx, sy in stops:
         t, _, _ = cast_rays((sx, sy), dirs, world.segments)
@@ -616,12 +669,29 @@ def mapping_run(world, rng, sizes, resolution=0.05):
         px = ox + d[:, 0:1] * n[None, :]
         py = oy + d[:, 1:2] * n[None, :]
         _accumulate(grid, passes, px[along], py[along])
-        _accumulate(grid, hits, ox + d[returned, 0] * r[returned],
-                    oy + d[returned, 1] * r[returned])
+        hx, hy = ox + d[returned, 0] * r[returned], oy + d[returned, 1] * r[returned]
+        _accumulate(grid, hits, hx, hy)
+        if with_sigma:  # the cells near this stop's returns, and its error's variance there
+            mine = np.zeros(truth.shape, np.int32)
+            _accumulate(grid, mine, hx, hy)
+            near = cv2.dilate((mine > 0).astype(np.uint8), disk) > 0
+            stops_hit[near] += 1
+            reach = float(np.sqrt(np.mean(r[returned] ** 2))) if returned.any() else 0.0
+            offset_var[near] += sizes["pose_sigma"] ** 2 * (1 + (reach / 10) ** 2)
     data = np.full(truth.shape, UNKNOWN, np.int8)
     data[passes > 0] = FREE
     data[(hits > 0) & (hits >= 0.5 * passes)] = OCCUPIED
-    return dataclasses.replace(grid, data=data, source=f"{world.source} (mapping run)")
+    mapped = dataclasses.replace(grid, data=data, source=f"{world.source} (mapping run)")
+    if not with_sigma:
+        return mapped
+    wall = (data == OCCUPIED) & (stops_hit > 0)
+    sigma = np.zeros(truth.shape, np.float32)
+    sigma[wall] = np.sqrt(offset_var[wall] / stops_hit[wall] ** 2)
+    reach = int(round(WALL_REACH / resolution))
+    spread = cv2.dilate(sigma, cv2.getStructuringElement(cv2.MORPH_ELLIPSE,
+                                                         (2 * reach + 1, 2 * reach + 1)))
+    near = cv2.dilate(wall.astype(np.uint8), np.ones((2 * reach + 1,) * 2, np.uint8)) > 0
+    return mapped, np.where(near, spread, np.nan)
 
 
 def _accumulate(grid, counts, x, y):
