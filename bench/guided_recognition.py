@@ -8,7 +8,10 @@ Frames: the simulated building (config/<building>, default Broun Hall) at the wo
 (1280x720), the robot 2.5-10 m in front of a random place's trigger (the room included),
 facing it within the field of view. Prints the
 p50/p95 of each per frame, their ratio to the full-frame SIFT pass, and how often each named
-the right place, a wrong one or none.
+the right place, a wrong one or none. The three run on every frame in turn, the order rotating
+from frame to frame, so that the machine's load weighs on all alike; each is timed by the wall
+clock and by the process's CPU time (which other load inflates less: the figures to compare on
+a shared machine). OpenCV runs on one thread, as on a robot busy with other nodes.
 """
 import argparse
 import math
@@ -52,6 +55,7 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 6])
     ap.add_argument("--building", default="broun_hall", help="a folder of config/")
     args = ap.parse_args()
+    cv2.setNumThreads(1)
     config = os.path.join(HERE, "..", "config", args.building)
     lib = Library.load(os.path.join(config, "library.yaml"))
     world = World.load(os.path.join(config, "world.yaml"))
@@ -62,34 +66,42 @@ def main():
                         gridmap=world.to_gridmap())
     plain = Recognizer(lib, matcher=guided.matcher, detector=guided.detector)
     sift = cv2.SIFT_create()
-    times = {"sift": [], "guided": [], "plain": []}
+    names = ("sift", "guided", "plain")
+    times = {name: [] for name in names}
+    cpu = {name: [] for name in names}
     outcome = {"guided": [0, 0, 0], "plain": [0, 0, 0]}  # right, wrong, none
     for seed in args.seeds:
         for pid, pose in poses(lib, args.frames, seed):
             image = renderer.render(pose)
             if not guided.detector.detect(to_gray(image)):
                 continue  # no trigger in sight: nothing to recognise
-            t0 = time.perf_counter()
-            sift.detectAndCompute(to_gray(image), None)
-            times["sift"].append(time.perf_counter() - t0)
-            for name, rec in (("guided", guided), ("plain", plain)):
-                r = rec.recognize(image)
-                times[name].append(r.timings["total"])
-                k = 2 if r.place is None else (0 if r.place.id == pid else 1)
-                outcome[name][k] += 1
-    base = pct(times["sift"], 50)
+            turn = len(times["sift"]) % len(names)
+            for name in names[turn:] + names[:turn]:
+                t0, c0 = time.perf_counter(), time.process_time()
+                if name == "sift":
+                    sift.detectAndCompute(to_gray(image), None)
+                else:
+                    r = {"guided": guided, "plain": plain}[name].recognize(image)
+                    k = 2 if r.place is None else (0 if r.place.id == pid else 1)
+                    outcome[name][k] += 1
+                cpu[name].append(time.process_time() - c0)
+                times[name].append(time.perf_counter() - t0)
     print(f"{args.building}: {len(times['sift'])} frames with a trigger, seeds {args.seeds}, "
           "1280x720\n")
-    print("| | p50 (ms) | p95 (ms) | p50 / SIFT p50 | p95 / SIFT p50 | right | wrong | none |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
-    for name in ("sift", "guided", "plain"):
-        t = times[name]
+    print("| | p50 (ms) | p95 (ms) | p50 / SIFT p50 | p95 / SIFT p50 | CPU p50 (ms) | CPU p95 (ms) "
+          "| CPU p50 / SIFT | CPU p95 / SIFT | right | wrong | none |")
+    print("|---|" + "---:|" * 11)
+    for name in names:
         row = outcome.get(name)
         tail = " | ".join(str(v) for v in row) if row else "– | – | –"
         label = {"sift": "one SIFT pass, full frame", "guided": "recognition, layout (guided)",
                  "plain": "recognition, no layout"}[name]
-        print(f"| {label} | {1000 * pct(t, 50):.0f} | {1000 * pct(t, 95):.0f} | "
-              f"{pct(t, 50) / base:.2f} | {pct(t, 95) / base:.2f} | {tail} |")
+        cells = []
+        for clock in (times, cpu):
+            t, base = clock[name], pct(clock["sift"], 50)
+            cells.append(f"{1000 * pct(t, 50):.0f} | {1000 * pct(t, 95):.0f} | "
+                         f"{pct(t, 50) / base:.2f} | {pct(t, 95) / base:.2f}")
+        print(f"| {label} | {cells[0]} | {cells[1]} | {tail} |")
 
 
 if __name__ == "__main__":

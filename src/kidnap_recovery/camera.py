@@ -4,6 +4,7 @@ Frames (REP 103): the robot frame base_footprint has x forward, y left, z up; th
 frame has z forward (along the optical axis), x right, y down. Pixel (0, 0) is the centre of the
 top-left pixel (OpenCV and sensor_msgs/CameraInfo convention).
 """
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -153,6 +154,19 @@ class CameraModel:
 _OPTICAL_IN_BODY = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
+@functools.lru_cache(maxsize=256)
+def _mount_rotation(yaw, pitch):
+    """CameraMount.rotation, built once per (yaw, pitch): a view's prediction and the pose fit
+    transform points thousands of times per frame with a handful of mounts."""
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    r_yaw = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    r_pitch = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+    rotation = r_yaw @ r_pitch @ _OPTICAL_IN_BODY
+    rotation.flags.writeable = False  # shared by every mount with these angles
+    return rotation
+
+
 @dataclass
 class CameraMount:
     """Pose of the camera on the robot, base_footprint frame; pitch > 0 tilts it down (REP 103)."""
@@ -165,12 +179,8 @@ class CameraMount:
 
     @property
     def rotation(self):
-        """R_base_optical: optical-frame vectors to base_footprint vectors."""
-        cy, sy = math.cos(self.yaw), math.sin(self.yaw)
-        cp, sp = math.cos(self.pitch), math.sin(self.pitch)
-        r_yaw = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-        r_pitch = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
-        return r_yaw @ r_pitch @ _OPTICAL_IN_BODY
+        """R_base_optical: optical-frame vectors to base_footprint vectors (read-only)."""
+        return _mount_rotation(self.yaw, self.pitch)
 
     @property
     def translation(self):

@@ -238,7 +238,7 @@ class TriggerDetector:
         kps, desc = self._scene_orb(gray.shape).detectAndCompute(gray, None)
         if desc is None or len(kps) < self.min_inliers:
             return []
-        scene_pts = np.float32([k.pt for k in kps])
+        scene_pts = cv2.KeyPoint_convert(kps)  # float32, as k.pt: ~1 ms less per frame
         max_area = float(gray.shape[0] * gray.shape[1])
         found = []
         for pid in (ids if ids is not None else self.patterns):
@@ -337,7 +337,7 @@ def _keypoints(crop, sift, scale, offset):
     kps, desc = sift.detectAndCompute(crop, None)
     if not kps:
         return np.zeros((0, 2), np.float32), 0.0, None
-    pts = np.float32([k.pt for k in kps])
+    pts = cv2.KeyPoint_convert(kps)  # float32, as k.pt, without a Python loop per keypoint
     return ((pts + 0.5) / scale - 0.5 + np.float32(offset),
             float(min(k.size for k in kps)) / scale, desc)
 
