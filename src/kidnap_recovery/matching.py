@@ -326,6 +326,32 @@ GUIDED_MIN_INLIERS = 6
 _INDEX_THREAD = ThreadPoolExecutor(max_workers=1, thread_name_prefix="flann-index")
 
 
+# ViewRegion's sharing: a region served by another lies in it but for this much of its margin
+# (the margin beyond the landing tolerance, recognition.VIEW_MARGIN_M), on a plane the other's
+# maps to within this many px of a similarity of the same scale (to this share: the same
+# depth), at a scale within these factors of its own; a region described anew grows over
+# others to at most this many times its area.
+VIEW_SHARE_SLACK_M = 0.05
+SHARE_FIT_PX = 2.0
+SHARE_DEPTH = 0.02
+SHARE_SCALES = (1 / 1.15, 1.5)
+SHARE_GROWTH = 1.6
+
+
+def _within(points, size, each=False):
+    """Whether points (Nx2 px) lie in an image of `size` (w, h), all of them or each."""
+    w, h = size
+    inside = ((points[:, 0] >= -0.5) & (points[:, 0] <= w - 0.5) & (points[:, 1] >= -0.5)
+              & (points[:, 1] <= h - 0.5))
+    return inside if each else bool(inside.all())
+
+
+def _region_scale(view, size_m, photo_px_per_m, margin_m, max_pixels):
+    """ViewRegion's pixels per metre (class docstring)."""
+    w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
+    return min(photo_px_per_m, MAX_UPSAMPLE * view.px_per_m, np.sqrt(max_pixels / (w_m * h_m)))
+
+
 def _train_seeded(matcher):
     cv2.setRNGSeed(0)
     matcher.train()
@@ -399,39 +425,125 @@ class ViewRegion:
     described: a dict kept over one frame's regions (key: the warp, value: its keypoints), so
     that a region warped exactly as one before it (objects of the same size in the same slot
     of places laid out alike) is not described again: the same pixels give the same keypoints.
+
+    hosts: a list kept over one frame's regions, for regions that overlap rather than coincide
+    (places laid out alike but surveyed apart, objects of a size in one slot): a region that
+    lies, but for its outer VIEW_SHARE_SLACK_M, inside one already described on its wall plane
+    at nearly its scale (SHARE_SCALES) takes that one's keypoints, mapped into its own pixels,
+    instead of being described again. companions: (view, size_m, photo_px_per_m, margin_m) of
+    other regions this frame may ask for; a region described anew grows over those that overlap
+    it on its plane at its scale, to at most SHARE_GROWTH times its area, so that they find it.
     """
 
     def __init__(self, gray, view, size_m, photo_px_per_m, margin_m, max_pixels=25_000,
-                 sift=None, described=None):
+                 sift=None, described=None, hosts=None, companions=()):
         w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
-        ppm = min(photo_px_per_m, MAX_UPSAMPLE * view.px_per_m, np.sqrt(max_pixels / (w_m * h_m)))
+        ppm = _region_scale(view, size_m, photo_px_per_m, margin_m, max_pixels)
         self.px_per_m = float(ppm)
-        size = (max(16, int(round(w_m * ppm))), max(16, int(round(h_m * ppm))))
-        # rectified px -> metres on the wall (object centre at 0) -> frame px
-        to_wall = np.array([[1 / ppm, 0, 0.5 / ppm - w_m / 2], [0, 1 / ppm, 0.5 / ppm - h_m / 2],
-                            [0, 0, 1]])
-        self.to_frame = view.wall_to_px @ to_wall
-        self.centre = np.array([w_m / 2 * ppm - 0.5, h_m / 2 * ppm - 0.5])
+        # left, top, right, bottom on the wall (metres, object centre at 0)
+        self._place(view.wall_to_px, (-w_m / 2, -h_m / 2, w_m / 2, h_m / 2))
+        self._bf = cv2.BFMatcher(cv2.NORM_L2)
+        # rectified px per photo px, for the object this region was made for
+        self.photo_scale = {view.object: ppm / photo_px_per_m}
+        self.min_inliers = GUIDED_MIN_INLIERS
+        if hosts is not None and any(self._share(host) for host in hosts):
+            return
+        if hosts is not None:
+            self._grow(companions, max_pixels)
         shrink, to_src = 2 * ppm / view.px_per_m, self.to_frame
         if shrink < 1:  # a warp samples without smoothing: shrink the frame first (no aliasing)
             to_src = np.diag([shrink, shrink, 1.0]) @ self.to_frame
         else:
             shrink = None
         described = {} if described is None else described
-        key = (size, shrink, to_src.tobytes())
+        key = (self.size, shrink, to_src.tobytes())
         if key not in described:
             src = gray if shrink is None else cv2.resize(gray, None, fx=shrink, fy=shrink,
                                                          interpolation=cv2.INTER_AREA)
-            rect = cv2.warpPerspective(src, to_src, size, flags=cv2.INTER_CUBIC
+            rect = cv2.warpPerspective(src, to_src, self.size, flags=cv2.INTER_CUBIC
                                        | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
             described[key] = _keypoints(rect, sift or cv2.SIFT_create(), 1.0, (0, 0))
-        self.roi = (0, 0, size[0], size[1])
         self.points, self.min_size, self._desc = described[key]
         self.n = len(self.points)
-        self._bf = cv2.BFMatcher(cv2.NORM_L2)
-        # rectified px per photo px, for the object this region was made for
-        self.photo_scale = {view.object: ppm / photo_px_per_m}
-        self.min_inliers = GUIDED_MIN_INLIERS
+        if hosts is not None:
+            hosts.append(self)
+
+    def _place(self, wall_to_px, extent):
+        """Rectified px -> metres on the wall (object centre at 0) -> frame px, for the wall
+        `extent` (left, top, right, bottom) at px_per_m."""
+        ppm, (left, top, right, bottom) = self.px_per_m, extent
+        self.extent, self._wall_to_px = extent, wall_to_px
+        self.size = (max(16, int(round((right - left) * ppm))),
+                     max(16, int(round((bottom - top) * ppm))))
+        to_wall = np.array([[1 / ppm, 0, 0.5 / ppm + left], [0, 1 / ppm, 0.5 / ppm + top],
+                            [0, 0, 1]])
+        self.to_frame = wall_to_px @ to_wall
+        self.centre = np.array([-left * ppm - 0.5, -top * ppm - 0.5])
+        self.roi = (0, 0, self.size[0], self.size[1])
+
+    def _on_plane(self, wall_to_px, extent, slack_m):
+        """`extent` (metres on the wall of `wall_to_px`, less slack_m each side) in this
+        region's pixels, or None when that wall is not this region's plane: its metres must map
+        here as ours do, to SHARE_FIT_PX (no tilt, turn or other depth)."""
+        left, top, right, bottom = extent
+        box = np.array([[left + slack_m, top + slack_m], [right - slack_m, top + slack_m],
+                        [right - slack_m, bottom - slack_m], [left + slack_m, bottom - slack_m]])
+        if box[1, 0] <= box[0, 0] or box[2, 1] <= box[1, 1]:
+            return None
+        to_here = cv2.invert(self.to_frame)[1] @ wall_to_px  # their metres -> our px
+        px = project(to_here, box)
+        centre_m, centre_px = box.mean(axis=0), px.mean(axis=0)
+        scale = (np.linalg.norm(px - centre_px, axis=1).sum()
+                 / np.linalg.norm(box - centre_m, axis=1).sum())
+        misfit = np.abs(px - centre_px - scale * (box - centre_m)).max()
+        if misfit > SHARE_FIT_PX or abs(scale / self.px_per_m - 1) > SHARE_DEPTH:
+            return None
+        return px
+
+    def _share(self, host):
+        """Take `host`'s keypoints if this region lies in it (class docstring)."""
+        if not SHARE_SCALES[0] <= host.px_per_m / self.px_per_m <= SHARE_SCALES[1]:
+            return False
+        inside = host._on_plane(self._wall_to_px, self.extent, VIEW_SHARE_SLACK_M)
+        if inside is None or not _within(inside, host.size):
+            return False
+        self.points, self._desc = np.zeros((0, 2), np.float32), None
+        if host.n:
+            to_here = cv2.invert(self.to_frame)[1] @ host.to_frame  # host px -> our px
+            pts = project(to_here, host.points).astype(np.float32)
+            keep = _within(pts, self.size, each=True)
+            self.points, self._desc = pts[keep], host._desc[keep]
+        self.min_size = host.min_size * self.px_per_m / host.px_per_m
+        self.n = len(self.points)
+        return True
+
+    def _grow(self, companions, max_pixels):
+        """Widen the extent over the companions on this plane at this scale that overlap it,
+        while it stays within SHARE_GROWTH times its area (class docstring)."""
+        left, top, right, bottom = self.extent
+        area = (right - left) * (bottom - top)
+        ppm = self.px_per_m
+        for view, size_m, photo_px_per_m, margin_m in companions:
+            if view.wall_to_px is self._wall_to_px:
+                continue
+            theirs = _region_scale(view, size_m, photo_px_per_m, margin_m, max_pixels)
+            if not SHARE_SCALES[0] <= ppm / theirs <= SHARE_SCALES[1]:
+                continue
+            w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
+            px = self._on_plane(view.wall_to_px, (-w_m / 2, -h_m / 2, w_m / 2, h_m / 2), 0.0)
+            if px is None:
+                continue
+            # their box in our wall metres
+            m = (px + 0.5) / ppm + [self.extent[0], self.extent[1]]
+            grown = (min(left, m[:, 0].min()), min(top, m[:, 1].min()),
+                     max(right, m[:, 0].max()), max(bottom, m[:, 1].max()))
+            overlap = (max(0.0, min(right, m[:, 0].max()) - max(left, m[:, 0].min()))
+                       * max(0.0, min(bottom, m[:, 1].max()) - max(top, m[:, 1].min())))
+            if overlap <= 0 or (grown[2] - grown[0]) * (grown[3] - grown[1]) > SHARE_GROWTH * area:
+                continue
+            left, top, right, bottom = grown
+        if (left, top, right, bottom) != self.extent:
+            self._place(self._wall_to_px, (left, top, right, bottom))
 
     def knn(self, descriptors):
         if self.n < 2:

@@ -247,6 +247,7 @@ class _Frame:
         self._scene, self.roi, self.describe_time = None, None, 0.0
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
         self._described = {}  # warp -> keypoints: regions warped alike (matching.ViewRegion)
+        self._hosts = []  # regions described, for those lying in them (matching.ViewRegion)
         # views are predicted as they are needed (one per place and object), and kept
         self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
         self._predicted = {}
@@ -360,10 +361,11 @@ class _Frame:
         pattern = self.rec.library.objects[oid]
         obj = self.rec.matcher.objects[oid]
         size_m = (pattern.width, pattern.height)
-        margin = min(MAX_VIEW_MARGIN_M, view.tolerance_m + VIEW_MARGIN_M)
+        margin = self._margin(view)
         t0 = time.perf_counter()
         region = ViewRegion(self.gray, view, size_m, obj.size_px[0] / pattern.width, margin,
-                            sift=self.rec._sift, described=self._described)
+                            sift=self.rec._sift, described=self._described, hosts=self._hosts,
+                            companions=self._companions(view))
         self.describe_time += time.perf_counter() - t0
         report = self.rec.matcher.match(
             region, oid, refuse=lambda c, n: (region.landing(c, size_m, view.tolerance_m)
@@ -372,6 +374,19 @@ class _Frame:
             report.details["corners"] = project(region.to_frame,
                                                 report.details["corners"]).tolist()
         return report
+
+    def _companions(self, view):
+        """ViewRegion's companions: the testable views predicted so far, not yet matched."""
+        for (pid, oid), other in self._predicted.items():
+            if other.testable and other is not view and _view_key(oid, other) not in self._matched:
+                pattern = self.rec.library.objects[oid]
+                yield (other, (pattern.width, pattern.height),
+                       self.rec.matcher.objects[oid].size_px[0] / pattern.width,
+                       self._margin(other))
+
+    @staticmethod
+    def _margin(view):
+        return min(MAX_VIEW_MARGIN_M, view.tolerance_m + VIEW_MARGIN_M)
 
     def _lands_found(self, report, oid, view):
         """Whether a match found in another holder's view passes `view`'s landing and inliers
