@@ -523,8 +523,13 @@ class ViewRegion:
         left, top, right, bottom = self.extent
         area = (right - left) * (bottom - top)
         ppm = self.px_per_m
+        frame = project(self.to_frame, pattern_outline(*self.size))
+        (x0, y0), (x1, y1) = frame.min(axis=0), frame.max(axis=0)
         for view, size_m, photo_px_per_m, margin_m in companions:
-            if view.wall_to_px is self._wall_to_px:
+            reach = margin_m * view.px_per_m  # first a glance at the frame: near enough?
+            (u0, v0), (u1, v1) = view.corners.min(axis=0), view.corners.max(axis=0)
+            if (view.wall_to_px is self._wall_to_px or u0 - reach > x1 or u1 + reach < x0
+                    or v0 - reach > y1 or v1 + reach < y0):
                 continue
             theirs = _region_scale(view, size_m, photo_px_per_m, margin_m, max_pixels)
             if not SHARE_SCALES[0] <= ppm / theirs <= SHARE_SCALES[1]:

@@ -248,6 +248,7 @@ class _Frame:
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
         self._described = {}  # warp -> keypoints: regions warped alike (matching.ViewRegion)
         self._hosts = []  # regions described, for those lying in them (matching.ViewRegion)
+        self._asked = set()  # (place, object) of the views matched so far
         # views are predicted as they are needed (one per place and object), and kept
         self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
         self._predicted = {}
@@ -352,6 +353,7 @@ class _Frame:
         return test
 
     def _match_view(self, oid, view):
+        self._asked.add((view.place, oid))
         key = _view_key(oid, view)
         if key not in self._matched:
             self._matched[key] = self._match_region(oid, view)
@@ -378,7 +380,7 @@ class _Frame:
     def _companions(self, view):
         """ViewRegion's companions: the testable views predicted so far, not yet matched."""
         for (pid, oid), other in self._predicted.items():
-            if other.testable and other is not view and _view_key(oid, other) not in self._matched:
+            if other.testable and (pid, oid) not in self._asked:
                 pattern = self.rec.library.objects[oid]
                 yield (other, (pattern.width, pattern.height),
                        self.rec.matcher.objects[oid].size_px[0] / pattern.width,

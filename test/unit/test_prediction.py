@@ -310,6 +310,10 @@ def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided,
     described = []
     keypoints = matching._keypoints
     monkeypatch.setattr(matching, "_keypoints", lambda *a: described.append(1) or keypoints(*a))
+    view_region = matching.ViewRegion
+    # regions lying in others are another test's (below): warped alike only, here
+    monkeypatch.setattr(recognition, "ViewRegion",
+                        lambda *a, hosts=None, companions=(), **k: view_region(*a, **k))
 
     def reports():
         frame = recognition._Frame(rec, gray, trigger, twin.branch(trigger.id))
@@ -318,9 +322,8 @@ def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided,
 
     shared, n_shared = reports(), len(described)
     regions = []
-    view_region = matching.ViewRegion
 
-    def anew(*a, described=None, **k):  # each region described for itself
+    def anew(*a, described=None, hosts=None, companions=(), **k):  # each described for itself
         regions.append(1)
         return view_region(*a, **k)
 
@@ -336,6 +339,47 @@ def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided,
     first, second = (view_region(gray, view, (0.6, 0.85), 400, 0.2, described=frame_regions)
                      for _ in range(2))
     assert len(described) == 1 and first.points is second.points
+
+
+def test_a_region_lying_in_one_described_takes_its_keypoints(lib, guided):
+    """A view 4 cm along the wall from one already described (places laid out alike but
+    surveyed apart) is not described again: it takes that region's keypoints, mapped into its
+    own pixels, and finds the poster there where predicted. One on a wall 10 % nearer, or asked
+    for at half the scale, is described for itself; a region described with an overlapping
+    companion grows over it, and the companion then lies in it."""
+    from kidnap_recovery import matching
+    renderer = Renderer(WORLD, effects=CLEAN)
+    gray = to_gray(renderer.render_clean(facing(lib, "D", 5.0, 0.2)))
+    trigger = guided.detector.detect(gray)[0]
+    view = guided.predictor.predict(trigger, [lib.places["D"]])[("D", "poster_1")]
+
+    def along(dx_m, depth=1.0):
+        shift = np.array([[depth, 0.0, dx_m], [0.0, depth, 0.0], [0.0, 0.0, 1.0]])
+        return dataclasses.replace(view, wall_to_px=view.wall_to_px @ shift)
+
+    obj = guided.matcher.objects["poster_1"]
+    photo_ppm = obj.size_px[0] / 0.6
+    hosts = []
+    first = matching.ViewRegion(gray, view, (0.6, 0.85), photo_ppm, 0.2, hosts=hosts)
+    beside = matching.ViewRegion(gray, along(0.04), (0.6, 0.85), photo_ppm, 0.2, hosts=hosts)
+    assert hosts == [first] and 0 < beside.n <= first.n
+    to_beside = np.linalg.inv(beside.to_frame) @ first.to_frame
+    assert np.allclose(beside.points, matching.project(to_beside, first.points)[
+        matching._within(matching.project(to_beside, first.points), beside.size, each=True)],
+        atol=1e-3)
+    report = guided.matcher.match(beside, "poster_1", refuse=lambda c, n: beside.landing(
+        c, (0.6, 0.85), 0.15))
+    assert report.matched, report.details
+    nearer = matching.ViewRegion(gray, along(0.0, 1.1), (0.6, 0.85), photo_ppm, 0.2, hosts=hosts)
+    coarse = matching.ViewRegion(gray, view, (0.6, 0.85), first.px_per_m / 2, 0.2, hosts=hosts)
+    assert hosts == [first, nearer, coarse]
+    grown_hosts = []
+    grown = matching.ViewRegion(gray, view, (0.6, 0.85), photo_ppm, 0.2, hosts=grown_hosts,
+                                companions=[(along(0.25), (0.6, 0.85), photo_ppm, 0.2)])
+    assert grown.size[0] > first.size[0] and grown.size[1] == first.size[1]
+    assert np.allclose(grown.centre, first.centre)
+    matching.ViewRegion(gray, along(0.25), (0.6, 0.85), photo_ppm, 0.2, hosts=grown_hosts)
+    assert grown_hosts == [grown]
 
 
 def test_the_landing_tolerance_holds_the_layouts_survey(lib):
