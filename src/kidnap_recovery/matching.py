@@ -480,6 +480,8 @@ class ViewRegion:
         self.to_frame = wall_to_px @ to_wall
         self.centre = np.array([-left * ppm - 0.5, -top * ppm - 0.5])
         self.roi = (0, 0, self.size[0], self.size[1])
+        outline = project(self.to_frame, pattern_outline(*self.size))
+        self.frame_box = (*outline.min(axis=0), *outline.max(axis=0))  # x0, y0, x1, y1 in px
 
     def _on_plane(self, wall_to_px, extent, slack_m):
         """`extent` (metres on the wall of `wall_to_px`, less slack_m each side) in this
@@ -502,7 +504,9 @@ class ViewRegion:
 
     def _share(self, host):
         """Take `host`'s keypoints if this region lies in it (class docstring)."""
-        if not SHARE_SCALES[0] <= host.px_per_m / self.px_per_m <= SHARE_SCALES[1]:
+        (x0, y0, x1, y1), (u0, v0, u1, v1) = host.frame_box, self.frame_box
+        if (not SHARE_SCALES[0] <= host.px_per_m / self.px_per_m <= SHARE_SCALES[1]
+                or u0 > x1 or u1 < x0 or v0 > y1 or v1 < y0):  # a glance at the frame first
             return False
         inside = host._on_plane(self._wall_to_px, self.extent, VIEW_SHARE_SLACK_M)
         if inside is None or not _within(inside, host.size):
@@ -523,8 +527,7 @@ class ViewRegion:
         left, top, right, bottom = self.extent
         area = (right - left) * (bottom - top)
         ppm = self.px_per_m
-        frame = project(self.to_frame, pattern_outline(*self.size))
-        (x0, y0), (x1, y1) = frame.min(axis=0), frame.max(axis=0)
+        x0, y0, x1, y1 = self.frame_box
         for view, size_m, photo_px_per_m, margin_m in companions:
             reach = margin_m * view.px_per_m  # first a glance at the frame: near enough?
             (u0, v0), (u1, v1) = view.corners.min(axis=0), view.corners.max(axis=0)
