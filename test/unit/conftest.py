@@ -18,6 +18,20 @@ def lib():
 
 
 @pytest.fixture(scope="session")
+def library(lib):
+    """The shipped Broun Hall library (a module may override it with another building's)."""
+    return lib
+
+
+@pytest.fixture(scope="session")
+def world():
+    """The shipped Broun Hall world (a module may override it with another building's)."""
+    from kidnap_recovery.sim.world import World
+
+    return World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+
+
+@pytest.fixture(scope="session")
 def rec(lib):
     from kidnap_recovery.recognition import Recognizer
 

@@ -18,7 +18,6 @@ from kidnap_recovery.evaluation.scoring import (FAILURE, GROSS_ERROR, RECOVERED_
                                                 symmetric_turns)
 from kidnap_recovery.evaluation.views import COVER_BGR, adversarial_cases, in_view, sees_case
 from kidnap_recovery.geometry import PoseEstimate
-from kidnap_recovery.library import Library
 from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.recovery import (NO_TRIGGER, NOT_RECOGNISED, RECOVERED, SCAN_REJECTED,
                                       RecoveryResult)
@@ -31,16 +30,6 @@ LIB = os.path.join(REPO, "config/broun_hall/library.yaml")
 SUMMARY_KEYS = {"trials", "recognition_rate", "wrong_place_rate", "position_error_m",
                 "heading_error_deg", "distance_error_pct", "latency_s", "per_place",
                 "per_stage_s", "goals", "campaigns"}
-
-
-@pytest.fixture(scope="module")
-def library():
-    return Library.load(LIB)
-
-
-@pytest.fixture(scope="module")
-def world():
-    return World.load(WORLD)
 
 
 def result(library, place, status=RECOVERED, pose=None):

@@ -14,26 +14,15 @@ from kidnap_recovery.evaluation import Evaluation, fiducial, summarize, views
 from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles, map_difference,
                                                   mapping_run)
 from kidnap_recovery.gridmap import OCCUPIED
-from kidnap_recovery.library import Library, PoseSigma
+from kidnap_recovery.library import PoseSigma
 from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.sim.geometry import point_segment_distance
 from kidnap_recovery.sim.simulation import Simulation
-from kidnap_recovery.sim.world import World
 
 from conftest import REPO
 
 WORLD = os.path.join(REPO, "config/broun_hall/world.yaml")
 LIB = os.path.join(REPO, "config/broun_hall/library.yaml")
-
-
-@pytest.fixture(scope="module")
-def world():
-    return World.load(WORLD)
-
-
-@pytest.fixture(scope="module")
-def library():
-    return Library.load(LIB)
 
 
 def setup(world, library, parts, seed=3, asset_dir=None, **clutter):
