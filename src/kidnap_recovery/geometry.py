@@ -487,6 +487,22 @@ def marker_sighting(pose, marker, mount):
             wrap(math.atan2(to_marker[1], to_marker[0]) - pose[2] - mount.yaw))
 
 
+def picture_in_map(corners, size_m, pose, camera, mount):
+    """(x, y, range) of a flat picture's centre in the map, seen at `corners` (frame pixels,
+    TL TR BR BL) from a robot at `pose`: planar PnP on its four corners at its physical size
+    (w, h), the camera placed by the pose and the mount; range from the camera (m)."""
+    import cv2
+    w, h = size_m
+    ok, _, tvec = cv2.solvePnP(marker_corners(SimpleNamespace(width=w, height=h)),
+                               np.asarray(corners, float).reshape(4, 2), camera.K,
+                               camera.distortion, flags=cv2.SOLVEPNP_IPPE)
+    if not ok:
+        return None
+    base = mount.to_base(np.asarray(tvec, float).reshape(1, 3))[0]
+    x, y = np.asarray(pose[:2], float) + (_rz(pose[2]) @ base)[:2]
+    return float(x), float(y), float(np.linalg.norm(tvec))
+
+
 def _same_pose(a, b):
     return np.hypot(a[0] - b[0], a[1] - b[1]) < 0.01 and abs(wrap(a[2] - b[2])) < 1e-3
 

@@ -21,7 +21,7 @@ import cv2
 import numpy as np
 
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
-                       marker_sighting, room_turn)
+                       marker_sighting, picture_in_map, room_turn)
 from .localizer import LikelihoodField, beam_endpoints, select_beams
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
@@ -39,6 +39,15 @@ NEEDS_SECOND = "needs_second_marker"
 # the marker pins its distance (PnP's own error is 1-5 %, evaluate): a scan fit that changes it
 # by more has slid along a look-alike hallway (doors every 4 m)
 MAX_DISTANCE_CHANGE = 0.1
+# The winner's pictures, placed in the map by the pose (their own PnP from the camera it puts
+# there), must hang on the map's walls: a pose from another place's trigger (the same pattern
+# hangs at every place, and the objects matched beside it may be the next place's) puts them in
+# the open. A picture's range from its corners is good to PICTURE_RANGE_SIGMA of the range
+# (measured: at most 8 % in 167 pictures at 2-14 m, marked Broun Hall, seed 1; a wrong pose put
+# them 43-55 % of their range off the wall); WALL_SLACK_M stands for what stands out from a
+# wall or the map misses (a folded picture, a wall a cell off).
+PICTURE_RANGE_SIGMA = 0.05
+WALL_SLACK_M = 0.25
 
 
 @dataclass
@@ -493,6 +502,8 @@ class Recoverer:
                                                    camera=camera, mount=mount, gridmap=gridmap,
                                                    **recognizer_args)
         self.scan_matcher = ScanMatcher(gridmap) if gridmap is not None else None
+        self.gridmap = gridmap
+        self.wall_distance = gridmap.distance_to_obstacle() if gridmap is not None else None
         self.refine = refine
         # the thesis's room model takes the room marker from a second frame (§3.4.2)
         self.room_detector = (TriggerDetector([library.room_marker])
@@ -553,6 +564,10 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
+        off_wall = self.pictures_off_the_walls(rec, pose)
+        if off_wall:
+            return self._done(NO_POSE, f"place {rec.place.id}: {off_wall}", rec, None, None,
+                              timings, t0)
         agreement, fit, rejected = None, None, None
         if self.scan_matcher is not None and scan is not None:
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
@@ -562,6 +577,41 @@ class Recoverer:
                               agreement, timings, t0, fit)
         return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0,
                           fit)
+
+    def pictures_off_the_walls(self, rec, pose):
+        """Why the winner's matched pictures, placed in the map from `pose`, do not hang on
+        the map's walls (the first that is in the open beyond 3 σ of where the pose's
+        covariance and its range error put it, and WALL_SLACK_M), or None. Without a map there
+        is nothing to check."""
+        if self.wall_distance is None:
+            return None
+        cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+        for report in list(rec.vote.reports) + list(rec.confirmations):
+            corners = report.details.get("corners")
+            if (not report.matched or corners is None or report.object not in rec.place.objects
+                    or (report.counts_for is not None and rec.place.id not in report.counts_for)):
+                continue
+            o = self.library.objects[report.object]
+            found = picture_in_map(corners, (o.width, o.height), (pose.x, pose.y, pose.yaw),
+                                   self.camera, self.mount)
+            if found is None:
+                continue
+            x, y, rng = found
+            row, col = (int(v) for v in self.gridmap.world_to_cell(x, y))
+            if not self.gridmap.inside(row, col):
+                continue  # off the map: its walls are not drawn there
+            # the picture moves with the robot and turns about it; its range errs along the ray
+            dx, dy = x - pose.x, y - pose.y
+            jac = np.array([[1.0, 0.0, -dy], [0.0, 1.0, dx]])
+            ray = np.array([dx, dy]) / max(math.hypot(dx, dy), 1e-9)
+            spread = jac @ cov @ jac.T + (PICTURE_RANGE_SIGMA * rng) ** 2 * np.outer(ray, ray)
+            tolerance = max(WALL_SLACK_M, 3 * math.sqrt(max(np.linalg.eigvalsh(spread)[-1], 0)))
+            off = float(self.wall_distance[row, col])
+            if off > tolerance:
+                return (f"the pose puts its {report.object} {off:.2f} m from any wall "
+                        f"(seen {rng:.1f} m away; tolerance {tolerance:.2f} m): the trigger "
+                        "seen is not this place's")
+        return None
 
     def scan_check(self, place, pose, scan):
         """(pose, agreement, ScanFit, why the scan rejects it or None): the marker's estimate

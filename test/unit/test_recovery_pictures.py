@@ -1,0 +1,104 @@
+"""The pose must hang the winner's pictures on the map's walls (recovery.Recoverer.
+pictures_off_the_walls). In the marked Broun Hall (seed 4, trial 178) the trigger detected was
+G's, cut by the frame's edge, while the objects matched beside it were A's, 56 deg off A's
+axis: the pose from G's trigger taken for A's put the robot 3.4 m from the truth with scan
+agreement 0.68, and A's fiducial, placed from that pose, 1.45 m from any wall."""
+import math
+import os
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, picture_in_map
+from kidnap_recovery.library import Library
+from kidnap_recovery.recovery import NO_POSE, Recoverer
+from kidnap_recovery.sim.world import World
+from kidnap_recovery.voting import Report
+
+from conftest import REPO
+
+BASE = os.path.join(REPO, "config", "broun_hall_marked")
+WORLD = World.load(os.path.join(BASE, "world.yaml"))
+TRUTH = (1.6867, 3.9569, -2.1675)  # trial 178's robot, looking at A's wall 56 deg off its axis
+WRONG = (3.8816, 2.1418, 2.7595)  # the pose from G's trigger taken for A's
+# that estimate's covariance (x, y, yaw), long along its arc about the marker
+COVARIANCE = np.array([[0.00578, -0.01605, -0.00430], [-0.01605, 0.10270, 0.02666],
+                       [-0.00430, 0.02666, 0.00729]])
+
+
+@pytest.fixture(scope="module")
+def lib():
+    return Library.load(os.path.join(BASE, "world_library.yaml"))
+
+
+@pytest.fixture(scope="module")
+def recoverer(lib):
+    return Recoverer(lib, WORLD.camera, WORLD.camera_mount, WORLD.to_gridmap())
+
+
+def seen_from(pose, label, place):
+    """A matched report of the world's picture `label` of `place` as the camera at `pose`
+    sees it (its corners in the frame)."""
+    o = next(o for o in WORLD.objects if o.label == label and o.place == place)
+    world = o.corners() - np.array([pose[0], pose[1], 0.0])
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    base = world @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    corners = WORLD.camera.project(WORLD.camera_mount.to_camera(base))
+    return Report(label, True, 0.8, {"corners": corners})
+
+
+def recognition(lib, place, reports):
+    return SimpleNamespace(place=lib.places[place], vote=SimpleNamespace(reports=reports),
+                           confirmations=[])
+
+
+def estimate(pose):
+    return PoseEstimate(*pose, covariance_6x6(COVARIANCE), 3.0, 0.0, "pnp")
+
+
+def test_a_picture_seen_from_the_truth_lands_on_its_wall():
+    report = seen_from(TRUTH, "fiducial_1", "A")
+    o = next(o for o in WORLD.objects if o.label == "fiducial_1" and o.place == "A")
+    x, y, rng = picture_in_map(report.details["corners"], (o.width, o.height), TRUTH,
+                               WORLD.camera, WORLD.camera_mount)
+    assert math.hypot(x - o.x, y - o.y) < 0.01
+    assert rng == pytest.approx(math.dist(TRUTH[:2], (o.x, o.y)), abs=0.2)
+
+
+def test_the_true_pose_hangs_the_winners_pictures_on_the_walls(recoverer, lib):
+    rec = recognition(lib, "A", [seen_from(TRUTH, "fiducial_1", "A"),
+                                 seen_from(TRUTH, "poster_3", "A")])
+    assert recoverer.pictures_off_the_walls(rec, estimate(TRUTH)) is None
+
+
+def test_a_pose_from_another_places_trigger_is_refused(recoverer, lib):
+    # the pose trial 178 published: G's trigger, head-on, taken for A's
+    rec = recognition(lib, "A", [seen_from(TRUTH, "fiducial_1", "A")])
+    why = recoverer.pictures_off_the_walls(rec, estimate(WRONG))
+    assert why is not None and "fiducial_1" in why and "from any wall" in why
+
+
+def test_only_the_winners_matched_pictures_are_placed(recoverer, lib):
+    # a miss, or another place's object, says nothing about where the winner's pictures hang
+    missed = Report("fiducial_1", False, 0.9, {})
+    other = seen_from(TRUTH, "fiducial_1", "A")
+    other = Report("door", True, 0.8, other.details)
+    rec = recognition(lib, "A", [missed, other])
+    assert recoverer.pictures_off_the_walls(rec, estimate(WRONG)) is None
+
+
+def test_without_a_map_nothing_is_checked(lib):
+    rec = recognition(lib, "A", [seen_from(TRUTH, "fiducial_1", "A")])
+    blind = Recoverer(lib, WORLD.camera, WORLD.camera_mount)
+    assert blind.pictures_off_the_walls(rec, estimate(WRONG)) is None
+
+
+def test_the_refusal_is_a_recovery_without_a_pose(recoverer, lib, monkeypatch):
+    rec = recognition(lib, "A", [seen_from(TRUTH, "fiducial_1", "A")])
+    rec.trigger = SimpleNamespace(id="trigger")
+    monkeypatch.setattr("kidnap_recovery.recovery.estimate_pose",
+                        lambda *a, **k: estimate(WRONG))
+    result = recoverer._posed(rec, None, None, {}, 0.0)
+    assert result.status == NO_POSE and result.pose is None
+    assert "not this place's" in result.reason
