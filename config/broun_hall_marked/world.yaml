@@ -187,36 +187,30 @@ objects:
   x: 0.0625, y: 1.9, z: 0.8, yaw: -0.0, width: 0.3, height: 0.3}
 - {id: A_poster_3, label: poster_3, place: A, texture: textures/poster_3.png, x: 0.0625,
   y: 2.45, z: 0.8, yaw: -0.0, width: 0.6, height: 0.85, generated: true}
-- {id: L2_trigger, label: trigger, place: L2, texture: ../broun_hall/textures/trigger.png,
-  x: 3.17, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
-- {id: L2_bench, label: bench, place: L2, texture: textures/bench.png, x: 4.17, y: 2.9375,
-  z: 0.8, yaw: -1.5708, width: 1.5, height: 0.5, generated: true}
-- {id: L2_recycling_bin, label: recycling_bin, place: L2, texture: textures/recycling_bin.png,
-  x: 5.27, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.5, height: 0.9, generated: true}
-- {id: L1_trigger, label: trigger, place: L1, texture: ../broun_hall/textures/trigger.png,
-  x: 2.9613, y: 3.1698, z: 0.8, yaw: -3.1362, width: 0.3, height: 0.6}
-- {id: L1_water_fountain, label: water_fountain, place: L1, texture: textures/water_fountain.png,
-  x: 2.9586, y: 3.6698, z: 0.8, yaw: -3.1362, width: 0.5, height: 1.0, generated: true}
-- {id: L1_clock, label: clock, place: L1, texture: textures/clock.png, x: 2.9559,
-  y: 4.1698, z: 0.8, yaw: -3.1362, width: 0.3, height: 0.3, generated: true}
 - {id: G_trigger, label: trigger, place: G, texture: ../broun_hall/textures/trigger.png,
   x: 1.5006, y: 0.1041, z: 0.8, yaw: 1.5649, width: 0.3, height: 0.6}
 - {id: G_poster_3, label: poster_3, place: G, texture: textures/poster_3.png, x: 2.0506,
   y: 0.1008, z: 0.8, yaw: 1.5649, width: 0.6, height: 0.85, generated: true}
 - {id: G_timetable, label: timetable, place: G, texture: textures/timetable.png, x: 2.7506,
   y: 0.0967, z: 0.8, yaw: 1.5649, width: 0.6, height: 0.8, generated: true}
-- {id: C_trigger, label: trigger, place: C, texture: ../broun_hall/textures/trigger.png,
-  x: 1.5006, y: 19.8959, z: 0.8, yaw: -1.5649, width: 0.3, height: 0.6}
-- {id: C_door, label: door, place: C, texture: ../broun_hall/textures/door.png, x: 2.2006,
-  y: 19.9, z: 1.0, yaw: -1.5649, width: 0.9, height: 2.0}
-- {id: C_whiteboard, label: whiteboard, place: C, texture: textures/whiteboard.png,
-  x: 3.2006, y: 19.9059, z: 0.8, yaw: -1.5649, width: 0.9, height: 0.6, generated: true}
+- {id: L1_trigger, label: trigger, place: L1, texture: ../broun_hall/textures/trigger.png,
+  x: 2.9613, y: 3.1698, z: 0.8, yaw: -3.1362, width: 0.3, height: 0.6}
+- {id: L1_water_fountain, label: water_fountain, place: L1, texture: textures/water_fountain.png,
+  x: 2.9586, y: 3.6698, z: 0.8, yaw: -3.1362, width: 0.5, height: 1.0, generated: true}
+- {id: L1_clock, label: clock, place: L1, texture: textures/clock.png, x: 2.9559,
+  y: 4.1698, z: 0.8, yaw: -3.1362, width: 0.3, height: 0.3, generated: true}
 - {id: M1_trigger, label: trigger, place: M1, texture: ../broun_hall/textures/trigger.png,
   x: 13.3305, y: 2.9598, z: 0.8, yaw: -1.5592, width: 0.3, height: 0.6}
 - {id: M1_first_aid_kit, label: first_aid_kit, place: M1, texture: textures/first_aid_kit.png,
   x: 12.8805, y: 2.9546, z: 0.8, yaw: -1.5592, width: 0.4, height: 0.3, generated: true}
 - {id: M1_map_board, label: map_board, place: M1, texture: textures/map_board.png,
   x: 12.3305, y: 2.9482, z: 0.8, yaw: -1.5592, width: 0.5, height: 0.6, generated: true}
+- {id: C_trigger, label: trigger, place: C, texture: ../broun_hall/textures/trigger.png,
+  x: 1.5006, y: 19.8959, z: 0.8, yaw: -1.5649, width: 0.3, height: 0.6}
+- {id: C_door, label: door, place: C, texture: ../broun_hall/textures/door.png, x: 2.2006,
+  y: 19.9, z: 1.0, yaw: -1.5649, width: 0.9, height: 2.0}
+- {id: C_whiteboard, label: whiteboard, place: C, texture: textures/whiteboard.png,
+  x: 3.2006, y: 19.9059, z: 0.8, yaw: -1.5649, width: 0.9, height: 0.6, generated: true}
 - {id: K_trigger, label: trigger, place: K, texture: ../broun_hall/textures/trigger.png,
   x: 15.0, y: 0.0625, z: 0.8, yaw: 1.5708, width: 0.3, height: 0.6}
 - {id: K_notice_board, label: notice_board, place: K, texture: textures/notice_board.png,
@@ -229,6 +223,36 @@ objects:
   y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.5, height: 0.6, generated: true}
 - {id: M2_wet_floor_sign, label: wet_floor_sign, place: M2, texture: textures/wet_floor_sign.png,
   x: 17.68, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6, generated: true}
+- {id: I_trigger, label: trigger, place: I, texture: ../broun_hall/textures/trigger.png,
+  x: 0.0625, y: 18.5, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
+- {id: I_calendar, label: calendar, place: I, texture: textures/calendar.png, x: 0.0625,
+  y: 18.0, z: 0.8, yaw: -0.0, width: 0.5, height: 0.6, generated: true}
+- {id: I_notice_board, label: notice_board, place: I, texture: textures/notice_board.png,
+  x: 0.0625, y: 17.2, z: 0.8, yaw: -0.0, width: 0.9, height: 0.6, generated: true}
+- {id: L5_trigger, label: trigger, place: L5, texture: ../broun_hall/textures/trigger.png,
+  x: 2.9375, y: 16.83, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
+- {id: L5_bench, label: bench, place: L5, texture: textures/bench.png, x: 2.9375,
+  y: 15.83, z: 0.8, yaw: -3.1416, width: 1.5, height: 0.5, generated: true}
+- {id: L5_painting, label: painting, place: L5, texture: textures/painting.png, x: 2.9375,
+  y: 14.68, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.5, generated: true}
+- {id: N3_trigger, label: trigger, place: N3, texture: ../broun_hall/textures/trigger.png,
+  x: 18.75, y: 0.0625, z: 0.8, yaw: 1.5708, width: 0.3, height: 0.6}
+- {id: N3_bookshelf, label: bookshelf, place: N3, texture: textures/bookshelf.png,
+  x: 19.45, y: 0.0625, z: 0.9, yaw: 1.5708, width: 0.9, height: 1.8, generated: true}
+- {id: N3_chair_2, label: chair_2, place: N3, texture: ../broun_hall/textures/chair_2.png,
+  x: 20.25, y: 0.0625, z: 0.8, yaw: 1.5708, width: 0.5, height: 0.9}
+- {id: N2_trigger, label: trigger, place: N2, texture: ../broun_hall/textures/trigger.png,
+  x: 21.75, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
+- {id: N2_desk, label: desk, place: N2, texture: textures/desk.png, x: 20.9, y: 2.9375,
+  z: 0.8, yaw: -1.5708, width: 1.2, height: 0.75, generated: true}
+- {id: N2_road_block, label: road_block, place: N2, texture: ../broun_hall/textures/road_block.png,
+  x: 19.9, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.6, height: 0.8}
+- {id: L6_trigger, label: trigger, place: L6, texture: ../broun_hall/textures/trigger.png,
+  x: 3.1697, y: 17.0391, z: 0.8, yaw: 1.5776, width: 0.3, height: 0.6}
+- {id: L6_first_aid_kit, label: first_aid_kit, place: L6, texture: textures/first_aid_kit.png,
+  x: 3.6197, y: 17.0422, z: 0.8, yaw: 1.5776, width: 0.4, height: 0.3, generated: true}
+- {id: L6_wet_floor_sign, label: wet_floor_sign, place: L6, texture: textures/wet_floor_sign.png,
+  x: 4.0697, y: 17.0453, z: 0.8, yaw: 1.5776, width: 0.3, height: 0.6, generated: true}
 - {id: B_trigger, label: trigger, place: B, texture: ../broun_hall/textures/trigger.png,
   x: 29.9375, y: 1.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
 - {id: B_poster_3, label: poster_3, place: B, texture: textures/poster_3.png, x: 29.9375,
@@ -237,30 +261,24 @@ objects:
   x: 29.9375, y: 2.625, z: 0.8, yaw: -3.1416, width: 0.35, height: 0.7}
 - {id: B_door, label: door, place: B, texture: ../broun_hall/textures/door.png, x: 29.9375,
   y: 3.35, z: 1.0, yaw: -3.1416, width: 0.9, height: 2.0}
-- {id: L5_trigger, label: trigger, place: L5, texture: ../broun_hall/textures/trigger.png,
-  x: 2.9375, y: 16.83, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
-- {id: L5_bench, label: bench, place: L5, texture: textures/bench.png, x: 2.9375,
-  y: 15.83, z: 0.8, yaw: -3.1416, width: 1.5, height: 0.5, generated: true}
-- {id: L5_painting, label: painting, place: L5, texture: textures/painting.png, x: 2.9375,
-  y: 14.68, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.5, generated: true}
-- {id: I_trigger, label: trigger, place: I, texture: ../broun_hall/textures/trigger.png,
-  x: 0.0625, y: 18.5, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
-- {id: I_calendar, label: calendar, place: I, texture: textures/calendar.png, x: 0.0625,
-  y: 18.0, z: 0.8, yaw: -0.0, width: 0.5, height: 0.6, generated: true}
-- {id: I_notice_board, label: notice_board, place: I, texture: textures/notice_board.png,
-  x: 0.0625, y: 17.2, z: 0.8, yaw: -0.0, width: 0.9, height: 0.6, generated: true}
+- {id: N1_trigger, label: trigger, place: N1, texture: ../broun_hall/textures/trigger.png,
+  x: 21.7496, y: 0.0645, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.6}
+- {id: N1_timetable, label: timetable, place: N1, texture: textures/timetable.png,
+  x: 22.2996, y: 0.0677, z: 0.8, yaw: 1.5767, width: 0.6, height: 0.8, generated: true}
+- {id: N1_whiteboard, label: whiteboard, place: N1, texture: textures/whiteboard.png,
+  x: 23.1496, y: 0.0727, z: 0.8, yaw: 1.5767, width: 0.9, height: 0.6, generated: true}
 - {id: E_trigger, label: trigger, place: E, texture: ../broun_hall/textures/trigger.png,
   x: 15.0, y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
 - {id: E_poster_3, label: poster_3, place: E, texture: textures/poster_3.png, x: 15.55,
   y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.6, height: 0.85, generated: true}
 - {id: E_poster_2, label: poster_2, place: E, texture: ../broun_hall/textures/poster_2.png,
   x: 14.45, y: 19.9375, z: 0.8, yaw: -1.5708, width: 0.6, height: 0.85}
-- {id: L6_trigger, label: trigger, place: L6, texture: ../broun_hall/textures/trigger.png,
-  x: 3.1697, y: 17.0391, z: 0.8, yaw: 1.5776, width: 0.3, height: 0.6}
-- {id: L6_first_aid_kit, label: first_aid_kit, place: L6, texture: textures/first_aid_kit.png,
-  x: 3.6197, y: 17.0422, z: 0.8, yaw: 1.5776, width: 0.4, height: 0.3, generated: true}
-- {id: L6_wet_floor_sign, label: wet_floor_sign, place: L6, texture: textures/wet_floor_sign.png,
-  x: 4.0697, y: 17.0453, z: 0.8, yaw: 1.5776, width: 0.3, height: 0.6, generated: true}
+- {id: H_trigger, label: trigger, place: H, texture: ../broun_hall/textures/trigger.png,
+  x: 28.4994, y: 0.1041, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.6}
+- {id: H_painting, label: painting, place: H, texture: textures/painting.png, x: 27.9494,
+  y: 0.1008, z: 0.8, yaw: 1.5767, width: 0.6, height: 0.5, generated: true}
+- {id: H_notice_board, label: notice_board, place: H, texture: textures/notice_board.png,
+  x: 27.0994, y: 0.0959, z: 0.8, yaw: 1.5767, width: 0.9, height: 0.6, generated: true}
 - {id: L4_trigger, label: trigger, place: L4, texture: ../broun_hall/textures/trigger.png,
   x: 26.8303, y: 2.9609, z: 0.8, yaw: -1.5639, width: 0.3, height: 0.6}
 - {id: L4_water_fountain, label: water_fountain, place: L4, texture: textures/water_fountain.png,
@@ -273,44 +291,30 @@ objects:
   y: 3.57, z: 0.8, yaw: -0.0, width: 0.3, height: 0.3, generated: true}
 - {id: L3_first_aid_kit, label: first_aid_kit, place: L3, texture: textures/first_aid_kit.png,
   x: 27.0625, y: 4.02, z: 0.8, yaw: -0.0, width: 0.4, height: 0.3, generated: true}
-- {id: H_trigger, label: trigger, place: H, texture: ../broun_hall/textures/trigger.png,
-  x: 28.4994, y: 0.1041, z: 0.8, yaw: 1.5767, width: 0.3, height: 0.6}
-- {id: H_painting, label: painting, place: H, texture: textures/painting.png, x: 27.9494,
-  y: 0.1008, z: 0.8, yaw: 1.5767, width: 0.6, height: 0.5, generated: true}
-- {id: H_notice_board, label: notice_board, place: H, texture: textures/notice_board.png,
-  x: 27.0994, y: 0.0959, z: 0.8, yaw: 1.5767, width: 0.9, height: 0.6, generated: true}
 - {id: M3_trigger, label: trigger, place: M3, texture: ../broun_hall/textures/trigger.png,
   x: 13.33, y: 17.0625, z: 0.8, yaw: 1.5708, width: 0.3, height: 0.6}
 - {id: M3_clock, label: clock, place: M3, texture: textures/clock.png, x: 12.93, y: 17.0625,
   z: 0.8, yaw: 1.5708, width: 0.3, height: 0.3, generated: true}
 - {id: M3_painting, label: painting, place: M3, texture: textures/painting.png, x: 12.38,
   y: 17.0625, z: 0.8, yaw: 1.5708, width: 0.6, height: 0.5, generated: true}
-- {id: M4_trigger, label: trigger, place: M4, texture: ../broun_hall/textures/trigger.png,
-  x: 16.6795, y: 17.0403, z: 0.8, yaw: 1.5824, width: 0.3, height: 0.6}
-- {id: M4_calendar, label: calendar, place: M4, texture: textures/calendar.png, x: 17.1795,
-  y: 17.0461, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
-- {id: M4_map_board, label: map_board, place: M4, texture: textures/map_board.png,
-  x: 17.7795, y: 17.0531, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
-- {id: J_trigger, label: trigger, place: J, texture: ../broun_hall/textures/trigger.png,
-  x: 29.9375, y: 18.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
-- {id: J_poster_3, label: poster_3, place: J, texture: textures/poster_3.png, x: 29.9375,
-  y: 17.95, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.85, generated: true}
-- {id: J_calendar, label: calendar, place: J, texture: textures/calendar.png, x: 29.9375,
-  y: 17.3, z: 0.8, yaw: -3.1416, width: 0.5, height: 0.6, generated: true}
-- {id: F2_trigger, label: trigger, place: F2, texture: ../broun_hall/textures/trigger.png,
-  x: 24.0007, y: 9.0851, z: 0.8, yaw: 1.5628, width: 0.3, height: 0.6}
-- {id: F2_room_marker, label: room_marker, place: F2, texture: ../broun_hall/textures/room_marker.png,
-  x: 20.5625, y: 12.0, z: 0.8, yaw: -0.0, width: 0.3, height: 0.3}
-- {id: F2_desk, label: desk, place: F2, texture: textures/desk.png, x: 23.1507, y: 9.0919,
-  z: 0.8, yaw: 1.5628, width: 1.2, height: 0.75, generated: true}
-- {id: F2_bookshelf, label: bookshelf, place: F2, texture: textures/bookshelf.png,
-  x: 24.7007, y: 9.0795, z: 0.9, yaw: 1.5628, width: 0.9, height: 1.8, generated: true}
 - {id: D_trigger, label: trigger, place: D, texture: ../broun_hall/textures/trigger.png,
   x: 28.4994, y: 19.8959, z: 0.8, yaw: -1.5767, width: 0.3, height: 0.6}
 - {id: D_poster_1, label: poster_1, place: D, texture: ../broun_hall/textures/poster_1.png,
   x: 27.9494, y: 19.8992, z: 0.8, yaw: -1.5767, width: 0.6, height: 0.85}
 - {id: D_water_fountain, label: water_fountain, place: D, texture: textures/water_fountain.png,
   x: 27.2994, y: 19.903, z: 0.8, yaw: -1.5767, width: 0.5, height: 1.0, generated: true}
+- {id: J_trigger, label: trigger, place: J, texture: ../broun_hall/textures/trigger.png,
+  x: 29.9375, y: 18.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
+- {id: J_poster_3, label: poster_3, place: J, texture: textures/poster_3.png, x: 29.9375,
+  y: 17.95, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.85, generated: true}
+- {id: J_calendar, label: calendar, place: J, texture: textures/calendar.png, x: 29.9375,
+  y: 17.3, z: 0.8, yaw: -3.1416, width: 0.5, height: 0.6, generated: true}
+- {id: M4_trigger, label: trigger, place: M4, texture: ../broun_hall/textures/trigger.png,
+  x: 16.6795, y: 17.0403, z: 0.8, yaw: 1.5824, width: 0.3, height: 0.6}
+- {id: M4_calendar, label: calendar, place: M4, texture: textures/calendar.png, x: 17.1795,
+  y: 17.0461, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
+- {id: M4_map_board, label: map_board, place: M4, texture: textures/map_board.png,
+  x: 17.7795, y: 17.0531, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
 - {id: F_trigger, label: trigger, place: F, texture: ../broun_hall/textures/trigger.png,
   x: 24.0007, y: 14.9149, z: 0.8, yaw: -1.5628, width: 0.3, height: 0.6}
 - {id: F_room_marker, label: room_marker, place: F, texture: ../broun_hall/textures/room_marker.png,
@@ -323,6 +327,14 @@ objects:
   x: 22.5007, y: 14.9029, z: 0.8, yaw: -1.5628, width: 0.5, height: 0.9}
 - {id: F_turtlebot, label: turtlebot, place: F, texture: ../broun_hall/textures/turtlebot.png,
   x: 25.1506, y: 14.9241, z: 0.8, yaw: -1.5628, width: 0.4, height: 0.45}
+- {id: F2_trigger, label: trigger, place: F2, texture: ../broun_hall/textures/trigger.png,
+  x: 24.0007, y: 9.0851, z: 0.8, yaw: 1.5628, width: 0.3, height: 0.6}
+- {id: F2_room_marker, label: room_marker, place: F2, texture: ../broun_hall/textures/room_marker.png,
+  x: 20.5625, y: 12.0, z: 0.8, yaw: -0.0, width: 0.3, height: 0.3}
+- {id: F2_desk, label: desk, place: F2, texture: textures/desk.png, x: 23.1507, y: 9.0919,
+  z: 0.8, yaw: 1.5628, width: 1.2, height: 0.75, generated: true}
+- {id: F2_bookshelf, label: bookshelf, place: F2, texture: textures/bookshelf.png,
+  x: 24.7007, y: 9.0795, z: 0.9, yaw: 1.5628, width: 0.9, height: 1.8, generated: true}
 - {id: L7_trigger, label: trigger, place: L7, texture: ../broun_hall/textures/trigger.png,
   x: 27.0375, y: 16.83, z: 0.8, yaw: -0.0, width: 0.3, height: 0.6}
 - {id: L7_recycling_bin, label: recycling_bin, place: L7, texture: textures/recycling_bin.png,

@@ -4,58 +4,53 @@ triggers:
 objects:
   fiducial_1: {width: 0.3, height: 0.3, image: ../broun_hall/images/fiducial_1.png}
   poster_3: {width: 0.6, height: 0.85, image: images/poster_3.png}
-  bench: {width: 1.5, height: 0.5, image: images/bench.png}
-  recycling_bin: {width: 0.5, height: 0.9, image: images/recycling_bin.png}
+  timetable: {width: 0.6, height: 0.8, image: images/timetable.png}
   water_fountain: {width: 0.5, height: 1.0, image: images/water_fountain.png}
   clock: {width: 0.3, height: 0.3, image: images/clock.png}
-  timetable: {width: 0.6, height: 0.8, image: images/timetable.png}
-  door: {width: 0.9, height: 2.0, image: ../broun_hall/images/door.png}
-  whiteboard: {width: 0.9, height: 0.6, image: images/whiteboard.png}
   first_aid_kit: {width: 0.4, height: 0.3, image: images/first_aid_kit.png}
   map_board: {width: 0.5, height: 0.6, image: images/map_board.png}
+  door: {width: 0.9, height: 2.0, image: ../broun_hall/images/door.png}
+  whiteboard: {width: 0.9, height: 0.6, image: images/whiteboard.png}
   notice_board: {width: 0.9, height: 0.6, image: images/notice_board.png}
   fire_extinguisher: {width: 0.35, height: 0.7, image: ../broun_hall/images/fire_extinguisher.png}
   calendar: {width: 0.5, height: 0.6, image: images/calendar.png}
   wet_floor_sign: {width: 0.3, height: 0.6, image: images/wet_floor_sign.png}
+  bench: {width: 1.5, height: 0.5, image: images/bench.png}
   painting: {width: 0.6, height: 0.5, image: images/painting.png}
-  poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
-  desk: {width: 1.2, height: 0.75, image: images/desk.png}
   bookshelf: {width: 0.9, height: 1.8, image: images/bookshelf.png}
-  poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
-  road_block: {width: 0.6, height: 0.8, image: ../broun_hall/images/road_block.png}
   chair_2: {width: 0.5, height: 0.9, image: ../broun_hall/images/chair_2.png}
+  desk: {width: 1.2, height: 0.75, image: images/desk.png}
+  road_block: {width: 0.6, height: 0.8, image: ../broun_hall/images/road_block.png}
+  poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
+  poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
   turtlebot: {width: 0.4, height: 0.45, image: ../broun_hall/images/turtlebot.png}
+  recycling_bin: {width: 0.5, height: 0.9, image: images/recycling_bin.png}
 places:
   A:
     trigger: trigger
     kind: hallway
     marker: {x: 0.0625, y: 1.5, yaw: -0.0, z: 0.8}
     objects: [fiducial_1, poster_3]
-  L2:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 3.17, y: 2.9375, yaw: -1.570796, z: 0.8}
-    objects: [bench, recycling_bin]
-  L1:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 2.9613, y: 3.1698, yaw: -3.136216, z: 0.8}
-    objects: [water_fountain, clock]
   G:
     trigger: trigger
     kind: hallway
     marker: {x: 1.5006, y: 0.1041, yaw: 1.564931, z: 0.8}
     objects: [poster_3, timetable]
-  C:
+  L1:
     trigger: trigger
     kind: hallway
-    marker: {x: 1.5006, y: 19.8959, yaw: -1.564931, z: 0.8}
-    objects: [door, whiteboard]
+    marker: {x: 2.9613, y: 3.1698, yaw: -3.136216, z: 0.8}
+    objects: [water_fountain, clock]
   M1:
     trigger: trigger
     kind: hallway
     marker: {x: 13.3305, y: 2.9598, yaw: -1.559169, z: 0.8}
     objects: [first_aid_kit, map_board]
+  C:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 1.5006, y: 19.8959, yaw: -1.564931, z: 0.8}
+    objects: [door, whiteboard]
   K:
     trigger: trigger
     kind: hallway
@@ -66,31 +61,51 @@ places:
     kind: hallway
     marker: {x: 16.68, y: 2.9375, yaw: -1.570796, z: 0.8}
     objects: [calendar, wet_floor_sign]
-  B:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 29.9375, y: 1.5, yaw: -3.141593, z: 0.8}
-    objects: [poster_3, fire_extinguisher, door]
-  L5:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 2.9375, y: 16.83, yaw: -3.141593, z: 0.8}
-    objects: [bench, painting]
   I:
     trigger: trigger
     kind: hallway
     marker: {x: 0.0625, y: 18.5, yaw: -0.0, z: 0.8}
     objects: [calendar, notice_board]
-  E:
+  L5:
     trigger: trigger
     kind: hallway
-    marker: {x: 15.0, y: 19.9375, yaw: -1.570796, z: 0.8}
-    objects: [poster_3, poster_2]
+    marker: {x: 2.9375, y: 16.83, yaw: -3.141593, z: 0.8}
+    objects: [bench, painting]
+  N3:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 18.75, y: 0.0625, yaw: 1.570796, z: 0.8}
+    objects: [bookshelf, chair_2]
+  N2:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 21.75, y: 2.9375, yaw: -1.570796, z: 0.8}
+    objects: [desk, road_block]
   L6:
     trigger: trigger
     kind: hallway
     marker: {x: 3.1697, y: 17.0391, yaw: 1.577646, z: 0.8}
     objects: [first_aid_kit, wet_floor_sign]
+  B:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 29.9375, y: 1.5, yaw: -3.141593, z: 0.8}
+    objects: [poster_3, fire_extinguisher, door]
+  N1:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 21.7496, y: 0.0645, yaw: 1.576661, z: 0.8}
+    objects: [timetable, whiteboard]
+  E:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 15.0, y: 19.9375, yaw: -1.570796, z: 0.8}
+    objects: [poster_3, poster_2]
+  H:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 28.4994, y: 0.1041, yaw: 1.576661, z: 0.8}
+    objects: [painting, notice_board]
   L4:
     trigger: trigger
     kind: hallway
@@ -101,42 +116,37 @@ places:
     kind: hallway
     marker: {x: 27.0625, y: 3.17, yaw: -0.0, z: 0.8}
     objects: [clock, first_aid_kit]
-  H:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 28.4994, y: 0.1041, yaw: 1.576661, z: 0.8}
-    objects: [painting, notice_board]
   M3:
     trigger: trigger
     kind: hallway
     marker: {x: 13.33, y: 17.0625, yaw: 1.570796, z: 0.8}
     objects: [clock, painting]
-  M4:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 16.6795, y: 17.0403, yaw: 1.582424, z: 0.8}
-    objects: [calendar, map_board]
-  J:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 29.9375, y: 18.5, yaw: -3.141593, z: 0.8}
-    objects: [poster_3, calendar]
-  F2:
-    trigger: trigger
-    kind: room
-    marker: {x: 24.0007, y: 9.0851, yaw: 1.562828, z: 0.8}
-    objects: [desk, bookshelf]
-    second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
   D:
     trigger: trigger
     kind: hallway
     marker: {x: 28.4994, y: 19.8959, yaw: -1.576661, z: 0.8}
     objects: [poster_1, water_fountain]
+  J:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 29.9375, y: 18.5, yaw: -3.141593, z: 0.8}
+    objects: [poster_3, calendar]
+  M4:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 16.6795, y: 17.0403, yaw: 1.582424, z: 0.8}
+    objects: [calendar, map_board]
   F:
     trigger: trigger
     kind: room
     marker: {x: 24.0007, y: 14.9149, yaw: -1.562828, z: 0.8}
     objects: [door, road_block, chair_2, turtlebot]
+    second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
+  F2:
+    trigger: trigger
+    kind: room
+    marker: {x: 24.0007, y: 9.0851, yaw: 1.562828, z: 0.8}
+    objects: [desk, bookshelf]
     second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
   L7:
     trigger: trigger
@@ -154,6 +164,8 @@ marking:
   angle_deg: 50.0
   threshold: 0.6
   start: [2.2, 1.5]
+  reach: {chair_2: 20.5, door: 13.7, fiducial_1: 12.2, fire_extinguisher: 15.1, poster_1: 14.6,
+    poster_2: 14.6, road_block: 14.1, turtlebot: 8.7}
   places:
   - id: A
     kind: hallway
@@ -162,31 +174,31 @@ marking:
     at: [2.225, 1.525]
     min_distance: null
     total_distance: 0.0
-    covers: 13744
-  - id: L2
-    kind: hallway
-    objects: [bench, recycling_bin]
-    fiducials_added: []
-    at: [1.775, 1.525]
-    min_distance: 1.0
-    total_distance: 1.0
-    covers: 2580
-  - id: L1
-    kind: hallway
-    objects: [water_fountain, clock]
-    fiducials_added: []
-    at: [1.525, 1.625]
-    min_distance: 1.0
-    total_distance: 2.0
-    covers: 2632
+    covers: 11504
   - id: G
     kind: hallway
     objects: [poster_3, timetable]
     fiducials_added: []
-    at: [1.725, 1.925]
+    at: [1.825, 1.925]
     min_distance: 0.6667
-    total_distance: 2.6667
-    covers: 13744
+    total_distance: 0.6667
+    covers: 12821
+  - id: L1
+    kind: hallway
+    objects: [water_fountain, clock]
+    fiducials_added: []
+    at: [0.625, 1.525]
+    min_distance: 1.0
+    total_distance: 2.0
+    covers: 1786
+  - id: M1
+    kind: hallway
+    objects: [first_aid_kit, map_board]
+    fiducials_added: []
+    at: [12.225, 1.075]
+    min_distance: 1.0
+    total_distance: 3.0
+    covers: 1739
   - id: C
     kind: hallway
     objects: [door, whiteboard]
@@ -194,176 +206,192 @@ marking:
     at: [-0.025, 9.775]
     min_distance: 1.0
     total_distance: 4.0
-    covers: 13744
-  - id: M1
-    kind: hallway
-    objects: [first_aid_kit, map_board]
-    fiducials_added: []
-    at: [11.775, 0.025]
-    min_distance: 1.0
-    total_distance: 5.0
-    covers: 2655
+    covers: 7614
   - id: K
     kind: hallway
     objects: [notice_board, fire_extinguisher]
     fiducials_added: []
-    at: [14.025, 1.525]
+    at: [12.925, 2.775]
     min_distance: 1.0
-    total_distance: 6.0
-    covers: 14426
+    total_distance: 5.0
+    covers: 13142
   - id: M2
     kind: hallway
     objects: [calendar, wet_floor_sign]
     fiducials_added: []
-    at: [15.125, 1.525]
+    at: [15.025, 0.575]
     min_distance: 1.0
-    total_distance: 7.0
-    covers: 2655
-  - id: B
+    total_distance: 6.0
+    covers: 1756
+  - id: I
     kind: hallway
-    objects: [poster_3, fire_extinguisher, door]
+    objects: [calendar, notice_board]
     fiducials_added: []
-    at: [16.025, 1.475]
-    min_distance: 0.75
-    total_distance: 7.0
-    covers: 13744
+    at: [2.775, 15.225]
+    min_distance: 0.6667
+    total_distance: 6.3333
+    covers: 11184
   - id: L5
     kind: hallway
     objects: [bench, painting]
     fiducials_added: []
     at: [-0.025, 14.175]
-    min_distance: 0.6667
-    total_distance: 8.6667
-    covers: 2632
-  - id: I
+    min_distance: 1.0
+    total_distance: 8.0
+    covers: 1224
+  - id: N3
     kind: hallway
-    objects: [calendar, notice_board]
+    objects: [bookshelf, chair_2]
     fiducials_added: []
-    at: [2.225, 18.375]
-    min_distance: 0.6667
-    total_distance: 9.3333
-    covers: 13744
-  - id: E
+    at: [17.625, 2.475]
+    min_distance: 1.0
+    total_distance: 9.0
+    covers: 1475
+  - id: N2
     kind: hallway
-    objects: [poster_3, poster_2]
+    objects: [desk, road_block]
     fiducials_added: []
-    at: [13.475, 6.775]
-    min_distance: 0.6667
-    total_distance: 10.0833
-    covers: 14426
+    at: [19.225, 0.875]
+    min_distance: 1.0
+    total_distance: 10.0
+    covers: 1328
   - id: L6
     kind: hallway
     objects: [first_aid_kit, wet_floor_sign]
     fiducials_added: []
-    at: [1.775, 18.325]
+    at: [1.925, 18.975]
     min_distance: 0.6667
-    total_distance: 11.3333
-    covers: 2580
-  - id: L4
+    total_distance: 10.3333
+    covers: 1793
+  - id: B
     kind: hallway
-    objects: [water_fountain, painting]
+    objects: [poster_3, fire_extinguisher, door]
     fiducials_added: []
-    at: [28.225, 1.525]
+    at: [21.175, 1.225]
+    min_distance: 0.75
+    total_distance: 11.0
+    covers: 6608
+  - id: N1
+    kind: hallway
+    objects: [timetable, whiteboard]
+    fiducials_added: []
+    at: [21.375, 1.925]
     min_distance: 0.6667
     total_distance: 12.3333
-    covers: 2580
-  - id: L3
+    covers: 1435
+  - id: E
     kind: hallway
-    objects: [clock, first_aid_kit]
+    objects: [poster_3, poster_2]
     fiducials_added: []
-    at: [28.475, 1.625]
+    at: [13.525, 12.775]
     min_distance: 0.6667
-    total_distance: 13.0
-    covers: 2632
+    total_distance: 13.0833
+    covers: 13168
   - id: H
     kind: hallway
     objects: [painting, notice_board]
     fiducials_added: []
-    at: [28.275, 1.925]
+    at: [25.375, 2.625]
     min_distance: 0.6667
-    total_distance: 13.6667
-    covers: 13744
+    total_distance: 14.0
+    covers: 10250
+  - id: L4
+    kind: hallway
+    objects: [water_fountain, painting]
+    fiducials_added: []
+    at: [27.575, 0.975]
+    min_distance: 0.6667
+    total_distance: 15.0
+    covers: 1581
+  - id: L3
+    kind: hallway
+    objects: [clock, first_aid_kit]
+    fiducials_added: []
+    at: [29.325, 1.525]
+    min_distance: 0.6667
+    total_distance: 16.0
+    covers: 1811
   - id: M3
     kind: hallway
     objects: [clock, painting]
     fiducials_added: []
     at: [11.775, 19.975]
     min_distance: 0.6667
-    total_distance: 14.3333
-    covers: 2655
-  - id: M4
-    kind: hallway
-    objects: [calendar, map_board]
-    fiducials_added: []
-    at: [15.225, 18.225]
-    min_distance: 0.6667
-    total_distance: 16.0
-    covers: 2655
-  - id: J
-    kind: hallway
-    objects: [poster_3, calendar]
-    fiducials_added: []
-    at: [16.025, 18.525]
-    min_distance: 0.6667
-    total_distance: 15.75
-    covers: 13744
-  - id: F2
-    kind: room
-    objects: [desk, bookshelf]
-    fiducials_added: []
-    at: [27.025, 11.775]
-    min_distance: 1.0
-    total_distance: 19.0
-    covers: 9410
+    total_distance: 16.3333
+    covers: 1703
   - id: D
     kind: hallway
     objects: [poster_1, water_fountain]
     fiducials_added: []
-    at: [30.025, 9.775]
+    at: [27.225, 6.075]
     min_distance: 0.6667
-    total_distance: 19.3333
-    covers: 13782
+    total_distance: 18.3333
+    covers: 13215
+  - id: J
+    kind: hallway
+    objects: [poster_3, calendar]
+    fiducials_added: []
+    at: [16.025, 18.175]
+    min_distance: 0.6667
+    total_distance: 18.0833
+    covers: 13263
+  - id: M4
+    kind: hallway
+    objects: [calendar, map_board]
+    fiducials_added: []
+    at: [15.025, 19.525]
+    min_distance: 0.6667
+    total_distance: 19.6667
+    covers: 1688
   - id: F
     kind: room
     objects: [door, road_block, chair_2, turtlebot]
     fiducials_added: []
-    at: [26.775, 11.325]
+    at: [26.775, 11.125]
     min_distance: 0.8
-    total_distance: 20.6333
-    covers: 9410
+    total_distance: 21.2333
+    covers: 6592
+  - id: F2
+    kind: room
+    objects: [desk, bookshelf]
+    fiducials_added: []
+    at: [26.575, 12.425]
+    min_distance: 0.6667
+    total_distance: 22.3333
+    covers: 7049
   - id: L7
     kind: hallway
     objects: [recycling_bin, wet_floor_sign]
     fiducials_added: []
     at: [30.025, 14.175]
     min_distance: 0.6667
-    total_distance: 21.0
-    covers: 2632
+    total_distance: 23.3333
+    covers: 1781
   - id: L8
     kind: hallway
     objects: [map_board, clock]
     fiducials_added: []
-    at: [28.225, 18.325]
+    at: [28.175, 19.175]
     min_distance: 0.6667
-    total_distance: 21.3333
-    covers: 2580
+    total_distance: 23.3333
+    covers: 1704
   fiducials_used: [fiducial_1]
   free_cells: 121760
-  covered_cells: 118953
-  coverage: 0.9769
+  covered_cells: 107766
+  coverage: 0.8851
   min_distance: 0.6667
-  mean_distance: 0.9437
-  uncovered: {no candidate visible: 2807}
+  mean_distance: 0.9489
+  uncovered: {no candidate visible: 13994}
   uncovered_examples:
     no candidate visible:
-    - [6.775, 3.025]
-    - [6.825, 3.025]
-    - [6.875, 3.025]
-    - [3.025, 7.775]
-    - [3.025, 7.825]
+    - [1.825, 1.525]
+    - [1.825, 1.475]
+    - [1.775, 1.525]
+    - [1.825, 1.575]
+    - [1.825, 1.425]
   failed_candidates: []
   unseen_candidates: []
   rooms:
-    '368': [F2, F]
+    '368': [F, F2]
   not_floor: {closer than the robot's radius to a wall or an unmapped region: 14132}
   unfit_candidates: {}

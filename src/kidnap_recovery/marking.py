@@ -401,10 +401,13 @@ class Marking:
     visible: Dict[str, np.ndarray]  # candidate id -> flat indices of the cells that see it
 
 
-def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozenset()):
+def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozenset(), reach=None):
     """Run the flood marking sequence from start=(x, y); returns a Marking. avoid: objects that
     are poor choices (the library quality report's warnings): where a cell's candidates offer a
-    choice, those holding none of them are tried first, the others only when none passes."""
+    choice, those holding none of them are tried first, the others only when none passes.
+    reach: object id -> metres at which it is still matched head-on (the detectability model's,
+    as `library show` reports it); a place covers only the cells that see its trigger and each
+    of its objects, every one within its own reach (default: the field of view's range)."""
     fov.check()
     if not 0 < threshold <= 1:
         raise MarkingError(f"threshold: expected a set distance in (0, 1], got {threshold:g}")
@@ -431,11 +434,13 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
     floor = np.zeros(h * w, dtype=bool)
     floor[order] = True
     floor = floor.reshape(h, w)
-    vis = [_coverage_of(grid, c, fov, (floor, solid)) for c in cands]
+    segments = _segments(grid)
+    vis = [_coverage_of(grid, candidates, c, fov, (floor, solid),
+                        _hung_objects(segments, candidates, c), reach or {}) for c in cands]
     seen_by = np.zeros(h * w, dtype=np.int32)
     for v in vis:
         seen_by[v] += 1
-    unfit = _unfit_candidates(grid, candidates)
+    unfit = _unfit_candidates(segments, candidates)
     chosen, reports, used, covered, owner, dead, misfits = _flood_mark(
         grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit,
         frozenset(avoid))
@@ -446,6 +451,7 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
     library.extra["marking"] = {
         "fov": [fov.min_range, fov.max_range], "angle_deg": round(math.degrees(fov.angle_limit), 6),
         "threshold": threshold, "start": [float(start[0]), float(start[1])],
+        **({"reach": {o: float(r) for o, r in sorted(reach.items())}} if reach else {}),
         **report.to_dict()}
     return Marking(library, report, order, owner.reshape(h, w), status.reshape(h, w), floor,
                    {c.id: v for c, v in zip(cands, vis)})
@@ -460,15 +466,40 @@ def _walkable(grid, solid):
     return grid.free & ~solid & (clearance * grid.resolution >= ROBOT_RADIUS)
 
 
-def _unfit_candidates(grid, candidates):
+def _segments(grid):
+    """The wall segments `kidnap_recovery world` traces from this map (none if it cannot)."""
+    try:
+        return mapworld.trace_walls(grid).segments
+    except mapworld.MapWorldError:
+        return np.empty((0, 4))
+
+
+def _hung_objects(segments, candidates, c):
+    """object id -> MarkerPose where `world` hangs each of the candidate's own objects (beside
+    its marker, or where its layout says), or {} when they do not fit (it is never chosen)."""
+    pool = {**candidates.objects, **candidates.fiducials}
+    layout = c.layout or {}
+    free = [o for o in c.objects if o not in layout]
+    try:
+        wall = mapworld.wall_at(segments, c.marker.x, c.marker.y, c.marker.yaw, "", "")
+    except mapworld.MapWorldError:
+        return {}
+    offsets = mapworld.layout_along_wall(wall, candidates.triggers[c.trigger].width,
+                                         [pool[o].width for o in free])
+    if offsets is None:
+        return {}
+    hung = dict(layout)
+    for o, off in zip(free, offsets):
+        x, y = np.array([wall.x, wall.y]) + off * wall.along
+        hung[o] = MarkerPose(float(x), float(y), wall.yaw, c.marker.z)
+    return hung
+
+
+def _unfit_candidates(segments, candidates):
     """A function (candidate, objects) -> None if the trigger and those objects hang beside the
     candidate's marker on its wall (its second marker and any objects its layout places on
     their walls too), else why not; the walls are those `kidnap_recovery world` traces from
     this map and the rule is `world`'s (mapworld.hang)."""
-    try:
-        segments = mapworld.trace_walls(grid).segments
-    except mapworld.MapWorldError:
-        segments = np.empty((0, 4))
     pool = {**candidates.objects, **candidates.fiducials}
     walls = {}
 
@@ -634,11 +665,27 @@ def _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen, re
     return report, status
 
 
-def _coverage_of(grid, c, fov, masks):
+def _coverage_of(grid, candidates, c, fov, masks, hung, reach):
+    """The cells from which candidate `c` is recognised: they see its trigger (and a room's
+    second marker) and both ends of every object hung beside it, within its reach (the vote
+    needs them all: a place told from its neighbours by an object the camera cannot match from
+    here, hidden round a corner or too far for SIFT, is not recognised there)."""
     f = fov if c.fov is None else FieldOfView(c.fov[0], c.fov[1], fov.angle_limit)
     v = visible_cells(grid, c.marker, f, *masks)
     if c.second_marker is not None:
         v = np.intersect1d(v, visible_cells(grid, c.second_marker, f, *masks), assume_unique=True)
+    pool = {**candidates.objects, **candidates.fiducials}
+    for o, pose in hung.items():
+        far = min(f.max_range, reach.get(o, f.max_range))
+        if far <= f.min_range:
+            return np.empty(0, dtype=np.int32)
+        # the whole picture: both its ends (a door half hidden by a corner was not matched)
+        along = np.array([-math.sin(pose.yaw), math.cos(pose.yaw)]) * pool[o].width / 2
+        for end in (-along, along):
+            at = MarkerPose(pose.x + end[0], pose.y + end[1], pose.yaw, pose.z)
+            v = np.intersect1d(v, visible_cells(grid, at, FieldOfView(f.min_range, far,
+                                                                      f.angle_limit), *masks),
+                               assume_unique=True)
     return v
 
 

@@ -43,10 +43,11 @@ def remade(tmp_path_factory):
     parameters the shipped library records."""
     out = tmp_path_factory.mktemp("remade")
     m = _yaml(LIB)["marking"]
+    reach = ["--reach"] if m.get("reach") else []
     assert main(["mark", "--map", MAP, "--candidates", CANDIDATES,
                  "--fov", ",".join(map(str, m["fov"])), "--angle", str(m["angle_deg"]),
                  "--threshold", str(m["threshold"]), "--start", ",".join(map(str, m["start"])),
-                 "-o", str(out / "library.yaml")]) == 0
+                 "-o", str(out / "library.yaml")] + reach) == 0
     assert main(["world", "--map", MAP, "--library", str(out / "library.yaml"),
                  "-o", str(out / "world.yaml")]) == 0
     return out
@@ -67,7 +68,10 @@ def test_world_is_the_one_world_makes(remade):
 
 def test_the_plan_covers_the_floor_with_the_planners_places():
     m = _yaml(LIB)["marking"]
-    assert m["coverage"] > 0.97 and len(m["places"]) >= 20
+    # counted where the trigger and every object of a place are in view, within their reach
+    # (docs/marking.md); the corners, where only markers nearer than 1.8 m or seen beyond 50
+    # deg are, stay uncovered
+    assert m["coverage"] > 0.88 and len(m["places"]) >= 20 and m["reach"]
     assert not m.get("unfit_candidates")  # every candidate's objects fit on its wall
 
 

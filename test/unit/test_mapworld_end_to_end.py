@@ -44,7 +44,8 @@ def test_slam_map_to_marked_world_to_evaluation(tmp_path, capsys):
                      "--fov", "2,10", "--angle", "60", "--start", "1,1", "-o", marked,
                      "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert [p["id"] for p in report["places"]] == ["E", "S", "W", "N"]
+    # (a place covers only where its objects are wholly in view too, so W's comes first)
+    assert [p["id"] for p in report["places"]] == ["W", "S", "E", "N"]
     assert "1.80 m along the wall" in report["unfit_candidates"]["C"]
     assert report["not_floor"]  # the streak is no floor
 

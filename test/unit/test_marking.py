@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
-from kidnap_recovery import cli
+from kidnap_recovery import cli, marking
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.evaluation import views
 from kidnap_recovery.gridmap import GridMap
@@ -315,10 +315,18 @@ def test_rooms_get_second_markers_and_are_covered():
     room_places = [p for p in lib.places.values() if p.kind == "room"]
     assert room_places and all(p.second_marker is not None for p in room_places)
     assert set(m.report.rooms) == {"101", "102"} and all(m.report.rooms.values())
-    # A room place covers only cells that see both its markers.
+    # A room place covers only cells that see both its markers and each object beside them.
     room_fov = FieldOfView(1, 14, FOV.angle_limit)
     both = np.intersect1d(visible_cells(grid, c.candidates["R1"].marker, room_fov),
                           visible_cells(grid, c.candidates["R1"].second_marker, room_fov))
+    hung = marking._hung_objects(marking._segments(grid), c, c.candidates["R1"])
+    assert set(hung) == {"chair", "desk"}
+    for oid, pose in hung.items():  # both ends of each
+        half = c.objects[oid].width / 2
+        for end in (-half, half):
+            at = MarkerPose(pose.x - end * math.sin(pose.yaw), pose.y + end * math.cos(pose.yaw),
+                            pose.yaw, pose.z)
+            both = np.intersect1d(both, visible_cells(grid, at, room_fov))
     assert np.array_equal(m.visible["R1"], np.intersect1d(both, np.flatnonzero(m.floor)))
     Library.from_dict(lib.to_dict(), check_images=False)  # valid as the node loads it
 
@@ -567,13 +575,37 @@ def test_broun_hall_candidates_mark_the_simulated_floor(tmp_path):
     assert m.report.places[0].id == "A"
     # M1-M3 face the office blocks' short walls: a door does not fit beside the trigger there
     assert set(m.report.unfit_candidates) == {"M1", "M2", "M3"}
-    assert set(m.report.uncovered) == {NO_CANDIDATE, UNFIT} and m.report.coverage > 0.95
+    # (every object wholly in view as well as the trigger: 91.5 %, against 96.5 % with the
+    # trigger alone)
+    assert set(m.report.uncovered) == {NO_CANDIDATE, UNFIT} and m.report.coverage > 0.9
     assert m.report.rooms == {"368": ["F2", "F"]}
     out = tmp_path / "marked.yaml"
     m.library.save(str(out))
     lib = Library.load(str(out))  # images resolve relative to the new file
     assert lib.places["A"].objects == ("fiducial_1", "fire_alarm")
     assert lib.places["F"].second_marker is not None and lib.room_marker is not None
+
+
+def test_a_place_covers_only_the_cells_that_see_its_objects_within_their_reach():
+    """The vote needs every object: a cell that sees the trigger but not an object beside it
+    (round a corner, or farther than SIFT matches it) does not count as seeing the place."""
+    grid, c, start = rooms()
+    hw = c.candidates["HW"]
+    hung = marking._hung_objects(marking._segments(grid), c, hw)
+    assert set(hung) == {"fire_alarm", "poster_1"}
+    for pose in hung.values():  # beside the marker on its wall, facing the same way
+        assert pose.yaw == pytest.approx(hw.marker.yaw, abs=0.05) and abs(pose.x - 0.2) < 0.1
+        assert 0.1 < abs(pose.y - hw.marker.y) < 1.0
+    trigger_only = visible_cells(grid, hw.marker, FOV)
+    m = plan(grid, c, FOV, 0.6, start)
+    assert 0 < len(m.visible["HW"]) <= len(np.intersect1d(trigger_only, np.flatnonzero(m.floor)))
+    near = plan(grid, c, FOV, 0.6, start, reach={"poster_1": 5.0})
+    cells = near.visible["HW"]
+    assert 0 < len(cells) < len(m.visible["HW"])
+    x, y = grid.cell_to_world(*np.unravel_index(cells, grid.data.shape))
+    poster = hung["poster_1"]
+    assert np.hypot(x - poster.x, y - poster.y).max() <= 5.0 + RES
+    assert not plan(grid, c, FOV, 0.6, start, reach={"poster_1": 1.5}).visible["HW"].size
 
 
 def test_each_trigger_is_its_own_branch():

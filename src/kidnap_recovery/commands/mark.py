@@ -40,8 +40,14 @@ def add_parser(subparsers):
     p.add_argument("--prefer-detectable", action="store_true",
                    help="judge the objects with pictures as `library show` does, warn about "
                         "poor ones and, where candidates offer a choice, prefer those without")
+    p.add_argument("--reach", action="store_true",
+                   help="limit each object's range to the distance at which it is still matched "
+                        "head-on (the detectability model's, as `library show` reports it; "
+                        "objects with a picture): a place covers only the cells that see its "
+                        "trigger and every object within its reach")
     p.add_argument("--camera", metavar="YAML",
-                   help="camera_info YAML for --prefer-detectable's reach (default: a C920)")
+                   help="camera_info YAML for --prefer-detectable's and --reach's figures "
+                        "(default: a C920)")
     p.set_defaults(func=run)
 
 
@@ -59,8 +65,13 @@ def run(args):
     grid = GridMap.load(args.map)
     cands = Candidates.load(args.candidates)
     fov = FieldOfView(args.fov[0], args.fov[1], math.radians(args.angle))
-    poor = poor_objects(cands, args.camera) if args.prefer_detectable else {}
-    m = plan(grid, cands, fov, args.threshold, args.start, args.max_fiducials, avoid=poor)
+    figures = (object_figures(cands, args.camera) if args.prefer_detectable or args.reach
+               else {})
+    poor = ({o: f["warning"] for o, f in figures.items() if f["warning"]}
+            if args.prefer_detectable else {})
+    reach = {o: f["reach_m"] for o, f in figures.items()} if args.reach else None
+    m = plan(grid, cands, fov, args.threshold, args.start, args.max_fiducials, avoid=poor,
+             reach=reach)
     try:
         m.library.save(args.output)
     except OSError as e:
@@ -110,9 +121,10 @@ def run(args):
     return 0
 
 
-def poor_objects(cands, camera_file):
-    """object id -> the quality report's warning, for the candidates' objects with a picture
-    that it warns about (their detectability cached beside the candidates file)."""
+def object_figures(cands, camera_file):
+    """object id -> the quality report's figures (keypoints, reach_m, max_angle_deg, warning)
+    for the candidates' objects and fiducials with a picture (their detectability cached beside
+    the candidates file)."""
     from types import SimpleNamespace
 
     from .. import quality
@@ -123,12 +135,12 @@ def poor_objects(cands, camera_file):
     camera = (CameraModel.load_yaml(camera_file) if camera_file
               else CameraModel.from_sensor_geometry())
     pictured = SimpleNamespace(
-        objects={o: p for o, p in cands.objects.items() if p.image is not None},
+        objects={o: p for o, p in {**cands.objects, **cands.fiducials}.items()
+                 if p.image is not None},
         source=cands.source, base_dir=os.path.dirname(os.path.abspath(cands.source)))
     matcher = ObjectMatcher(pictured)
-    figures = quality.object_figures(pictured, Detectability.for_library(pictured, matcher),
-                                     matcher, camera.fx)
-    return {o: f["warning"] for o, f in figures.items() if f["warning"]}
+    return quality.object_figures(pictured, Detectability.for_library(pictured, matcher),
+                                  matcher, camera.fx)
 
 
 def _label(place):
