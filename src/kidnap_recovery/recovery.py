@@ -589,7 +589,8 @@ class Recoverer:
         for report in list(rec.vote.reports) + list(rec.confirmations):
             corners = report.details.get("corners")
             if (not report.matched or corners is None or report.object not in rec.place.objects
-                    or (report.counts_for is not None and rec.place.id not in report.counts_for)):
+                    or (report.counts_for is not None and rec.place.id not in report.counts_for)
+                    or not self._in_frame(corners)):
                 continue
             o = self.library.objects[report.object]
             found = picture_in_map(corners, (o.width, o.height), (pose.x, pose.y, pose.yaw),
@@ -612,6 +613,13 @@ class Recoverer:
                         f"(seen {rng:.1f} m away; tolerance {tolerance:.2f} m): the trigger "
                         "seen is not this place's")
         return None
+
+    def _in_frame(self, corners):
+        """Whether a picture's outline lies wholly in the frame: a picture cut by the frame's
+        edge has its outline extrapolated from the part in view, and its own PnP misplaced it
+        by 0.6 m from a right pose (a whiteboard 2 m away, half out of the frame)."""
+        c = np.asarray(corners, float).reshape(-1, 2)
+        return bool(np.all((c >= 0) & (c <= [self.camera.width - 1, self.camera.height - 1])))
 
     def scan_check(self, place, pose, scan):
         """(pose, agreement, ScanFit, why the scan rejects it or None): the marker's estimate

@@ -102,3 +102,16 @@ def test_the_refusal_is_a_recovery_without_a_pose(recoverer, lib, monkeypatch):
     result = recoverer._posed(rec, None, None, {}, 0.0)
     assert result.status == NO_POSE and result.pose is None
     assert "not this place's" in result.reason
+
+
+def test_a_picture_cut_by_the_frames_edge_is_not_placed(recoverer, lib):
+    # its outline is extrapolated from the part in view: a right pose misplaced such a
+    # whiteboard by 0.6 m
+    report = seen_from(TRUTH, "fiducial_1", "A")
+    cut = np.asarray(report.details["corners"]) - [700.0, 0.0]  # its left edge out of the frame
+    assert cut[:, 0].min() < 0 < cut[:, 0].max()
+    rec = recognition(lib, "A", [Report("fiducial_1", True, 0.8, {"corners": cut})])
+    assert recoverer.pictures_off_the_walls(rec, estimate(WRONG)) is None
+    rec = recognition(lib, "A", [Report("fiducial_1", True, 0.8,
+                                        {"corners": cut + [699.0, 0.0]})])
+    assert recoverer.pictures_off_the_walls(rec, estimate(WRONG)) is not None
