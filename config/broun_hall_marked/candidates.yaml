@@ -24,9 +24,12 @@
 #   - C and G carry an object of their own (whiteboard, timetable): C's door alone was B's and
 #     F's too, so with B's other objects out of view the vote could name neither; G needed a
 #     second fiducial, whose generated picture shares fiducial_1's caption, and G was taken for A.
-#   - N1-N3 in the south hallway's middle: B's objects hang north of its marker, round the east
-#     block's corner from there, and the planner counts a place only where every object of it
-#     is in view (docs/marking.md); with the trigger alone in view the vote named nothing.
+#   - N1 and N2 in the south hallway's middle: B's objects hang north of its marker, round the
+#     east block's corner from there, and the planner counts a place only where every object of
+#     it is in view (docs/marking.md); with the trigger alone in view the vote named nothing.
+#     A third on N1's wall 3 m west of it (N3) was published for N1 (3 of 200 kidnaps): N1's
+#     trigger was detected, N3's objects beside it won the vote, and the pose from N1's trigger
+#     taken for N3's hung N3's pictures on their wall, 3 m along it, where no check can tell.
 name: broun_hall_west_wing_3f
 triggers:
   trigger: {image: ../broun_hall/images/trigger.png, width: 0.30, height: 0.60}
@@ -92,7 +95,6 @@ candidates:
   # the south hallway's middle, where B's objects are out of sight and no corner place in view
   N1: {kind: hallway, marker: {x: 21.75, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [timetable, whiteboard]}
   N2: {kind: hallway, marker: {x: 21.75, y: 3.0, z: 0.8, yaw: -1.57079633}, objects: [desk, road_block]}
-  N3: {kind: hallway, marker: {x: 18.75, y: 0.0, z: 0.8, yaw: 1.57079633}, objects: [bookshelf, chair_2]}
   # room 368: its objects are low, so the camera reads them from 1 m (§4.1)
   F: {kind: room, room: 368, fov: [1.0, 14.0], marker: {x: 24.0, y: 15.0, z: 0.8, yaw: -1.57079633},
       second_marker: {x: 20.5, y: 12.0, z: 0.8, yaw: 0.0},

@@ -235,12 +235,6 @@ objects:
   y: 15.83, z: 0.8, yaw: -3.1416, width: 1.5, height: 0.5, generated: true}
 - {id: L5_painting, label: painting, place: L5, texture: textures/painting.png, x: 2.9375,
   y: 14.68, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.5, generated: true}
-- {id: N3_trigger, label: trigger, place: N3, texture: ../broun_hall/textures/trigger.png,
-  x: 18.75, y: 0.0625, z: 0.8, yaw: 1.5708, width: 0.3, height: 0.6}
-- {id: N3_bookshelf, label: bookshelf, place: N3, texture: textures/bookshelf.png,
-  x: 19.45, y: 0.0625, z: 0.9, yaw: 1.5708, width: 0.9, height: 1.8, generated: true}
-- {id: N3_chair_2, label: chair_2, place: N3, texture: ../broun_hall/textures/chair_2.png,
-  x: 20.25, y: 0.0625, z: 0.8, yaw: 1.5708, width: 0.5, height: 0.9}
 - {id: N2_trigger, label: trigger, place: N2, texture: ../broun_hall/textures/trigger.png,
   x: 21.75, y: 2.9375, z: 0.8, yaw: -1.5708, width: 0.3, height: 0.6}
 - {id: N2_desk, label: desk, place: N2, texture: textures/desk.png, x: 20.9, y: 2.9375,

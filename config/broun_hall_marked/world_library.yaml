@@ -17,13 +17,13 @@ objects:
   wet_floor_sign: {width: 0.3, height: 0.6, image: images/wet_floor_sign.png}
   bench: {width: 1.5, height: 0.5, image: images/bench.png}
   painting: {width: 0.6, height: 0.5, image: images/painting.png}
-  bookshelf: {width: 0.9, height: 1.8, image: images/bookshelf.png}
-  chair_2: {width: 0.5, height: 0.9, image: ../broun_hall/images/chair_2.png}
   desk: {width: 1.2, height: 0.75, image: images/desk.png}
   road_block: {width: 0.6, height: 0.8, image: ../broun_hall/images/road_block.png}
   poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
   poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
+  chair_2: {width: 0.5, height: 0.9, image: ../broun_hall/images/chair_2.png}
   turtlebot: {width: 0.4, height: 0.45, image: ../broun_hall/images/turtlebot.png}
+  bookshelf: {width: 0.9, height: 1.8, image: images/bookshelf.png}
   recycling_bin: {width: 0.5, height: 0.9, image: images/recycling_bin.png}
 places:
   A:
@@ -71,11 +71,6 @@ places:
     kind: hallway
     marker: {x: 2.9375, y: 16.83, yaw: -3.141593, z: 0.8}
     objects: [bench, painting]
-  N3:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 18.75, y: 0.0625, yaw: 1.570796, z: 0.8}
-    objects: [bookshelf, chair_2]
   N2:
     trigger: trigger
     kind: hallway
@@ -239,21 +234,13 @@ marking:
     min_distance: 1.0
     total_distance: 8.0
     covers: 1224
-  - id: N3
-    kind: hallway
-    objects: [bookshelf, chair_2]
-    fiducials_added: []
-    at: [17.625, 2.475]
-    min_distance: 1.0
-    total_distance: 9.0
-    covers: 1475
   - id: N2
     kind: hallway
     objects: [desk, road_block]
     fiducials_added: []
     at: [19.225, 0.875]
     min_distance: 1.0
-    total_distance: 10.0
+    total_distance: 9.0
     covers: 1328
   - id: L6
     kind: hallway
@@ -261,7 +248,7 @@ marking:
     fiducials_added: []
     at: [1.925, 18.975]
     min_distance: 0.6667
-    total_distance: 10.3333
+    total_distance: 9.3333
     covers: 1793
   - id: B
     kind: hallway
@@ -269,15 +256,15 @@ marking:
     fiducials_added: []
     at: [21.175, 1.225]
     min_distance: 0.75
-    total_distance: 11.0
+    total_distance: 10.0
     covers: 6608
   - id: N1
     kind: hallway
     objects: [timetable, whiteboard]
     fiducials_added: []
-    at: [21.375, 1.925]
+    at: [20.525, 2.625]
     min_distance: 0.6667
-    total_distance: 12.3333
+    total_distance: 11.3333
     covers: 1435
   - id: E
     kind: hallway
@@ -285,7 +272,7 @@ marking:
     fiducials_added: []
     at: [13.525, 12.775]
     min_distance: 0.6667
-    total_distance: 13.0833
+    total_distance: 12.0833
     covers: 13168
   - id: H
     kind: hallway
@@ -293,7 +280,7 @@ marking:
     fiducials_added: []
     at: [25.375, 2.625]
     min_distance: 0.6667
-    total_distance: 14.0
+    total_distance: 13.0
     covers: 10250
   - id: L4
     kind: hallway
@@ -301,7 +288,7 @@ marking:
     fiducials_added: []
     at: [27.575, 0.975]
     min_distance: 0.6667
-    total_distance: 15.0
+    total_distance: 14.0
     covers: 1581
   - id: L3
     kind: hallway
@@ -309,7 +296,7 @@ marking:
     fiducials_added: []
     at: [29.325, 1.525]
     min_distance: 0.6667
-    total_distance: 16.0
+    total_distance: 15.0
     covers: 1811
   - id: M3
     kind: hallway
@@ -317,7 +304,7 @@ marking:
     fiducials_added: []
     at: [11.775, 19.975]
     min_distance: 0.6667
-    total_distance: 16.3333
+    total_distance: 15.3333
     covers: 1703
   - id: D
     kind: hallway
@@ -325,7 +312,7 @@ marking:
     fiducials_added: []
     at: [27.225, 6.075]
     min_distance: 0.6667
-    total_distance: 18.3333
+    total_distance: 17.3333
     covers: 13215
   - id: J
     kind: hallway
@@ -333,7 +320,7 @@ marking:
     fiducials_added: []
     at: [16.025, 18.175]
     min_distance: 0.6667
-    total_distance: 18.0833
+    total_distance: 17.0833
     covers: 13263
   - id: M4
     kind: hallway
@@ -341,7 +328,7 @@ marking:
     fiducials_added: []
     at: [15.025, 19.525]
     min_distance: 0.6667
-    total_distance: 19.6667
+    total_distance: 18.6667
     covers: 1688
   - id: F
     kind: room
@@ -349,7 +336,7 @@ marking:
     fiducials_added: []
     at: [26.775, 11.125]
     min_distance: 0.8
-    total_distance: 21.2333
+    total_distance: 20.4333
     covers: 6592
   - id: F2
     kind: room
@@ -357,7 +344,7 @@ marking:
     fiducials_added: []
     at: [26.575, 12.425]
     min_distance: 0.6667
-    total_distance: 22.3333
+    total_distance: 21.6667
     covers: 7049
   - id: L7
     kind: hallway
@@ -365,7 +352,7 @@ marking:
     fiducials_added: []
     at: [30.025, 14.175]
     min_distance: 0.6667
-    total_distance: 23.3333
+    total_distance: 22.3333
     covers: 1781
   - id: L8
     kind: hallway
@@ -373,15 +360,15 @@ marking:
     fiducials_added: []
     at: [28.175, 19.175]
     min_distance: 0.6667
-    total_distance: 23.3333
+    total_distance: 22.3333
     covers: 1704
   fiducials_used: [fiducial_1]
   free_cells: 121760
-  covered_cells: 107766
-  coverage: 0.8851
+  covered_cells: 106567
+  coverage: 0.8752
   min_distance: 0.6667
-  mean_distance: 0.9489
-  uncovered: {no candidate visible: 13994}
+  mean_distance: 0.9464
+  uncovered: {no candidate visible: 15193}
   uncovered_examples:
     no candidate visible:
     - [1.825, 1.525]
