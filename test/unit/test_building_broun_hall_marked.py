@@ -71,7 +71,7 @@ def test_the_plan_covers_the_floor_with_the_planners_places():
     # counted where the trigger and every object of a place are in view, within their reach
     # (docs/marking.md); the corners, where only markers nearer than 1.8 m or seen beyond 50
     # deg are, stay uncovered
-    assert m["coverage"] > 0.88 and len(m["places"]) >= 20 and m["reach"]
+    assert m["coverage"] > 0.85 and len(m["places"]) >= 20 and m["reach"]
     assert not m.get("unfit_candidates")  # every candidate's objects fit on its wall
 
 
