@@ -564,7 +564,8 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
-        off_wall = self.pictures_off_the_walls(rec, pose)
+        # the thesis's room pose is the second sighting's; the pictures were seen from the first
+        off_wall = self.pictures_off_the_walls(rec, pose) if second is None else None
         if off_wall:
             return self._done(NO_POSE, f"place {rec.place.id}: {off_wall}", rec, None, None,
                               timings, t0)
