@@ -4,27 +4,27 @@ triggers:
 objects:
   fiducial_1: {width: 0.3, height: 0.3, image: ../broun_hall/images/fiducial_1.png}
   poster_3: {width: 0.6, height: 0.85, image: images/poster_3.png}
-  bench: {width: 1.5, height: 0.5, image: images/bench.png}
-  recycling_bin: {width: 0.5, height: 0.9, image: images/recycling_bin.png}
+  timetable: {width: 0.6, height: 0.8, image: images/timetable.png}
   water_fountain: {width: 0.5, height: 1.0, image: images/water_fountain.png}
   clock: {width: 0.3, height: 0.3, image: images/clock.png}
-  timetable: {width: 0.6, height: 0.8, image: images/timetable.png}
-  door: {width: 0.9, height: 2.0, image: ../broun_hall/images/door.png}
-  whiteboard: {width: 0.9, height: 0.6, image: images/whiteboard.png}
   first_aid_kit: {width: 0.4, height: 0.3, image: images/first_aid_kit.png}
   map_board: {width: 0.5, height: 0.6, image: images/map_board.png}
+  door: {width: 0.9, height: 2.0, image: ../broun_hall/images/door.png}
+  whiteboard: {width: 0.9, height: 0.6, image: images/whiteboard.png}
   notice_board: {width: 0.9, height: 0.6, image: images/notice_board.png}
   fire_extinguisher: {width: 0.35, height: 0.7, image: ../broun_hall/images/fire_extinguisher.png}
   calendar: {width: 0.5, height: 0.6, image: images/calendar.png}
   wet_floor_sign: {width: 0.3, height: 0.6, image: images/wet_floor_sign.png}
+  bench: {width: 1.5, height: 0.5, image: images/bench.png}
   painting: {width: 0.6, height: 0.5, image: images/painting.png}
-  poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
   desk: {width: 1.2, height: 0.75, image: images/desk.png}
-  bookshelf: {width: 0.9, height: 1.8, image: images/bookshelf.png}
-  poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
   road_block: {width: 0.6, height: 0.8, image: ../broun_hall/images/road_block.png}
+  poster_2: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_2.png}
+  poster_1: {width: 0.6, height: 0.85, image: ../broun_hall/images/poster_1.png}
   chair_2: {width: 0.5, height: 0.9, image: ../broun_hall/images/chair_2.png}
   turtlebot: {width: 0.4, height: 0.45, image: ../broun_hall/images/turtlebot.png}
+  bookshelf: {width: 0.9, height: 1.8, image: images/bookshelf.png}
+  recycling_bin: {width: 0.5, height: 0.9, image: images/recycling_bin.png}
 places:
   A:
     trigger: trigger
@@ -34,22 +34,6 @@ places:
     layout:
       fiducial_1: {x: 0.0625, y: 1.9, yaw: -0.0, z: 0.8}
       poster_3: {x: 0.0625, y: 2.45, yaw: -0.0, z: 0.8}
-  L2:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 3.17, y: 2.9375, yaw: -1.570796, z: 0.8}
-    objects: [bench, recycling_bin]
-    layout:
-      bench: {x: 4.17, y: 2.9375, yaw: -1.570796, z: 0.8}
-      recycling_bin: {x: 5.27, y: 2.9375, yaw: -1.570796, z: 0.8}
-  L1:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 2.9613, y: 3.1698, yaw: -3.136216, z: 0.8}
-    objects: [water_fountain, clock]
-    layout:
-      water_fountain: {x: 2.9586, y: 3.6698, yaw: -3.136216, z: 0.8}
-      clock: {x: 2.9559, y: 4.1698, yaw: -3.136216, z: 0.8}
   G:
     trigger: trigger
     kind: hallway
@@ -58,14 +42,14 @@ places:
     layout:
       poster_3: {x: 2.0506, y: 0.1008, yaw: 1.564931, z: 0.8}
       timetable: {x: 2.7506, y: 0.0967, yaw: 1.564931, z: 0.8}
-  C:
+  L1:
     trigger: trigger
     kind: hallway
-    marker: {x: 1.5006, y: 19.8959, yaw: -1.564931, z: 0.8}
-    objects: [door, whiteboard]
+    marker: {x: 2.9613, y: 3.1698, yaw: -3.136216, z: 0.8}
+    objects: [water_fountain, clock]
     layout:
-      door: {x: 2.2006, y: 19.9, yaw: -1.564931, z: 1.0}
-      whiteboard: {x: 3.2006, y: 19.9059, yaw: -1.564931, z: 0.8}
+      water_fountain: {x: 2.9586, y: 3.6698, yaw: -3.136216, z: 0.8}
+      clock: {x: 2.9559, y: 4.1698, yaw: -3.136216, z: 0.8}
   M1:
     trigger: trigger
     kind: hallway
@@ -74,6 +58,14 @@ places:
     layout:
       first_aid_kit: {x: 12.8805, y: 2.9546, yaw: -1.559169, z: 0.8}
       map_board: {x: 12.3305, y: 2.9482, yaw: -1.559169, z: 0.8}
+  C:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 1.5006, y: 19.8959, yaw: -1.564931, z: 0.8}
+    objects: [door, whiteboard]
+    layout:
+      door: {x: 2.2006, y: 19.9, yaw: -1.564931, z: 1.0}
+      whiteboard: {x: 3.2006, y: 19.9059, yaw: -1.564931, z: 0.8}
   K:
     trigger: trigger
     kind: hallway
@@ -90,6 +82,38 @@ places:
     layout:
       calendar: {x: 17.18, y: 2.9375, yaw: -1.570796, z: 0.8}
       wet_floor_sign: {x: 17.68, y: 2.9375, yaw: -1.570796, z: 0.8}
+  I:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 0.0625, y: 18.5, yaw: -0.0, z: 0.8}
+    objects: [calendar, notice_board]
+    layout:
+      calendar: {x: 0.0625, y: 18.0, yaw: -0.0, z: 0.8}
+      notice_board: {x: 0.0625, y: 17.2, yaw: -0.0, z: 0.8}
+  L5:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 2.9375, y: 16.83, yaw: -3.141593, z: 0.8}
+    objects: [bench, painting]
+    layout:
+      bench: {x: 2.9375, y: 15.83, yaw: -3.141593, z: 0.8}
+      painting: {x: 2.9375, y: 14.68, yaw: -3.141593, z: 0.8}
+  N2:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 21.75, y: 2.9375, yaw: -1.570796, z: 0.8}
+    objects: [desk, road_block]
+    layout:
+      desk: {x: 20.9, y: 2.9375, yaw: -1.570796, z: 0.8}
+      road_block: {x: 19.9, y: 2.9375, yaw: -1.570796, z: 0.8}
+  L6:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 3.1697, y: 17.0391, yaw: 1.577646, z: 0.8}
+    objects: [first_aid_kit, wet_floor_sign]
+    layout:
+      first_aid_kit: {x: 3.6197, y: 17.0422, yaw: 1.577646, z: 0.8}
+      wet_floor_sign: {x: 4.0697, y: 17.0453, yaw: 1.577646, z: 0.8}
   B:
     trigger: trigger
     kind: hallway
@@ -99,22 +123,14 @@ places:
       poster_3: {x: 29.9375, y: 2.05, yaw: -3.141593, z: 0.8}
       fire_extinguisher: {x: 29.9375, y: 2.625, yaw: -3.141593, z: 0.8}
       door: {x: 29.9375, y: 3.35, yaw: -3.141593, z: 1.0}
-  L5:
+  N1:
     trigger: trigger
     kind: hallway
-    marker: {x: 2.9375, y: 16.83, yaw: -3.141593, z: 0.8}
-    objects: [bench, painting]
+    marker: {x: 21.7496, y: 0.0645, yaw: 1.576661, z: 0.8}
+    objects: [timetable, whiteboard]
     layout:
-      bench: {x: 2.9375, y: 15.83, yaw: -3.141593, z: 0.8}
-      painting: {x: 2.9375, y: 14.68, yaw: -3.141593, z: 0.8}
-  I:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 0.0625, y: 18.5, yaw: -0.0, z: 0.8}
-    objects: [calendar, notice_board]
-    layout:
-      calendar: {x: 0.0625, y: 18.0, yaw: -0.0, z: 0.8}
-      notice_board: {x: 0.0625, y: 17.2, yaw: -0.0, z: 0.8}
+      timetable: {x: 22.2996, y: 0.0677, yaw: 1.576661, z: 0.8}
+      whiteboard: {x: 23.1496, y: 0.0727, yaw: 1.576661, z: 0.8}
   E:
     trigger: trigger
     kind: hallway
@@ -123,14 +139,14 @@ places:
     layout:
       poster_3: {x: 15.55, y: 19.9375, yaw: -1.570796, z: 0.8}
       poster_2: {x: 14.45, y: 19.9375, yaw: -1.570796, z: 0.8}
-  L6:
+  H:
     trigger: trigger
     kind: hallway
-    marker: {x: 3.1697, y: 17.0391, yaw: 1.577646, z: 0.8}
-    objects: [first_aid_kit, wet_floor_sign]
+    marker: {x: 28.4994, y: 0.1041, yaw: 1.576661, z: 0.8}
+    objects: [painting, notice_board]
     layout:
-      first_aid_kit: {x: 3.6197, y: 17.0422, yaw: 1.577646, z: 0.8}
-      wet_floor_sign: {x: 4.0697, y: 17.0453, yaw: 1.577646, z: 0.8}
+      painting: {x: 27.9494, y: 0.1008, yaw: 1.576661, z: 0.8}
+      notice_board: {x: 27.0994, y: 0.0959, yaw: 1.576661, z: 0.8}
   L4:
     trigger: trigger
     kind: hallway
@@ -147,14 +163,6 @@ places:
     layout:
       clock: {x: 27.0625, y: 3.57, yaw: -0.0, z: 0.8}
       first_aid_kit: {x: 27.0625, y: 4.02, yaw: -0.0, z: 0.8}
-  H:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 28.4994, y: 0.1041, yaw: 1.576661, z: 0.8}
-    objects: [painting, notice_board]
-    layout:
-      painting: {x: 27.9494, y: 0.1008, yaw: 1.576661, z: 0.8}
-      notice_board: {x: 27.0994, y: 0.0959, yaw: 1.576661, z: 0.8}
   M3:
     trigger: trigger
     kind: hallway
@@ -163,31 +171,6 @@ places:
     layout:
       clock: {x: 12.93, y: 17.0625, yaw: 1.570796, z: 0.8}
       painting: {x: 12.38, y: 17.0625, yaw: 1.570796, z: 0.8}
-  M4:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 16.6795, y: 17.0403, yaw: 1.582424, z: 0.8}
-    objects: [calendar, map_board]
-    layout:
-      calendar: {x: 17.1795, y: 17.0461, yaw: 1.582424, z: 0.8}
-      map_board: {x: 17.7795, y: 17.0531, yaw: 1.582424, z: 0.8}
-  J:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 29.9375, y: 18.5, yaw: -3.141593, z: 0.8}
-    objects: [poster_3, calendar]
-    layout:
-      poster_3: {x: 29.9375, y: 17.95, yaw: -3.141593, z: 0.8}
-      calendar: {x: 29.9375, y: 17.3, yaw: -3.141593, z: 0.8}
-  F2:
-    trigger: trigger
-    kind: room
-    marker: {x: 24.0007, y: 9.0851, yaw: 1.562828, z: 0.8}
-    objects: [desk, bookshelf]
-    second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
-    layout:
-      desk: {x: 23.1507, y: 9.0919, yaw: 1.562828, z: 0.8}
-      bookshelf: {x: 24.7007, y: 9.0795, yaw: 1.562828, z: 0.9}
   D:
     trigger: trigger
     kind: hallway
@@ -196,6 +179,22 @@ places:
     layout:
       poster_1: {x: 27.9494, y: 19.8992, yaw: -1.576661, z: 0.8}
       water_fountain: {x: 27.2994, y: 19.903, yaw: -1.576661, z: 0.8}
+  J:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 29.9375, y: 18.5, yaw: -3.141593, z: 0.8}
+    objects: [poster_3, calendar]
+    layout:
+      poster_3: {x: 29.9375, y: 17.95, yaw: -3.141593, z: 0.8}
+      calendar: {x: 29.9375, y: 17.3, yaw: -3.141593, z: 0.8}
+  M4:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 16.6795, y: 17.0403, yaw: 1.582424, z: 0.8}
+    objects: [calendar, map_board]
+    layout:
+      calendar: {x: 17.1795, y: 17.0461, yaw: 1.582424, z: 0.8}
+      map_board: {x: 17.7795, y: 17.0531, yaw: 1.582424, z: 0.8}
   F:
     trigger: trigger
     kind: room
@@ -207,6 +206,15 @@ places:
       road_block: {x: 24.5507, y: 14.9193, yaw: -1.562828, z: 0.8}
       chair_2: {x: 22.5007, y: 14.9029, yaw: -1.562828, z: 0.8}
       turtlebot: {x: 25.1506, y: 14.9241, yaw: -1.562828, z: 0.8}
+  F2:
+    trigger: trigger
+    kind: room
+    marker: {x: 24.0007, y: 9.0851, yaw: 1.562828, z: 0.8}
+    objects: [desk, bookshelf]
+    second_marker: {x: 20.5625, y: 12.0, yaw: -0.0, z: 0.8}
+    layout:
+      desk: {x: 23.1507, y: 9.0919, yaw: 1.562828, z: 0.8}
+      bookshelf: {x: 24.7007, y: 9.0795, yaw: 1.562828, z: 0.9}
   L7:
     trigger: trigger
     kind: hallway
@@ -229,6 +237,8 @@ marking:
   angle_deg: 50.0
   threshold: 0.6
   start: [2.2, 1.5]
+  reach: {chair_2: 20.5, door: 13.7, fiducial_1: 12.2, fire_extinguisher: 15.1, poster_1: 21.8,
+    poster_2: 10.9, road_block: 14.1, turtlebot: 8.7}
   places:
   - id: A
     kind: hallway
@@ -237,31 +247,31 @@ marking:
     at: [2.225, 1.525]
     min_distance: null
     total_distance: 0.0
-    covers: 13744
-  - id: L2
-    kind: hallway
-    objects: [bench, recycling_bin]
-    fiducials_added: []
-    at: [1.775, 1.525]
-    min_distance: 1.0
-    total_distance: 1.0
-    covers: 2580
-  - id: L1
-    kind: hallway
-    objects: [water_fountain, clock]
-    fiducials_added: []
-    at: [1.525, 1.625]
-    min_distance: 1.0
-    total_distance: 2.0
-    covers: 2632
+    covers: 11504
   - id: G
     kind: hallway
     objects: [poster_3, timetable]
     fiducials_added: []
-    at: [1.725, 1.925]
+    at: [1.825, 1.925]
     min_distance: 0.6667
-    total_distance: 2.6667
-    covers: 13744
+    total_distance: 0.6667
+    covers: 12821
+  - id: L1
+    kind: hallway
+    objects: [water_fountain, clock]
+    fiducials_added: []
+    at: [0.625, 1.525]
+    min_distance: 1.0
+    total_distance: 2.0
+    covers: 1786
+  - id: M1
+    kind: hallway
+    objects: [first_aid_kit, map_board]
+    fiducials_added: []
+    at: [12.225, 1.075]
+    min_distance: 1.0
+    total_distance: 3.0
+    covers: 1739
   - id: C
     kind: hallway
     objects: [door, whiteboard]
@@ -269,176 +279,184 @@ marking:
     at: [-0.025, 9.775]
     min_distance: 1.0
     total_distance: 4.0
-    covers: 13744
-  - id: M1
-    kind: hallway
-    objects: [first_aid_kit, map_board]
-    fiducials_added: []
-    at: [11.775, 0.025]
-    min_distance: 1.0
-    total_distance: 5.0
-    covers: 2655
+    covers: 7614
   - id: K
     kind: hallway
     objects: [notice_board, fire_extinguisher]
     fiducials_added: []
-    at: [14.025, 1.525]
+    at: [12.925, 2.775]
     min_distance: 1.0
-    total_distance: 6.0
-    covers: 14426
+    total_distance: 5.0
+    covers: 13142
   - id: M2
     kind: hallway
     objects: [calendar, wet_floor_sign]
     fiducials_added: []
-    at: [15.125, 1.525]
+    at: [15.025, 0.575]
     min_distance: 1.0
-    total_distance: 7.0
-    covers: 2655
-  - id: B
+    total_distance: 6.0
+    covers: 1756
+  - id: I
     kind: hallway
-    objects: [poster_3, fire_extinguisher, door]
+    objects: [calendar, notice_board]
     fiducials_added: []
-    at: [16.025, 1.475]
-    min_distance: 0.75
-    total_distance: 7.0
-    covers: 13744
+    at: [2.775, 15.225]
+    min_distance: 0.6667
+    total_distance: 6.3333
+    covers: 11184
   - id: L5
     kind: hallway
     objects: [bench, painting]
     fiducials_added: []
     at: [-0.025, 14.175]
-    min_distance: 0.6667
-    total_distance: 8.6667
-    covers: 2632
-  - id: I
+    min_distance: 1.0
+    total_distance: 8.0
+    covers: 1224
+  - id: N2
     kind: hallway
-    objects: [calendar, notice_board]
+    objects: [desk, road_block]
     fiducials_added: []
-    at: [2.225, 18.375]
-    min_distance: 0.6667
-    total_distance: 9.3333
-    covers: 13744
-  - id: E
-    kind: hallway
-    objects: [poster_3, poster_2]
-    fiducials_added: []
-    at: [13.475, 6.775]
-    min_distance: 0.6667
-    total_distance: 10.0833
-    covers: 14426
+    at: [19.225, 0.875]
+    min_distance: 1.0
+    total_distance: 9.0
+    covers: 1328
   - id: L6
     kind: hallway
     objects: [first_aid_kit, wet_floor_sign]
     fiducials_added: []
-    at: [1.775, 18.325]
+    at: [1.925, 18.975]
+    min_distance: 0.6667
+    total_distance: 9.3333
+    covers: 1793
+  - id: B
+    kind: hallway
+    objects: [poster_3, fire_extinguisher, door]
+    fiducials_added: []
+    at: [21.175, 1.225]
+    min_distance: 0.75
+    total_distance: 10.0
+    covers: 6608
+  - id: N1
+    kind: hallway
+    objects: [timetable, whiteboard]
+    fiducials_added: []
+    at: [20.525, 2.625]
     min_distance: 0.6667
     total_distance: 11.3333
-    covers: 2580
-  - id: L4
+    covers: 1435
+  - id: E
     kind: hallway
-    objects: [water_fountain, painting]
+    objects: [poster_3, poster_2]
     fiducials_added: []
-    at: [28.225, 1.525]
+    at: [13.525, 12.775]
     min_distance: 0.6667
-    total_distance: 12.3333
-    covers: 2580
-  - id: L3
-    kind: hallway
-    objects: [clock, first_aid_kit]
-    fiducials_added: []
-    at: [28.475, 1.625]
-    min_distance: 0.6667
-    total_distance: 13.0
-    covers: 2632
+    total_distance: 12.0833
+    covers: 9910
   - id: H
     kind: hallway
     objects: [painting, notice_board]
     fiducials_added: []
-    at: [28.275, 1.925]
+    at: [25.375, 2.625]
     min_distance: 0.6667
-    total_distance: 13.6667
-    covers: 13744
+    total_distance: 13.0
+    covers: 10250
+  - id: L4
+    kind: hallway
+    objects: [water_fountain, painting]
+    fiducials_added: []
+    at: [27.575, 0.975]
+    min_distance: 0.6667
+    total_distance: 14.0
+    covers: 1581
+  - id: L3
+    kind: hallway
+    objects: [clock, first_aid_kit]
+    fiducials_added: []
+    at: [29.325, 1.525]
+    min_distance: 0.6667
+    total_distance: 15.0
+    covers: 1811
   - id: M3
     kind: hallway
     objects: [clock, painting]
     fiducials_added: []
     at: [11.775, 19.975]
     min_distance: 0.6667
-    total_distance: 14.3333
-    covers: 2655
-  - id: M4
-    kind: hallway
-    objects: [calendar, map_board]
-    fiducials_added: []
-    at: [15.225, 18.225]
-    min_distance: 0.6667
-    total_distance: 16.0
-    covers: 2655
-  - id: J
-    kind: hallway
-    objects: [poster_3, calendar]
-    fiducials_added: []
-    at: [16.025, 18.525]
-    min_distance: 0.6667
-    total_distance: 15.75
-    covers: 13744
-  - id: F2
-    kind: room
-    objects: [desk, bookshelf]
-    fiducials_added: []
-    at: [27.025, 11.775]
-    min_distance: 1.0
-    total_distance: 19.0
-    covers: 9410
+    total_distance: 15.3333
+    covers: 1703
   - id: D
     kind: hallway
     objects: [poster_1, water_fountain]
     fiducials_added: []
-    at: [30.025, 9.775]
+    at: [27.225, 6.075]
     min_distance: 0.6667
-    total_distance: 19.3333
-    covers: 13782
+    total_distance: 17.3333
+    covers: 13215
+  - id: J
+    kind: hallway
+    objects: [poster_3, calendar]
+    fiducials_added: []
+    at: [16.025, 18.175]
+    min_distance: 0.6667
+    total_distance: 17.0833
+    covers: 13263
+  - id: M4
+    kind: hallway
+    objects: [calendar, map_board]
+    fiducials_added: []
+    at: [15.025, 19.525]
+    min_distance: 0.6667
+    total_distance: 18.6667
+    covers: 1688
   - id: F
     kind: room
     objects: [door, road_block, chair_2, turtlebot]
     fiducials_added: []
-    at: [26.775, 11.325]
+    at: [26.775, 11.125]
     min_distance: 0.8
-    total_distance: 20.6333
-    covers: 9410
+    total_distance: 20.4333
+    covers: 6592
+  - id: F2
+    kind: room
+    objects: [desk, bookshelf]
+    fiducials_added: []
+    at: [26.575, 12.425]
+    min_distance: 0.6667
+    total_distance: 21.6667
+    covers: 7049
   - id: L7
     kind: hallway
     objects: [recycling_bin, wet_floor_sign]
     fiducials_added: []
     at: [30.025, 14.175]
     min_distance: 0.6667
-    total_distance: 21.0
-    covers: 2632
+    total_distance: 22.3333
+    covers: 1781
   - id: L8
     kind: hallway
     objects: [map_board, clock]
     fiducials_added: []
-    at: [28.225, 18.325]
+    at: [28.175, 19.175]
     min_distance: 0.6667
-    total_distance: 21.3333
-    covers: 2580
+    total_distance: 22.3333
+    covers: 1704
   fiducials_used: [fiducial_1]
   free_cells: 121760
-  covered_cells: 118953
-  coverage: 0.9769
+  covered_cells: 106567
+  coverage: 0.8752
   min_distance: 0.6667
-  mean_distance: 0.9437
-  uncovered: {no candidate visible: 2807}
+  mean_distance: 0.9464
+  uncovered: {no candidate visible: 15193}
   uncovered_examples:
     no candidate visible:
-    - [6.775, 3.025]
-    - [6.825, 3.025]
-    - [6.875, 3.025]
-    - [3.025, 7.775]
-    - [3.025, 7.825]
+    - [1.825, 1.525]
+    - [1.825, 1.475]
+    - [1.775, 1.525]
+    - [1.825, 1.575]
+    - [1.825, 1.425]
   failed_candidates: []
   unseen_candidates: []
   rooms:
-    '368': [F2, F]
+    '368': [F, F2]
   not_floor: {closer than the robot's radius to a wall or an unmapped region: 14132}
   unfit_candidates: {}
