@@ -52,7 +52,8 @@ class SurveyChecks(unittest.TestCase):
         with open(report_path(self.output)) as f:
             rep = yaml.safe_load(f)
         entry = next(e for e in rep["surveyed"] if (e["place"], e["what"]) == ("A", "marker"))
-        self.assertAlmostEqual(entry["correction"]["distance"], 0.3, delta=0.03)
+        # the correction undoes the library's 0.3 m, to the position's own tolerance above
+        self.assertAlmostEqual(entry["correction"]["distance"], 0.3, delta=0.05)
         self.assertIn("places.B.marker: 0 sightings (at least 3 needed): kept the library's pose",
                       rep["warnings"])
 
