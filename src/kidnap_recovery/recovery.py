@@ -100,13 +100,22 @@ class ScanFit:
 
     def scan_covariance(self):
         """The scan's own covariance; ~1e6 along what it does not constrain."""
-        return np.linalg.inv(self.information + np.eye(3) * self.UNCONSTRAINED)
+        return information_to_covariance(self.information, self.UNCONSTRAINED)
 
     def scan_sigma(self):
         """The scan's information along each axis as a σ (x, y, yaw; each as if the other two
         were known); None where it says nothing."""
         return [float(1.0 / math.sqrt(v)) if v > self.UNCONSTRAINED else None
                 for v in np.diag(self.information)]
+
+
+def information_to_covariance(information, floor):
+    """The inverse of a symmetric positive semi-definite information matrix plus `floor` on its
+    diagonal, through its eigenvectors: a plain inverse fails when the information is so large
+    along some axis (a fit pinned to a fraction of a millimetre) that the floor is rounded away
+    on the others."""
+    w, v = np.linalg.eigh(np.asarray(information, dtype=float))
+    return (v / (np.clip(w, 0.0, None) + floor)) @ v.T
 
 
 def mahalanobis2(dev, information):
@@ -519,7 +528,7 @@ class ScanMatcher:
         info = (v * np.clip(w, 0.0, None)) @ v.T
         # the published covariance: the scan's information with the map's error added, fused
         # with the marker's (the map's error turns the heading by about σ over the beams' reach)
-        scan_cov = np.linalg.inv(info + np.eye(3) * ScanFit.UNCONSTRAINED)
+        scan_cov = information_to_covariance(info, ScanFit.UNCONSTRAINED)
         map_sigma = self._map_sigma_at(best, scan, beams)
         map_cov = np.diag([map_sigma, map_sigma, map_sigma / reach]) ** 2
         fused = np.linalg.inv(prior_inv + np.linalg.inv(scan_cov + map_cov))

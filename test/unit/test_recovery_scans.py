@@ -11,8 +11,8 @@ import pytest
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, marker_sighting
 from kidnap_recovery.gridmap import OCCUPIED
 from kidnap_recovery.recognition import Recognition
-from kidnap_recovery.recovery import (Recoverer, RecoveryResult, Scan, ScanMatcher, mahalanobis2,
-                                      scans_alike)
+from kidnap_recovery.recovery import (Recoverer, RecoveryResult, Scan, ScanMatcher,
+                                      information_to_covariance, mahalanobis2, scans_alike)
 from kidnap_recovery.sim.world import World
 from kidnap_recovery.voting import VoteResult
 
@@ -277,3 +277,19 @@ def test_an_open_atrium_end_to_end_is_never_confidently_wrong(tmp_path):
                        6, 1, str(tmp_path / "out"))
     assert summary["recovery_rate"] > 0.5 and summary["confidently_wrong"] == 0
     assert summary["covariance_coverage"]["trials"] >= 3
+
+
+def test_information_pinned_along_one_turned_axis_still_inverts():
+    """A fit pinned to a fraction of a millimetre along one axis, turned off the map's axes: a
+    plain inverse with the floor added raised "Singular matrix" (Atrium Hall, a scan tie-break's
+    check, seed 2 of the 5 x 200 run) because the floor was rounded away."""
+    c, s = math.cos(0.7), math.sin(0.7)
+    turn = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    info = turn @ np.diag([1e22, 0, 0]) @ turn.T
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.inv(info + np.eye(3) * 1e-6)
+    cov = information_to_covariance(info, 1e-6)
+    assert np.allclose(turn.T @ cov @ turn, np.diag([1e-22, 1e6, 1e6]), rtol=1e-6, atol=1e-9)
+    plain = np.array([[4.0, 1.0, 0.0], [1.0, 3.0, 0.0], [0.0, 0.0, 2.0]])
+    assert np.allclose(information_to_covariance(plain, 1e-6),
+                       np.linalg.inv(plain + 1e-6 * np.eye(3)))
