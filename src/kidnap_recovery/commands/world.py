@@ -27,7 +27,7 @@ def run(args):
     from ..library import Library
     from ..mapworld import build, MapWorldError
     from ..sim.geometry import point_segment_distance
-    from ..sim.simulation import ROBOT_RADIUS
+    from ..footprint import ROBOT_RADIUS
 
     t0 = time.perf_counter()
     grid = GridMap.load(args.map)

@@ -29,13 +29,13 @@ import time
 import numpy as np
 
 from .. import quality, yamlfile
+from ..footprint import ROBOT_RADIUS
 from ..localizer import Localizer, LocalizerConfig
 from ..policy.params import RecoveryParams
 from ..policy.search import Finish, Look, SearchPlan
 from ..pose2d import wrap
 from ..recovery import Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
-from ..sim.simulation import ROBOT_RADIUS
 from . import fiducial
 from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score, symmetric_turns

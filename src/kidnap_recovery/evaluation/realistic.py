@@ -39,11 +39,12 @@ import numpy as np
 from .. import yamlfile
 from ..camera import CameraMount
 from ..errors import InputError
+from ..footprint import ROBOT_RADIUS
 from ..gridmap import FREE, OCCUPIED, UNKNOWN
 from ..library import PoseSigma
 from ..sim.geometry import cast_rays, point_segment_distance
 from ..sim.renderer import NEAR, Renderer
-from ..sim.simulation import ROBOT_RADIUS, Simulation
+from ..sim.simulation import Simulation
 
 PARTS = ("survey", "calibration", "mapping", "clutter", "lighting", "relief")
 PROFILES_FILE = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", "..", "..",

@@ -17,11 +17,11 @@ import numpy as np
 
 from .. import artwork
 from ..errors import InputError
+from ..footprint import ROBOT_RADIUS
 from ..gridmap import FREE
 from ..matching import TRIGGER_MAX_OFF_AXIS_DEG
 from ..pose2d import wrap
 from ..sim.geometry import cast_rays, point_segment_distance
-from ..sim.simulation import ROBOT_RADIUS
 
 OBJECT_IN_VIEW = 0.5  # share of a place's object that must be in the frame for "in view"
 # share of a picture a person or box must cover for it not to show, as an object less than

@@ -20,12 +20,13 @@ import numpy as np
 
 from .. import yamlfile
 from ..errors import InputError
+from ..footprint import ROBOT_RADIUS
 from ..gridmap import FREE
 from ..localizer import Localizer
 from ..pose2d import compose, inverse, wrap
 from ..yamlfile import is_number, shown
 from .geometry import point_segment_distance
-from .simulation import ROBOT_RADIUS, Simulation
+from .simulation import Simulation
 from .world import WorldError
 
 TICK = 0.02  # s: odometry, TF and ground truth at 50 Hz, as the simulator node
