@@ -635,9 +635,10 @@ class Recoverer:
                 place = self.library.places[tiebreak["place"]]
                 pose, agreement, fit = checked
                 others = ", ".join(p for p in tiebreak["candidates"] if p != place.id)
-                return replace(self._done(RECOVERED, f"place {place.id}: told apart by the scan "
-                                          f"from {others}", replace(rec, place=place), pose,
-                                          agreement, timings, t0, fit), tiebreak=tiebreak)
+                return replace(self._published(f"place {place.id}: told apart by the scan "
+                                               f"from {others}", replace(rec, place=place),
+                                               None, pose, agreement, timings, t0, fit),
+                               tiebreak=tiebreak)
             if tiebreak is not None:
                 why += f"; {tiebreak['why']}"
             return replace(self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0),
@@ -684,11 +685,6 @@ class Recoverer:
             return self._done(NO_POSE, f"place {rec.place.id}: {e}", rec, None, None, timings, t0)
         t2 = time.perf_counter()
         timings["pose"] = t2 - t1
-        # the thesis's room pose is the second sighting's; the pictures were seen from the first
-        off_wall = self.pictures_off_the_walls(rec, pose) if second is None else None
-        if off_wall:
-            return self._done(NO_POSE, f"place {rec.place.id}: {off_wall}", rec, None, None,
-                              timings, t0)
         agreement, fit, rejected = None, None, None
         if self.scan_matcher is not None and scan is not None:
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
@@ -696,8 +692,19 @@ class Recoverer:
         if rejected:
             return self._done(SCAN_REJECTED, f"place {rec.place.id}: {rejected}", rec, pose,
                               agreement, timings, t0, fit)
-        return self._done(RECOVERED, f"place {rec.place.id}", rec, pose, agreement, timings, t0,
-                          fit)
+        return self._published(f"place {rec.place.id}", rec, second, pose, agreement, timings,
+                               t0, fit)
+
+    def _published(self, reason, rec, second, pose, agreement, timings, t0, fit):
+        """The one way to a RECOVERED result, whichever way the place was named (recognised, or
+        told apart by the scan): the final check every published pose passes, the winner's
+        pictures placed by it hanging on the map's walls (pictures_off_the_walls), else NO_POSE."""
+        # the thesis's room pose is the second sighting's; the pictures were seen from the first
+        off_wall = self.pictures_off_the_walls(rec, pose) if second is None else None
+        if off_wall:
+            return self._done(NO_POSE, f"place {rec.place.id}: {off_wall}", rec, None, None,
+                              timings, t0)
+        return self._done(RECOVERED, reason, rec, pose, agreement, timings, t0, fit)
 
     def _scan_tiebreak(self, rec, scan, timings):
         """What the scan says of the places the camera could not tell apart

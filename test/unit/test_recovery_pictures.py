@@ -12,9 +12,10 @@ import pytest
 
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, picture_in_map
 from kidnap_recovery.library import Library
-from kidnap_recovery.recovery import NO_POSE, Recoverer
+from kidnap_recovery.recognition import Recognition
+from kidnap_recovery.recovery import NO_POSE, RECOVERED, Recoverer
 from kidnap_recovery.sim.world import World
-from kidnap_recovery.voting import Report
+from kidnap_recovery.voting import Report, VoteResult
 
 from conftest import REPO
 
@@ -115,3 +116,22 @@ def test_a_picture_cut_by_the_frames_edge_is_not_placed(recoverer, lib):
     rec = recognition(lib, "A", [Report("fiducial_1", True, 0.8,
                                         {"corners": cut + [699.0, 0.0]})])
     assert recoverer.pictures_off_the_walls(rec, estimate(WRONG)) is not None
+
+
+def test_a_place_told_apart_by_the_scan_passes_the_same_final_check(recoverer, lib, monkeypatch):
+    """The scan's tie-break names a place the camera could not (Recoverer._scan_tiebreak): its
+    pose is published only if it too hangs the winner's pictures on the walls."""
+    reports = [seen_from(TRUTH, "fiducial_1", "A")]
+    rec = Recognition(SimpleNamespace(id="trigger"), VoteResult("A", 0.5, 0.5, False, 1, [],
+                                                                 reports), None)
+    monkeypatch.setattr(recoverer, "recognizer", SimpleNamespace(recognize=lambda image: rec))
+
+    def told_apart(pose):
+        tiebreak = {"candidates": ["A", "G"], "checks": {}, "place": "A", "why": None}
+        return lambda *a: (tiebreak, (estimate(pose), 1.0, None))
+    monkeypatch.setattr(recoverer, "_scan_tiebreak", told_apart(TRUTH))
+    assert recoverer.recover(None).status == RECOVERED
+    monkeypatch.setattr(recoverer, "_scan_tiebreak", told_apart(WRONG))
+    result = recoverer.recover(None)
+    assert result.status == NO_POSE and result.pose is None and "not this place's" in result.reason
+    assert result.tiebreak["place"] == "A"
