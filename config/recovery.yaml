@@ -6,6 +6,8 @@ pose_model: pnp            # pnp (default: see bench/pose_accuracy.py) | thesis 
                            # the second marker for a second sighting, §3.4.2)
 min_confidence: 0.9        # place confidence under which no pose is published
 min_scan_agreement: 0.6    # fraction of beams on mapped obstacles under which a pose is rejected
+# map_sigma: 0.05          # m, the σ of where the map's walls are, when known (unset: one
+                           # map cell, as for a SLAM map; 0 for a map drawn from exact plans)
 search_step_deg: 40.0      # active search: turn by this much when no trigger is in sight (§3.2)
 search_speed: 0.8          # rad/s while turning
 settle_time: 0.4           # s to wait after a turn before taking a frame

@@ -30,6 +30,8 @@ def test_the_shipped_file():
     ("pose_model", "magic", "pose_model: expected pnp | thesis"),
     ("verify_period", True, "verify_period: expected a number"),
     ("serch_step_deg", 40, "serch_step_deg: unknown parameter"),
+    ("map_sigma", -0.01, "map_sigma: expected at least 0"),
+    ("map_sigma", "one cell", "map_sigma: expected a number"),
 ])
 def test_bad_values_name_file_and_key(tmp_path, key, value, expected):
     path = tmp_path / "recovery.yaml"
@@ -52,3 +54,10 @@ def test_not_a_mapping(tmp_path):
     path.write_text("- 1\n")
     with pytest.raises(InputError, match="expected a mapping of parameters, got list"):
         RecoveryParams.load(str(path))
+
+
+def test_the_maps_error_defaults_to_the_scan_matchers():
+    # unset: the Recoverer's default (ScanMatcher.MAP_SIGMA_CELLS cells); given: passed on as is
+    assert RecoveryParams().node.map_sigma is None
+    p = RecoveryParams.from_mapping({"map_sigma": 0.02}, "/node", strict=False)
+    assert p.node.map_sigma == 0.02

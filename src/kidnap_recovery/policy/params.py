@@ -72,6 +72,8 @@ class NodeParams:
     pose_model: str = field(default="pnp", metadata=_key("pose_model", kind=str,
                                                          choices=("pnp", "thesis")))
     vote_threshold: object = field(default=None, metadata=_key("vote_threshold", kind="optional"))
+    # m: the σ of where the map's walls are (ScanMatcher's map_sigma); None: a SLAM map's, a cell
+    map_sigma: object = field(default=None, metadata=_key("map_sigma", kind="optional"))
     recover_on_start: bool = field(default=True, metadata=_key("recover_on_start", kind=bool))
     recover_timeout: float = field(default=60.0, metadata=_key("recover_timeout"))
     publish_tf: bool = field(default=False, metadata=_key("publish_tf", kind=bool))

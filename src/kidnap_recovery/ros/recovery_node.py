@@ -234,7 +234,8 @@ class RecoveryNode:
                                    pose_model=p.node.pose_model,
                                    min_confidence=p.publish.min_confidence,
                                    min_scan_agreement=p.publish.min_scan_agreement,
-                                   threshold=p.node.vote_threshold, recognizer=self.recognizer)
+                                   threshold=p.node.vote_threshold, map_sigma=p.node.map_sigma,
+                                   recognizer=self.recognizer)
         self.recognizer = self.recoverer.recognizer  # the library described once
         return True
 
