@@ -218,6 +218,8 @@ class ScanMatcher:
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
     RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
+    SEEN_SHARE = 1e-6  # beam_spread: a direction the scan constrains, of the most constrained's
+    TINY = 1e-12  # the floor inverting a covariance or an information that may be singular
     # The map's own error, in cells, when its maker does not state it (map_sigma): every beam
     # is scored against the same walls, so where the map has a wall a cell off (a SLAM map, a
     # world traced from one) all beams agree on the same wrong pose and their number does not
@@ -423,17 +425,22 @@ class ScanMatcher:
         log_floor = float(np.log(self.field.z_rand / norm))
         table = self._log_table(log_floor)
 
-        def log_lik(poses):
-            return self._at_endpoints(table, log_floor, np.atleast_2d(poses), scan,
-                                      beams).sum(axis=1)
+        def log_lik(poses, per_beam=False):
+            each = self._at_endpoints(table, log_floor, np.atleast_2d(poses), scan, beams)
+            return each if per_beam else each.sum(axis=1)
         return log_lik, len(beams[0]) * float(table.max())
+
+    def _steps(self, reach):
+        """The central differences' steps (x, y, yaw): half the field's width, the heading's
+        moving a beam `reach` m long as far."""
+        return self.SIGMA_HIT / 2 * np.array([1.0, 1.0, 1.0 / max(reach, 0.5)])
 
     def information(self, log_lik, pose, reach):
         """The scan's information at `pose` by the curvature of its log-likelihood (the Laplace
         approximation: a proposal for the posterior, and the scan's certainty at an alias): minus
-        the Hessian by central differences half the field's width wide (the heading's step moves
-        a beam `reach` m long as far), the negative curvature of a saddle clipped to none."""
-        h = self.SIGMA_HIT / 2 * np.array([1.0, 1.0, 1.0 / max(reach, 0.5)])
+        the Hessian by central differences (_steps), the negative curvature of a saddle clipped
+        to none."""
+        h = self._steps(reach)
         e = np.diag(h)
         p = np.asarray(pose, dtype=float)
         pairs = [(a, b) for a in range(3) for b in range(a + 1, 3)]
@@ -448,6 +455,34 @@ class ScanMatcher:
             hess[a, b] = hess[b, a] = (pp - pm - mp + mm) / (4 * h[a] * h[b])
         w, v = np.linalg.eigh(-hess)
         return (v * np.clip(w, 0.0, None)) @ v.T
+
+    def beam_spread(self, log_lik, pose, reach):
+        """τ: the beams' spread about the map at `pose` as a share of what the likelihood field
+        assumes (SIGMA_HIT²), from the sandwich (Huber 1967, White 1982): the fit's covariance
+        is H⁻¹ J H⁻¹, H the field's curvature (information()), J the spread of the beams' own
+        scores (each one's log-likelihood gradient, the same differences), equal to H where
+        the beams follow the field. τ = tr(H⁻¹ J) / rank H, the mean over the directions the
+        scan constrains: a 1 cm laser on the world's own map ends far closer to its walls than
+        the field's 8 cm (τ ≈ 0.01), a map off or clutter scatters wider (τ up to 1 and more).
+        Neighbouring beams land on one stretch of wall and share its error: J sums their scores'
+        products up to a few beams apart (Newey and West 1987, Bartlett weights, their lag
+        rule), not only each beam's own. Also returned: the projection onto the directions
+        the scan constrains (H's range; none: τ = 1), the only ones τ speaks for."""
+        h = self._steps(reach)
+        p = np.asarray(pose, dtype=float)
+        each = log_lik(np.array([p + s * e for e in np.diag(h) for s in (1, -1)]), per_beam=True)
+        scores = (each[0::2] - each[1::2]).T / (2 * h)  # beams × (x, y, yaw)
+        lag = int(4 * (len(scores) / 100) ** (2 / 9))
+        spread = scores.T @ scores
+        for k in range(1, lag + 1):
+            shared = scores[k:].T @ scores[:-k]
+            spread += (1 - k / (lag + 1)) * (shared + shared.T)
+        w, v = np.linalg.eigh(self.information(log_lik, p, reach))
+        seen = w > self.SEEN_SHARE * max(w.max(), 0.0)
+        if not seen.any():
+            return 1.0, np.zeros((3, 3))
+        tau = float(np.trace((v[:, seen] / w[seen]) @ v[:, seen].T @ spread)) / int(seen.sum())
+        return tau, v[:, seen] @ v[:, seen].T
 
     def _posterior(self, posterior, best, laplace, inside):
         """(mean, covariance) of the posterior inside the gate, by importance sampling: drawn
@@ -526,14 +561,21 @@ class ScanMatcher:
         # what the scan added to the marker's information (the fusion read backwards)
         w, v = np.linalg.eigh(np.linalg.inv(post) - prior_inv)
         info = (v * np.clip(w, 0.0, None)) @ v.T
-        # the published covariance: the scan's information with the map's error added, fused
-        # with the marker's (the map's error turns the heading by about σ over the beams' reach)
+        # the published covariance: that information as the beams' own spread has it, not
+        # SIGMA_HIT's (beam_spread: under SIGMA_HIT the posterior is 5-7 times as wide as the
+        # errors on the world's own map, truth in its 95 % ellipse 99.9 %), along what the
+        # scan constrains only (elsewhere the sampling's noise and the gate's cut, which 1/τ
+        # would blow up), with the map's error added, which no number of beams shrinks (it
+        # turns the heading by about σ over the beams' reach), fused with the marker's
+        tau, seen = self.beam_spread(log_lik, estimate, reach)
+        w, v = np.linalg.eigh(info + (1 / max(tau, self.TINY) - 1) * seen @ info @ seen)
+        info = (v * np.clip(w, 0.0, None)) @ v.T
         scan_cov = information_to_covariance(info, ScanFit.UNCONSTRAINED)
-        map_sigma = self._map_sigma_at(best, scan, beams)
+        map_sigma = self._map_sigma_at(estimate, scan, beams)
         map_cov = np.diag([map_sigma, map_sigma, map_sigma / reach]) ** 2
-        fused = np.linalg.inv(prior_inv + np.linalg.inv(scan_cov + map_cov))
-        # added to the sampled posterior (its flat tops and the gate's cut are kept)
-        cov = post + (fused - np.linalg.inv(prior_inv + info)) + np.diag(self.MIN_SIGMA ** 2)
+        fused = information_to_covariance(
+            prior_inv + information_to_covariance(scan_cov + map_cov, self.TINY), self.TINY)
+        cov = fused + np.diag(self.MIN_SIGMA ** 2)
         fit = ScanFit(estimate, cov, info, in_range)
 
         def alias(found, inside_gate):

@@ -161,9 +161,10 @@ def test_mapping_run_states_its_walls_error(world, library):
     walls = np.isfinite(sigma)
     assert walls[grid.data == OCCUPIED].all() and not walls[grid.data != OCCUPIED].all()
     pose_sigma = s.profile.sizes["mapping"]["pose_sigma"]
-    # a stretch of wall is mapped by several stops: less than one stop's error, more than none
+    # a stretch of wall is as far off as one of the stops that mapped it (the grid does not
+    # average them): a stop's error, a little more for the turn over the farther returns
     rms = math.sqrt(np.mean(sigma[walls] ** 2))
-    assert pose_sigma / 4 < rms < pose_sigma and sigma[walls].max() > rms
+    assert 0.8 * pose_sigma < rms < 1.2 * pose_sigma and sigma[walls].max() > rms
     assert np.array_equal(mapping_run(s.map_world, np.random.default_rng(s.map_seed),
                                       s.profile.sizes["mapping"]).data, grid.data)
     exact = mapping_run(s.map_world, np.random.default_rng(s.map_seed),
