@@ -161,15 +161,15 @@ def test_mapping_run_states_its_walls_error(world, library):
     walls = np.isfinite(sigma)
     assert walls[grid.data == OCCUPIED].all() and not walls[grid.data != OCCUPIED].all()
     pose_sigma = s.profile.sizes["mapping"]["pose_sigma"]
-    # a stretch of wall is as far off as one of the stops that mapped it (the grid does not
-    # average them): a stop's error, a little more for the turn over the farther returns
+    # a stretch of wall is mapped by several stops: less than one stop's error, more than none
     rms = math.sqrt(np.mean(sigma[walls] ** 2))
-    assert 0.8 * pose_sigma < rms < 1.2 * pose_sigma and sigma[walls].max() > rms
+    assert pose_sigma / 4 < rms < pose_sigma and sigma[walls].max() > rms
     assert np.array_equal(mapping_run(s.map_world, np.random.default_rng(s.map_seed),
                                       s.profile.sizes["mapping"]).data, grid.data)
     exact = mapping_run(s.map_world, np.random.default_rng(s.map_seed),
                         dict(s.profile.sizes["mapping"], pose_sigma=0.0), with_sigma=True)[1]
-    assert np.nanmax(exact) == 0.0
+    # a wall mapped from exact poses is still only known to within the cell its returns fell in
+    assert np.nanmax(exact) == pytest.approx(grid.resolution / math.sqrt(12), rel=1e-6)
 
 
 def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):

@@ -627,10 +627,10 @@ def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
     pass through it, free where beams only pass, unknown where none came. The same extent as
     World.to_gridmap(), so the two compare cell by cell. with_sigma: (grid, the σ (m) of where
     its walls are, per cell: NaN away from them): a stop's returns land off by its pose error
-    (σ, and σ/10 rad turning them by their RMS range), a stretch of wall by the RMS of the
-    errors of the stops that mapped it (those with a return within WALL_STRETCH: the grid
-    marks every stop's returns, it does not average them, so its wall's face is one stop's);
-    each wall cell's σ reaches the cells a beam ending on that wall may end in (WALL_REACH)."""
+    (σ, and σ/10 rad turning them by their RMS range), a stretch of wall by the mean of the
+    errors of the stops that mapped it (those with a return within WALL_STRETCH), and by where
+    in its cell the returns binned into it fell (uniform over the cell: resolution/√12); each
+    wall cell's σ reaches the cells a beam ending on that wall may end in (WALL_REACH)."""
     grid = world.to_gridmap(resolution)
     truth = grid.data.copy()
     laser = world.laser
@@ -688,7 +688,7 @@ def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
         return mapped
     wall = (data == OCCUPIED) & (stops_hit > 0)
     sigma = np.zeros(truth.shape, np.float32)
-    sigma[wall] = np.sqrt(offset_var[wall] / stops_hit[wall])
+    sigma[wall] = np.sqrt(offset_var[wall] / stops_hit[wall] ** 2 + resolution ** 2 / 12)
     reach = int(round(WALL_REACH / resolution))
     spread = cv2.dilate(sigma, cv2.getStructuringElement(cv2.MORPH_ELLIPSE,
                                                          (2 * reach + 1, 2 * reach + 1)))
