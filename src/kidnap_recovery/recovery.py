@@ -83,11 +83,12 @@ class ScanFit:
     """What the scan says about the marker's estimate (ScanMatcher.refine).
 
     pose: the most likely pose inside the marker's gate; covariance: the marker's and the scan's
-    information fused at it; information: the scan's own (3×3, x y yaw) there; beams: the valid
-    beams within the laser's range and beyond the robot's footprint; alias: a pose outside the
-    gate that fits the scan clearly better, or a rival inside it about as likely (a dict,
-    `inside_gate` telling which), or None; standable: whether the robot fits on the map anywhere
-    inside the gate (when not, the marker's estimate is returned unrefined)."""
+    information fused at it; information: the scan's own (3×3, x y yaw) there, at the beams'
+    own spread (ScanMatcher.beam_spread); beams: the valid beams within the laser's range and
+    beyond the robot's footprint; alias: a pose outside the gate that fits the scan clearly
+    better, or a rival inside it about as likely (a dict, `inside_gate` telling which), or None;
+    standable: whether the robot fits on the map anywhere inside the gate (when not, the
+    marker's estimate is returned unrefined)."""
 
     pose: np.ndarray
     covariance: np.ndarray
@@ -205,9 +206,10 @@ class ScanMatcher:
     (Mahalanobis distance² ≤ GATE_CHI2 under the prior): the marker says where the robot can be,
     the scan only where in there. The marker pins the distance; the scan pins what the marker
     measures poorly far away (the side-to-side position on its arc, the heading), and only what
-    it sees: the pose and covariance published are the posterior's mean and covariance in the
-    gate (importance-sampled), so along a featureless corridor the marker's uncertainty stays,
-    and ScanFit.information is what the scan added to the marker's. A pose outside the gate that
+    it sees: the pose published is the posterior's mean in the gate (importance-sampled), its
+    covariance the marker's fused with what the scan added to it (ScanFit.information), taken
+    at the beams' own spread about the map rather than the field's (beam_spread), so along a
+    featureless corridor the marker's uncertainty stays. A pose outside the gate that
     fits the scan clearly better, or one inside it but apart from the estimate that is about as
     likely (a rival: the scan cannot tell the two apart), is an alias, reported and never taken.
     """

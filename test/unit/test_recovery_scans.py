@@ -1,5 +1,6 @@
 """The scan and the recovery: scans_alike (what lets the recovery node skip taking camera frames
 while nothing moves), and the refinement that stays inside what the marker allows."""
+import dataclasses
 import math
 import os
 
@@ -293,3 +294,29 @@ def test_information_pinned_along_one_turned_axis_still_inverts():
     plain = np.array([[4.0, 1.0, 0.0], [1.0, 3.0, 0.0], [0.0, 0.0, 2.0]])
     assert np.allclose(information_to_covariance(plain, 1e-6),
                        np.linalg.inv(plain + 1e-6 * np.eye(3)))
+
+
+ROOM = [[-3.0, -2.0], [3.0, -2.0], [3.0, 2.0], [-3.0, 2.0], [-3.0, -2.0]]
+
+
+@pytest.mark.parametrize("noise, low, high", [(0.01, 0.0, 0.05), (0.08, 0.2, 3.0)])
+def test_the_beams_own_spread_is_measured_not_assumed(tmp_path, noise, low, high):
+    """ScanMatcher.beam_spread: a 1 cm laser ends far closer to the walls than the field's
+    SIGMA_HIT assumes (the covariance published shrinks accordingly), one as noisy as the field
+    about as wide."""
+    room = World.load(write_world(tmp_path, [ROOM]))
+    laser = dataclasses.replace(room.laser, noise_sigma=noise)
+    truth = (0.3, -0.2, 0.4)
+    scan = Scan(laser.scan(room.segments, truth, np.random.default_rng(3)), laser.angles,
+                laser.range_min, laser.range_max, (laser.x, laser.y, laser.yaw))
+    matcher = ScanMatcher(room.to_gridmap(), map_sigma=0.0)
+    beams, _ = matcher._beams(scan)
+    log_lik, _ = matcher._log_likelihood(scan, beams)
+    tau, seen = matcher.beam_spread(log_lik, truth, float(np.median(beams[0])))
+    assert low < tau < high and np.linalg.matrix_rank(seen) >= 1
+    fit = matcher.refine(truth, MARKER_COV, scan)
+    error = math.hypot(fit.pose[0] - truth[0], fit.pose[1] - truth[1])
+    # the truth inside the published 2-σ, and the ellipse no wider than the field's width allows
+    assert error < 2 * math.sqrt(np.linalg.eigvalsh(fit.covariance[:2, :2])[-1])
+    assert math.sqrt(np.linalg.eigvalsh(fit.covariance[:2, :2])[-1]) < (
+        0.02 if noise == 0.01 else 0.1)
