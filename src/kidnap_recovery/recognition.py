@@ -36,7 +36,9 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         tested: it neither confirms nor refutes (Recognition.untested)
     each other object is matched in each holder's predicted view, rectified (matching.ViewRegion),
         and counts for a holder only if it landed where that holder predicts it (found in any
-        holder's view); a miss weighs by how findable the object was there (detectability.py)
+        holder's view), or where a holder laid out alike predicts it (both predictions within
+        both tolerances of each other: where it landed cannot tell them apart); a miss weighs
+        by how findable the object was there (detectability.py)
     second look: when the winner fails its confirmation, the objects the early stop never
         reached are tested too, and a place that then leads alone and holds the most of the
         objects found is the answer
@@ -265,6 +267,14 @@ def _lands(corners, view, size_m):
     return landing_error(project(view.px_to_wall, corners), size_m, view.tolerance_m) is None
 
 
+def _alike(view, other, size_m):
+    """Whether two holders' predicted views of one object lie within both their tolerances of
+    each other (on `view`'s wall): a match may land where either predicts it, and where it
+    landed does not tell the two holders apart."""
+    return landing_error(project(view.px_to_wall, other.corners), size_m,
+                         view.tolerance_m + other.tolerance_m) is None
+
+
 def _view_key(oid, view):
     """Views of one object that share an outline (to 4 px) and a tolerance are one test."""
     return oid, tuple(np.round(view.corners.ravel() / 4).astype(int)), round(view.tolerance_m, 2)
@@ -349,6 +359,9 @@ class _Frame:
                     self._lands_found(r, oid, view) for r in found):
                 landed.add(pid)
                 per_view[pid].update(matched=True, shared=True)
+        for pid in self._twins(oid, views, landed, found):
+            landed.add(pid)
+            per_view[pid].update(matched=True, shared=True, alike=True)
         landed = frozenset(landed)
         if landed:
             best = max((results[pid] for pid in landed), key=lambda r: r.details["n_inliers"])
@@ -363,8 +376,8 @@ class _Frame:
 
     def ideal(self, pid):
         """The certain, true reports for place `pid` from this view (voting.v_binary): a match
-        counts where `pid`'s view of the object is and for every holder where the landing
-        check would take it (places laid out alike share it, as a real match is shared), a
+        counts where `pid`'s view of the object is and for every holder laid out alike
+        (_alike: they share it, as a real match is shared), a
         miss where it was testable, weighed by how findable it was."""
         truth = self.rec.library.places[pid]
 
@@ -376,7 +389,7 @@ class _Frame:
                 pattern = self.rec.library.objects[oid]
                 return Report(oid, True, 1.0, counts_for=frozenset(
                     p for p, v in views.items() if v.testable
-                    and (p == pid or _lands(views[pid].corners, v, (pattern.width, pattern.height)))))
+                    and (p == pid or _alike(views[pid], v, (pattern.width, pattern.height)))))
             tested = {p: v for p, v in views.items() if v.testable}
             return Report(oid, oid in truth.objects and pid not in views, 1.0,
                           counts_for=frozenset(tested) | {
@@ -421,6 +434,22 @@ class _Frame:
     @staticmethod
     def _margin(view):
         return min(MAX_VIEW_MARGIN_M, view.tolerance_m + VIEW_MARGIN_M)
+
+    def _twins(self, oid, views, landed, found):
+        """The testable holders of `oid` not in `landed` whose view is laid out alike with a
+        landed one's (_alike): where the match landed cannot tell them apart, so it is theirs as
+        much (if its inliers are enough there). Each landing check alone is a 3-σ test of a
+        surveyed layout: in marked Broun Hall (realistic, seed 3) L4's water fountain landed
+        0.21 m from where L4 predicts it (tolerance 0.17 m: L4's marker and fountain surveyed
+        0.09 m apart from the truth), 0.16 m from where L1, laid out alike, predicts its own,
+        and L1 was named with L4's fountain."""
+        pattern = self.rec.library.objects[oid]
+        size_m = (pattern.width, pattern.height)
+        inliers = max((r.details["n_inliers"] for r in found), default=0)
+        return [pid for pid, view in views.items()
+                if view.testable and pid not in landed
+                and any(q in views and _alike(views[q], view, size_m) for q in landed)
+                and self._too_few(oid, view, inliers) is None]
 
     def _lands_found(self, report, oid, view):
         """Whether a match found in another holder's view passes `view`'s landing and inliers

@@ -261,3 +261,54 @@ def test_a_match_found_in_one_holders_view_counts_where_it_lands_for_another():
         return SimpleNamespace(details={"corners": px.tolist(), "n_inliers": 6})
     assert _Frame._lands_found(frame, found_at(0.05), "fiducial_1", view)
     assert not _Frame._lands_found(frame, found_at(0.5), "fiducial_1", view)
+
+
+def _predicted(place, ppm, centre_m, tolerance_m, size_m):
+    """A PredictedView of a size_m object facing the camera at ppm px per metre, its centre
+    centre_m (metres along the wall) from the frame's centre (640, 360)."""
+    from kidnap_recovery.prediction import PredictedView
+    w, h = size_m
+    wall_to_px = np.array([[ppm, 0, 640 + ppm * centre_m], [0, ppm, 360], [0, 0, 1.0]])
+    corners = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
+    quad = corners * ppm + [640 + ppm * centre_m, 360]
+    return PredictedView(place, "water_fountain", quad, wall_to_px, ppm,
+                         ppm * math.sqrt(w * h), 0.0, 3.3, tolerance_m)
+
+
+def test_a_match_is_shared_by_holders_laid_out_alike_whatever_their_landing_checks_say():
+    """Realistic profile, marked Broun Hall, seed 3 (trials 66 and 115): L1 and L4 both hang
+    their water fountain 0.5 m beside their marker. Seen at L4, the fountain landed 0.21 m from
+    L4's prediction (tolerance 0.17 m: both surveyed 0.09 m apart) and 0.16 m from L1's, 0.08 m
+    away: it counted for L1 alone and L1 was named, 28 m from the truth. Where two holders'
+    predictions lie within both tolerances of each other, where a match landed cannot tell
+    them apart: it counts for both. A holder predicting it 0.6 m away does not get it."""
+    from types import SimpleNamespace
+    from kidnap_recovery.library import Library
+    from kidnap_recovery.recognition import _Frame
+    from kidnap_recovery.voting import Report
+
+    size = (0.4, 0.5)
+    lib = Library.from_dict({
+        "triggers": {"t": {"width": 0.3, "height": 0.6}},
+        "objects": {"water_fountain": {"width": size[0], "height": size[1]}},
+        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
+                       "objects": ["water_fountain"]} for p in ("L1", "L4", "X")}},
+        check_images=False)
+    ppm = 100.0
+    views = {"L1": _predicted("L1", ppm, 0.0, 0.164, size),
+             "L4": _predicted("L4", ppm, 0.08, 0.17, size),
+             "X": _predicted("X", ppm, 0.6, 0.17, size)}
+    found_at = -0.13  # 0.13 m from L1's prediction, 0.21 m from L4's
+    corners = (np.array(views["L1"].corners) + [ppm * found_at, 0]).tolist()
+    results = {"L1": Report("water_fountain", True, 0.86, {"corners": corners, "n_inliers": 71}),
+               "L4": Report("water_fountain", False, 0.99, {"n_inliers": 0,
+                                                            "refused": "landed 0.21 m"}),
+               "X": Report("water_fountain", False, 0.99, {"n_inliers": 0})}
+    frame = _Frame.__new__(_Frame)
+    frame.rec = SimpleNamespace(library=lib, detectability=None)
+    frame.places = list(lib.places.values())
+    frame._views = lambda oid: views
+    frame._match_view = lambda oid, view: results[view.place]
+    assert not _Frame._lands_found(frame, results["L1"], "water_fountain", views["L4"])
+    report = frame.test("water_fountain")
+    assert report.matched and report.counts_for == {"L1", "L4"}
