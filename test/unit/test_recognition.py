@@ -312,3 +312,29 @@ def test_a_match_is_shared_by_holders_laid_out_alike_whatever_their_landing_chec
     assert not _Frame._lands_found(frame, results["L1"], "water_fountain", views["L4"])
     report = frame.test("water_fountain")
     assert report.matched and report.counts_for == {"L1", "L4"}
+
+
+def test_the_ideal_reports_share_a_match_with_holders_laid_out_alike_as_a_real_one():
+    """V_binary's certain, true reports (_Frame.ideal) share a match by the same rule as a real
+    one: L4's fountain, predicted 0.2 m from L1's (beyond L1's tolerance, within both), counts
+    for L1 too; a holder predicting it 0.6 m away does not get it."""
+    from types import SimpleNamespace
+    from kidnap_recovery.library import Library
+    from kidnap_recovery.recognition import _Frame
+
+    size = (0.4, 0.5)
+    lib = Library.from_dict({
+        "triggers": {"t": {"width": 0.3, "height": 0.6}},
+        "objects": {"water_fountain": {"width": size[0], "height": size[1]}},
+        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
+                       "objects": ["water_fountain"]} for p in ("L1", "L4", "X")}},
+        check_images=False)
+    views = {"L1": _predicted("L1", 100.0, 0.2, 0.164, size),
+             "L4": _predicted("L4", 100.0, 0.0, 0.17, size),
+             "X": _predicted("X", 100.0, 0.6, 0.17, size)}
+    frame = _Frame.__new__(_Frame)
+    frame.rec = SimpleNamespace(library=lib, detectability=None)
+    frame.places = list(lib.places.values())
+    frame._views = lambda oid: views
+    report = frame.ideal("L4")("water_fountain")
+    assert report.matched and report.counts_for == {"L1", "L4"}
