@@ -11,6 +11,11 @@ search_speed: 0.8          # rad/s while turning
 settle_time: 0.4           # s to wait after a turn before taking a frame
 frame_timeout: 3.0         # s without a fresh camera frame before reporting the camera lost
 attempts_per_view: 2       # frames tried per view when a trigger is seen but not recognised
+drive_legs: 3              # after a full turn with no usable view: legs driven toward open space
+                           # (by the laser alone), each followed by a full turn; 0: give up
+drive_leg_length: 2.0      # m per leg at most (less where the laser shows something closer)
+drive_min_leg: 0.5         # m: a heading open for less is no way to drive
+drive_speed: 0.25          # m/s while driving a leg
 kidnap_covariance: 1.0     # m², xx + yy of amcl_pose above which the robot looks kidnapped
 kidnap_scan_agreement: 0.35  # scan/map agreement at the localizer's pose below which ...
 kidnap_scans: 5            # ... for this many scans in a row, the robot looks kidnapped

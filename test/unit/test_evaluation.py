@@ -18,6 +18,7 @@ from kidnap_recovery.evaluation.scoring import (FAILURE, GROSS_ERROR, RECOVERED_
                                                 symmetric_turns)
 from kidnap_recovery.evaluation.views import COVER_BGR, adversarial_cases, in_view, sees_case
 from kidnap_recovery.geometry import PoseEstimate
+from kidnap_recovery.policy.leg import BAND
 from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.recovery import (NO_TRIGGER, NOT_RECOGNISED, RECOVERED, SCAN_REJECTED,
                                       RecoveryResult)
@@ -266,14 +267,41 @@ def test_an_anywhere_search_turns_as_the_node_does(world, library, tmp_path):
                                   timings={"total": 0.0})
 
     record = ev.trial("random", 0, NothingInSight(), anywhere=True)
-    turns = [abs(wrap(b - a)) for a, b in zip(yaws, yaws[1:])]
-    assert len(yaws) == math.ceil(2 * math.pi / step) + 1 == record["views"]
+    per_spot = math.ceil(2 * math.pi / step) + 1
+    turns = [abs(wrap(b - a)) for a, b in zip(yaws[:per_spot], yaws[1:per_spot])]
     assert turns[:-1] == pytest.approx([step] * (len(turns) - 1), abs=math.radians(2))
     assert sum(turns) == pytest.approx(2 * math.pi, abs=math.radians(3))
     assert record["reason"] == "no trigger marker in sight"
-    # without --anywhere a trial stays at its view
+    # without --anywhere a trial stays at its view, never turning or driving
     yaws.clear()
-    assert ev.trial("random", 1, NothingInSight())["views"] == 1 and len(yaws) == 1
+    record = ev.trial("random", 1, NothingInSight())
+    assert record["views"] == 1 and len(yaws) == 1 and record["drive_legs"] == 0
+
+
+def test_an_anywhere_search_drives_on_after_each_full_turn(world, library, tmp_path):
+    """With nothing in sight, after each full turn the robot drives a leg (the plan's heading,
+    stopping short of the world's walls) and turns again, drive_legs times, then gives up."""
+    ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path))
+    sim = ev.sim(world, "random")
+    spots = []
+
+    class NothingInSight:
+        def recover(self, image, scan):
+            spots.append(sim.robot.pose[:2])
+            return RecoveryResult(NO_TRIGGER, "no trigger marker in sight",
+                                  timings={"total": 0.0})
+
+    record = ev.trial("random", 0, NothingInSight(), anywhere=True)
+    search = ev.params.search
+    per_spot = math.ceil(2 * math.pi / search.search_step) + 1
+    assert record["drive_legs"] == search.drive_legs == 3
+    assert record["views"] == len(spots) == per_spot * (search.drive_legs + 1)
+    starts = spots[::per_spot]
+    legs = [math.dist(a, b) for a, b in zip(starts, starts[1:])]
+    assert all(0 < d <= search.drive_leg_length + 0.01 for d in legs)
+    assert record["driven_m"] == pytest.approx(sum(legs), abs=0.05)  # odometry, a little off
+    # every spot keeps the robot's clearance from the world's walls
+    assert min(sim.clearance(x, y) for x, y in starts) >= BAND - 1e-6
 
 
 def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tmp_path):

@@ -1,32 +1,45 @@
 """SearchPlan on recorded sequences: what the robot does, frame after frame."""
 import math
 
+import numpy as np
 import pytest
 
+from kidnap_recovery.policy.leg import BAND, Surroundings, clear_ahead
 from kidnap_recovery.policy.params import SearchParams
-from kidnap_recovery.policy.search import Finish, Look, SearchPlan, Turn
+from kidnap_recovery.policy.search import Drive, Finish, Look, SearchPlan, Survey, Turn
 from kidnap_recovery.recovery import (NEEDS_SECOND, NO_TRIGGER, NOT_RECOGNISED, RECOVERED,
-                                      SCAN_REJECTED)
+                                      SCAN_REJECTED, Scan)
+from kidnap_recovery.pose2d import wrap
+from kidnap_recovery.sim.laser import Laser
 
 from policy_helpers import result
 
-P = SearchParams()  # 40° steps, 2 attempts per view
+P = SearchParams(drive_legs=0)  # 40° steps, 2 attempts per view, turning only (the thesis)
 
 
-def play(plan, looks, turn_error=0.0):
-    """Runs the plan, answering its Looks with `looks` in order and each Turn with the angle
-    asked plus turn_error (odometry); returns the actions it took and the last one."""
-    actions, looks = [], iter(looks)
+def play(plan, looks, turn_error=0.0, scans=lambda yaw: None):
+    """Runs the plan, answering its Looks with `looks` in order, each Turn with the angle asked
+    plus turn_error (odometry), each Survey with scans(the robot's heading) and each Drive with
+    the distance asked; returns the actions it took and the last one."""
+    actions, looks, yaw = [], iter(looks), 0.0
     action = plan.start()
     while not isinstance(action, Finish):
         actions.append(action)
-        action = plan.send(next(looks) if isinstance(action, Look) else
-                           action.angle + turn_error)
+        if isinstance(action, Look):
+            answer = next(looks)
+        elif isinstance(action, Turn):
+            answer = action.angle + turn_error
+            yaw += answer
+        elif isinstance(action, Survey):
+            answer = scans(yaw)
+        else:
+            answer = action.distance
+        action = plan.send(answer)
     return actions, action
 
 
 def kinds(actions):
-    return "".join("L" if isinstance(a, Look) else "T" for a in actions)
+    return "".join({Look: "L", Turn: "T", Survey: "S", Drive: "D"}[type(a)] for a in actions)
 
 
 def test_recognised_at_once():
@@ -68,7 +81,7 @@ def test_trigger_seen_but_not_recognised_is_tried_attempts_per_view_times():
     actions, done = play(SearchPlan(P), seq)
     assert kinds(actions) == "LLTLTLL"
     assert done.result.ok
-    three = SearchParams(attempts_per_view=3)
+    three = SearchParams(attempts_per_view=3, drive_legs=0)
     actions, _ = play(SearchPlan(three), [result(NOT_RECOGNISED)] * 3 + [result(RECOVERED)])
     assert kinds(actions) == "LLLTL"
 
@@ -114,3 +127,111 @@ def test_room_second_sighting_rejected_by_the_scan_is_final():
     actions, done = play(SearchPlan(P), [first, result(SCAN_REJECTED, place="F")])
     assert kinds(actions) == "LTL"
     assert done.reason == "scan_rejected F (the thesis's room model needs it)"
+
+
+# -- driving on when a full turn shows nothing (policy/leg.py) --------------------------------
+DRIVING = SearchParams()  # config/recovery.yaml's defaults: 3 legs of 2 m at most
+NOTHING = [result(NO_TRIGGER, place=None)] * 200
+
+
+def laser_in(segments, at=(0.0, 0.0)):
+    """scans(yaw): the simulator's URG-04LX (front 180°) at `at` among wall segments."""
+    laser = Laser(noise_sigma=0.0)
+
+    def scans(yaw):
+        return Scan(laser.true_ranges(np.array(segments, float), (at[0], at[1], yaw)),
+                    laser.angles, laser.range_min, laser.range_max)
+    return scans
+
+
+CORRIDOR = [(-50, 1.0, 50, 1.0), (-50, -1.0, 50, -1.0)]  # 2 m wide along x
+DEAD_END = [(-50, 0.8, 0.8, 0.8), (-50, -0.8, 0.8, -0.8), (0.8, -0.8, 0.8, 0.8)]
+CUPBOARD = [(-0.5, -0.5, 0.5, -0.5), (0.5, -0.5, 0.5, 0.5), (0.5, 0.5, -0.5, 0.5),
+            (-0.5, 0.5, -0.5, -0.5)]
+
+
+def legs_of(actions):
+    """(heading, distance) of each Drive: the heading summed from the Turns before it."""
+    yaw, legs = 0.0, []
+    for a in actions:
+        if isinstance(a, Turn):
+            yaw += a.angle
+        elif isinstance(a, Drive):
+            legs.append((wrap(yaw), a.distance))
+    return legs
+
+
+def test_a_corridor_scan_drives_along_it():
+    # the robot faces the corridor's wall: after a full turn it turns 90° and drives along it,
+    # the full leg (the laser sees 5.6 m of floor)
+    facing_wall = math.pi / 2
+    actions, done = play(SearchPlan(DRIVING), NOTHING,
+                         scans=lambda yaw: laser_in(CORRIDOR)(yaw + facing_wall))
+    (h, d), *_ = legs_of(actions)
+    assert abs(math.sin(h + facing_wall)) < 1e-6  # along the corridor, one way or the other
+    assert d == pytest.approx(DRIVING.drive_leg_length)
+    # each leg is followed by a full turn; after drive_legs legs it gives up, saying so
+    assert kinds(actions).count("D") == DRIVING.drive_legs
+    assert kinds(actions).startswith("LS" + "TLS" * 9)
+    assert done.reason.startswith("no usable view after a full turn at each of 4 spots")
+
+
+def test_the_next_leg_does_not_drive_back_where_it_came_from():
+    # the scans are the same at every spot (an endless corridor): the second leg carries on
+    actions, _ = play(SearchPlan(DRIVING), NOTHING, scans=laser_in(CORRIDOR))
+    headings = [h for h, _ in legs_of(actions)]
+    assert len(headings) == 3
+    assert all(abs(wrap(h - headings[0])) < 1e-6 for h in headings)
+
+
+def surroundings(scans):
+    """Surroundings of a full turn in 40° steps, as the plan gathers them."""
+    around = Surroundings()
+    for k in range(10):
+        around.add(scans(k * DRIVING.search_step), k * DRIVING.search_step)
+    return around
+
+
+def test_a_dead_end_turns_back():
+    # driven along +x into the end of a 1.6 m wide corridor, its end wall 0.8 m ahead: the way
+    # back is the only one open, though the last leg came from there
+    leg = surroundings(laser_in(DEAD_END)).leg(0.0, 2.0, 0.5, came_from=math.pi)
+    assert abs(wrap(leg.heading - math.pi)) < 1e-6 and leg.distance == 2.0
+    # in an open corridor it carries on
+    leg = surroundings(laser_in(CORRIDOR)).leg(0.0, 2.0, 0.5, came_from=math.pi)
+    assert abs(wrap(leg.heading)) < 1e-6
+
+
+def test_the_leg_keeps_the_robots_clearance():
+    # a wall 1.2 m ahead across the corridor: the leg stops BAND short of it
+    wall = CORRIDOR + [(1.2, -1.0, 1.2, 1.0)]
+    leg = surroundings(laser_in(wall)).leg(0.0, 2.0, 0.5)
+    assert abs(wrap(leg.heading - math.pi)) < 1e-6  # the other way is the open one
+    # a leg never goes farther than the heading is clear
+    assert leg.distance <= leg.clear
+    ahead = laser_in(wall)(0.0)
+    assert clear_ahead(ahead) == pytest.approx(1.2 - BAND, abs=0.01)
+    # along the corridor's axis the walls 1 m to each side do not block: 1 m > BAND
+    assert clear_ahead(laser_in(CORRIDOR)(0.0)) == pytest.approx(5.6 - BAND)
+    # a narrower passage than the robot's band is blocked at once
+    narrow = [(-50, 0.2, 50, 0.2), (-50, -0.2, 50, -0.2)]
+    assert clear_ahead(laser_in(narrow)(0.0)) < 0.05
+
+
+def test_boxed_in_it_does_not_drive_and_says_why():
+    actions, done = play(SearchPlan(DRIVING), NOTHING, scans=laser_in(CUPBOARD))
+    assert "D" not in kinds(actions)
+    assert kinds(actions) == "LS" + "TLS" * 9
+    assert done.reason == ("no usable view after a full turn, and no heading the laser shows "
+                           "open for 0.5 m to drive on: no_trigger None")
+
+
+def test_without_a_scan_it_does_not_drive():
+    actions, done = play(SearchPlan(DRIVING), NOTHING)
+    assert "D" not in kinds(actions) and "no heading the laser shows open" in done.reason
+
+
+def test_a_view_found_after_a_leg_ends_the_search():
+    looks = [result(NO_TRIGGER, place=None)] * 10 + [result(RECOVERED)]
+    actions, done = play(SearchPlan(DRIVING), looks, scans=laser_in(CORRIDOR))
+    assert done.result.ok and kinds(actions).endswith("DL")

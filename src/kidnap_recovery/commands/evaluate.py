@@ -101,8 +101,11 @@ def one_line(summary, out):
         return (f"mcl: {m['counts']['true']}/{m['trials']} converged to the true pose, "
                 f"{m['counts']['twin'] + m['counts']['wrong']} to a wrong one; {out}/report.md")
     pos = s["position_error_m"]["mean"]
+    drives = "" if "drives" not in s else (
+        f"recovered {s['recovery_rate']:.1%} (after driving on in "
+        f"{s['drives']['recovered_after_driving']} of {s['drives']['trials_driven']}), ")
     return (f"{s['campaign']} ({s['settings']['profile']['name']}): {s['trials']} trials, "
-            f"recognised {s['recognition_rate']:.1%}, "
+            f"{drives}recognised {s['recognition_rate']:.1%}, "
             f"wrong place {s['wrong_place_rate']:.1%}, position error "
             f"{'–' if pos is None else f'{pos:.3f} m'} mean, latency p50 "
             f"{s['latency_s']['p50']:.3f} s; {out}/report.md")

@@ -15,7 +15,10 @@ fiducial     random's kidnaps with an AprilTag below each trigger: our recovery 
 Every trial runs the recovery node's SearchPlan (policy/search.py, with config/recovery.yaml's
 parameters) on the simulator: a view with a trigger but no place recognised is retried
 (attempts_per_view), a room under the thesis's model turns to its second marker, and with
-anywhere=True the robot turns by search steps; without it a trial stays at its view.
+anywhere=True the robot turns by search steps, and after a full turn with no usable view drives
+a leg toward open space and turns again (Drive: along the heading the plan chose from the
+scans, stopping short of the world's walls, not the map's); without it a trial stays at its
+view, never turning or driving.
 
 Every trial draws its pose (and the scan taken there) from its own generator seeded with
 (seed, campaign, trial), so the mcl campaign sees exactly the random campaign's poses and scans,
@@ -32,7 +35,8 @@ from .. import quality, yamlfile
 from ..footprint import ROBOT_RADIUS
 from ..localizer import Localizer, LocalizerConfig
 from ..policy.params import RecoveryParams
-from ..policy.search import Finish, Look, SearchPlan
+from ..policy.leg import BAND
+from ..policy.search import Drive, Finish, Look, SearchPlan, Survey
 from ..pose2d import wrap
 from ..recovery import Recoverer, Scan
 from ..sim.robot import random_free_pose, wander
@@ -211,12 +215,21 @@ class Evaluation:
         sim = self.sim(case.world, campaign)
         sim.kidnap(pose)
         latency, views, in_view, told, trigger_hidden = 0.0, 0, False, False, None
+        legs, driven = 0, 0.0  # Drive steps taken, m driven (by odometry)
         told_well = False  # told apart by an object the quality report does not warn about
         plan = SearchPlan(self.params.search, turns=anywhere)
         action = plan.start()
         while not isinstance(action, Finish):
+            if isinstance(action, Survey):
+                action = plan.send(self.scan(ranges))
+                continue
             if not isinstance(action, Look):
-                action = plan.send(self._turn(sim, action.angle))
+                if isinstance(action, Drive):
+                    legs, leg = legs + 1, self._drive(sim, action.distance)
+                    driven += leg
+                    action = plan.send(leg)
+                else:
+                    action = plan.send(self._turn(sim, action.angle))
                 ranges = sim.scan()
                 continue
             truth = sim.robot.pose  # where the frame is taken
@@ -260,6 +273,7 @@ class Evaluation:
             "answerable_by_detectable": told_well,
             "trigger_hidden": trigger_hidden,
             "views": views,
+            "drive_legs": legs, "driven_m": driven,
             "weight": vote.weight if vote else None,
             "confidence": vote.confidence if vote else None,
             "objects_tested": (vote.tested if vote else 0) + len(rec.confirmations if rec else []),
@@ -298,6 +312,25 @@ class Evaluation:
             t -= dt
         sim.step(0.0, 0.0, search.settle_time)
         return wrap(sim.robot.odom[2] - yaw0)
+
+    def _drive(self, sim, distance, dt=0.05):
+        """Drive straight ahead `distance` m at the node's drive speed, stopping before the robot
+        comes within leg.BAND of a wall of the world (the building, not its map: the node stops
+        on its laser), then stand still; the distance driven, by odometry."""
+        search = self.params.search
+        x0, y0, _ = sim.robot.odom
+        left = distance
+        while left > 1e-9:
+            step = min(dt, left / search.drive_speed)
+            x, y, yaw = sim.robot.pose
+            ahead = search.drive_speed * step
+            if sim.clearance(x + ahead * math.cos(yaw), y + ahead * math.sin(yaw)) < BAND:
+                break
+            sim.step(search.drive_speed, 0.0, step)
+            left -= ahead
+        sim.step(0.0, 0.0, search.settle_time)
+        x1, y1, _ = sim.robot.odom
+        return math.hypot(x1 - x0, y1 - y0)
 
     # -- MCL global localization --------------------------------------------------------------
     def mcl_trial(self, i, anywhere=False):

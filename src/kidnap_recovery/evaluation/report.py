@@ -55,7 +55,7 @@ THESIS = {  # the thesis's headline figures and where they are
 CSV_FIELDS = (
     "campaign", "trial", "case", "true_place", "places_in_view", "place", "outcome", "status",
     "published", "in_view", "answerable", "answerable_by_detectable", "trigger_hidden",
-    "trigger_distance_m", "views", "weight",
+    "trigger_distance_m", "views", "drive_legs", "driven_m", "weight",
     "confidence", "objects_tested", "true_x", "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
@@ -83,6 +83,16 @@ def mcl_summary(records):
                                       if r["mcl_outcome"] == "true")}
 
 
+def drive_summary(records):
+    """How far the anywhere search drove: the trials that needed a leg (a full turn showed no
+    usable view), how many of them recovered, the legs and the distance driven per trial."""
+    driven = [r for r in records if r.get("drive_legs")]
+    return {"trials_driven": len(driven),
+            "recovered_after_driving": sum(r["outcome"] == RECOVERED_OUTCOME for r in driven),
+            "legs": sum(r["drive_legs"] for r in driven),
+            "distance_m": stats(r["driven_m"] for r in driven)}
+
+
 def build_summary(by_campaign, settings):
     """summary.json: the first campaign's figures at the top level, every campaign's under
     "campaigns" (mcl's under "mcl")."""
@@ -95,6 +105,8 @@ def build_summary(by_campaign, settings):
             campaigns[c]["in_view"] = summarize(seen)
         if c == "fiducial":
             campaigns[c]["side_by_side"] = fiducial.side_by_side(recs)
+        if c != "mcl" and settings.get("anywhere"):
+            campaigns[c]["drives"] = drive_summary(recs)
     main = next((c for c in by_campaign if c != "mcl"), None)
     top = dict(campaigns[main]) if main else {
         "trials": campaigns["mcl"]["trials"], "recognition_rate": None, "wrong_place_rate": None,
@@ -230,7 +242,8 @@ def _never_wrong(s):
 
 
 def _random_section(s, recs, settings):
-    how = ("any free pose, turning by 40° steps until recovered or a full turn"
+    how = ("any free pose, turning by 40° steps until recovered or a full turn, then driving a "
+           "leg toward open space and turning again, a few legs at most"
            if settings.get("anywhere") else
            f"facing a trigger within the field of view, "
            f"{settings['distance'][0]:g}-{settings['distance'][1]:g} m away, places in turn")
@@ -288,8 +301,15 @@ def _random_section(s, recs, settings):
                    f"recognised {_pct(v['recognition_rate'])}, wrong place "
                    f"{_pct(v['wrong_place_rate'])}, position error mean "
                    f"{_f(v['position_error_m']['mean'])} m. The others saw no usable trigger in "
-                   "a full turn: where the building has no marker in sight, the camera cannot "
+                   "the search: where the building has no marker in sight, the camera cannot "
                    "help.\n")
+    if "drives" in s:
+        d = s["drives"]
+        out.append(f"\nDriving on: {d['trials_driven']} of {s['trials']} trials saw no usable "
+                   f"view after a full turn and drove toward open space ({d['legs']} legs, "
+                   f"{_f(d['distance_m']['mean'], '{:.2f}')} m per trial mean, "
+                   f"{_f(d['distance_m']['max'], '{:.2f}')} m max); "
+                   f"{d['recovered_after_driving']} of them recovered.\n")
     bands = _by_distance(recs)
     if bands:
         out.append("\nBy distance from the camera to the trigger:\n")

@@ -54,6 +54,12 @@ class SearchParams:
     settle_time: float = field(default=0.4, metadata=_key("settle_time"))
     attempts_per_view: int = field(default=2, metadata=_key("attempts_per_view", kind=int,
                                                             minimum=1))
+    # after a full turn with no usable view: drive a leg toward open space, by the laser alone
+    # (policy/leg.py), and turn again; 0 legs: give up after the first turn, as the thesis
+    drive_legs: int = field(default=3, metadata=_key("drive_legs", kind=int))
+    drive_leg_length: float = field(default=2.0, metadata=_key("drive_leg_length", minimum=0.1))
+    drive_min_leg: float = field(default=0.5, metadata=_key("drive_min_leg", minimum=0.05))
+    drive_speed: float = field(default=0.25, metadata=_key("drive_speed", minimum=1e-3))
 
 
 @dataclass(frozen=True)

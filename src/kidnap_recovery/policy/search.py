@@ -7,12 +7,19 @@
             action = plan.send(result)   #   action.first, frame, action.rotation) for a room
         elif isinstance(action, Turn):   # turn in place by action.angle (rad, CCW > 0)
             action = plan.send(turned)   #   the angle turned, from odometry
+        elif isinstance(action, Survey): # the laser scan taken here (recovery.Scan, or None)
+            action = plan.send(scan)
+        elif isinstance(action, Drive):  # straight ahead action.distance m at most, stopping
+            action = plan.send(driven)   #   short of what is ahead; the m driven, by odometry
     action.result                        # ok: publish it; otherwise action.reason says why not
 
 A view with a trigger in sight but no place recognised is tried for attempts_per_view frames;
 then (or at once, when no trigger is in sight) the robot turns search_step, until a full turn
 is done (by odometry; what is left under half a step is no new view: odometry's error would
-otherwise add a turn of a few degrees). A room under the thesis's model (NEEDS_SECOND) turns by the first result's `turn`
+otherwise add a turn of a few degrees). After a full turn with no usable view the robot drives
+a leg toward open space, chosen from the scans taken at the turn's stops (policy/leg.py: by the
+laser alone, it is lost), then turns again, drive_legs times at most; a spot where no heading is
+open ends the search there. The thesis only turns (docs/thesis_deviations.md). A room under the thesis's model (NEEDS_SECOND) turns by the first result's `turn`
 toward its second marker, then on by search steps, trying attempts_per_view frames at each
 stop, until the marker is seen or a full turn is done; the rotation between the sightings is
 what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
@@ -22,7 +29,9 @@ import math
 from dataclasses import dataclass
 from typing import Optional
 
+from ..pose2d import wrap
 from ..recovery import NEEDS_SECOND, NO_TRIGGER, RecoveryResult
+from .leg import Surroundings
 from .params import SearchParams
 
 FULL_TURN = 2 * math.pi
@@ -44,6 +53,18 @@ class Turn:
 
 
 @dataclass(frozen=True)
+class Survey:
+    """Hand over the laser scan taken at this stop (a recovery.Scan, or None when there is none):
+    where to drive after a full turn is chosen from them."""
+
+
+@dataclass(frozen=True)
+class Drive:
+    distance: float  # m straight ahead at most; stop short of anything within leg.BAND
+    status: str
+
+
+@dataclass(frozen=True)
 class Finish:
     result: RecoveryResult
     reason: Optional[str] = None  # why nothing is published (None: result.ok)
@@ -58,31 +79,52 @@ class SearchPlan:
         return next(self._steps)
 
     def send(self, value):
-        """The result of a Look, or the angle turned for a Turn: the next action."""
+        """The result of a Look, the angle turned for a Turn, the scan for a Survey, the distance
+        driven for a Drive: the next action."""
         return self._steps.send(value)
 
     def _run(self):
-        turned, result = 0.0, None
+        yaw, came_from, legs, result = 0.0, None, 0, None  # yaw: by odometry, from the start
         while True:
-            for _ in range(self.p.attempts_per_view):
-                result = yield Look()
-                if result.status == NEEDS_SECOND:
-                    result = yield from self._second_sighting(result)
+            turned, around = 0.0, Surroundings()
+            while True:
+                for _ in range(self.p.attempts_per_view):
+                    result = yield Look()
+                    if result.status == NEEDS_SECOND:
+                        result = yield from self._second_sighting(result)
+                        if result.ok:
+                            yield Finish(result)
+                        # a full turn is done already
+                        yield Finish(result, f"{result.reason} (the thesis's room model needs it)")
                     if result.ok:
                         yield Finish(result)
-                    # a full turn is done already
-                    yield Finish(result, f"{result.reason} (the thesis's room model needs it)")
-                if result.ok:
-                    yield Finish(result)
-                if result.status == NO_TRIGGER:
+                    if result.status == NO_TRIGGER:
+                        break
+                if not self.turns:
+                    yield Finish(result, result.reason)
+                if self.p.drive_legs:
+                    around.add((yield Survey()), yaw)
+                if self._full(turned):
                     break
-            if not self.turns:
-                yield Finish(result, result.reason)
-            if self._full(turned):
-                yield Finish(result, f"no usable view after a full turn: {result.reason}")
-            turned += yield Turn(min(self.p.search_step, FULL_TURN - turned),
-                                 f"searching: {result.reason}; turning "
-                                 f"({math.degrees(turned):.0f}° of 360° so far)")
+                step = yield Turn(min(self.p.search_step, FULL_TURN - turned),
+                                  f"searching: {result.reason}; turning "
+                                  f"({math.degrees(turned):.0f}° of 360° so far)")
+                turned, yaw = turned + step, yaw + step
+            where = f" at each of {legs + 1} spots" if legs else ""
+            if legs == self.p.drive_legs:
+                yield Finish(result, f"no usable view after a full turn{where}: {result.reason}")
+            leg = around.leg(yaw, self.p.drive_leg_length, self.p.drive_min_leg, came_from)
+            if leg is None:
+                yield Finish(result, f"no usable view after a full turn{where}, and no heading "
+                                     f"the laser shows open for {self.p.drive_min_leg:g} m to "
+                                     f"drive on: {result.reason}")
+            turn = wrap(leg.heading - yaw)
+            if abs(turn) > 1e-3:
+                yaw += yield Turn(turn, f"searching: nothing usable after a full turn; turning "
+                                        f"{math.degrees(turn):.0f}° to the most open heading")
+            yield Drive(leg.distance, f"searching: driving {leg.distance:.1f} m toward open "
+                                      f"space (leg {legs + 1} of {self.p.drive_legs})")
+            came_from, legs = wrap(yaw + math.pi), legs + 1
 
     def _full(self, turned):
         return FULL_TURN - abs(turned) < self.p.search_step / 2
