@@ -23,7 +23,8 @@ quiet_after_recovery: 5.0  # s after publishing a pose during which kidnap signs
 require_map: true         # wait for the map before recovering: no pose goes out unchecked
                            # (false: map-less use, poses unchecked by the scan)
 recover_on_start: true     # recover at start-up: a robot that wakes up does not know its pose
-recover_timeout: 60.0      # s the ~recover service waits for the outcome
+recover_timeout: 180.0     # s the ~recover service waits for the outcome (a search that finds
+                           # nothing, 4 full turns and 3 legs, takes about two minutes)
 publish_tf: false          # map -> odom from the recovery itself; off: amcl owns it (REP 105)
 verify_period: 2.0         # s between checks of the camera against the localizer (0: off)
 verify_distance: 1.0       # m: a trigger's pose this far from the localizer's is a kidnap

@@ -62,10 +62,9 @@ class RecoveryChecks(unittest.TestCase):
         cls.localizer = None
         cls.frame_stamps = []
         cls.frames = {}  # the last few camera frames, serialized, by stamp (ns)
-        cls.cmd_vel = []  # (receipt time, angular.z) of every cmd_vel
-        rospy.Subscriber("cmd_vel", Twist,
-                         lambda m: cls.cmd_vel.append((rospy.Time.now(), m.angular.z)),
-                         queue_size=50)
+        cls.cmd_vel = []  # (receipt time, angular.z, linear.x) of every cmd_vel
+        rospy.Subscriber("cmd_vel", Twist, lambda m: cls.cmd_vel.append(
+            (rospy.Time.now(), m.angular.z, m.linear.x)), queue_size=50)
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, cls._on_localizer,
                          queue_size=1)
         # buff_size: room for the queue's frames, or rospy drops them before the queue
@@ -82,11 +81,13 @@ class RecoveryChecks(unittest.TestCase):
         config/recovery.yaml."""
         return math.radians(rospy.get_param("/kidnap_recovery/search_step_deg"))
 
-    def search_turns(self, since):
-        """The turns in place the node made since `since`, each as the simulator's truth
-        turned from just before its first cmd_vel to SETTLE s after its stop."""
+    def search_turns(self, since, until=None):
+        """The turns in place the node made since `since` (and before `until`), each as the
+        simulator's truth turned from just before its first cmd_vel to SETTLE s after its
+        stop."""
         turns, start = [], None
-        for t, w in [c for c in self.cmd_vel if c[0] >= since]:
+        for t, w, _ in [c for c in self.cmd_vel if c[0] >= since and (until is None
+                                                                       or c[0] < until)]:
             if w != 0.0 and start is None:
                 start = t
             elif w == 0.0 and start is not None:
@@ -96,6 +97,20 @@ class RecoveryChecks(unittest.TestCase):
                                         self.rec.truth_at(start - rospy.Duration(0.1))[2]))
                 start = None
         return turns
+
+    def legs(self, since):
+        """(start time, m the truth moved) of each leg driven straight ahead since `since`."""
+        legs, start = [], None
+        for t, _, v in [c for c in self.cmd_vel if c[0] >= since]:
+            if v != 0.0 and start is None:
+                start = t
+            elif v == 0.0 and start is not None:
+                end = t + rospy.Duration(SETTLE)
+                wait_for(lambda: self.rec.truth_t[-1] >= end.to_sec(), 5, "the truth")
+                a, b = self.rec.truth_at(start - rospy.Duration(0.1)), self.rec.truth_at(end)
+                legs.append((start, math.hypot(b[0] - a[0], b[1] - a[1])))
+                start = None
+        return legs
 
     @classmethod
     def _on_localizer(cls, msg):
@@ -216,15 +231,23 @@ class RecoveryChecks(unittest.TestCase):
             dist, ang = error(p, self.rec.truth_at(stamp))
             self.assertLessEqual(dist, POSE_LIMIT[0])
             self.assertLessEqual(ang, POSE_LIMIT[1])
-            for turn in self.search_turns(kidnapped):
+            legs = self.legs(kidnapped)
+            for turn in self.search_turns(kidnapped, legs[0][0] if legs else None):
                 self.assertAlmostEqual(turn, self.search_step(), delta=math.radians(5))
             return
         wait_for(lambda: len(self.rec.results) > before, 2, "the failure on ~result")
         self.assertEqual(self.rec.poses_since(kidnapped), [], "a pose published by a failure")
         # the search: steps of config/recovery.yaml's search_step_deg, as the evaluation's
         # (test_evaluation.py's test_an_anywhere_search_turns_as_the_node_does), to a full turn
+        # before the first leg; then legs of drive_leg_length at most, drive_legs at most
         step = self.search_step()
-        turns = self.search_turns(kidnapped)
+        legs = self.legs(kidnapped)
+        param = rospy.get_param
+        self.assertEqual(len(legs), param("/kidnap_recovery/drive_legs"), legs)  # an open hall
+        for _, moved in legs:
+            self.assertGreater(moved, 0.1, legs)
+            self.assertLessEqual(moved, param("/kidnap_recovery/drive_leg_length") + 0.1, legs)
+        turns = self.search_turns(kidnapped, legs[0][0] if legs else None)
         self.assertEqual(len(turns), math.ceil(2 * math.pi / step), turns)
         for turn in turns[:-1]:
             self.assertAlmostEqual(turn, step, delta=math.radians(5), msg=turns)

@@ -5,7 +5,8 @@ results) and do what they answer.
 params.py   one dataclass per policy, loaded from config/recovery.yaml (node and evaluation)
 kidnap.py   KidnapWatch: when the robot looks kidnapped (covariance, scan, camera check, clock)
 health.py   InputHealth, PendingRequest: which inputs are fine, what a recovery waits for
-search.py   SearchPlan: look, retry, turn; the room's second sighting; when to give up
+search.py   SearchPlan: look, retry, turn, drive on; the room's second sighting; when to give up
+leg.py      Surroundings: where to drive after a full turn showed nothing, by the laser alone
 publish.py  PublicationGate: whether a result may go out as /initialpose
 convergence.py  ConvergencePolicy: amcl refined without moving after a publication (nomotion)
 """

@@ -79,7 +79,8 @@ class NodeParams:
                                                          choices=("pnp", "thesis")))
     vote_threshold: object = field(default=None, metadata=_key("vote_threshold", kind="optional"))
     recover_on_start: bool = field(default=True, metadata=_key("recover_on_start", kind=bool))
-    recover_timeout: float = field(default=60.0, metadata=_key("recover_timeout"))
+    # a search that finds nothing: 4 full turns and 3 legs, about two minutes
+    recover_timeout: float = field(default=180.0, metadata=_key("recover_timeout"))
     publish_tf: bool = field(default=False, metadata=_key("publish_tf", kind=bool))
 
 

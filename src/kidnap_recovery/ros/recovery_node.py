@@ -5,15 +5,16 @@ camera_feed.py) + `camera_info`, `scan`, the localizer's `amcl_pose`, `map` (lat
 Publishes (recovery_outputs.py): `/initialpose` (PoseWithCovarianceStamped in `map`, stamped
 with the image's time), `~result` (JSON of RecoveryResult.to_dict()), `~status`
 (DiagnosticStatus, latched, with each input's health), `~status_marker`, `~debug_image`,
-`~places`, `cmd_vel` while searching, map -> odom with `~publish_tf` (off: amcl owns it, REP
+`~places`, `cmd_vel` while searching (turns; legs straight ahead when a full turn shows no
+usable view, stopped by the laser), map -> odom with `~publish_tf` (off: amcl owns it, REP
 105). Service `~recover` (std_srvs/Trigger): runs a recovery and answers with its outcome.
 Parameters: config/recovery.yaml (policy/params.py reads them).
 
 What it decides lives in the policies (src/kidnap_recovery/policy/): when the robot looks
 kidnapped (KidnapWatch), which inputs are missing and when a waiting recovery is reported
-(InputHealth, PendingRequest), how it looks, retries and turns (SearchPlan), whether a pose
+(InputHealth, PendingRequest), how it looks, retries, turns and drives on (SearchPlan), whether a pose
 goes out (PublicationGate). This module turns messages into their inputs and their answers
-into messages, frames and turns.
+into messages, frames, turns and legs.
 
 Threads: rospy's callbacks store what arrives (recovery_inputs.Inputs) and wake the main loop;
 the health timer reports the inputs on ~status; ~recover asks and waits for the outcome. The
@@ -40,7 +41,7 @@ from ..policy.health import InputHealth, PendingRequest
 from ..policy.kidnap import TIME_JUMPED, KidnapWatch
 from ..policy.params import RecoveryParams
 from ..policy.publish import MAP_CHANGED, PublicationGate
-from ..policy.search import Finish, Look, SearchPlan
+from ..policy.search import Drive, Finish, Look, SearchPlan, Survey
 from ..recovery import Recoverer, RecoveryResult
 from .camera_feed import CameraFeed, hand_frames_back
 from .convergence import Convergence
@@ -260,7 +261,8 @@ class RecoveryNode:
 
     # -- a recovery --------------------------------------------------------------------------
     def _recover(self, reason):
-        """The SearchPlan run with the robot: frames, turns; the outcome published or not."""
+        """The SearchPlan run with the robot: frames, turns, legs; the outcome published or
+        not."""
         plan = SearchPlan(self.params.search)
         action, stamp = plan.start(), None
         try:
@@ -270,10 +272,14 @@ class RecoveryNode:
                 if isinstance(action, Look):
                     stamp, result = self._look(action)
                     action = plan.send(result)
+                elif isinstance(action, Survey):
+                    action = plan.send(self.robot.latest_scan())
                 else:
                     rospy.loginfo(f"recovery: {action.status}")
                     self.outputs.status(WARN, action.status)
-                    action = plan.send(self.robot.turn(action.angle))
+                    action = plan.send(self.robot.drive(action.distance)
+                                       if isinstance(action, Drive) else
+                                       self.robot.turn(action.angle))
         except InputFault as e:
             with self.lock:
                 self.request.resume_later()

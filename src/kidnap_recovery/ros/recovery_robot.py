@@ -1,4 +1,5 @@
-"""What a recovery takes from the robot: a fresh frame, the scan taken with it, a turn in place.
+"""What a recovery takes from the robot: a fresh frame, the scan taken with it, a turn in place,
+a leg driven straight ahead.
 
 The main loop's alone (recovery_node.py). InputFault when a frame or its scan does not come in
 time: no pose is made from stale data.
@@ -9,10 +10,12 @@ import rospy
 from geometry_msgs.msg import Twist
 
 from ..policy.health import FrameWait, scan_fault
+from ..policy.leg import clear_ahead
 from ..pose2d import wrap
 from .conversions import ImageError, image_to_bgr
 
-TURN_RATE_HZ = 20  # cmd_vel while turning
+TURN_RATE_HZ = 20  # cmd_vel while turning or driving
+DRIVE_TIME_SLACK = 1.5  # a leg stops after this many times its time at drive_speed at most
 
 
 class InputFault(Exception):
@@ -75,3 +78,41 @@ class Robot:
             return angle
         turned = wrap(end - start)
         return turned if abs(turned) > 1e-3 else angle
+
+    def latest_scan(self):
+        """The latest Scan, or None (none yet, or no TF to the laser): the search does not drive
+        without one."""
+        with self.inputs.lock:
+            msg = self.inputs.scan
+        return None if msg is None else self.frames.scan(msg)
+
+    def drive(self, distance):
+        """Drive straight ahead `distance` m over cmd_vel at drive_speed, stopping early when the
+        latest scan shows something within leg.BAND ahead (or there is no scan), then settle;
+        returns the distance driven, by odometry (without it, by time at drive_speed)."""
+        s = self.p.search
+        start, t0 = self.frames.pose(self.frames.odom_frame, timeout=0.2), rospy.Time.now()
+
+        def driven():
+            now = self.frames.pose(self.frames.odom_frame) if start else None
+            if now is None:
+                return (rospy.Time.now() - t0).to_sec() * s.drive_speed
+            return math.hypot(now[0] - start[0], now[1] - start[1])
+
+        rate = rospy.Rate(TURN_RATE_HZ)
+        t_end = t0 + rospy.Duration(distance / s.drive_speed * DRIVE_TIME_SLACK)
+        cmd = Twist()
+        cmd.linear.x = s.drive_speed
+        try:
+            while not rospy.is_shutdown() and rospy.Time.now() < t_end and driven() < distance:
+                scan = self.latest_scan()
+                if scan is None or clear_ahead(scan) < s.drive_speed / TURN_RATE_HZ:
+                    rospy.loginfo("recovery: leg stopped short: something ahead, or no scan")
+                    break
+                self.pub_cmd.publish(cmd)
+                rate.sleep()
+            moved = driven()
+        finally:  # stopped even when the clock jumps mid-leg
+            self.pub_cmd.publish(Twist())
+        rospy.sleep(s.settle_time)
+        return moved
