@@ -225,33 +225,33 @@ class RecoveryChecks(unittest.TestCase):
         before = len(self.rec.results)
         kidnapped = self.rec.kidnap(NOWHERE)
         res = self.rec.recover()
+        # the search, either way: steps of config/recovery.yaml's search_step_deg to a full
+        # turn, as the evaluation's (test_evaluation.py's
+        # test_an_anywhere_search_turns_as_the_node_does); then a turn to the most open heading
+        # and a leg of drive_leg_length at most, drive_legs times at most
+        step = self.search_step()
+        spot = math.ceil(2 * math.pi / step)
+        legs = self.legs(kidnapped)
+        param = rospy.get_param
+        self.assertLessEqual(len(legs), param("/kidnap_recovery/drive_legs"), legs)
+        for _, moved in legs:
+            self.assertGreater(moved, 0.1, legs)
+            self.assertLessEqual(moved, param("/kidnap_recovery/drive_leg_length") + 0.1, legs)
+        turns = self.search_turns(kidnapped, legs[0][0] if legs else None)
+        for turn in turns[:spot - 1]:  # the spot's last turn is what remains of the full turn
+            self.assertAlmostEqual(turn, step, delta=math.radians(5), msg=turns)
         if res.success:  # a far trigger was recognised after all: its pose must be right
             wait_for(lambda: self.rec.poses_since(kidnapped), 2, "/initialpose")
             rx, stamp, p = self.rec.poses_since(kidnapped)[0]
             dist, ang = error(p, self.rec.truth_at(stamp))
             self.assertLessEqual(dist, POSE_LIMIT[0])
             self.assertLessEqual(ang, POSE_LIMIT[1])
-            legs = self.legs(kidnapped)
-            for turn in self.search_turns(kidnapped, legs[0][0] if legs else None):
-                self.assertAlmostEqual(turn, self.search_step(), delta=math.radians(5))
             return
         wait_for(lambda: len(self.rec.results) > before, 2, "the failure on ~result")
         self.assertEqual(self.rec.poses_since(kidnapped), [], "a pose published by a failure")
-        # the search: steps of config/recovery.yaml's search_step_deg, as the evaluation's
-        # (test_evaluation.py's test_an_anywhere_search_turns_as_the_node_does), to a full turn
-        # before the first leg; then legs of drive_leg_length at most, drive_legs at most
-        step = self.search_step()
-        legs = self.legs(kidnapped)
-        param = rospy.get_param
         self.assertEqual(len(legs), param("/kidnap_recovery/drive_legs"), legs)  # an open hall
-        for _, moved in legs:
-            self.assertGreater(moved, 0.1, legs)
-            self.assertLessEqual(moved, param("/kidnap_recovery/drive_leg_length") + 0.1, legs)
-        turns = self.search_turns(kidnapped, legs[0][0] if legs else None)
-        self.assertEqual(len(turns), math.ceil(2 * math.pi / step), turns)
-        for turn in turns[:-1]:
-            self.assertAlmostEqual(turn, step, delta=math.radians(5), msg=turns)
-        self.assertAlmostEqual(sum(turns), 2 * math.pi, delta=step / 2, msg=turns)
+        self.assertIn(len(turns), (spot, spot + 1), turns)  # and the turn to the open heading
+        self.assertAlmostEqual(sum(turns[:spot]), 2 * math.pi, delta=step / 2, msg=turns)
         result = self.rec.results[-1]
         self.assertIn(result["status"], ("no_trigger", "not_recognised", "no_pose",
                                          "scan_rejected"))
