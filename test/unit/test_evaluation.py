@@ -13,6 +13,7 @@ import yaml
 from kidnap_recovery.cli import main
 from kidnap_recovery.evaluation import Evaluation, score, summarize
 from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
+from kidnap_recovery.evaluation.report import build_summary
 from kidnap_recovery.evaluation.scoring import (FAILURE, GROSS_ERROR, RECOVERED_OUTCOME,
                                                 WRONG_PLACE, goals, mcl_outcome,
                                                 symmetric_turns)
@@ -302,6 +303,12 @@ def test_an_anywhere_search_drives_on_after_each_full_turn(world, library, tmp_p
     assert record["driven_m"] == pytest.approx(sum(legs), abs=0.05)  # odometry, a little off
     # every spot keeps the robot's clearance from the world's walls
     assert min(sim.clearance(x, y) for x, y in starts) >= BAND - 1e-6
+    # summary.json: how many trials drove, how many of them recovered, how far
+    drives = build_summary({"random": [record]}, {"anywhere": True})["drives"]
+    assert drives == {"trials_driven": 1, "recovered_after_driving": 0, "legs": 3,
+                      "distance_m": drives["distance_m"]}
+    assert drives["distance_m"]["mean"] == record["driven_m"]
+    assert "drives" not in build_summary({"random": [record]}, {})  # facing a trigger: none
 
 
 def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tmp_path):
