@@ -19,10 +19,10 @@ is done (by odometry; what is left under half a step is no new view: odometry's 
 otherwise add a turn of a few degrees). After a full turn with no usable view the robot drives
 a leg toward open space, chosen from the scans taken at the turn's stops (policy/leg.py: by the
 laser alone, it is lost), then turns again, drive_legs times at most; a spot where no heading is
-open ends the search there. The thesis only turns (docs/thesis_deviations.md). A room under the thesis's model (NEEDS_SECOND) turns by the first result's `turn`
-toward its second marker, then on by search steps, trying attempts_per_view frames at each
-stop, until the marker is seen or a full turn is done; the rotation between the sightings is
-what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
+open ends the search there. The thesis only turns (docs/thesis_deviations.md). A room under the
+thesis's model (NEEDS_SECOND) turns by the first result's `turn` toward its second marker, then
+on by search steps, trying attempts_per_view frames at each stop, until the marker is seen or a
+full turn is done; the rotation between the sightings is what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
 (evaluation/campaigns.py) both run it.
 """
 import math
@@ -31,7 +31,7 @@ from typing import Optional
 
 from ..pose2d import wrap
 from ..recovery import NEEDS_SECOND, NO_TRIGGER, RecoveryResult
-from .leg import Surroundings
+from .leg import HEADING_STEP, Surroundings
 from .params import SearchParams
 
 FULL_TURN = 2 * math.pi
@@ -119,7 +119,7 @@ class SearchPlan:
                                      f"the laser shows open for {self.p.drive_min_leg:g} m to "
                                      f"drive on: {result.reason}")
             turn = wrap(leg.heading - yaw)
-            if abs(turn) > 1e-3:
+            if abs(turn) >= HEADING_STEP / 2:  # less is odometry's error, not another heading
                 yaw += yield Turn(turn, f"searching: nothing usable after a full turn; turning "
                                         f"{math.degrees(turn):.0f}° to the most open heading")
             yield Drive(leg.distance, f"searching: driving {leg.distance:.1f} m toward open "
