@@ -19,11 +19,12 @@ import os
 import sys
 import time
 
-import cv2
-import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
+import kidnap_recovery  # noqa: E402,F401  before numpy: one BLAS thread (its __init__)
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
 from kidnap_recovery.library import Library  # noqa: E402
 from kidnap_recovery.matching import to_gray  # noqa: E402
 from kidnap_recovery.recognition import Recognizer  # noqa: E402

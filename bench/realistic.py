@@ -24,10 +24,11 @@ import os
 import sys
 import time
 
-import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
+import kidnap_recovery  # noqa: E402,F401  before numpy: one BLAS thread (its __init__)
+import numpy as np  # noqa: E402
 
 from kidnap_recovery.evaluation import evaluate  # noqa: E402
 from kidnap_recovery.evaluation.realistic import PARTS, Profile  # noqa: E402

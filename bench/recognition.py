@@ -26,11 +26,12 @@ import sys
 import tempfile
 import time
 
-import cv2
-import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # guided_recognition's poses
+import kidnap_recovery  # noqa: E402,F401  before numpy: one BLAS thread (its __init__)
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
 from kidnap_recovery import artwork, scenes  # noqa: E402
 from kidnap_recovery.library import Library  # noqa: E402
 from kidnap_recovery.recognition import Recognizer  # noqa: E402
