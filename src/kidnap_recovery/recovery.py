@@ -254,7 +254,8 @@ class ScanMatcher:
             np.uint8), (self.fine.shape[1], self.fine.shape[0]),
             interpolation=cv2.INTER_NEAREST).astype(bool)
         self._log_tables = {}
-        self._wall_spots = None
+        # where a marker could hang: found once per map, here, not on a failed recovery's clock
+        self.wall_spots = self._wall_spots(gridmap)
         if map_sigma is None:
             map_sigma = self.MAP_SIGMA_CELLS * gridmap.resolution
         self.map_sigma = map_sigma if np.ndim(map_sigma) else float(map_sigma)
@@ -344,28 +345,26 @@ class ScanMatcher:
     WALL_TURNS = np.radians([-3.0, -1.5, 0.0, 1.5, 3.0])
     ELSEWHERE_TRIES = 5  # the best coarse fits refined, at least 0.5 m apart
 
-    def wall_spots(self):
+    @classmethod
+    def _wall_spots(cls, grid):
         """Poses (N×3: x, y, the direction the face points to) where a marker could hang: the
         map's obstacle cells next to free space, every WALL_STEP along a wall, facing away
-        from the obstacle (the gradient of the map blurred over a few cells); cached."""
-        if self._wall_spots is None:
-            grid = self.field.map
-            free, occupied = grid.free, grid.occupied
-            beside = np.zeros_like(free)
-            beside[1:] |= free[:-1]
-            beside[:-1] |= free[1:]
-            beside[:, 1:] |= free[:, :-1]
-            beside[:, :-1] |= free[:, 1:]
-            blur = cv2.GaussianBlur(occupied.astype(np.float32), (0, 0), 2.0)
-            gy, gx = np.gradient(blur)
-            rows, cols = np.nonzero(occupied & beside & (np.hypot(gx, gy) > 1e-3))
-            nx, ny = -gx[rows, cols], -gy[rows, cols]
-            step = max(1, int(round(self.WALL_STEP / grid.resolution)))
-            along = np.where(np.abs(ny) > np.abs(nx), cols, rows)  # thinned along the wall
-            keep = along % step == 0
-            x, y = grid.cell_to_world(rows[keep], cols[keep])
-            self._wall_spots = np.column_stack([x, y, np.arctan2(ny[keep], nx[keep])])
-        return self._wall_spots
+        from the obstacle (the gradient of the map blurred over a few cells)."""
+        free, occupied = grid.free, grid.occupied
+        beside = np.zeros_like(free)
+        beside[1:] |= free[:-1]
+        beside[:-1] |= free[1:]
+        beside[:, 1:] |= free[:, :-1]
+        beside[:, :-1] |= free[:, 1:]
+        blur = cv2.GaussianBlur(occupied.astype(np.float32), (0, 0), 2.0)
+        gy, gx = np.gradient(blur)
+        rows, cols = np.nonzero(occupied & beside & (np.hypot(gx, gy) > 1e-3))
+        nx, ny = -gx[rows, cols], -gy[rows, cols]
+        step = max(1, int(round(cls.WALL_STEP / grid.resolution)))
+        along = np.where(np.abs(ny) > np.abs(nx), cols, rows)  # thinned along the wall
+        keep = along % step == 0
+        x, y = grid.cell_to_world(rows[keep], cols[keep])
+        return np.column_stack([x, y, np.arctan2(ny[keep], nx[keep])])
 
     def fit_elsewhere(self, pose, cov3, marker, scan):
         """(pose, agreement) of the best fit of `scan` with the robot where it would be had the
@@ -374,7 +373,7 @@ class ScanMatcher:
         its 3×3 covariance `cov3`); None without one where the robot can stand. Coarse (the
         wall spots, a few turns, by agreement), then the best few refined by the scan alone."""
         beams, _ = self._beams(scan)
-        spots = self.wall_spots()
+        spots = self.wall_spots
         if len(beams[0]) < 10 or len(spots) == 0:
             return None
         dx, dy = pose[0] - marker[0], pose[1] - marker[1]

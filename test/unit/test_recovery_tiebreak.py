@@ -128,6 +128,23 @@ def test_a_stray_trigger_on_a_twin_of_the_place_wall_is_refused(building):
     assert rec.recover(None, scan_at(seen_from(markers["P"]))).place is None
 
 
+def test_the_wall_spots_are_found_with_the_map_not_on_a_failure(building, monkeypatch):
+    """The spots where a marker could hang are found once, when the ScanMatcher is built: the
+    twin-wall refusal above then looks none up again."""
+    markers = {"P": (9.0, 0.0, math.pi), "Q": (0.0, 3.0, -math.pi / 2)}
+    rec, scan_at = building(DUMBBELL, markers)
+    spots = rec.scan_matcher.wall_spots
+    grid = rec.scan_matcher.field.map
+    rows, cols = grid.world_to_cell(spots[:, 0], spots[:, 1])
+    assert len(spots) > 100 and grid.occupied[rows, cols].all()
+    ahead = grid.world_to_cell(spots[:, 0] + 0.2 * np.cos(spots[:, 2]),
+                               spots[:, 1] + 0.2 * np.sin(spots[:, 2]))
+    assert grid.free[ahead].mean() > 0.9  # facing the floor
+    monkeypatch.setattr(recovery.ScanMatcher, "_wall_spots", None)  # no second look-up
+    stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
+    assert "in front of a wall with no marker" in stray.reason
+
+
 def test_no_tie_without_a_scan_or_a_map(building):
     rec, scan_at = building(WIDE_AND_NARROW, {"Q": (-6.0, 0.0, 0.0), "P": (6.0, 0.0, math.pi)})
     result = rec.recover(None, None)
