@@ -485,6 +485,8 @@ class ViewRegion:
         to_wall = np.array([[1 / ppm, 0, 0.5 / ppm + left], [0, 1 / ppm, 0.5 / ppm + top],
                             [0, 0, 1]])
         self.to_frame = wall_to_px @ to_wall
+        # frame px -> ours, inverted once: every companion and host is mapped through it
+        self._from_frame = cv2.invert(self.to_frame)[1]
         self.centre = np.array([-left * ppm - 0.5, -top * ppm - 0.5])
         self.roi = (0, 0, self.size[0], self.size[1])
         outline = project(self.to_frame, pattern_outline(*self.size))
@@ -499,7 +501,7 @@ class ViewRegion:
                         [right - slack_m, bottom - slack_m], [left + slack_m, bottom - slack_m]])
         if box[1, 0] <= box[0, 0] or box[2, 1] <= box[1, 1]:
             return None
-        to_here = cv2.invert(self.to_frame)[1] @ wall_to_px  # their metres -> our px
+        to_here = self._from_frame @ wall_to_px  # their metres -> our px
         px = project(to_here, box)
         centre_m, centre_px = box.mean(axis=0), px.mean(axis=0)
         scale = (np.linalg.norm(px - centre_px, axis=1).sum()
@@ -521,7 +523,7 @@ class ViewRegion:
             return False
         self.points, self._desc = np.zeros((0, 2), np.float32), None
         if host.n:
-            to_here = cv2.invert(self.to_frame)[1] @ host.to_frame  # host px -> our px
+            to_here = self._from_frame @ host.to_frame  # host px -> our px
             pts = project(to_here, host.points).astype(np.float32)
             keep = _within(pts, self.size, each=True)
             self.points, self._desc = pts[keep], host._desc[keep]
