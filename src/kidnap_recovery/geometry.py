@@ -356,6 +356,11 @@ def _residual(q, pts_m, scene, marker, camera, mount, sigma_px):
     return np.append(px.ravel(), sigma_px / MOUNT_PITCH_SIGMA * q[4])
 
 
+# _refine stops when an iteration lowers the cost by less than this share of it (the pose then
+# moves by a few µm a step: 3e-6 m and 1e-6 rad in the fits measured)
+SETTLED_COST = 1e-11
+
+
 def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iterations=20):
     """Gauss-Newton on the reprojection of all inlier points over q = (x, y, yaw, marker z,
     the camera's pitch beyond the mount's): marker z only when the library leaves it unknown,
@@ -386,10 +391,13 @@ def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iteration
             if r_new @ r_new <= res @ res or np.max(np.abs(delta)) < 1e-12:
                 break
             delta /= 2
+        settled = r_new @ r_new >= (1 - SETTLED_COST) * (res @ res)
         q, res = trial, r_new
         # 1e-7 m / rad is far below any error that counts, and about what the numeric Jacobian
-        # resolves: a finer stop only spends iterations to the cap (up to 181 residuals)
-        if np.max(np.abs(delta)) < 1e-7:
+        # resolves: a finer stop only spends iterations to the cap (up to 181 residuals). Far
+        # from the points (a residual that is not zero) Gauss-Newton closes in only about 4
+        # times per step: once the cost no longer falls by SETTLED_COST, the step is microns
+        if np.max(np.abs(delta)) < 1e-7 or settled:
             break
     return q, res, jac
 
