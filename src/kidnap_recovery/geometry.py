@@ -361,6 +361,40 @@ def _residual(q, pts_m, scene, marker, camera, mount, sigma_px):
 SETTLED_COST = 1e-11
 
 
+# the generator of a turn about the robot's y axis (the mount's pitch): d R_y(p) / dp = R_y(p) G
+_PITCH_GENERATOR = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+
+
+def _jacobian(q, pts_m, marker, camera, mount, sigma_px):
+    """d _residual / d q (all five columns), from the projection's own derivatives (OpenCV's,
+    by each point's camera coordinates) and the pose's: one projection instead of the ten a
+    numeric Jacobian takes."""
+    import cv2
+    tilted = _tilted(mount, q[4])
+    rot, rz = tilted.rotation, _rz(q[2])
+    world = np.array([marker.x, marker.y, q[3]]) + np.asarray(pts_m, float) @ marker_axes(
+        marker).T
+    offset = world - np.array([q[0], q[1], 0.0])
+    base = offset @ rz
+    cam = (base - tilted.translation) @ rot
+    _, dpx = cv2.projectPoints(cam, np.zeros(3), np.zeros(3), camera.K, camera.distortion)
+    by_point = dpx[:, 3:6].reshape(-1, 2, 3)  # d pixel / d camera coordinates (the tvec's)
+    drz = np.array([[-rz[1, 0], -rz[0, 0], 0.0], [rz[0, 0], -rz[1, 0], 0.0], [0.0, 0.0, 0.0]])
+    optical = dataclasses.replace(mount, yaw=0.0, pitch=0.0).rotation
+    d_rot = rot @ optical.T @ _PITCH_GENERATOR @ optical
+    n = len(cam)
+    d_cam = np.empty((n, 3, 5))
+    d_cam[:, :, 0] = np.broadcast_to(-rz[0] @ rot, (n, 3))
+    d_cam[:, :, 1] = np.broadcast_to(-rz[1] @ rot, (n, 3))
+    d_cam[:, :, 2] = offset @ drz @ rot
+    d_cam[:, :, 3] = np.broadcast_to(rz[2] @ rot, (n, 3))
+    d_cam[:, :, 4] = (base - tilted.translation) @ d_rot
+    jac = np.zeros((2 * n + 1, 5))
+    jac[:-1] = (by_point @ d_cam).reshape(2 * n, 5)
+    jac[-1, 4] = sigma_px / MOUNT_PITCH_SIGMA
+    return jac
+
+
 def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iterations=20):
     """Gauss-Newton on the reprojection of all inlier points over q = (x, y, yaw, marker z,
     the camera's pitch beyond the mount's): marker z only when the library leaves it unknown,
@@ -378,11 +412,7 @@ def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iteration
     q = np.array(q0, float)
     res = residual(q)
     for _ in range(iterations):
-        jac = np.zeros((len(res), len(free)))
-        for col, k in enumerate(free):
-            step = np.zeros(5)
-            step[k] = 1e-6
-            jac[:, col] = (residual(q + step) - residual(q - step)) / 2e-6
+        jac = _jacobian(q, pts_m, marker, camera, mount, sigma_px)[:, free]
         delta, *_ = np.linalg.lstsq(jac, -res, rcond=None)
         while True:  # halve steps that do not lower the cost
             trial = q.copy()
