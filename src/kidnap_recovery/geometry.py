@@ -423,10 +423,10 @@ def _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px, iteration
             delta /= 2
         settled = r_new @ r_new >= (1 - SETTLED_COST) * (res @ res)
         q, res = trial, r_new
-        # 1e-7 m / rad is far below any error that counts, and about what the numeric Jacobian
-        # resolves: a finer stop only spends iterations to the cap (up to 181 residuals). Far
-        # from the points (a residual that is not zero) Gauss-Newton closes in only about 4
-        # times per step: once the cost no longer falls by SETTLED_COST, the step is microns
+        # 1e-7 m / rad is far below any error that counts: a finer stop only spends iterations
+        # to the cap. Far from the points (a residual that is not zero) Gauss-Newton closes in
+        # only about 4 times per step: once the cost no longer falls by SETTLED_COST, the step
+        # is microns
         if np.max(np.abs(delta)) < 1e-7 or settled:
             break
     return q, res, jac
