@@ -266,3 +266,27 @@ def test_pnp_with_a_pitched_camera_and_the_thesis_refusing_one():
     assert pos < 0.005 and head < math.radians(0.05)
     with pytest.raises(ValueError, match="level camera"):
         estimate_pose(HALL, det, TRIGGER, CAM, mount, "thesis", CAL)
+
+
+@pytest.mark.parametrize("distortion", [None, (0.1, -0.05, 0.001, 0.002, 0.01)])
+def test_the_refinements_jacobian_is_the_residuals_derivative(distortion):
+    """The PnP refinement's analytic Jacobian (geometry._jacobian) against central differences
+    of its residuals, with a lens distortion and a camera turned and pitched on its mount."""
+    from kidnap_recovery import geometry
+    camera = CAM if distortion is None else dataclasses.replace(CAM, distortion=np.array(distortion))
+    mount = CameraMount(y=0.05, yaw=0.3, pitch=0.1)
+    marker = HALL.marker
+    pts_m = np.column_stack([POINTS / 1000.0 - 0.15, np.zeros(len(POINTS))])
+    x, y, yaw = facing(marker, 3.0, off=0.4, rot=0.1)
+    q = np.array([x, y, yaw, 1.3, 0.01])
+    scene = geometry._residual(q, pts_m, np.zeros((len(POINTS), 2)), marker, camera, mount,
+                               0.5)[:-1].reshape(-1, 2)
+    numeric = np.zeros((2 * len(POINTS) + 1, 5))
+    for k in range(5):
+        step = np.eye(5)[k] * 1e-6
+        numeric[:, k] = (geometry._residual(q + step, pts_m, scene, marker, camera, mount, 0.5)
+                         - geometry._residual(q - step, pts_m, scene, marker, camera, mount,
+                                              0.5)) / 2e-6
+    analytic = geometry._jacobian(q, pts_m, marker, camera, mount, 0.5)
+    assert np.abs(numeric).max() > 100  # pixels move, this is a real check
+    assert np.abs(analytic - numeric).max() < 1e-5
