@@ -209,6 +209,12 @@ class _OrbPattern:
         self.points, self.descriptors = np.vstack(pts), np.vstack(descs)
 
 
+# TriggerDetector.detect(copies=True): at most this many copies of one pattern per frame, each
+# setting aside the keypoints within its outline grown by this share (its border's features)
+MAX_TRIGGER_COPIES = 4
+COPY_MARGIN = 0.25
+
+
 class TriggerDetector:
     """Finds planar markers (the triggers, the room marker) in a frame with ORB.
 
@@ -232,8 +238,13 @@ class TriggerDetector:
             raise InputError("no patterns to detect")
         self._bf = cv2.BFMatcher(cv2.NORM_HAMMING)
 
-    def detect(self, gray, ids=None) -> List[TriggerDetection]:
-        """Every pattern found in `gray` (ids: restrict to these), most inliers first."""
+    def detect(self, gray, ids=None, copies=False) -> List[TriggerDetection]:
+        """Every pattern found in `gray` (ids: restrict to these), most inliers first.
+
+        copies: every copy of a pattern, not only its best (places sharing a trigger can show
+        two in one frame): after each copy found, the frame's keypoints in and around it are set
+        aside and the pattern is looked for again among the rest (the ratio test cannot tell
+        two copies' keypoints apart while both are there), up to MAX_TRIGGER_COPIES."""
         gray = to_gray(gray)
         kps, desc = self._scene_orb(gray.shape).detectAndCompute(gray, None)
         if desc is None or len(kps) < self.min_inliers:
@@ -243,9 +254,15 @@ class TriggerDetector:
         found = []
         for pid in (ids if ids is not None else self.patterns):
             pat = self.patterns[pid]
-            det = self._detect_one(pat, desc, scene_pts, max_area)
-            if det is not None:
+            keep = np.ones(len(scene_pts), bool)
+            for _ in range(MAX_TRIGGER_COPIES if copies else 1):
+                if keep.sum() < self.min_inliers:
+                    break
+                det = self._detect_one(pat, desc[keep], scene_pts[keep], max_area)
+                if det is None:
+                    break
                 found.append(det)
+                keep &= ~_near_quad(scene_pts, det.corners, COPY_MARGIN)
         return sorted(found, key=lambda d: -d.n_inliers)
 
     def _scene_orb(self, shape):
@@ -272,6 +289,16 @@ class TriggerDetector:
             return None
         return TriggerDetection(pat.id, H, corners, src[inl].astype(np.float64),
                                 dst[inl].astype(np.float64), len(qi), int(inl.sum()))
+
+
+def _near_quad(points, corners, margin):
+    """Which of `points` (Nx2) lie in the quad `corners` grown about its centre by `margin`."""
+    centre = corners.mean(axis=0)
+    grown = centre + (corners - centre) * (1.0 + margin)
+    edges = np.roll(grown, -1, axis=0) - grown
+    rel = np.asarray(points, float)[:, None, :] - grown[None]
+    cross = edges[None, :, 0] * rel[:, :, 1] - edges[None, :, 1] * rel[:, :, 0]
+    return (cross >= 0).all(axis=1) | (cross <= 0).all(axis=1)  # a sane quad is convex
 
 
 def ratio_pairs(knn, ratio):

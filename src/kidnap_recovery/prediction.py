@@ -49,6 +49,10 @@ MIN_TOLERANCE_M = 0.15  # a match may land this far from its predicted centre wh
 CAMERA_CLEARANCE = 0.5  # m: the rays for occlusion start this far from the camera
 MIN_IN_FRAME_PX = 150.0 ** 2  # ... or this many pixels of it (a door close by)
 ARC_PER_M = math.radians(1.2)  # the arc about the marker occlusion is judged over, per metre
+# another copy of the trigger in the frame is explained by a marker predicted this close to it
+# (on the wall, at the copy's scale): well under the spacing of markers sharing a pattern, and
+# well over where a far PnP puts a neighbour
+COPY_TOLERANCE_M = 1.0
 
 
 @dataclass
@@ -170,6 +174,60 @@ class ViewPredictor:
         arc = [to_ref @ _se2(*_arc_rotate(q, ref.marker, s * ARC_PER_M * est.distance)[:3])
                for s in (1.0, -1.0)]
         return Sighting(laid, rel, arc, est.details.get("marker_z", ref.marker.z), seen_by)
+
+    def unexplained_copies(self, detection, copies, places) -> Dict[str, str]:
+        """{place id: why} for each of `places` that cannot be the place whose marker
+        `detection` is: taking it for that place's marker, some other copy of the pattern seen
+        in the frame (`copies`, TriggerDetector.detect(copies=True)) falls where the map has no
+        marker of that pattern within COPY_TOLERANCE_M. Two places sharing a trigger on one
+        wall: the copy that is not the place's own, taken for it, puts the other copy in the
+        bare wall beyond, and the place's objects, in view beside their real trigger, must not
+        crown it with a pose shifted along the wall (Willow, seed 2, trial 4). Needs no
+        layout. Empty when there is no other copy or no pose."""
+        if not copies or not places:
+            return {}
+        ref = places[0]
+        pattern = self.library.triggers[detection.id]
+        try:
+            est = estimate_pose(ref, detection, pattern, self.camera, self.mount)
+        except PoseError:
+            return {}
+        seen_by = dataclasses.replace(self.mount, pitch=est.details.get("camera_pitch",
+                                                                        self.mount.pitch))
+        marker_z = est.details.get("marker_z", ref.marker.z)
+        rel = _se2_inverse(ref.marker.x, ref.marker.y, ref.marker.yaw) @ _se2(est.x, est.y,
+                                                                              est.yaw)
+        markers = {(p.marker.x, p.marker.y, p.marker.yaw,
+                    p.marker.z if p.marker.z is not None else marker_z)
+                   for p in self.library.branch(detection.id)}
+        centres = np.array([c.centre for c in copies])
+        # a copy's own pixels per metre (its size on the wall) turn the tolerance into pixels
+        reach = COPY_TOLERANCE_M * np.sqrt([max(c.area, 1.0) / (pattern.width * pattern.height)
+                                            for c in copies])
+        refuted = {}
+        for place in places:
+            m = place.marker
+            pose = _pose_of(_se2(m.x, m.y, m.yaw) @ rel)
+            predicted = self._marker_centres(markers - {(m.x, m.y, m.yaw, m.z if m.z is not None
+                                                         else marker_z)}, pose, seen_by)
+            for k, centre in enumerate(centres):
+                if not any(np.hypot(*(centre - px)) <= reach[k] for px in predicted):
+                    refuted[place.id] = (f"another {detection.id} in view at "
+                                         f"({centre[0]:.0f}, {centre[1]:.0f}) px where "
+                                         f"{place.id}'s surroundings have none")
+                    break
+        return refuted
+
+    def _marker_centres(self, markers, pose, mount):
+        """The frame pixels of those of `markers` (x, y, yaw, z) facing a camera on a robot at
+        `pose`, in front of it."""
+        out = []
+        cam = self._camera_position(pose)
+        for x, y, yaw, z in markers:
+            c = self._to_camera(np.array([[x, y, z]]), pose, mount)
+            if c[0, 2] > 0.05 and (cam[0] - x) * math.cos(yaw) + (cam[1] - y) * math.sin(yaw) > 0:
+                out.append(self.camera.project(c)[0])
+        return out
 
     def view(self, sighting, place, oid) -> PredictedView:
         """The predicted view of `place`'s laid-out object `oid` in this sighting."""

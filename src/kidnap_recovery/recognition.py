@@ -41,6 +41,12 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         reached are tested too, and a place that then leads alone and holds the most of the
         objects found is the answer
 Places or objects without a layout are matched in the region around the trigger, as above.
+
+With the camera (layout or not): every copy of the trigger in the frame is found, and a place
+that, taking the copy most seen for its own, would have no marker where another copy is seen
+is not a candidate (prediction.ViewPredictor.unexplained_copies; Recognition.refuted). Places
+sharing a trigger on one wall otherwise lend each other their objects, and the pose of the
+copy seen is published at the other place's marker.
 """
 import time
 from dataclasses import dataclass, field
@@ -80,6 +86,8 @@ class Recognition:
     confirmations: List[Report] = field(default_factory=list)  # objects voted after the vote
     untested: List[Report] = field(default_factory=list)  # predicted not testable from here
     second_look: Optional[dict] = None  # place, weight, confidence when the second look chose
+    # places of the trigger's branch that other copies of it in the frame rule out, and why
+    refuted: Dict[str, str] = field(default_factory=dict)
 
     @property
     def recognised(self):
@@ -115,22 +123,25 @@ class Recognizer:
         self.matcher = matcher or ObjectMatcher(library)
         self._sift = cv2.SIFT_create()
         self.predictor, self.detectability = None, detectability
-        if camera is not None and mount is not None and library.has_layout:
+        if camera is not None and mount is not None:  # the copies check needs no layout
             self.predictor = ViewPredictor(library, camera, mount, gridmap)
-            if detectability is None:
+            if detectability is None and library.has_layout:
                 self.detectability = Detectability.for_library(library, self.matcher)
 
     def recognize(self, image) -> Recognition:
         t0 = time.perf_counter()
         gray = to_gray(image)
-        found = self.detector.detect(gray)
+        found = self.detector.detect(gray, copies=self.predictor is not None)
         t1 = time.perf_counter()
         timings = {"trigger": t1 - t0}
         if not found:
             timings["total"] = t1 - t0
             return Recognition(None, None, None, timings)
         trig = found[0]
-        places = self.library.branch(trig.id)
+        places, refuted = self._places(trig, found)
+        if not places:
+            timings["total"] = time.perf_counter() - t0
+            return Recognition(trig, None, None, timings, refuted=refuted)
         frame = _Frame(self, gray, trig, places)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
@@ -154,7 +165,17 @@ class Recognizer:
         timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3,
                        total=t4 - t0)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
-                           list(frame.untested.values()), second)
+                           list(frame.untested.values()), second, refuted)
+
+    def _places(self, trigger, found):
+        """The trigger's places that the other copies of it in view leave (the module
+        docstring), and {place: why} for the others."""
+        places = self.library.branch(trigger.id)
+        copies = [d for d in found[1:] if d.id == trigger.id]
+        if self.predictor is None or not copies:
+            return places, {}
+        refuted = self.predictor.unexplained_copies(trigger, copies, places)
+        return [p for p in places if p.id not in refuted], refuted
 
     def _second_look(self, places, order, vote, confirmations, frame):
         """Test the objects nobody reached (appended to `confirmations`), then the place that
@@ -217,7 +238,7 @@ class Recognizer:
         place was recognised, or fewer than two are tied."""
         if rec.place is not None or rec.vote is None or rec.trigger is None:
             return []
-        places = self.library.branch(rec.trigger.id)
+        places = [p for p in self.library.branch(rec.trigger.id) if p.id not in rec.refuted]
         reports = list(rec.vote.reports) + list(rec.confirmations)
         seen = {r.object for r in reports} | {r.object for r in rec.untested}
         if not set(self.library.voting_order(places)) <= seen:

@@ -185,6 +185,7 @@ class RecoveryResult:
                          "information": self.scan.information.round(6).tolist()}),
                "scan_alias": self.scan_alias,
                "scan_tiebreak": self.tiebreak,
+               "refuted": dict(rec.refuted) if rec is not None else {},
                "timings": {k: round(v, 4) for k, v in self.timings.items()}}
         if self.pose is not None:
             p = self.pose
@@ -628,7 +629,9 @@ class Recoverer:
                               t0)
         if rec.place is None:
             vote = rec.vote
-            why = ("no place leads the vote" if vote is None or vote.winner is None else
+            why = ("every place of the trigger refuted by another copy in view" if vote is None
+                   and rec.refuted else
+                   "no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
             tiebreak, checked = self._scan_tiebreak(rec, scan, timings)
             if checked is not None:

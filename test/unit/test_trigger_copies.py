@@ -1,0 +1,68 @@
+"""Two places sharing a trigger on one wall: every copy of the trigger in the frame is found, and
+a place that cannot explain the other copy is not a candidate (recognition.py, the copies
+check). Broun Hall with B moved onto A's wall, 3 m along it, its objects between the two
+triggers and A's own objects taken down: seen from the hallway, A's trigger is the copy most
+seen while B's objects are what the region around it shows."""
+import dataclasses
+import math
+import os
+
+import pytest
+
+from conftest import REPO
+from kidnap_recovery.geometry import estimate_pose
+from kidnap_recovery.matching import TriggerDetector, to_gray
+from kidnap_recovery.recognition import Recognizer
+from kidnap_recovery.sim.renderer import Renderer
+from kidnap_recovery.sim.world import World
+
+# B's marker and objects on A's wall (x = 0, facing +x): y and z
+MOVED = {"trigger": (4.5, 1.2), "door": (3.7, 1.0), "fire_extinguisher": (2.8, 0.6),
+         "fire_alarm": (2.8, 1.45)}
+CLEAN = {"exposure_sigma": 0, "blur_sigma": 0, "vignetting": 0, "noise_sigma": 0,
+         "exposure_time": 0}
+# in the west hallway, 2.8 m from the wall, looking at y = 2.5: both triggers in view
+POSE = (2.8, 1.2, math.atan2(2.5 - 1.2, -2.8))
+
+
+@pytest.fixture(scope="module")
+def scene(lib):
+    world = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+    objects = [dataclasses.replace(o, x=0.0, y=MOVED[o.label][0], z=MOVED[o.label][1], yaw=0.0)
+               if o.place == "B" else o
+               for o in world.objects if o.place != "A" or o.label == "trigger"]
+    renderer = Renderer(dataclasses.replace(world, objects=objects), effects=CLEAN)
+    places = {pid: dataclasses.replace(p, layout=None) for pid, p in lib.places.items()}
+    places["B"] = dataclasses.replace(places["B"], marker=dataclasses.replace(
+        places["B"].marker, x=0.0, y=MOVED["trigger"][0], yaw=0.0))
+    no_layout = dataclasses.replace(lib, places=places)
+    return no_layout, renderer, to_gray(renderer.render_clean(POSE))
+
+
+def test_every_copy_of_the_trigger_is_found(scene):
+    library, _, gray = scene
+    detector = TriggerDetector(list(library.triggers.values()))
+    assert len(detector.detect(gray)) == 1
+    copies = detector.detect(gray, copies=True)
+    assert [d.id for d in copies] == ["trigger", "trigger"]
+    assert abs(copies[0].centre[0] - copies[1].centre[0]) > 300  # two, not one found twice
+
+
+def test_a_place_that_cannot_explain_the_other_copy_is_not_named(scene):
+    library, renderer, gray = scene
+    plain = Recognizer(library)
+    guided = Recognizer(library, camera=renderer.camera, mount=renderer.mount,
+                        matcher=plain.matcher, detector=plain.detector)
+
+    def error(rec):
+        est = estimate_pose(rec.place, rec.trigger, library.triggers["trigger"],
+                            renderer.camera, renderer.mount)
+        return math.hypot(est.x - POSE[0], est.y - POSE[1])
+
+    # without the check: B's objects crown B at A's trigger, published 3 m along the wall
+    wrong = plain.recognize(gray)
+    assert wrong.place.id == "B" and error(wrong) > 2.5
+    # taken for B's, A's trigger puts B's real one on a bare wall: B is no candidate
+    rec = guided.recognize(gray)
+    assert "B" in rec.refuted and "A" not in rec.refuted
+    assert rec.place is None or error(rec) < 0.3
