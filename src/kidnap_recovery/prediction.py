@@ -53,6 +53,11 @@ ARC_PER_M = math.radians(1.2)  # the arc about the marker occlusion is judged ov
 # (on the wall, at the copy's scale): well under the spacing of markers sharing a pattern, and
 # well over where a far PnP puts a neighbour
 COPY_TOLERANCE_M = 1.0
+COPY_DEPTH_RATIO = 2.0  # ... at a depth within this factor of the one its size says
+# a place whose trigger, taken for the one seen, stands the robot farther than this from the
+# map's floor over the whole spread of the pose is no candidate (its σ points and arc carry the
+# pose's error; this, the robot's own size and a SLAM map's ragged edge)
+FLOOR_TOLERANCE_M = 0.5
 
 
 @dataclass
@@ -133,6 +138,7 @@ class ViewPredictor:
 
     def __init__(self, library, camera, mount, gridmap=None):
         self.library, self.camera, self.mount, self.gridmap = library, camera, mount, gridmap
+        self._to_free_m = None
 
     def predict(self, detection, places) -> Optional[Dict[Tuple[str, str], PredictedView]]:
         """(place id, object id) -> PredictedView for every laid-out object of `places`; None
@@ -179,7 +185,7 @@ class ViewPredictor:
         """{place id: why} for each of `places` that cannot be the place whose marker
         `detection` is: taking it for that place's marker, some other copy of the pattern seen
         in the frame (`copies`, TriggerDetector.detect(copies=True)) falls where the map has no
-        marker of that pattern within COPY_TOLERANCE_M. Two places sharing a trigger on one
+        marker of that pattern within COPY_TOLERANCE_M (and as far, COPY_DEPTH_RATIO). Two places sharing a trigger on one
         wall: the copy that is not the place's own, taken for it, puts the other copy in the
         bare wall beyond, and the place's objects, in view beside their real trigger, must not
         crown it with a pose shifted along the wall (Willow, seed 2, trial 4). Needs no
@@ -197,37 +203,75 @@ class ViewPredictor:
         marker_z = est.details.get("marker_z", ref.marker.z)
         rel = _se2_inverse(ref.marker.x, ref.marker.y, ref.marker.yaw) @ _se2(est.x, est.y,
                                                                               est.yaw)
-        markers = {(p.marker.x, p.marker.y, p.marker.yaw,
-                    p.marker.z if p.marker.z is not None else marker_z)
-                   for p in self.library.branch(detection.id)}
+        markers = np.array(sorted({(p.marker.x, p.marker.y, p.marker.yaw,
+                                    p.marker.z if p.marker.z is not None else marker_z)
+                                   for p in self.library.branch(detection.id)}))
         centres = np.array([c.centre for c in copies])
-        # a copy's own pixels per metre (its size on the wall) turn the tolerance into pixels
-        reach = COPY_TOLERANCE_M * np.sqrt([max(c.area, 1.0) / (pattern.width * pattern.height)
-                                            for c in copies])
+        # a copy's own pixels per metre (its size on the wall) turn the tolerance into pixels,
+        # and say how far it is (seen obliquely it looks farther)
+        ppm = np.sqrt([max(c.area, 1.0) / (pattern.width * pattern.height) for c in copies])
+        reach, depth = COPY_TOLERANCE_M * ppm, self.camera.K[0, 0] / ppm
         refuted = {}
         for place in places:
             m = place.marker
             pose = _pose_of(_se2(m.x, m.y, m.yaw) @ rel)
-            predicted = self._marker_centres(markers - {(m.x, m.y, m.yaw, m.z if m.z is not None
-                                                         else marker_z)}, pose, seen_by)
+            # its own marker is the copy taken for it, not another
+            others = markers[np.hypot(markers[:, 0] - m.x, markers[:, 1] - m.y) > 1e-6]
+            predicted, z = self._marker_centres(others, pose, seen_by)
             for k, centre in enumerate(centres):
-                if not any(np.hypot(*(centre - px)) <= reach[k] for px in predicted):
+                near = (np.hypot(*(predicted - centre).T) <= reach[k]) & (
+                    z > depth[k] / COPY_DEPTH_RATIO) & (z < depth[k] * COPY_DEPTH_RATIO)
+                if not near.any():
                     refuted[place.id] = (f"another {detection.id} in view at "
                                          f"({centre[0]:.0f}, {centre[1]:.0f}) px where "
                                          f"{place.id}'s surroundings have none")
                     break
         return refuted
 
+    def off_the_floor(self, sighting, places) -> Dict[str, str]:
+        """{place id: why} for each of `places` that would put the robot off the map's floor:
+        taken for that place's marker, the trigger seen puts every robot position of the pose's
+        spread (the nominal, its 1-σ points, the arc's ends: the module docstring) more than
+        FLOOR_TOLERANCE_M from a free cell, in a wall or beyond the map. With many places on one
+        trigger (a building marked by the planner: 188 in Willow Garage's) most of them stand
+        the robot in a wall; their objects need not be looked for. Empty without a map."""
+        if self.gridmap is None:
+            return {}
+        to_free = self._to_free()
+        grid = self.gridmap
+        refuted = {}
+        for place in places:
+            m = place.marker
+            at = _se2(m.x, m.y, m.yaw)
+            xy = np.array([_pose_of(at @ r)[:2] for r in sighting.relative + sighting.arc])
+            row, col = grid.world_to_cell(xy[:, 0], xy[:, 1])
+            inside = grid.inside(row, col)
+            gap = np.full(len(xy), np.inf)
+            gap[inside] = to_free[row[inside], col[inside]]
+            if gap.min() > FLOOR_TOLERANCE_M:
+                refuted[place.id] = (f"the robot would stand {gap.min():.2f} m from the floor "
+                                     f"at ({xy[0, 0]:.2f}, {xy[0, 1]:.2f})")
+        return refuted
+
+    def _to_free(self):
+        """Every cell's distance (m) to the nearest free cell of the map, computed once."""
+        if self._to_free_m is None:
+            not_free = np.where(self.gridmap.free, 0, 255).astype(np.uint8)
+            self._to_free_m = cv2.distanceTransform(not_free, cv2.DIST_L2,
+                                                    cv2.DIST_MASK_PRECISE) * self.gridmap.resolution
+        return self._to_free_m
+
     def _marker_centres(self, markers, pose, mount):
-        """The frame pixels of those of `markers` (x, y, yaw, z) facing a camera on a robot at
-        `pose`, in front of it."""
-        out = []
+        """The frame pixels (Nx2) of `markers` (rows x, y, yaw, z) seen by a camera on a robot at
+        `pose` and their depths; NaN for those behind the camera or facing away from it."""
         cam = self._camera_position(pose)
-        for x, y, yaw, z in markers:
-            c = self._to_camera(np.array([[x, y, z]]), pose, mount)
-            if c[0, 2] > 0.05 and (cam[0] - x) * math.cos(yaw) + (cam[1] - y) * math.sin(yaw) > 0:
-                out.append(self.camera.project(c)[0])
-        return out
+        c = self._to_camera(markers[:, [0, 1, 3]], pose, mount)
+        seen = (c[:, 2] > 0.05) & ((cam[0] - markers[:, 0]) * np.cos(markers[:, 2])
+                                   + (cam[1] - markers[:, 1]) * np.sin(markers[:, 2]) > 0)
+        out = np.full((len(markers), 2), np.nan)
+        if seen.any():
+            out[seen] = self.camera.project(c[seen])
+        return out, np.where(seen, c[:, 2], np.nan)
 
     def view(self, sighting, place, oid) -> PredictedView:
         """The predicted view of `place`'s laid-out object `oid` in this sighting."""

@@ -46,7 +46,8 @@ With the camera (layout or not): every copy of the trigger in the frame is found
 that, taking the copy most seen for its own, would have no marker where another copy is seen
 is not a candidate (prediction.ViewPredictor.unexplained_copies; Recognition.refuted). Places
 sharing a trigger on one wall otherwise lend each other their objects, and the pose of the
-copy seen is published at the other place's marker.
+copy seen is published at the other place's marker. With a layout and a map, neither is a place
+that would stand the robot in a wall (ViewPredictor.off_the_floor).
 """
 import time
 from dataclasses import dataclass, field
@@ -138,11 +139,11 @@ class Recognizer:
             timings["total"] = t1 - t0
             return Recognition(None, None, None, timings)
         trig = found[0]
-        places, refuted = self._places(trig, found)
+        places, refuted, sighting = self._places(trig, found)
         if not places:
             timings["total"] = time.perf_counter() - t0
             return Recognition(trig, None, None, timings, refuted=refuted)
-        frame = _Frame(self, gray, trig, places)
+        frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
         ideal = frame.ideal if frame.sighting is not None else None
@@ -168,14 +169,19 @@ class Recognizer:
                            list(frame.untested.values()), second, refuted)
 
     def _places(self, trigger, found):
-        """The trigger's places that the other copies of it in view leave (the module
-        docstring), and {place: why} for the others."""
+        """The trigger's places that the other copies of it in view and the map's floor leave
+        (the module docstring), {place: why} for the others, and the sighting (predicted views,
+        or None)."""
         places = self.library.branch(trigger.id)
+        if self.predictor is None:
+            return places, {}, None
         copies = [d for d in found[1:] if d.id == trigger.id]
-        if self.predictor is None or not copies:
-            return places, {}
         refuted = self.predictor.unexplained_copies(trigger, copies, places)
-        return [p for p in places if p.id not in refuted], refuted
+        sighting = self.predictor.sighting(trigger, places)
+        if sighting is not None:
+            refuted.update(self.predictor.off_the_floor(
+                sighting, [p for p in places if p.id not in refuted]))
+        return [p for p in places if p.id not in refuted], refuted, sighting
 
     def _second_look(self, places, order, vote, confirmations, frame):
         """Test the objects nobody reached (appended to `confirmations`), then the place that
@@ -295,7 +301,7 @@ class _Frame:
     """One frame's matching state: the predicted views, the region around the trigger
     (described on first need) and the objects no holder can show."""
 
-    def __init__(self, rec, gray, trigger, places):
+    def __init__(self, rec, gray, trigger, places, sighting):
         self.rec, self.gray, self.trigger, self.places = rec, gray, trigger, places
         self._scene, self.roi, self.describe_time = None, None, 0.0
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
@@ -303,7 +309,7 @@ class _Frame:
         self._hosts = []  # regions described, for those lying in them (matching.ViewRegion)
         self._asked = set()  # (place, object) of the views matched so far
         # views are predicted as they are needed (one per place and object), and kept
-        self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
+        self.sighting = sighting
         self._predicted = {}
         self.untested = {}
         for oid in rec.library.voting_order(places):

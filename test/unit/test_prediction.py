@@ -339,7 +339,9 @@ def test_regions_warped_alike_are_described_once_and_match_the_same(lib, guided,
                         lambda *a, hosts=None, companions=(), **k: view_region(*a, **k))
 
     def reports():
-        frame = recognition._Frame(rec, gray, trigger, twin.branch(trigger.id))
+        places = twin.branch(trigger.id)
+        frame = recognition._Frame(rec, gray, trigger, places,
+                                   rec.predictor.sighting(trigger, places))
         return [(x.object, x.matched, x.confidence, x.counts_for, x.weights, x.details)
                 for x in map(frame.test, ("poster_1", "poster_2", "door", "fire_alarm"))]
 

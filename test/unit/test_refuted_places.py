@@ -1,8 +1,9 @@
-"""Two places sharing a trigger on one wall: every copy of the trigger in the frame is found, and
-a place that cannot explain the other copy is not a candidate (recognition.py, the copies
-check). Broun Hall with B moved onto A's wall, 3 m along it, its objects between the two
-triggers and A's own objects taken down: seen from the hallway, A's trigger is the copy most
-seen while B's objects are what the region around it shows."""
+"""Places of the trigger's branch ruled out before their objects are looked for
+(Recognition.refuted). Two places sharing a trigger on one wall: every copy of the trigger in
+the frame is found, and a place that cannot explain the other copy is not a candidate. Broun
+Hall with B moved onto A's wall, 3 m along it, its objects between the two triggers and A's own
+objects taken down: seen from the hallway, A's trigger is the copy most seen while B's objects
+are what the region around it shows. And a place that would stand the robot in a wall."""
 import dataclasses
 import math
 import os
@@ -12,6 +13,7 @@ import pytest
 from conftest import REPO
 from kidnap_recovery.geometry import estimate_pose
 from kidnap_recovery.matching import TriggerDetector, to_gray
+from kidnap_recovery.prediction import ViewPredictor
 from kidnap_recovery.recognition import Recognizer
 from kidnap_recovery.sim.renderer import Renderer
 from kidnap_recovery.sim.world import World
@@ -66,3 +68,19 @@ def test_a_place_that_cannot_explain_the_other_copy_is_not_named(scene):
     rec = guided.recognize(gray)
     assert "B" in rec.refuted and "A" not in rec.refuted
     assert rec.place is None or error(rec) < 0.3
+
+
+@pytest.mark.parametrize("place,distance", [("A", 2.5), ("A", 8.0), ("C", 10.0), ("E", 8.0)])
+def test_a_place_that_stands_the_robot_in_a_wall_is_not_a_candidate(lib, place, distance):
+    world = World.load(os.path.join(REPO, "config", "broun_hall", "world.yaml"))
+    renderer = Renderer(world, effects=CLEAN)
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, world.to_gridmap())
+    m = lib.places[place].marker
+    pose = (m.x + distance * math.cos(m.yaw), m.y + distance * math.sin(m.yaw), m.yaw + math.pi)
+    found = TriggerDetector(list(lib.triggers.values())).detect(
+        to_gray(renderer.render_clean(pose)))
+    branch = lib.branch("trigger")
+    refuted = predictor.off_the_floor(predictor.sighting(found[0], branch), branch)
+    assert place not in refuted
+    # F's trigger on room 368's north wall: 8 m in front of it is the office block
+    assert ("F" in refuted) == (distance >= 8.0), refuted
