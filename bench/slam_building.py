@@ -37,7 +37,10 @@ import numpy as np
 import yaml
 
 from kidnap_recovery import cli
+from kidnap_recovery.detectability import Detectability
 from kidnap_recovery.gridmap import GridMap
+from kidnap_recovery.library import Library
+from kidnap_recovery.matching import ObjectMatcher
 from kidnap_recovery.mapworld import (OBJECT_GAP_M, WALL_END_MARGIN_M, MapWorldError,
                                       layout_along_wall, rooms_from, trace_walls, wall_at,
                                       wall_spots)
@@ -120,6 +123,14 @@ def willow_map(pgm, out_dir):
     return path
 
 
+def measure_detectability(path):
+    """The library's detectability model, measured and cached beside it once, before the seeds'
+    evaluations: each would otherwise measure it for itself, as none finds a cache (Willow's 347
+    objects, about 2.9 CPU-s each: 17 CPU-minutes per evaluation)."""
+    library = Library.load(path)
+    Detectability.for_library(library, ObjectMatcher(library))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("map", nargs="?", help="map_server YAML")
@@ -152,6 +163,7 @@ def main():
     world = os.path.join(args.out, "world.yaml")
     run(["world", "--map", map_path, "--library", marked, "-o", world])
     library = os.path.join(args.out, "world_library.yaml")
+    measure_detectability(library)
     outs = [os.path.join(args.out, f"eval_{seed}") for seed in args.seeds]
     commands = [["evaluate", "--world", world, "--library", library, "--map", map_path,
                  "--trials", str(args.trials), "--seed", str(seed), "--out", out]
