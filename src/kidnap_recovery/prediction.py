@@ -183,13 +183,15 @@ class ViewPredictor:
 
     def unexplained_copies(self, detection, copies, places) -> Dict[str, str]:
         """{place id: why} for each of `places` that cannot be the place whose marker
-        `detection` is: taking it for that place's marker, some other copy of the pattern seen
-        in the frame (`copies`, TriggerDetector.detect(copies=True)) falls where the map has no
-        marker of that pattern within COPY_TOLERANCE_M (and as far, COPY_DEPTH_RATIO). Two places sharing a trigger on one
-        wall: the copy that is not the place's own, taken for it, puts the other copy in the
-        bare wall beyond, and the place's objects, in view beside their real trigger, must not
-        crown it with a pose shifted along the wall (Willow, seed 2, trial 4). Needs no
-        layout. Empty when there is no other copy or no pose."""
+        `detection` is: taking it for that place's marker, more of the other copies of the
+        pattern seen in the frame (`copies`, TriggerDetector.detect(copies=True)) fall where
+        the map has no marker of that pattern (within COPY_TOLERANCE_M, and about as far:
+        COPY_DEPTH_RATIO) than for the place that explains the most. A copy no place explains
+        (a stray trigger where the library has none) rules nobody out. Two places sharing a
+        trigger on one wall: the copy that is not the place's own, taken for it, puts the other
+        copy in the bare wall beyond, and the place's objects, in view beside their real
+        trigger, must not crown it with a pose shifted along the wall (Willow, seed 2, trial
+        4). Needs no layout. Empty when there is no other copy or no pose."""
         if not copies or not places:
             return {}
         ref = places[0]
@@ -211,22 +213,22 @@ class ViewPredictor:
         # and say how far it is (seen obliquely it looks farther)
         ppm = np.sqrt([max(c.area, 1.0) / (pattern.width * pattern.height) for c in copies])
         reach, depth = COPY_TOLERANCE_M * ppm, self.camera.K[0, 0] / ppm
-        refuted = {}
+        missed = {}  # place -> the copies its surroundings have no marker for
         for place in places:
             m = place.marker
             pose = _pose_of(_se2(m.x, m.y, m.yaw) @ rel)
             # its own marker is the copy taken for it, not another
             others = markers[np.hypot(markers[:, 0] - m.x, markers[:, 1] - m.y) > 1e-6]
             predicted, z = self._marker_centres(others, pose, seen_by)
-            for k, centre in enumerate(centres):
-                near = (np.hypot(*(predicted - centre).T) <= reach[k]) & (
-                    z > depth[k] / COPY_DEPTH_RATIO) & (z < depth[k] * COPY_DEPTH_RATIO)
-                if not near.any():
-                    refuted[place.id] = (f"another {detection.id} in view at "
-                                         f"({centre[0]:.0f}, {centre[1]:.0f}) px where "
-                                         f"{place.id}'s surroundings have none")
-                    break
-        return refuted
+            missed[place.id] = [k for k in range(len(copies)) if not (
+                (np.hypot(*(predicted - centres[k]).T) <= reach[k])
+                & (z > depth[k] / COPY_DEPTH_RATIO) & (z < depth[k] * COPY_DEPTH_RATIO)).any()]
+        # a copy no place explains is a stray (a trigger where the library has none): it tells
+        # no place apart
+        fewest = min(len(v) for v in missed.values())
+        return {pid: (f"another {detection.id} in view at ({centres[v[0]][0]:.0f}, "
+                      f"{centres[v[0]][1]:.0f}) px where {pid}'s surroundings have none")
+                for pid, v in missed.items() if len(v) > fewest}
 
     def off_the_floor(self, sighting, places) -> Dict[str, str]:
         """{place id: why} for each of `places` that would put the robot off the map's floor:

@@ -84,3 +84,17 @@ def test_a_place_that_stands_the_robot_in_a_wall_is_not_a_candidate(lib, place, 
     assert place not in refuted
     # F's trigger on room 368's north wall: 8 m in front of it is the office block
     assert ("F" in refuted) == (distance >= 8.0), refuted
+
+
+def test_a_stray_copy_no_place_explains_rules_nobody_out(scene):
+    library, renderer, gray = scene
+    detector = TriggerDetector(list(library.triggers.values()))
+    found = detector.detect(gray, copies=True)
+    # without B on that wall, the second copy is a stray where the library has no marker
+    places = {pid: p for pid, p in library.places.items() if pid != "B"}
+    stray = dataclasses.replace(library, places=places)
+    predictor = ViewPredictor(stray, renderer.camera, renderer.mount)
+    assert predictor.unexplained_copies(found[0], found[1:], stray.branch("trigger")) == {}
+    full = ViewPredictor(library, renderer.camera, renderer.mount)
+    refuted = full.unexplained_copies(found[0], found[1:], library.branch("trigger"))
+    assert set(refuted) == set("BCDEF")
