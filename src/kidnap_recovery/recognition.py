@@ -43,6 +43,13 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         reached are tested too, and a place that then leads alone and holds the most of the
         objects found is the answer
 Places or objects without a layout are matched in the region around the trigger, as above.
+
+With the camera (layout or not): every copy of the trigger in the frame is found, and a place
+that, taking the copy most seen for its own, would have no marker where another copy is seen
+is not a candidate (prediction.ViewPredictor.unexplained_copies; Recognition.refuted). Places
+sharing a trigger on one wall otherwise lend each other their objects, and the pose of the
+copy seen is published at the other place's marker. With a layout and a map, neither is a place
+that would stand the robot in a wall (ViewPredictor.off_the_floor).
 """
 import time
 from dataclasses import dataclass, field
@@ -82,6 +89,8 @@ class Recognition:
     confirmations: List[Report] = field(default_factory=list)  # objects voted after the vote
     untested: List[Report] = field(default_factory=list)  # predicted not testable from here
     second_look: Optional[dict] = None  # place, weight, confidence when the second look chose
+    # places of the trigger's branch that other copies of it in the frame rule out, and why
+    refuted: Dict[str, str] = field(default_factory=dict)
 
     @property
     def recognised(self):
@@ -117,23 +126,26 @@ class Recognizer:
         self.matcher = matcher or ObjectMatcher(library)
         self._sift = cv2.SIFT_create()
         self.predictor, self.detectability = None, detectability
-        if camera is not None and mount is not None and library.has_layout:
+        if camera is not None and mount is not None:  # the copies check needs no layout
             self.predictor = ViewPredictor(library, camera, mount, gridmap)
-            if detectability is None:
+            if detectability is None and library.has_layout:
                 self.detectability = Detectability.for_library(library, self.matcher)
 
     def recognize(self, image) -> Recognition:
         t0 = time.perf_counter()
         gray = to_gray(image)
-        found = self.detector.detect(gray)
+        found = self.detector.detect(gray, copies=self.predictor is not None)
         t1 = time.perf_counter()
         timings = {"trigger": t1 - t0}
         if not found:
             timings["total"] = t1 - t0
             return Recognition(None, None, None, timings)
         trig = found[0]
-        places = self.library.branch(trig.id)
-        frame = _Frame(self, gray, trig, places)
+        places, refuted, sighting = self._places(trig, found)
+        if not places:
+            timings["total"] = time.perf_counter() - t0
+            return Recognition(trig, None, None, timings, refuted=refuted)
+        frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
         ideal = frame.ideal if frame.sighting is not None else None
@@ -156,7 +168,22 @@ class Recognizer:
         timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3,
                        total=t4 - t0)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
-                           list(frame.untested.values()), second)
+                           list(frame.untested.values()), second, refuted)
+
+    def _places(self, trigger, found):
+        """The trigger's places that the other copies of it in view and the map's floor leave
+        (the module docstring), {place: why} for the others, and the sighting (predicted views,
+        or None)."""
+        places = self.library.branch(trigger.id)
+        if self.predictor is None:
+            return places, {}, None
+        copies = [d for d in found[1:] if d.id == trigger.id]
+        refuted = self.predictor.unexplained_copies(trigger, copies, places)
+        sighting = self.predictor.sighting(trigger, places)
+        if sighting is not None:
+            refuted.update(self.predictor.off_the_floor(
+                sighting, [p for p in places if p.id not in refuted]))
+        return [p for p in places if p.id not in refuted], refuted, sighting
 
     def _second_look(self, places, order, vote, confirmations, frame):
         """Test the objects nobody reached (appended to `confirmations`), then the place that
@@ -219,7 +246,7 @@ class Recognizer:
         place was recognised, or fewer than two are tied."""
         if rec.place is not None or rec.vote is None or rec.trigger is None:
             return []
-        places = self.library.branch(rec.trigger.id)
+        places = [p for p in self.library.branch(rec.trigger.id) if p.id not in rec.refuted]
         reports = list(rec.vote.reports) + list(rec.confirmations)
         seen = {r.object for r in reports} | {r.object for r in rec.untested}
         if not set(self.library.voting_order(places)) <= seen:
@@ -284,7 +311,7 @@ class _Frame:
     """One frame's matching state: the predicted views, the region around the trigger
     (described on first need) and the objects no holder can show."""
 
-    def __init__(self, rec, gray, trigger, places):
+    def __init__(self, rec, gray, trigger, places, sighting):
         self.rec, self.gray, self.trigger, self.places = rec, gray, trigger, places
         self._scene, self.roi, self.describe_time = None, None, 0.0
         self._matched = {}  # (object, its outline to 4 px) -> Report: places laid out alike
@@ -292,7 +319,7 @@ class _Frame:
         self._hosts = []  # regions described, for those lying in them (matching.ViewRegion)
         self._asked = set()  # (place, object) of the views matched so far
         # views are predicted as they are needed (one per place and object), and kept
-        self.sighting = rec.predictor.sighting(trigger, places) if rec.predictor else None
+        self.sighting = sighting
         self._predicted = {}
         self.untested = {}
         for oid in rec.library.voting_order(places):
