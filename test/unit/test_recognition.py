@@ -180,19 +180,25 @@ def test_a_shared_object_found_where_the_others_could_not_test_it_singles_out_no
     assert Recognizer._best_supported(places, "D", SimpleNamespace(reports=[door_b]), [])
 
 
+def _places_holding(objects_by_place, size=(0.5, 0.5), objects=None):
+    """A library, no layout, of one trigger and places holding objects of `size` (m), listed
+    in the order `objects` gives (the voting order's tie-break), else as the places name them."""
+    from kidnap_recovery.library import Library
+    objects = objects or dict.fromkeys(o for objs in objects_by_place.values() for o in objs)
+    return Library.from_dict({
+        "triggers": {"t": {"width": 0.3, "height": 0.6}},
+        "objects": {o: {"width": size[0], "height": size[1]} for o in objects},
+        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
+                       "objects": objs} for p, objs in objects_by_place.items()}},
+        check_images=False)
+
+
 def _three_places():
     """Atrium Hall's north_wall_east {astronaut, coffee, moon}, west_corridor_end {chelsea,
     coffee} and south_wall_west {astronaut, coins}, no layout."""
-    from kidnap_recovery.library import Library
-    return Library.from_dict({
-        "triggers": {"t": {"width": 0.3, "height": 0.6}},
-        "objects": {o: {"width": 0.5, "height": 0.5}
-                    for o in ("chelsea", "astronaut", "coffee", "moon", "coins")},
-        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
-                       "objects": objs} for p, objs in
-                   {"NE": ["astronaut", "coffee", "moon"], "WC": ["chelsea", "coffee"],
-                    "SW": ["astronaut", "coins"]}.items()}},
-        check_images=False)
+    return _places_holding({"NE": ["astronaut", "coffee", "moon"], "WC": ["chelsea", "coffee"],
+                            "SW": ["astronaut", "coins"]},
+                           objects=("chelsea", "astronaut", "coffee", "moon", "coins"))
 
 
 def test_a_place_that_failed_first_does_not_forget_it_in_the_confirmation():
@@ -283,17 +289,11 @@ def test_a_match_is_shared_by_holders_laid_out_alike_whatever_their_landing_chec
     predictions lie within both tolerances of each other, where a match landed cannot tell
     them apart: it counts for both. A holder predicting it 0.6 m away does not get it."""
     from types import SimpleNamespace
-    from kidnap_recovery.library import Library
     from kidnap_recovery.recognition import _Frame
     from kidnap_recovery.voting import Report
 
     size = (0.4, 0.5)
-    lib = Library.from_dict({
-        "triggers": {"t": {"width": 0.3, "height": 0.6}},
-        "objects": {"water_fountain": {"width": size[0], "height": size[1]}},
-        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
-                       "objects": ["water_fountain"]} for p in ("L1", "L4", "X")}},
-        check_images=False)
+    lib = _places_holding({p: ["water_fountain"] for p in ("L1", "L4", "X")}, size)
     ppm = 100.0
     views = {"L1": _predicted("L1", ppm, 0.0, 0.164, size),
              "L4": _predicted("L4", ppm, 0.08, 0.17, size),
@@ -319,16 +319,10 @@ def test_the_ideal_reports_share_a_match_with_holders_laid_out_alike_as_a_real_o
     one: L4's fountain, predicted 0.2 m from L1's (beyond L1's tolerance, within both), counts
     for L1 too; a holder predicting it 0.6 m away does not get it."""
     from types import SimpleNamespace
-    from kidnap_recovery.library import Library
     from kidnap_recovery.recognition import _Frame
 
     size = (0.4, 0.5)
-    lib = Library.from_dict({
-        "triggers": {"t": {"width": 0.3, "height": 0.6}},
-        "objects": {"water_fountain": {"width": size[0], "height": size[1]}},
-        "places": {p: {"trigger": "t", "kind": "hallway", "marker": {"x": 0, "y": 0, "yaw": 0},
-                       "objects": ["water_fountain"]} for p in ("L1", "L4", "X")}},
-        check_images=False)
+    lib = _places_holding({p: ["water_fountain"] for p in ("L1", "L4", "X")}, size)
     views = {"L1": _predicted("L1", 100.0, 0.2, 0.164, size),
              "L4": _predicted("L4", 100.0, 0.0, 0.17, size),
              "X": _predicted("X", 100.0, 0.6, 0.17, size)}
