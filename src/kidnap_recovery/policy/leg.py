@@ -7,8 +7,9 @@ radius plus MARGIN can travel along it before it reaches an endpoint; where noth
 open only to the laser's range (no further is known), and a heading no scan looked along is not
 open at all. The leg goes along the most open heading, up to the leg length; of those equally
 open, the one passing farthest from the walls beside it. A heading back where the last leg came
-from (within BACK_SECTOR) is taken only when no other is open for a full leg: in a dead end. The recovery node checks the laser ahead while it
-drives (clear_ahead), the evaluation the simulated world's walls.
+from (within BACK_SECTOR) is taken only when no other is open for a full leg: in a dead end.
+The recovery node checks the laser ahead while it drives (clear_ahead), the evaluation the
+simulated world's walls.
 """
 import math
 from dataclasses import dataclass

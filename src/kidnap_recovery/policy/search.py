@@ -22,8 +22,8 @@ laser alone, it is lost), then turns again, drive_legs times at most; a spot whe
 open ends the search there. The thesis only turns (docs/thesis_deviations.md). A room under the
 thesis's model (NEEDS_SECOND) turns by the first result's `turn` toward its second marker, then
 on by search steps, trying attempts_per_view frames at each stop, until the marker is seen or a
-full turn is done; the rotation between the sightings is what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
-(evaluation/campaigns.py) both run it.
+full turn is done; the rotation between the sightings is what odometry measured. The recovery
+node (ros/recovery_node.py) and the evaluation (evaluation/campaigns.py) both run it.
 """
 import math
 from dataclasses import dataclass
