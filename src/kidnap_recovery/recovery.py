@@ -672,8 +672,9 @@ class Recoverer:
                               t0)
         if rec.place is None:
             vote = rec.vote
-            why = ("every place of the trigger refuted by another copy in view" if vote is None
-                   and rec.refuted else
+            # refuted: by another copy of the trigger in view, or standing the robot off the floor
+            why = ("every place of the trigger ruled out (%s: %s)" % next(iter(rec.refuted.items()))
+                   if vote is None and rec.refuted else
                    "no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
             tiebreak, checked = self._scan_tiebreak(rec, scan, timings)
