@@ -342,6 +342,7 @@ class PlaceReport:
     min_distance: Optional[float]  # to the branch's places before it (None: first in branch)
     total_distance: float
     covers: int  # free cells that see it
+    distance_m: Optional[tuple] = None  # (min, max) trigger distances it covers: distance_band
 
 
 @dataclass
@@ -373,7 +374,9 @@ class MarkingReport:
             "places": [{"id": p.id, "kind": p.kind, "objects": list(p.objects),
                         "fiducials_added": list(p.fiducials_added),
                         "at": [r(p.at[0]), r(p.at[1])], "min_distance": r(p.min_distance),
-                        "total_distance": r(p.total_distance), "covers": p.covers}
+                        "total_distance": r(p.total_distance), "covers": p.covers,
+                        **({} if p.distance_m is None else
+                           {"distance_m": [r(p.distance_m[0]), r(p.distance_m[1])]})}
                        for p in self.places],
             "fiducials_used": list(self.fiducials_used),
             "free_cells": self.free_cells, "covered_cells": self.covered_cells,
@@ -435,8 +438,9 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
     floor[order] = True
     floor = floor.reshape(h, w)
     segments = _segments(grid)
-    vis = [_coverage_of(grid, candidates, c, fov, (floor, solid),
-                        _hung_objects(segments, candidates, c), reach or {}) for c in cands]
+    hung = [_hung_objects(segments, candidates, c) for c in cands]
+    vis = [_coverage_of(grid, candidates, c, fov, (floor, solid), h, reach or {})
+           for c, h in zip(cands, hung)]
     seen_by = np.zeros(h * w, dtype=np.int32)
     for v in vis:
         seen_by[v] += 1
@@ -444,6 +448,8 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
     chosen, reports, used, covered, owner, dead, misfits = _flood_mark(
         grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit,
         frozenset(avoid))
+    for k, r in zip(chosen, reports):
+        r.distance_m = distance_band(fov, cands[k], hung[k], reach or {})
 
     library = _library(candidates, [cands[k] for k in chosen], [r.objects for r in reports])
     report, status = _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen,
@@ -665,12 +671,61 @@ def _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen, re
     return report, status
 
 
+def distance_band(fov, c, hung, reach):
+    """(min, max) distances from candidate `c`'s trigger within which the plan counts it
+    recognised: its field of view, the far end brought in to the nearest reach of its objects
+    hung beside it (as _coverage_of counts its cells). The evaluation samples its kidnaps there
+    (planned_distances)."""
+    f = _fov_of(fov, c)
+    return f.min_range, min([f.max_range] + [reach.get(o, f.max_range) for o in hung])
+
+
+def _fov_of(fov, c):
+    return fov if c.fov is None else FieldOfView(c.fov[0], c.fov[1], fov.angle_limit)
+
+
+def planned_distances(library):
+    """place id -> (min, max) trigger distances the library's plan recorded for it
+    (`marking.places[i].distance_m`, written by plan()); places without one are left out (a
+    library marked by hand, or planned before the record existed). A record naming no place of
+    the library, or not a [min, max] in metres, is a LibraryError naming the file and key."""
+    marking = library.extra.get("marking")
+    if marking is None:
+        return {}
+    if not isinstance(marking, dict):
+        raise LibraryError(library.source, "marking", f"expected a mapping, got {shown(marking)}")
+    places = marking.get("places", [])
+    if not isinstance(places, list):
+        raise LibraryError(library.source, "marking.places",
+                           f"expected a list, got {shown(places)}")
+    out = {}
+    for i, p in enumerate(places):
+        key = f"marking.places[{i}]"
+        if not isinstance(p, dict):
+            raise LibraryError(library.source, key, f"expected a mapping, got {shown(p)}")
+        if "distance_m" not in p:
+            continue
+        band = p["distance_m"]
+        if p.get("id") not in library.places:
+            raise LibraryError(library.source, f"{key}.id",
+                               f"no place {shown(p.get('id'))} in the library")
+        if (not isinstance(band, list) or len(band) != 2
+                or not all(isinstance(d, (int, float)) and not isinstance(d, bool)
+                           and math.isfinite(d) for d in band)
+                or not 0 <= band[0] < band[1]):
+            raise LibraryError(library.source, f"{key}.distance_m",
+                               f"expected [min, max] in metres with 0 <= min < max, got "
+                               f"{shown(band)}")
+        out[p["id"]] = (float(band[0]), float(band[1]))
+    return out
+
+
 def _coverage_of(grid, candidates, c, fov, masks, hung, reach):
     """The cells from which candidate `c` is recognised: they see its trigger (and a room's
     second marker) and both ends of every object hung beside it, within its reach (the vote
     needs them all: a place told from its neighbours by an object the camera cannot match from
     here, hidden round a corner or too far for SIFT, is not recognised there)."""
-    f = fov if c.fov is None else FieldOfView(c.fov[0], c.fov[1], fov.angle_limit)
+    f = _fov_of(fov, c)
     v = visible_cells(grid, c.marker, f, *masks)
     if c.second_marker is not None:
         v = np.intersect1d(v, visible_cells(grid, c.second_marker, f, *masks), assume_unique=True)

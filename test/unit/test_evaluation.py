@@ -1,6 +1,7 @@
 """Evaluation campaigns: a small campaign's outputs are complete and deterministic, and the
 scores are right on cases whose answer is known."""
 import csv
+import dataclasses
 import json
 import math
 import os
@@ -11,6 +12,7 @@ import pytest
 import yaml
 
 from kidnap_recovery.cli import main
+from kidnap_recovery.errors import InputError
 from kidnap_recovery.evaluation import Evaluation, score, summarize
 from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
 from kidnap_recovery.evaluation.report import build_summary
@@ -168,7 +170,15 @@ def test_small_campaign_writes_a_complete_report(tmp_path, capsys):
         assert r["outcome"] == "recovered" and r["in_view"] == "True", r
         assert float(r["position_error_m"]) < 0.1 and float(r["heading_error_deg"]) < 1.0, r
     assert summary["recognition_rate"] == 1.0 and summary["wrong_place_rate"] == 0
+    # no plan in the thesis's library: every place at the default band, and what was sampled
+    distances = summary["settings"]["distances"]
+    assert distances["source"] == "default" and distances["planned"] == {}
+    assert distances["places_by_default"] == list("ABCDEF")
+    sampled = summary["campaigns"]["random"]["distance_sampled_m"]
+    assert 2.0 <= sampled["min"] <= sampled["mean"] <= sampled["max"] <= 10.5
     report = (out / "report.md").read_text()
+    assert (f"2-10 m away, places in turn; sampled {sampled['min']:.2f}-{sampled['max']:.2f} m"
+            in report)
     for heading in ("## Goals", "as Table 11", "as Table 13", "## Plots"):
         assert heading in report
     assert "Table 11, §4.3.1" in report and "§4.3.3" in report  # the thesis, quoted
@@ -182,6 +192,31 @@ def test_campaigns_are_deterministic_for_a_seed(world, library, tmp_path):
         return [{k: v for k, v in r.items() if not (k.startswith("t_") or k == "latency_s")}
                 for r in ev.run("random", 2)]
     assert run() == run()
+
+
+def test_random_kidnaps_keep_to_each_places_planned_distances(world, library, tmp_path):
+    """A place the library's plan promised from 6-7 m is kidnapped to there; the others, which
+    it has no record for, at the default 2-10 m; summary.json says which band came from where."""
+    planned = dataclasses.replace(library, extra={"marking": {"places": [
+        {"id": "B", "distance_m": [6.0, 7.0]}]}})
+    ev = Evaluation(world, planned, seed=2, asset_dir=str(tmp_path))
+    for i in range(12):
+        case, pose, _, _ = ev.kidnap("random", i)
+        d = math.hypot(pose[0] - case.target.x, pose[1] - case.target.y)
+        lo, hi = (6.0, 7.0) if case.place == "B" else (2.0, 10.0)
+        assert lo <= d <= hi, (case.place, d)
+    assert ev.distances() == {"source": "plan (library marking.places[].distance_m)",
+                              "default": [2.0, 10.0], "planned": {"B": [6.0, 7.0]},
+                              "places_by_default": list("ACDEF")}
+
+
+def test_a_wrong_plan_record_stops_the_evaluation_naming_file_and_key(world, library, tmp_path):
+    planned = dataclasses.replace(library, extra={"marking": {"places": [
+        {"id": "B", "distance_m": [7.0]}]}})
+    with pytest.raises(InputError) as e:
+        Evaluation(world, planned, seed=2, asset_dir=str(tmp_path))
+    assert str(e.value) == (f"{library.source}: marking.places[0].distance_m: expected "
+                            "[min, max] in metres with 0 <= min < max, got [7.0]")
 
 
 def test_mcl_sees_the_random_campaigns_kidnaps(world, library, tmp_path):

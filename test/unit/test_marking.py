@@ -608,6 +608,48 @@ def test_a_place_covers_only_the_cells_that_see_its_objects_within_their_reach()
     assert not plan(grid, c, FOV, 0.6, start, reach={"poster_1": 1.5}).visible["HW"].size
 
 
+def test_the_plan_records_the_distances_it_counts_each_place_seen_from(tmp_path):
+    """Each place's band: the field of view (a candidate's own, where it gives one), the far
+    end brought in to the nearest reach of its objects; saved with the library and read back
+    as the evaluation reads it."""
+    grid, c, start = rooms()
+    m = plan(grid, c, FOV, 0.6, start, reach={"poster_1": 5.0, "chair": 9.0})
+    bands = {p.id: p.distance_m for p in m.report.places}
+    assert bands["HW"] == (2.0, 5.0)  # poster_1's reach, not fire_alarm's (none: the fov's)
+    assert bands["HE"] == (2.0, 14.0)
+    assert bands["R1"] == (1.0, 9.0)  # its own fov, chair's reach
+    out = tmp_path / "marked.yaml"
+    m.library.save(str(out))
+    assert marking.planned_distances(Library.load(str(out))) == bands
+
+
+@pytest.mark.parametrize("record, key", [
+    ({"id": "HW", "distance_m": [5.0, 2.0]}, "marking.places[0].distance_m"),
+    ({"id": "HW", "distance_m": "far"}, "marking.places[0].distance_m"),
+    ({"id": "HW", "distance_m": [2.0, float("inf")]}, "marking.places[0].distance_m"),
+    ({"id": "nowhere", "distance_m": [2.0, 5.0]}, "marking.places[0].id"),
+    ("HW", "marking.places[0]")])
+def test_a_wrong_plan_record_is_one_line_naming_file_and_key(tmp_path, record, key):
+    grid, c, start = rooms()
+    m = plan(grid, c, FOV, 0.6, start)
+    m.library.extra["marking"]["places"] = [record]
+    out = tmp_path / "marked.yaml"
+    m.library.save(str(out))
+    with pytest.raises(InputError) as e:
+        marking.planned_distances(Library.load(str(out)))
+    assert str(e.value).startswith(f"{out}: {key}: ") and "\n" not in str(e.value)
+
+
+def test_a_library_without_a_plan_record_has_no_planned_distances(tmp_path):
+    grid, c, start = rooms()
+    m = plan(grid, c, FOV, 0.6, start)
+    for p in m.library.extra["marking"]["places"]:
+        del p["distance_m"]  # planned before the record existed
+    assert marking.planned_distances(m.library) == {}
+    m.library.extra.clear()  # marked by hand
+    assert marking.planned_distances(m.library) == {}
+
+
 def test_each_trigger_is_its_own_branch():
     # Hallway and room triggers: the same objects under different triggers need no fiducial.
     grid, c, start = rooms()

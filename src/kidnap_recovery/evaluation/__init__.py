@@ -66,7 +66,8 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
                 "world_name": world.name,
                 "seed": seed, "resolution": f"{camera.width}x{camera.height}",
                 "pose_model": pose_model, "anywhere": anywhere, "campaigns": list(campaigns),
-                "trials": counts, "distance": list(ev.distance), "mcl_time": ev.mcl_time,
+                "trials": counts, "distance": list(ev.distance),
+                "distances": ev.distances(), "mcl_time": ev.mcl_time,
                 "mcl_params": mcl_source, "thesis_building": is_thesis_library(library),
                 "recovery_params": os.path.relpath(RECOVERY_PARAMS),  # the node's search
                 "profile": ev.profile.describe(),

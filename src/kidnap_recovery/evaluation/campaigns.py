@@ -34,6 +34,7 @@ import numpy as np
 from .. import quality, yamlfile
 from ..footprint import ROBOT_RADIUS
 from ..localizer import Localizer, LocalizerConfig
+from ..marking import planned_distances
 from ..policy.params import RecoveryParams
 from ..policy.leg import BAND
 from ..policy.search import Drive, Finish, Look, SearchPlan, Survey
@@ -86,6 +87,9 @@ class Evaluation:
         self.pose_model, self.asset_dir = pose_model, asset_dir
         self.mcl_config = mcl_config or mcl_params()[0]
         self.mcl_time, self.distance = mcl_time, distance
+        # each place's kidnaps at the distances its plan promised (`mark` records them in the
+        # library); `distance` for the places it has none for
+        self.planned = planned_distances(library)
         # the profile's troubles (realistic.py): the robot's world has its obstacles, the
         # recovery gets a surveyed library and a miscalibrated camera; a map given is used as is
         self.profile = profile or Profile.named("ideal")
@@ -189,11 +193,25 @@ class Evaluation:
             else:
                 # covered and adversarial stay within 8 m: beyond, small objects are lost to
                 # distance (A's fire alarm), which would hide what the cover does
-                far = self.distance if campaign in ("random", "mcl", "fiducial") else (
+                far = self.band(case) if campaign in ("random", "mcl", "fiducial") else (
                     self.distance[0], min(8.0, self.distance[1]))
                 pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
         ranges = self.sim(case.world, campaign).scan_at(pose, rng)
         return case, pose, ranges, extra
+
+    def band(self, case):
+        """(min, max) distances from its trigger a case's kidnaps are sampled in: its place's
+        planned band, else the evaluation's `distance`."""
+        return self.planned.get(case.place, self.distance)
+
+    def distances(self):
+        """summary.json's record of the bands asked for: where they came from, the default and
+        each planned place's."""
+        return {"source": ("plan (library marking.places[].distance_m)" if self.planned else
+                           "default"),
+                "default": list(self.distance),
+                "planned": {pid: list(b) for pid, b in sorted(self.planned.items())},
+                "places_by_default": sorted(set(self.library.places) - set(self.planned))}
 
     def _offcentre_pose(self, rng, case, k):
         """Table 13's cells in turn: offset from the centre line, rotation 0 or small."""
@@ -298,8 +316,8 @@ class Evaluation:
         distance)."""
         if case.target is not None:
             return sees_case(sim.renderer, case, pose, cover=cover)
-        return any(sees_case(sim.renderer, place_case(case.world, o.place), pose,
-                             self.distance[1], cover=cover) for o in seen if o.place)
+        return any(sees_case(sim.renderer, c, pose, self.band(c)[1], cover=cover)
+                   for c in (place_case(case.world, o.place) for o in seen if o.place))
 
     def _turn(self, sim, angle, dt=0.05):
         """Turn in place by `angle` (CCW > 0) at the node's search speed, then stand still as the

@@ -241,12 +241,29 @@ def _never_wrong(s):
             f"before the scan: {_pct(c['marker_position'])}.\n"]
 
 
+def _asked(settings):
+    """The distance band(s) the kidnaps were asked for: the plan's per place, or the default."""
+    d = settings["distances"]
+    default = f"{d['default'][0]:g}-{d['default'][1]:g} m"
+    if not d["planned"]:
+        return f"{default} away"
+    lo = min(b[0] for b in d["planned"].values())
+    hi = max(b[1] for b in d["planned"].values())
+    rest = (f"; {len(d['places_by_default'])} places without one {default}"
+            if d["places_by_default"] else "")
+    return (f"within each place's planned distances ({len(d['planned'])} places, "
+            f"{lo:g}-{hi:g} m; the library's marking.places[].distance_m){rest}")
+
+
 def _random_section(s, recs, settings):
     how = ("any free pose, turning by 40° steps until recovered or a full turn, then driving a "
            "leg toward open space and turning again, a few legs at most"
            if settings.get("anywhere") else
-           f"facing a trigger within the field of view, "
-           f"{settings['distance'][0]:g}-{settings['distance'][1]:g} m away, places in turn")
+           f"facing a trigger within the field of view, {_asked(settings)}, places in turn")
+    sampled = s.get("distance_sampled_m")
+    if sampled:
+        how += (f"; sampled {sampled['min']:.2f}-{sampled['max']:.2f} m from the camera "
+                f"(mean {sampled['mean']:.2f})")
     in_thesis = settings.get("thesis_building", False)
     out = [f"## Random recovery test (as Table 11): {s['trials']} kidnaps, {how}\n",
            "| Place | Trials | Recognised | Wrong place | Vote weighting | Confidence | "

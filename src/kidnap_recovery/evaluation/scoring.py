@@ -227,6 +227,7 @@ def summarize(records):
         "heading_error_deg": stats(r["heading_error_deg"] for r in ok),
         "distance_error_pct": stats(r["distance_error_pct"] for r in ok),
         "distance_error_m": stats(r["distance_error_m"] for r in ok),
+        "distance_sampled_m": sampled_band(records),
         "marker_position_error_m": stats(r["marker_position_error_m"] for r in ok),
         "marker_heading_error_deg": stats(r["marker_heading_error_deg"] for r in ok),
         "latency_s": ({"p50": float(np.median(lat)), "p95": float(np.percentile(lat, 95)),
@@ -256,6 +257,16 @@ def summarize(records):
             "position_error_m": mean("position_error_m"),
         }
     return out
+
+
+def sampled_band(records):
+    """The distances from the camera to the trigger the kidnaps actually had (the trigger must
+    be in frame, so a low, level camera never comes as near as a band asks): min, max, mean;
+    None where no trial faced a trigger (kidnaps anywhere)."""
+    d = [r["trigger_distance_m"] for r in records if r.get("trigger_distance_m") is not None]
+    if not d:
+        return None
+    return {"min": float(min(d)), "max": float(max(d)), "mean": float(np.mean(d))}
 
 
 def covariance_coverage(records):
