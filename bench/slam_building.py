@@ -6,9 +6,9 @@ a SLAM wall is jagged, so its traced segments are short but its straight stretch
 facing the floor, MARKER_Z high; each with two objects of its own and one shared with the
 previous candidate (so places are alike, as real ones are), as many of them as fit beside the
 trigger, the group centred on the spot; all pictures are drawn by `world`. The planner marks
-from the largest room's seed; the evaluation kidnaps the robot in front of each place (random
-campaign; with --anywhere at any free pose, turning to search) and localizes against the map
-itself.
+from the largest room's seed; the evaluation kidnaps the robot in front of each place within
+the distances the plan recorded for it (random campaign; with --anywhere at any free pose,
+turning to search) and localizes against the map itself.
 
     python3 bench/slam_building.py MAP.yaml --out DIR [--trials 40] [--seeds 1 2 3]
         [--fov MIN,MAX] [--angle DEG] [--anywhere] [--jobs 1]
@@ -140,8 +140,8 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--anywhere", action="store_true", help="evaluate --anywhere")
     ap.add_argument("--jobs", type=int, default=1, help="seeds evaluated at once")
-    ap.add_argument("--fov", help="the planner's MIN,MAX (m); default 2,10 (the random "
-                                  "campaign's distances), with --anywhere 1.8,12")
+    ap.add_argument("--fov", help="the planner's MIN,MAX (m), which the random campaign "
+                                  "then samples; default 2,10, with --anywhere 1.8,12")
     ap.add_argument("--angle", help="the planner's angle limit (degrees); default mark's: the "
                                     "trigger detector's (matching.TRIGGER_MAX_OFF_AXIS_DEG)")
     args = ap.parse_args()
@@ -173,16 +173,18 @@ def main():
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         list(pool.map(run, commands))
     print("| seed | trials | recovered | recognised | confidently wrong | wrong places | "
-          "position error mean (m) | heading error mean (°) |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+          "position error mean (m) | heading error mean (°) | distances sampled (m) |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
     for seed, out in zip(args.seeds, outs):
         with open(os.path.join(out, "summary.json")) as f:
             s = json.load(f)["campaigns"]["random"]
         pos, head = s["position_error_m"]["mean"], s["heading_error_deg"]["mean"]
+        d = s["distance_sampled_m"]
+        band = "anywhere" if d is None else f"{d['min']:.2f}-{d['max']:.2f}"
         print(f"| {seed} | {s['trials']} | {s['recovery_rate']:.1%} | "
               f"{s['recognition_rate']:.1%} | {s['confidently_wrong']} | {s['wrong_places']} | "
               f"{pos if pos is None else f'{pos:.3f}'} | "
-              f"{head if head is None else f'{head:.2f}'} |")
+              f"{head if head is None else f'{head:.2f}'} | {band} |")
 
 
 if __name__ == "__main__":
