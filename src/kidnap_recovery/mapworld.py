@@ -92,14 +92,22 @@ def _kernel(shape, size_m, resolution):
 def solid_mask(grid):
     """What walls are made of, and what blocks sight: steps 1-3 of the module's rule, as a
     bool (h, w) mask (closed occupied cells and unknown regions, specks of either left out)."""
-    res = grid.resolution
-    occupied = grid.data == OCCUPIED
-    closed = cv2.morphologyEx(occupied.astype(np.uint8), cv2.MORPH_CLOSE,
-                              _kernel(cv2.MORPH_RECT, GAP_M, res)).astype(bool)
-    speck = _cells(SPECK_M2, res)
-    solid = _drop_small(closed, speck)
+    closed = _closed(grid)
     unknown = (grid.data == UNKNOWN) & ~closed
-    return solid | _drop_small(unknown, speck)
+    return _drop_small(closed, _cells(SPECK_M2, grid.resolution)) | _drop_small(
+        unknown, _cells(SPECK_M2, grid.resolution))
+
+
+def wall_mask(grid):
+    """The occupied part of solid_mask (steps 1-2: dotted walls closed, specks left out): what
+    hides a picture from the camera (prediction.py), as the world's walls do."""
+    return _drop_small(_closed(grid), _cells(SPECK_M2, grid.resolution))
+
+
+def _closed(grid):
+    occupied = grid.data == OCCUPIED
+    return cv2.morphologyEx(occupied.astype(np.uint8), cv2.MORPH_CLOSE,
+                            _kernel(cv2.MORPH_RECT, GAP_M, grid.resolution)).astype(bool)
 
 
 def clean_free_space(grid):

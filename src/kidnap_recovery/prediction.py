@@ -38,8 +38,8 @@ import numpy as np
 
 from .geometry import PoseError, _arc_rotate, _rz, estimate_pose, marker_axes, marker_corners, \
     survey_sigma
-from .gridmap import OCCUPIED
 from .library import WALL_CLEARANCE_CELLS
+from .mapworld import wall_mask
 
 OUT_OF_VIEW, OCCLUDED, TOO_SMALL = "out_of_view", "occluded", "too_small"
 MIN_IN_FRAME = 0.5  # fraction of the outline's area that must be in the frame...
@@ -139,6 +139,10 @@ class ViewPredictor:
     def __init__(self, library, camera, mount, gridmap=None):
         self.library, self.camera, self.mount, self.gridmap = library, camera, mount, gridmap
         self._to_free_m = None
+        # what hides an object: the map's walls as `world` makes them (dotted gaps closed,
+        # specks left out), not every occupied cell: a SLAM map's chair leg, a 0.1 m speck on
+        # the rays to Willow Garage's pictures, took them for hidden where they were in view
+        self._walls = None if gridmap is None else wall_mask(gridmap)
 
     def predict(self, detection, places) -> Optional[Dict[Tuple[str, str], PredictedView]]:
         """(place id, object id) -> PredictedView for every laid-out object of `places`; None
@@ -373,16 +377,17 @@ class ViewPredictor:
         cams = np.array([cam[:2] for cam in cameras])
         # the first camera alone first: most objects are seen from it, and then that is all
         for group in (cams[:1], cams[1:]):
-            blocked = _blocked(grid, group, targets).reshape(len(group), len(targets))
+            blocked = _blocked(grid, self._walls, group, targets).reshape(len(group),
+                                                                          len(targets))
             if (blocked.sum(axis=1) < 2).any():
                 return False
         return True
 
 
-def _blocked(grid, cams, targets):
-    """For every ray from one of `cams` to one of `targets` (camera-major), whether the map has
-    a wall on it past CAMERA_CLEARANCE: all rays at once, sampled every half cell exactly as one
-    np.linspace per ray would."""
+def _blocked(grid, walls, cams, targets):
+    """For every ray from one of `cams` to one of `targets` (camera-major), whether `walls` (a
+    bool mask of `grid`'s cells) has a wall on it past CAMERA_CLEARANCE: all rays at once,
+    sampled every half cell exactly as one np.linspace per ray would."""
     start = np.repeat(cams, len(targets), axis=0)
     end = np.tile(targets, (len(cams), 1))
     span = np.array([math.sqrt(d @ d) for d in end - start])  # as np.linalg.norm, bit for bit
@@ -398,8 +403,11 @@ def _blocked(grid, cams, targets):
         t[np.cumsum(n) - 1] = 1.0
         xs = start[ray, 0] + t * (end[ray, 0] - start[ray, 0])
         ys = start[ray, 1] + t * (end[ray, 1] - start[ray, 1])
-        occupied = (grid.value_at(xs, ys) == OCCUPIED).astype(np.int8)
-        blocked[looked] = np.maximum.reduceat(occupied, np.cumsum(n) - n) > 0
+        row, col = grid.world_to_cell(xs, ys)
+        inside = grid.inside(row, col)
+        wall = np.zeros(len(xs), np.int8)
+        wall[inside] = walls[row[inside], col[inside]]
+        blocked[looked] = np.maximum.reduceat(wall, np.cumsum(n) - n) > 0
     return blocked
 
 

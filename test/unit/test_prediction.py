@@ -121,6 +121,32 @@ def test_far_away_nothing_hides_what_the_arc_about_the_marker_may_see(lib, monke
     assert predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].status == OCCLUDED
 
 
+def test_a_speck_on_the_map_hides_nothing(lib, monkeypatch):
+    """A SLAM map's speck (a chair leg, 0.1 m across) on the rays from the camera to A's fire
+    alarm hides no more of it than the leg does: what hides an object is what `world` makes
+    walls of (mapworld.wall_mask), as what blocks the planner's sight is."""
+    from kidnap_recovery import prediction
+    monkeypatch.setattr(prediction, "ARC_PER_M", 0.0)  # the estimated camera and its σ points
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    pose = facing(lib, "A", 9.5, 0.0, turn=0.0)
+    found = detector.detect(to_gray(renderer.render_clean(pose)))[0]
+    (cx, cy, _), _ = renderer.camera_pose(pose)
+    alarm = lib.places["A"].layout["fire_alarm"]
+    # near the alarm, where its rays from every σ point of the camera are within the speck
+    at = np.array([alarm.x, alarm.y]) + (np.array([cx, cy]) - [alarm.x, alarm.y]) / 10
+
+    def with_post(radius):
+        grid = dataclasses.replace(GRID, data=GRID.data.copy())
+        rows, cols = np.mgrid[0:grid.height, 0:grid.width]
+        x, y = grid.cell_to_world(rows, cols)
+        grid.data[np.hypot(x - at[0], y - at[1]) < radius] = 100
+        predictor = ViewPredictor(lib, renderer.camera, renderer.mount, grid)
+        return predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].status
+    assert with_post(0.06) is None  # a speck: tested
+    assert with_post(0.25) == OCCLUDED  # a post
+
+
 def test_an_object_out_of_view_is_not_tested(lib, guided):
     pose = facing(lib, "A", 2.5, 0.6, turn=0.25)
     r = guided.recognize(Renderer(WORLD).render(pose))
