@@ -140,10 +140,24 @@ class Recognizer:
         if not found:
             timings["total"] = t1 - t0
             return Recognition(None, None, None, timings)
-        trig = found[0]
+        # the copy most seen first; where it names no place, each other trigger in the frame:
+        # two markers in view, the one most seen may be the one whose objects the frame cuts
+        # off or a pillar hides (Willow Garage, a place's three objects in full view beside the
+        # other copy), and that place's trigger is the one to go by
+        first = None
+        for trig in found:
+            rec = self._recognize_at(gray, trig, found, dict(timings))
+            rec.timings["total"] = time.perf_counter() - t0
+            if rec.recognised:
+                return rec
+            first = first or rec
+        return first
+
+    def _recognize_at(self, gray, trig, found, timings):
+        """The recognition by the trigger detection `trig` (one of `found`, the frame's)."""
+        t1 = time.perf_counter()
         places, refuted, sighting = self._places(trig, found)
         if not places:
-            timings["total"] = time.perf_counter() - t0
             return Recognition(trig, None, None, timings, refuted=refuted)
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
@@ -165,8 +179,7 @@ class Recognizer:
                         if second is not None:
                             place = self.library.places[second["place"]]
         t4 = time.perf_counter()
-        timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3,
-                       total=t4 - t0)
+        timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
                            list(frame.untested.values()), second, refuted)
 
@@ -177,7 +190,7 @@ class Recognizer:
         places = self.library.branch(trigger.id)
         if self.predictor is None:
             return places, {}, None
-        copies = [d for d in found[1:] if d.id == trigger.id]
+        copies = [d for d in found if d is not trigger and d.id == trigger.id]
         refuted = self.predictor.unexplained_copies(trigger, copies, places)
         sighting = self.predictor.sighting(trigger, places)
         if sighting is not None:

@@ -11,7 +11,7 @@ import pytest
 
 from conftest import REPO
 from kidnap_recovery import artwork, cli, scenes
-from kidnap_recovery.recognition import Recognizer, annotate
+from kidnap_recovery.recognition import Recognition, Recognizer, annotate
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 PLACES = "ABCDEF"
@@ -34,6 +34,33 @@ def test_vote_stops_early_and_confirms_the_rest(lib, rec):
     assert [x.object for x in r.vote.reports] == ["fiducial_1", "fire_alarm",
                                                   "fire_extinguisher"]
     assert [(x.object, x.matched) for x in r.confirmations] == [("door", True)]
+
+
+def test_a_frame_with_two_triggers_goes_by_the_other_when_the_first_names_no_place(
+        lib, rec, monkeypatch):
+    """The trigger most seen is tried first; where it names no place (its objects cut off or
+    hidden), the next one in the frame, and its recognition is the answer. Where neither
+    names one, the first's is reported (the scan's tie-break goes by it)."""
+    seen, named = [], {}
+    first, second = object(), object()
+    monkeypatch.setattr(rec.detector, "detect", lambda gray, copies=False: [first, second])
+
+    def at(gray, trig, found, timings):
+        seen.append(trig)
+        return Recognition(trig, None, named.get(trig), timings)
+    monkeypatch.setattr(rec, "_recognize_at", at)
+    frame = np.zeros((48, 64, 3), np.uint8)
+    named[second] = lib.places["B"]
+    r = rec.recognize(frame)
+    assert seen == [first, second] and r.trigger is second and r.place.id == "B"
+    assert r.timings["total"] >= r.timings["trigger"]
+    seen.clear()
+    named[first] = lib.places["A"]
+    assert rec.recognize(frame).place.id == "A" and seen == [first]  # the first names one
+    seen.clear()
+    named.clear()
+    r = rec.recognize(frame)
+    assert seen == [first, second] and r.trigger is first and not r.recognised
 
 
 def test_no_trigger_no_recognition(lib, rec):
