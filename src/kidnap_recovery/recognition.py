@@ -49,7 +49,8 @@ that, taking the copy most seen for its own, would have no marker where another 
 is not a candidate (prediction.ViewPredictor.unexplained_copies; Recognition.refuted). Places
 sharing a trigger on one wall otherwise lend each other their objects, and the pose of the
 copy seen is published at the other place's marker. With a layout and a map, neither is a place
-that would stand the robot in a wall (ViewPredictor.off_the_floor).
+that would stand the robot in a wall (ViewPredictor.off_the_floor). Where the copy most seen
+names no place, each other trigger found in the frame is tried in turn.
 """
 import time
 from dataclasses import dataclass, field
