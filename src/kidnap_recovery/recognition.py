@@ -49,7 +49,8 @@ that, taking the copy most seen for its own, would have no marker where another 
 is not a candidate (prediction.ViewPredictor.unexplained_copies; Recognition.refuted). Places
 sharing a trigger on one wall otherwise lend each other their objects, and the pose of the
 copy seen is published at the other place's marker. With a layout and a map, neither is a place
-that would stand the robot in a wall (ViewPredictor.off_the_floor).
+that would stand the robot in a wall (ViewPredictor.off_the_floor). Where the copy most seen
+names no place, each other trigger found in the frame is tried in turn.
 """
 import time
 from dataclasses import dataclass, field
@@ -140,10 +141,24 @@ class Recognizer:
         if not found:
             timings["total"] = t1 - t0
             return Recognition(None, None, None, timings)
-        trig = found[0]
+        # the copy most seen first; where it names no place, each other trigger in the frame:
+        # two markers in view, the one most seen may be the one whose objects the frame cuts
+        # off or a pillar hides (Willow Garage, a place's three objects in full view beside the
+        # other copy), and that place's trigger is the one to go by
+        first = None
+        for trig in found:
+            rec = self._recognize_at(gray, trig, found, dict(timings))
+            rec.timings["total"] = time.perf_counter() - t0
+            if rec.recognised:
+                return rec
+            first = first or rec
+        return first
+
+    def _recognize_at(self, gray, trig, found, timings):
+        """The recognition by the trigger detection `trig` (one of `found`, the frame's)."""
+        t1 = time.perf_counter()
         places, refuted, sighting = self._places(trig, found)
         if not places:
-            timings["total"] = time.perf_counter() - t0
             return Recognition(trig, None, None, timings, refuted=refuted)
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
@@ -165,8 +180,7 @@ class Recognizer:
                         if second is not None:
                             place = self.library.places[second["place"]]
         t4 = time.perf_counter()
-        timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3,
-                       total=t4 - t0)
+        timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
                            list(frame.untested.values()), second, refuted)
 
@@ -177,7 +191,7 @@ class Recognizer:
         places = self.library.branch(trigger.id)
         if self.predictor is None:
             return places, {}, None
-        copies = [d for d in found[1:] if d.id == trigger.id]
+        copies = [d for d in found if d is not trigger and d.id == trigger.id]
         refuted = self.predictor.unexplained_copies(trigger, copies, places)
         sighting = self.predictor.sighting(trigger, places)
         if sighting is not None:
