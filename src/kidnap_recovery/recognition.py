@@ -243,7 +243,14 @@ class Recognizer:
         every object of the trigger's places tested (the second look ran) or predicted
         untestable; each tied place holds the most objects found, at least one, and its summed
         evidence (unfloored, _evidence) is within TIE_MARGIN of the best of them. Empty when a
-        place was recognised, or fewer than two are tied."""
+        place was recognised or none holds an object found.
+
+        One place alone is "tied" too, with a stray trigger: its object was found, but a miss
+        of its own (covered, or a look-alike in its stead) took the vote back to zero. A stray
+        trigger hung with that object shows the camera the same (the adversarial campaign hangs
+        one: views.adversarial_cases), so the camera must not name it; the scan can, as it
+        tells tied places apart: the place's pose fits the map and no wall spot without a
+        marker fits as well (Recoverer._scan_tiebreak)."""
         if rec.place is not None or rec.vote is None or rec.trigger is None:
             return []
         places = [p for p in self.library.branch(rec.trigger.id) if p.id not in rec.refuted]
@@ -258,8 +265,7 @@ class Recognizer:
         evidence = self._evidence(places, rec.vote, rec.confirmations)
         top = [pid for pid, n in support.items() if n == most]
         lead = max(evidence[pid] for pid in top)
-        tied = [pid for pid in top if evidence[pid] >= lead - TIE_MARGIN]
-        return tied if len(tied) > 1 else []
+        return [pid for pid in top if evidence[pid] >= lead - TIE_MARGIN]
 
     @staticmethod
     def _may_support(report, place_id):

@@ -682,8 +682,10 @@ class Recoverer:
                 place = self.library.places[tiebreak["place"]]
                 pose, agreement, fit = checked
                 others = ", ".join(p for p in tiebreak["candidates"] if p != place.id)
-                return replace(self._published(f"place {place.id}: told apart by the scan "
-                                               f"from {others}", replace(rec, place=place),
+                told = (f"told apart by the scan from {others}" if others else
+                        "told by the scan from a stray trigger with its object")
+                return replace(self._published(f"place {place.id}: {told}",
+                                               replace(rec, place=place),
                                                None, pose, agreement, timings, t0, fit),
                                tiebreak=tiebreak)
             if tiebreak is not None:
@@ -737,8 +739,8 @@ class Recoverer:
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
             timings["scan"] = time.perf_counter() - t2
         if rejected:
-            return self._done(SCAN_REJECTED, f"place {rec.place.id}: {rejected}", rec, pose,
-                              agreement, timings, t0, fit)
+            return self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings, t0,
+                                 fit)
         return self._published(f"place {rec.place.id}", rec, second, pose, agreement, timings,
                                t0, fit)
 
@@ -749,9 +751,20 @@ class Recoverer:
         # the thesis's room pose is the second sighting's; the pictures were seen from the first
         off_wall = self.pictures_off_the_walls(rec, pose) if second is None else None
         if off_wall:
-            return self._done(NO_POSE, f"place {rec.place.id}: {off_wall}", rec, None, None,
-                              timings, t0)
+            return self._refuted(NO_POSE, off_wall, rec, None, None, timings, t0)
         return self._done(RECOVERED, reason, rec, pose, agreement, timings, t0, fit)
+
+    def _refuted(self, status, why, rec, pose, agreement, timings, t0, fit=None):
+        """A place the map refutes is not named: the scan check rejected the pose its marker
+        gives, or its pictures would hang off the walls. As another copy of the trigger in view
+        or a pose off the floor rule a place out before the vote (Recognition.refuted), the
+        map's verdict rules the winner out after it: the recognition names no place, lists it
+        among the refuted with why, and keeps it as the vote's candidate. A stray trigger with
+        a place's object beside it (marked Broun Hall's bench) was otherwise named that place,
+        the scan refusing only its pose."""
+        pid = rec.place.id
+        rec = replace(rec, place=None, refuted={**rec.refuted, pid: why})
+        return self._done(status, f"place {pid}: {why}", rec, pose, agreement, timings, t0, fit)
 
     def _scan_tiebreak(self, rec, scan, timings):
         """What the scan says of the places the camera could not tell apart

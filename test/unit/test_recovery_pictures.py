@@ -95,14 +95,18 @@ def test_without_a_map_nothing_is_checked(lib):
     assert blind.pictures_off_the_walls(rec, estimate(WRONG)) is None
 
 
-def test_the_refusal_is_a_recovery_without_a_pose(recoverer, lib, monkeypatch):
-    rec = recognition(lib, "A", [seen_from(TRUTH, "fiducial_1", "A")])
-    rec.trigger = SimpleNamespace(id="trigger")
+def test_the_refusal_is_a_recovery_without_a_pose_nor_a_place(recoverer, lib, monkeypatch):
+    reports = [seen_from(TRUTH, "fiducial_1", "A")]
+    rec = Recognition(SimpleNamespace(id="trigger"), VoteResult("A", 1.0, 1.0, False, 1, [],
+                                                                 reports), lib.places["A"])
     monkeypatch.setattr("kidnap_recovery.recovery.estimate_pose",
                         lambda *a, **k: estimate(WRONG))
     result = recoverer._posed(rec, None, None, {}, 0.0)
     assert result.status == NO_POSE and result.pose is None
     assert "not this place's" in result.reason
+    # the map refutes A as another copy of the trigger would: not named, still the candidate
+    assert result.place is None and result.candidate == "A"
+    assert "not this place's" in result.recognition.refuted["A"]
 
 
 def test_a_picture_cut_by_the_frames_edge_is_not_placed(recoverer, lib):

@@ -55,10 +55,21 @@ class TiedRecognizer:
         return list(self.tied)
 
 
+class NamingRecognizer(TiedRecognizer):
+    """The camera's answer: the first of `tied` named, confirmed."""
+
+    def recognize(self, image):
+        rec = super().recognize(image)
+        return Recognition(rec.trigger, rec.vote, self.places[self.tied[0]])
+
+    def tied_places(self, rec):
+        return [] if rec.place is not None else [p for p in self.tied if p not in rec.refuted]
+
+
 @pytest.fixture
 def building(tmp_path, monkeypatch):
     """(walls, {place: marker pose}) -> (Recoverer, the scan taken at a pose)."""
-    def make(walls, markers):
+    def make(walls, markers, recognizer=TiedRecognizer):
         world = World.load(write_world(tmp_path, [walls]))
         places = {pid: SimpleNamespace(id=pid, kind="corridor", marker=marker(*m), objects=())
                   for pid, m in markers.items()}
@@ -68,8 +79,10 @@ def building(tmp_path, monkeypatch):
             x, y, yaw = seen_from((place.marker.x, place.marker.y, place.marker.yaw))
             return PoseEstimate(x, y, yaw, covariance_6x6(MARKER_COV), 3.0, 0.0, "pnp", {})
         monkeypatch.setattr(recovery, "estimate_pose", estimate_pose)
+        camera = recognizer(list(markers))
+        camera.places = places
         rec = Recoverer(library, world.camera, world.camera_mount, world.to_gridmap(),
-                        recognizer=TiedRecognizer(list(markers)))
+                        recognizer=camera)
         laser = world.laser
 
         def scan_at(pose):
@@ -93,6 +106,34 @@ def test_a_tie_whose_one_pose_fits_the_map_is_named(building):
     # from Q's end the laser sees the middle of a square room, alike turned a quarter: refused
     from_q = rec.recover(None, scan_at(seen_from(markers["Q"])))
     assert from_q.place is None and "in front of a wall with no marker" in from_q.reason
+
+
+def test_one_place_left_by_the_camera_is_named_only_where_the_scan_confirms_it(building):
+    """A place whose object was found and whose other object is covered: the camera cannot tell
+    it from a stray trigger hung with that object; the scan at the place confirms it, the scan
+    in front of a wall with no marker refutes it."""
+    markers = {"P": (6.0, 0.0, math.pi)}
+    rec, scan_at = building(WIDE_AND_NARROW, markers)
+    result = rec.recover(None, scan_at(seen_from(markers["P"])))
+    assert result.status == RECOVERED and result.place == "P", result.reason
+    assert result.reason == "place P: told by the scan from a stray trigger with its object"
+    stray = rec.recover(None, scan_at(seen_from((-2.0, 3.0, -math.pi / 2))))
+    assert stray.status == NOT_RECOGNISED and stray.place is None
+    assert "the scan fits none of P" in stray.reason
+
+
+def test_a_named_place_the_scan_refutes_is_not_named(building):
+    """The camera named P (a stray trigger with P's object beside it, on a wall with no
+    marker): the scan check refutes P's pose, and P is ruled out as another copy of the
+    trigger in view would rule it out, not named and then refused."""
+    markers = {"P": (6.0, 0.0, math.pi)}
+    rec, scan_at = building(WIDE_AND_NARROW, markers, NamingRecognizer)
+    assert rec.recover(None, scan_at(seen_from(markers["P"]))).place == "P"
+    stray = rec.recover(None, scan_at(seen_from((-2.0, 3.0, -math.pi / 2))))
+    assert stray.status == recovery.SCAN_REJECTED and stray.place is None
+    assert stray.candidate == "P" and stray.pose is not None  # kept for the log
+    assert stray.reason == "place P: " + stray.recognition.refuted["P"]
+    assert stray.to_dict()["refuted"] == {"P": stray.recognition.refuted["P"]}
 
 
 def test_a_tie_whose_poses_both_fit_is_refused(building):
@@ -173,8 +214,12 @@ def test_one_found_object_and_one_sure_miss_each_is_a_tie(lib):
     assert tied(lib, recognition_of(lib, {"fiducial_1"})) == ["A", "C"]
 
 
-def test_a_place_holding_more_found_objects_is_no_tie(lib):
-    assert tied(lib, recognition_of(lib, {"fiducial_1", "fire_alarm"})) == []
+def test_a_place_holding_more_found_objects_is_left_alone_to_the_scan(lib):
+    # A holds both objects found: no tie with C, but the camera named nobody (a stray trigger
+    # hung with A's objects would look the same), so A alone is the scan's to check
+    assert tied(lib, recognition_of(lib, {"fiducial_1", "fire_alarm"})) == ["A"]
+    # E alone holds poster_2: its fire alarm missed (covered) does not make it B's or A's
+    assert tied(lib, recognition_of(lib, {"poster_2"})) == ["E"]
 
 
 def test_nothing_found_or_an_object_untested_is_no_tie(lib):
