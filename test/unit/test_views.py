@@ -137,6 +137,26 @@ def test_a_case_has_a_place_to_name_only_when_what_shows_singles_it_out(tmp_path
     assert views.answerable(b, library, {b.target.id}) is False
 
 
+def test_where_strays_may_hang_a_twinned_place_needs_more_pictures_showing_than_gone(tmp_path):
+    """Broun Hall's hallway is the same under a half turn: a stray trigger at E's twin with
+    poster 2 shows the camera and the laser what E shows with its fire alarm covered."""
+    base = os.path.join(REPO, "config", "broun_hall")
+    world = World.load(os.path.join(base, "world.yaml"))
+    library = Library.load(os.path.join(base, "library.yaml"))
+    twinned = views.twinned_places(world, library, world.to_gridmap())
+    assert twinned == {"A", "B", "C", "D", "E"}  # F's room has none
+    cases = {c.name: c for c in views.adversarial_cases(world, library, str(tmp_path))}
+    told = {name: views.answerable(c, library, (), twinned) for name, c in cases.items()}
+    assert told["E without fire_alarm"] is False and told["D without door"] is False
+    assert told["B without door"] is True  # two of its three pictures show
+    assert all(told[f"F without {o}"] for o in library.places["F"].objects)  # no twin
+    assert not any(told[c.name] for c in strays(cases.values()))
+    # nothing is gone at a place itself; a person in front is no absence
+    assert all(views.answerable(views.place_case(world, p), library, (), twinned)
+               for p in library.places)
+    assert views.answerable(views.place_case(world, "E"), library, {"E_fire_alarm"}, twinned)
+
+
 def test_strays_in_a_building_traced_from_its_map_face_the_floor_and_are_seen(tmp_path):
     """Walls `world` traces from a map have both faces a cell or two apart: a picture on the
     far face facing the wall's back left the floor beyond it free in the grid, and the campaign

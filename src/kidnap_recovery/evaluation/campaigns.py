@@ -45,7 +45,7 @@ from .realistic import Profile
 from .scoring import STAGES, angle_deg, mcl_outcome, score, symmetric_turns
 from .views import (Case, Cover, EvaluationError, adversarial_cases, answerable, covered_cases,
                     hidden_pictures, is_thesis_library, offcentre_places, place_case,
-                    sample_in_view, sees_case, triggers_in_view)
+                    sample_in_view, sees_case, triggers_in_view, twinned_places)
 
 CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl", "fiducial")
 OFFCENTRE = {"thesis_place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
@@ -132,6 +132,11 @@ class Evaluation:
         figures = quality.object_figures(self.setup.library, recognizer.detectability,
                                          recognizer.matcher, self.setup.camera.fx)
         return frozenset(o for o, f in figures.items() if f["warning"])
+
+    @functools.cached_property
+    def twinned_places(self):
+        """The places a stray trigger at their twin stands in for (views.answerable)."""
+        return twinned_places(self.world, self.library, self.gridmap)
 
     @functools.cached_property
     def twin_turns(self):
@@ -242,9 +247,10 @@ class Evaluation:
                 in_view = in_view or self._in_view(sim, case, seen, truth, cover)
                 # a place to name in some frame: its trigger not hidden by a person, ...
                 hidden = hidden_pictures(cover, case)
-                told = told or answerable(case, self.library, hidden)
+                twinned = self.twinned_places if campaign == "adversarial" else frozenset()
+                told = told or answerable(case, self.library, hidden, twinned)
                 told_well = told_well or answerable(case, self.library, hidden | {
-                    o.id for o in case.objects if o.label in self.poor_objects})
+                    o.id for o in case.objects if o.label in self.poor_objects}, twinned)
                 if case.target is not None:
                     trigger_hidden = cover(case.target)
                 result = recoverer.recover(frame, self.scan(ranges))

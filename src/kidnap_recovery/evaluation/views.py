@@ -148,22 +148,31 @@ class Case:
     objects: list
 
 
-def answerable(case, library, hidden=()):
+def answerable(case, library, hidden=(), twinned=frozenset()):
     """Whether the case has a place to name: its own, when its trigger shows and the pictures
     of it still showing (not covered, not replaced by a look-alike, not among the `hidden` ids:
     hidden_pictures) single it out, that is, no other place of its trigger holds them all. A
     stray trigger has none; nor has Broun Hall's A with its fire alarm covered (its fiducial
     alone is C's too), nor a place whose trigger a person stands in front of. Where there is
     none, naming no place is the right answer. A case without a trigger (a kidnap anywhere) has
-    some place to find."""
+    some place to find.
+
+    `twinned`: where stray triggers may hang (the adversarial campaign), the places with a
+    twin (twinned_places). Such a place whose pictures showing do not outnumber those gone
+    from its wall (covered, or a look-alike in their stead) has none to name either: the vote
+    over sure reports ties with a stray trigger hung with the same pictures at its twin (one
+    found and one missed cancel, §3.2), and the laser sees there what it sees at the place. A
+    person in front of a picture is no such absence: the camera sees the person."""
     if case.target is None:
         return True
     if case.place is None or case.target.id in hidden:
         return False
     place = library.places[case.place]
     showing = {o.label for o in case.objects if o.label in place.objects and o.id not in hidden}
-    return not any(showing <= set(q.objects) for q in library.branch(place.trigger)
-                   if q.id != place.id)
+    if any(showing <= set(q.objects) for q in library.branch(place.trigger) if q.id != place.id):
+        return False
+    gone = set(place.objects) - {o.label for o in case.objects}
+    return place.id not in twinned or len(showing) > len(gone)
 
 
 def place_case(world, place_id, name=None):
@@ -294,6 +303,26 @@ def floor_symmetries(world):
         ops += [("quarter turn", [[0, -1], [1, 0]]), ("quarter turn", [[0, 1], [-1, 0]]),
                 ("mirror", [[0, 1], [1, 0]]), ("mirror", [[0, -1], [-1, 0]])]
     return [(name, np.array(m, float), centre) for name, m in ops]
+
+
+def twinned_places(world, library, gridmap):
+    """The places whose trigger has a twin: a spot on a wall where a turn of the floor
+    (floor_symmetries; not a mirror, which the laser sees reversed) takes it, and where the
+    LIDAR sees what it sees at the place (_looks_alike). A stray trigger hung there with the
+    place's pictures shows the camera and the laser what the place shows (answerable)."""
+    out = set()
+    for pid in library.places:
+        trig = place_case(world, pid).target
+        at = np.array([trig.x, trig.y])
+        for _, matrix, centre in floor_symmetries(world):
+            image = (at - centre) @ matrix.T + centre
+            if (np.linalg.det(matrix) > 0 and math.hypot(*(image - at)) >= BARE_RADIUS
+                    and point_segment_distance(image[0:1, None], image[1:2, None],
+                                               world.segments.T).min() <= ON_WALL
+                    and _looks_alike(gridmap, at, matrix, centre)):
+                out.add(pid)
+                break
+    return frozenset(out)
 
 
 def _looks_alike(gridmap, at, matrix, centre):
