@@ -52,6 +52,11 @@ TIEBREAK_MARGIN = 0.2
 # wall or the map misses (a folded picture, a wall a cell off).
 PICTURE_RANGE_SIGMA = 0.05
 WALL_SLACK_M = 0.25
+# ... when its outline is fixed by enough inliers: a homography on fewer barely constrains its
+# scale, and so the range (Atrium Hall's low-texture retina, matched where its place predicts
+# it with 6-7 inliers, was put 0.75-1.1 m off its wall from its right place's pose, and that
+# place refused: adversarial campaign, seeds 2, 3, 5 at cccb933)
+MIN_PLACED_INLIERS = 10
 
 
 @dataclass
@@ -839,13 +844,15 @@ class Recoverer:
         """Why the winner's matched pictures, placed in the map from `pose`, do not hang on
         the map's walls (the first that is in the open beyond 3 σ of where the pose's
         covariance and its range error put it, and WALL_SLACK_M), or None. Without a map there
-        is nothing to check."""
+        is nothing to check; a picture matched with fewer than MIN_PLACED_INLIERS is not
+        placed."""
         if self.wall_distance is None:
             return None
         cov = np.asarray(pose.covariance, dtype=float).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
         for report in list(rec.vote.reports) + list(rec.confirmations):
             corners = report.details.get("corners")
             if (not report.matched or corners is None or report.object not in rec.place.objects
+                    or report.details.get("n_inliers", MIN_PLACED_INLIERS) < MIN_PLACED_INLIERS
                     or (report.counts_for is not None and rec.place.id not in report.counts_for)
                     or not self._in_frame(corners)):
                 continue

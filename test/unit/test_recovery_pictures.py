@@ -109,6 +109,17 @@ def test_the_refusal_is_a_recovery_without_a_pose_nor_a_place(recoverer, lib, mo
     assert "not this place's" in result.recognition.refuted["A"]
 
 
+def test_a_picture_matched_with_few_inliers_is_not_placed(recoverer, lib):
+    # its outline hardly fixes its scale: a low-texture picture matched with 6 inliers where
+    # its place predicts it was put a metre off its wall from the right pose
+    from kidnap_recovery.recovery import MIN_PLACED_INLIERS
+    report = seen_from(TRUTH, "fiducial_1", "A")
+    for n, refused in ((MIN_PLACED_INLIERS - 1, False), (MIN_PLACED_INLIERS, True)):
+        rec = recognition(lib, "A", [Report("fiducial_1", True, 0.8,
+                                            dict(report.details, n_inliers=n))])
+        assert (recoverer.pictures_off_the_walls(rec, estimate(WRONG)) is not None) == refused
+
+
 def test_a_picture_cut_by_the_frames_edge_is_not_placed(recoverer, lib):
     # its outline is extrapolated from the part in view: a right pose misplaced such a
     # whiteboard by 0.6 m
