@@ -89,7 +89,8 @@ class Recognition:
     confirmations: List[Report] = field(default_factory=list)  # objects voted after the vote
     untested: List[Report] = field(default_factory=list)  # predicted not testable from here
     second_look: Optional[dict] = None  # place, weight, confidence when the second look chose
-    # places of the trigger's branch that other copies of it in the frame rule out, and why
+    # places of the trigger's branch that other copies of it in the frame or the map's floor
+    # rule out, and why; the recovery adds a winner the map refutes (Recoverer._refuted)
     refuted: Dict[str, str] = field(default_factory=dict)
 
     @property
