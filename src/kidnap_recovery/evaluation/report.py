@@ -197,7 +197,9 @@ def report_md(summary, by_campaign, settings, plots):
                    + ", ".join(f"{k} {v}" for k, v in s["statuses"].items()) + "."
                    + (f" Recognition is over the {s['answerable']} trials with a place to name "
                       "(in the others a stray trigger, or the trigger or a deciding object "
-                      "covered or hidden by a person); the right answer, a place or none where "
+                      "covered or hidden by a person, or a place with a twin wall showing no "
+                      "more of its pictures than are gone); the right answer, a place or none "
+                      "where "
                       f"there is none, in {_pct(s['right_answer_rate'])} of all."
                       if s.get("answerable", s["trials"]) < s["trials"] else "")
                    + (f" Of the misses, {s['misses_without_detectable_telling_object']} had "
