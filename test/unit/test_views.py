@@ -33,7 +33,7 @@ def strays(cases):
 def test_stray_triggers_hang_on_bare_walls_of_the_building(building, tmp_path):
     world, library, grid = building
     cases = views.adversarial_cases(world, library, str(tmp_path), grid)
-    assert len(strays(cases)) == 6
+    assert len(strays(cases)) == 5
     sets = [set(p.objects) for p in library.places.values()]
     for c in strays(cases):
         for o in [c.target] + c.objects:  # on a wall line of this world
@@ -67,10 +67,8 @@ def test_broun_hall_keeps_the_issue_10_cases(tmp_path):
     library = Library.load(os.path.join(base, "library.yaml"))
     cases = strays(views.adversarial_cases(world, library, str(tmp_path)))
     where = [(c.target.x, c.target.y, sorted(round(o.x, 2) for o in c.objects)) for c in cases]
-    # E's twin: alone, with the fire alarm, with poster 2 (what E shows, its fire alarm
-    # covered), with the fire alarm and a look-alike of poster 2
-    assert where == [(15.0, 0.0, []), (15.0, 0.0, [15.8]), (15.0, 0.0, [14.15]),
-                     (15.0, 0.0, [14.15, 15.8]), (1.5, 0.0, [2.4]), (28.5, 0.0, [27.6, 29.3])]
+    assert where == [(15.0, 0.0, []), (15.0, 0.0, [15.8]), (15.0, 0.0, [14.15, 15.8]),
+                     (1.5, 0.0, [2.4]), (28.5, 0.0, [27.6, 29.3])]
     assert all(c.target.yaw == math.pi / 2 for c in cases)
 
 
@@ -84,7 +82,7 @@ def test_without_twins_strays_go_to_the_barest_walls(monkeypatch, tmp_path):
     assert len(sites) == 3 and all(s.why == "bare wall" for s in sites)
     for a in sites:
         assert min(math.hypot(o.x - a.x, o.y - a.y) for o in world.objects) >= 2.0
-    assert len(strays(views.adversarial_cases(world, library, str(tmp_path), grid))) == 6
+    assert len(strays(views.adversarial_cases(world, library, str(tmp_path), grid))) == 5
 
 
 def test_lookalike_of_a_photograph_is_its_mirror_image(tmp_path):

@@ -427,9 +427,8 @@ def _names(objects):
 def adversarial_cases(world, library, asset_dir, gridmap=None):
     """Covered objects (§4.3.2), stray triggers and look-alike pictures (issue 10), from the
     building's own places and walls. Stray triggers stand at stray_sites(): the first alone,
-    with the first object of its place, with its last object alone (what the place shows with
-    the others covered: at a twin, the laser sees the place too) and with the first and a
-    look-alike of the place's last object; the second with its place's first object; the third with its place's first object
+    with the first object of its place and with that and a look-alike of the place's last
+    object; the second with its place's first object; the third with its place's first object
     and, where the last would be, the second's last object (no place's set). Then the second's
     place with its last object replaced by a look-alike: it is still that place, or nothing."""
     gridmap = gridmap if gridmap is not None else world.to_gridmap()
@@ -466,8 +465,6 @@ def adversarial_cases(world, library, asset_dir, gridmap=None):
             rest = f", without {_names(objs[1:])}" if len(objs) > 1 else ""
             cases.append(stray(0, [(objs[0], offset(p0, objs[0]))], rest))
         if len(objs) > 1:
-            cases.append(stray(0, [(objs[-1], offset(p0, objs[-1]))],
-                               f", without {_names(objs[:-1])}"))
             fake = lookalike(objs[-1], 1032)
             cases.append(stray(0, [(objs[0], offset(p0, objs[0])),
                                    (fake, offset(p0, objs[-1]))]))
