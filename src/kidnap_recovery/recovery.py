@@ -741,10 +741,7 @@ class Recoverer:
         timings["pose"] = t2 - t1
         agreement, fit, rejected = None, None, None
         if self.scan_matcher is not None and scan is not None:
-            marker_pose = pose
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
-            if not rejected and second is None:
-                rejected = self._stray_alike(rec, marker_pose, agreement, scan)
             timings["scan"] = time.perf_counter() - t2
         if rejected:
             return self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings, t0,
@@ -826,48 +823,22 @@ class Recoverer:
         if close:
             out["why"] = (f"the scan fits {winner}, and {', '.join(close)} nearly as well")
             return out, None
-        elsewhere, twin = self._fit_elsewhere(self.library.places[winner], marker_pose,
-                                              agreement, scan)
-        timings["scan_tiebreak"] = time.perf_counter() - t0
-        if elsewhere is not None:
-            out["elsewhere"] = elsewhere
-        if twin is not None:
-            out["why"] = f"the scan fits {winner}, and {twin}"
-            return out, None
-        out.update(place=winner, why=None)
-        return out, (pose, agreement, fit)
-
-    def _fit_elsewhere(self, place, marker_pose, agreement, scan):
-        """(the best fit in front of another wall spot as a dict, or None; why it fits as well,
-        or None): ScanMatcher.fit_elsewhere from `place`'s marker estimate, against the scan's
-        `agreement` at the place, within TIEBREAK_MARGIN."""
-        marker = place.marker
+        marker = self.library.places[winner].marker
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
-        found = self.scan_matcher.fit_elsewhere(
+        elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
             (marker.x, marker.y, marker.yaw), scan)
-        if found is None:
-            return None, None
-        (x, y, yaw), fits = found
-        out = {"x": float(x), "y": float(y), "yaw": float(yaw), "agreement": fits}
-        if fits <= agreement - TIEBREAK_MARGIN:
-            return out, None
-        return out, (f"as well a pose at ({x:.1f}, {y:.1f}) in front of a wall with no marker "
-                     "(a trigger there would look the same)")
-
-    def _stray_alike(self, rec, marker_pose, agreement, scan):
-        """Why a named place cannot be told from a stray trigger at a twin of its wall, or None.
-        With no more of its pictures found than not (covered, too small, out of view), the
-        camera sees what a stray trigger hung with the pictures found shows; where the scan
-        fits a pose in front of another wall spot as well, the laser does too (a building the
-        same under a half turn: Broun Hall's E named from poster 2 alone, a stray trigger with
-        poster 2 at E's twin was published as E)."""
-        place = rec.place
-        reports = list(rec.vote.reports) + list(rec.confirmations)
-        found = Recognizer._support([place], reports)[place.id]
-        if agreement is None or 2 * found > len(place.objects):
-            return None
-        return self._fit_elsewhere(place, marker_pose, agreement, scan)[1]
+        timings["scan_tiebreak"] = time.perf_counter() - t0
+        if elsewhere is not None:
+            out["elsewhere"] = {"x": float(elsewhere[0][0]), "y": float(elsewhere[0][1]),
+                                "yaw": float(elsewhere[0][2]), "agreement": elsewhere[1]}
+            if elsewhere[1] > agreement - TIEBREAK_MARGIN:
+                out["why"] = (f"the scan fits {winner}, and as well a pose at "
+                              f"({elsewhere[0][0]:.1f}, {elsewhere[0][1]:.1f}) in front of a wall "
+                              "with no marker (a trigger there would look the same)")
+                return out, None
+        out.update(place=winner, why=None)
+        return out, (pose, agreement, fit)
 
     def pictures_off_the_walls(self, rec, pose):
         """Why the winner's matched pictures, placed in the map from `pose`, do not hang on

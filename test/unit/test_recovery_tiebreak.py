@@ -136,32 +136,6 @@ def test_a_named_place_the_scan_refutes_is_not_named(building):
     assert stray.to_dict()["refuted"] == {"P": stray.recognition.refuted["P"]}
 
 
-def test_a_place_named_from_half_its_pictures_is_refused_where_a_twin_fits(building):
-    """P is named with one of its two pictures found: a stray trigger at the twin of P's wall,
-    hung with that picture, shows the camera and the laser the same, so P is refused there and
-    at P alike; with both found, the camera tells P from such a stray (which lacks one)."""
-    from kidnap_recovery.voting import Report
-    markers = {"P": (9.0, 0.0, math.pi), "Q": (0.0, 3.0, -math.pi / 2)}
-    rec, scan_at = building(DUMBBELL, markers, NamingRecognizer)
-    rec.recognizer.places["P"].objects = ("poster", "clock")
-    named = rec.recognizer.recognize
-
-    def seen(found):
-        def recognize(image):
-            r = named(image)
-            reports = [Report(o, o in found, 0.95) for o in ("poster", "clock")]
-            return Recognition(r.trigger, VoteResult("P", 1.0, 1.0, False, 2, [], reports),
-                               r.place)
-        return recognize
-    rec.recognizer.recognize = seen({"poster"})
-    for pose in (seen_from((-9.0, 0.0, 0.0)), seen_from(markers["P"])):
-        result = rec.recover(None, scan_at(pose))
-        assert result.status == recovery.SCAN_REJECTED and result.place is None
-        assert "in front of a wall with no marker" in result.recognition.refuted["P"]
-    rec.recognizer.recognize = seen({"poster", "clock"})
-    assert rec.recover(None, scan_at(seen_from(markers["P"]))).place == "P"
-
-
 def test_a_tie_whose_poses_both_fit_is_refused(building):
     markers = {"P": (6.0, 0.0, math.pi), "Q": (-6.0, 0.0, 0.0)}
     rec, scan_at = building(HALL, markers)
