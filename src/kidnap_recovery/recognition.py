@@ -90,7 +90,8 @@ class Recognition:
     confirmations: List[Report] = field(default_factory=list)  # objects voted after the vote
     untested: List[Report] = field(default_factory=list)  # predicted not testable from here
     second_look: Optional[dict] = None  # place, weight, confidence when the second look chose
-    # places of the trigger's branch that other copies of it in the frame rule out, and why
+    # places of the trigger's branch that other copies of it in the frame or the map's floor
+    # rule out, and why; the recovery adds a winner the map refutes (Recoverer._refuted)
     refuted: Dict[str, str] = field(default_factory=dict)
 
     @property
@@ -257,7 +258,14 @@ class Recognizer:
         every object of the trigger's places tested (the second look ran) or predicted
         untestable; each tied place holds the most objects found, at least one, and its summed
         evidence (unfloored, _evidence) is within TIE_MARGIN of the best of them. Empty when a
-        place was recognised, or fewer than two are tied."""
+        place was recognised or none holds an object found.
+
+        One place alone is "tied" too, with a stray trigger: its object was found, but a miss
+        of its own (covered, or a look-alike in its stead) took the vote back to zero. A stray
+        trigger hung with that object shows the camera the same (the adversarial campaign hangs
+        one: views.adversarial_cases), so the camera must not name it; the scan can, as it
+        tells tied places apart: the place's pose fits the map and no wall spot without a
+        marker fits as well (Recoverer._scan_tiebreak)."""
         if rec.place is not None or rec.vote is None or rec.trigger is None:
             return []
         places = [p for p in self.library.branch(rec.trigger.id) if p.id not in rec.refuted]
@@ -272,8 +280,7 @@ class Recognizer:
         evidence = self._evidence(places, rec.vote, rec.confirmations)
         top = [pid for pid, n in support.items() if n == most]
         lead = max(evidence[pid] for pid in top)
-        tied = [pid for pid in top if evidence[pid] >= lead - TIE_MARGIN]
-        return tied if len(tied) > 1 else []
+        return [pid for pid in top if evidence[pid] >= lead - TIE_MARGIN]
 
     @staticmethod
     def _may_support(report, place_id):
