@@ -13,6 +13,7 @@ import yaml
 from kidnap_recovery.cli import main
 from kidnap_recovery.evaluation import Evaluation, score, summarize
 from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
+from kidnap_recovery.evaluation.realistic import Profile
 from kidnap_recovery.evaluation.report import build_summary
 from kidnap_recovery.evaluation.scoring import (FAILURE, GROSS_ERROR, RECOVERED_OUTCOME,
                                                 WRONG_PLACE, goals, mcl_outcome,
@@ -324,3 +325,25 @@ def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tm
     ev.trial("random", 1, NeverRecognised())
     assert len(frames) == ev.params.search.attempts_per_view == 2
     assert (frames[0] != frames[1]).any()  # a new frame each time
+
+
+def test_a_retried_frame_is_taken_after_the_wait_the_people_walking_on(world, library,
+                                                                       tmp_path):
+    ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path),
+                    profile=Profile.named("ideal", ["clutter"]))
+    looks = []
+
+    class NeverRecognised:
+        def recover(self, image, scan):
+            sim = ev.sim(ev.world, "random")
+            looks.append((sim.clock, sim.robot.pose, [(f.x, f.y) for f in sim.renderer.crowd]))
+            return RecoveryResult(NOT_RECOGNISED, "place B not confirmed",
+                                  timings={"total": 0.0})
+
+    ev.trial("random", 0, NeverRecognised())
+    (t0, pose0, crowd0), (t1, pose1, crowd1) = looks
+    search = ev.params.search
+    assert search.retry_wait > 0
+    assert t1 - t0 == pytest.approx(search.retry_wait + 1.0 / world.camera_rate)
+    assert pose1 == pose0  # standing still meanwhile
+    assert crowd1 != crowd0  # the walkers walked on

@@ -86,6 +86,18 @@ def test_trigger_seen_but_not_recognised_is_tried_attempts_per_view_times():
     assert kinds(actions) == "LLLTL"
 
 
+def test_a_retry_waits_for_whoever_stands_in_the_way_to_walk_on():
+    wait = SearchParams(attempts_per_view=3, retry_wait=1.5, drive_legs=0)
+    actions, _ = play(SearchPlan(wait), [result(NOT_RECOGNISED)] * 3 + [result(RECOVERED)])
+    looks = [a.wait for a in actions if isinstance(a, Look)]
+    assert looks == [0.0, 1.5, 1.5, 0.0]  # the first frame of each view at once
+    # a room's second sighting retries its stop after the wait too
+    first = result(NEEDS_SECOND, place="F", turn=math.radians(-70))
+    actions, _ = play(SearchPlan(wait), [first, result(NEEDS_SECOND, place="F"),
+                                         result(RECOVERED, place="F")])
+    assert [a.wait for a in actions if isinstance(a, Look)] == [0.0, 0.0, 1.5]
+
+
 def test_without_turns_it_gives_up_at_this_view():
     actions, done = play(SearchPlan(P, turns=False), [result(NOT_RECOGNISED)] * 2)
     assert kinds(actions) == "LL" and done.reason == "not_recognised B"

@@ -14,8 +14,10 @@ fiducial     random's kidnaps with an AprilTag below each trigger: our recovery 
 
 Every trial runs the recovery node's SearchPlan (policy/search.py, with config/recovery.yaml's
 parameters) on the simulator: a view with a trigger but no place recognised is retried
-(attempts_per_view), a room under the thesis's model turns to its second marker, and with
-anywhere=True the robot turns by search steps, and after a full turn with no usable view drives
+(attempts_per_view), the frame and scan taken after the plan's wait and one camera frame
+period (the people walking walk on meanwhile: the simulation's clock runs), a room under the
+thesis's model turns to its second marker, and with anywhere=True the robot turns by search
+steps, and after a full turn with no usable view drives
 a leg toward open space and turns again (Drive: along the heading the plan chose from the
 scans, stopping short of the world's walls, not the map's); without it a trial stays at its
 view, never turning or driving.
@@ -219,11 +221,13 @@ class Evaluation:
         told_well = False  # told apart by an object the quality report does not warn about
         plan = SearchPlan(self.params.search, turns=anywhere)
         action = plan.start()
+        frame_period, looked = 1.0 / case.world.camera_rate, False  # looked: at this view
         while not isinstance(action, Finish):
             if isinstance(action, Survey):
                 action = plan.send(self.scan(ranges))
                 continue
             if not isinstance(action, Look):
+                looked = False
                 if isinstance(action, Drive):
                     legs, leg = legs + 1, self._drive(sim, action.distance)
                     driven += leg
@@ -232,6 +236,13 @@ class Evaluation:
                     action = plan.send(self._turn(sim, action.angle))
                 ranges = sim.scan()
                 continue
+            # the node takes a frame (and the scan with it) from now on: another look at this
+            # view is the camera's next frame, after the wait asked; the people walk on meanwhile
+            wait = action.wait + (frame_period if looked else 0.0)
+            if wait > 0:
+                sim.step(0.0, 0.0, wait)
+                ranges = sim.scan()
+            looked = True
             truth = sim.robot.pose  # where the frame is taken
             frame = sim.image()  # first: the people walking are drawn where they are now
             if action.first is None:

@@ -54,6 +54,9 @@ class SearchParams:
     settle_time: float = field(default=0.4, metadata=_key("settle_time"))
     attempts_per_view: int = field(default=2, metadata=_key("attempts_per_view", kind=int,
                                                             minimum=1))
+    # s to stand still before another frame of a view whose trigger is seen but whose place is
+    # not recognised: a person in front of an object walks on (a frame at once shows them again)
+    retry_wait: float = field(default=1.0, metadata=_key("retry_wait"))
     # after a full turn with no usable view: drive a leg toward open space, by the laser alone
     # (policy/leg.py), and turn again; 0 legs: give up after the first turn, as the thesis
     drive_legs: int = field(default=3, metadata=_key("drive_legs", kind=int))

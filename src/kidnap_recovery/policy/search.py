@@ -13,7 +13,8 @@
             action = plan.send(driven)   #   short of what is ahead; the m driven, by odometry
     action.result                        # ok: publish it; otherwise action.reason says why not
 
-A view with a trigger in sight but no place recognised is tried for attempts_per_view frames;
+A view with a trigger in sight but no place recognised is tried for attempts_per_view frames,
+each after standing still retry_wait s (a person in front of an object walks on meanwhile);
 then (or at once, when no trigger is in sight) the robot turns search_step, until a full turn
 is done (by odometry; what is left under half a step is no new view: odometry's error would
 otherwise add a turn of a few degrees). After a full turn with no usable view the robot drives
@@ -39,11 +40,12 @@ FULL_TURN = 2 * math.pi
 
 @dataclass(frozen=True)
 class Look:
-    """Take a new frame and recover from it; with `first`, as the room's second sighting after
-    `rotation` (rad) of turning."""
+    """Take a new frame and recover from it, after standing still `wait` s; with `first`, as the
+    room's second sighting after `rotation` (rad) of turning."""
 
     first: Optional[RecoveryResult] = None
     rotation: float = 0.0
+    wait: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -88,8 +90,8 @@ class SearchPlan:
         while True:
             turned, around = 0.0, Surroundings()
             while True:
-                for _ in range(self.p.attempts_per_view):
-                    result = yield Look()
+                for attempt in range(self.p.attempts_per_view):
+                    result = yield Look(wait=self.p.retry_wait if attempt else 0.0)
                     if result.status == NEEDS_SECOND:
                         result = yield from self._second_sighting(result)
                         if result.ok:
@@ -134,8 +136,8 @@ class SearchPlan:
         while not self._full(rotation):
             rotation += yield Turn(step, f"place {first.place} is a room: turning "
                                          f"{math.degrees(step):.0f}° to its second marker")
-            for _ in range(self.p.attempts_per_view):
-                result = yield Look(first, rotation)
+            for attempt in range(self.p.attempts_per_view):
+                result = yield Look(first, rotation, self.p.retry_wait if attempt else 0.0)
                 if result.status != NEEDS_SECOND:
                     return result
             step = math.copysign(self.p.search_step, first.turn)

@@ -290,7 +290,10 @@ class RecoveryNode:
         return self.publish(stamp, action.result, reason)
 
     def _look(self, look: Look):
-        """One frame taken from now on through the Recoverer: (its stamp, the result)."""
+        """One frame taken from now on (after standing still look.wait s) through the Recoverer:
+        (its stamp, the result)."""
+        if look.wait > 0:
+            rospy.sleep(look.wait)
         msg, image = self.robot.frame()
         stamp = msg.header.stamp
         scan = self.robot.scan_at(stamp) if self.gridmap is not None else None
