@@ -12,7 +12,7 @@ search_step_deg: 40.0      # active search: turn by this much when no trigger is
 search_speed: 0.8          # rad/s while turning
 settle_time: 0.4           # s to wait after a turn before taking a frame
 frame_timeout: 3.0         # s without a fresh camera frame before reporting the camera lost
-attempts_per_view: 2       # frames tried per view when a trigger is seen but not recognised
+attempts_per_view: 3       # frames tried per view when a trigger is seen but not recognised
 retry_wait: 1.0            # s to stand still before each retry: a person in front of an object
                            # walks on (a frame taken at once shows them again)
 drive_legs: 3              # after a full turn with no usable view: legs driven toward open space

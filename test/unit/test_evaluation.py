@@ -323,7 +323,7 @@ def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tm
                                   timings={"total": 0.0})
 
     ev.trial("random", 1, NeverRecognised())
-    assert len(frames) == ev.params.search.attempts_per_view == 2
+    assert len(frames) == ev.params.search.attempts_per_view == 3  # config/recovery.yaml
     assert (frames[0] != frames[1]).any()  # a new frame each time
 
 
@@ -341,7 +341,7 @@ def test_a_retried_frame_is_taken_after_the_wait_the_people_walking_on(world, li
                                   timings={"total": 0.0})
 
     ev.trial("random", 0, NeverRecognised())
-    (t0, pose0, crowd0), (t1, pose1, crowd1) = looks
+    (t0, pose0, crowd0), (t1, pose1, crowd1) = looks[:2]
     search = ev.params.search
     assert search.retry_wait > 0
     assert t1 - t0 == pytest.approx(search.retry_wait + 1.0 / world.camera_rate)

@@ -14,7 +14,7 @@ from kidnap_recovery.sim.laser import Laser
 
 from policy_helpers import result
 
-P = SearchParams(drive_legs=0)  # 40° steps, 2 attempts per view, turning only (the thesis)
+P = SearchParams(attempts_per_view=2, drive_legs=0)  # 40° steps, turning only (the thesis)
 
 
 def play(plan, looks, turn_error=0.0, scans=lambda yaw: None):
@@ -96,6 +96,21 @@ def test_a_retry_waits_for_whoever_stands_in_the_way_to_walk_on():
     actions, _ = play(SearchPlan(wait), [first, result(NEEDS_SECOND, place="F"),
                                          result(RECOVERED, place="F")])
     assert [a.wait for a in actions if isinstance(a, Look)] == [0.0, 0.0, 1.5]
+
+
+def test_a_trigger_lost_on_a_retry_does_not_end_the_view():
+    # someone steps in front of the trigger seen a moment ago: the view keeps its attempts
+    three = SearchParams(attempts_per_view=3, drive_legs=0)
+    seq = [result(NOT_RECOGNISED), result(NO_TRIGGER, place=None), result(RECOVERED)]
+    actions, done = play(SearchPlan(three), seq)
+    assert kinds(actions) == "LLL" and done.result.ok
+    # nor does it stand for the view: the frame that saw the trigger does
+    seq = [result(SCAN_REJECTED), result(NO_TRIGGER, place=None), result(NO_TRIGGER, place=None)]
+    _, done = play(SearchPlan(three, turns=False), seq)
+    assert done.result.status == SCAN_REJECTED and done.reason == "scan_rejected B"
+    # no trigger at the view's first frame: nothing to wait for, the robot turns
+    actions, _ = play(SearchPlan(three), [result(NO_TRIGGER, place=None), result(RECOVERED)])
+    assert kinds(actions) == "LTL"
 
 
 def test_without_turns_it_gives_up_at_this_view():

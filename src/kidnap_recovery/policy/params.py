@@ -52,7 +52,7 @@ class SearchParams:
                                metadata=_key("search_step_deg", math.radians, minimum=1e-3))
     search_speed: float = field(default=0.8, metadata=_key("search_speed", minimum=1e-3))
     settle_time: float = field(default=0.4, metadata=_key("settle_time"))
-    attempts_per_view: int = field(default=2, metadata=_key("attempts_per_view", kind=int,
+    attempts_per_view: int = field(default=3, metadata=_key("attempts_per_view", kind=int,
                                                             minimum=1))
     # s to stand still before another frame of a view whose trigger is seen but whose place is
     # not recognised: a person in front of an object walks on (a frame at once shows them again)
