@@ -105,9 +105,14 @@ def test_a_trigger_lost_on_a_retry_does_not_end_the_view():
     actions, done = play(SearchPlan(three), seq)
     assert kinds(actions) == "LLL" and done.result.ok
     # nor does it stand for the view: the frame that saw the trigger does
-    seq = [result(SCAN_REJECTED), result(NO_TRIGGER, place=None), result(NO_TRIGGER, place=None)]
+    seq = [result(SCAN_REJECTED), result(NO_TRIGGER, place=None), result(NOT_RECOGNISED)]
     _, done = play(SearchPlan(three, turns=False), seq)
     assert done.result.status == SCAN_REJECTED and done.reason == "scan_rejected B"
+    # a later frame that gets as far does
+    seq = [result(NOT_RECOGNISED, place="B"), result(NOT_RECOGNISED, place="C"),
+           result(NO_TRIGGER, place=None)]
+    _, done = play(SearchPlan(three, turns=False), seq)
+    assert done.reason == "not_recognised C"
     # no trigger at the view's first frame: nothing to wait for, the robot turns
     actions, _ = play(SearchPlan(three), [result(NO_TRIGGER, place=None), result(RECOVERED)])
     assert kinds(actions) == "LTL"

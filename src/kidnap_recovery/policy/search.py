@@ -15,8 +15,8 @@
 
 A view with a trigger in sight but no place recognised is tried for attempts_per_view frames,
 each after standing still retry_wait s (a person in front of an object walks on meanwhile; a
-retry that shows no trigger, a person having stepped in front of it, neither ends them nor
-replaces the view's result); then (or at once, when no trigger is in sight) the robot turns
+retry that gets less far than an earlier frame of the view, a person having stepped in front
+of the trigger or an object, neither ends them nor replaces the view's result); then (or at once, when no trigger is in sight) the robot turns
 search_step, until a full turn is done (by odometry; what is left under half a step is no new
 view: odometry's error would otherwise add a turn of a few degrees). After a full turn with no
 usable view the robot drives a leg toward open space, chosen from the scans taken at the turn's
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from ..pose2d import wrap
-from ..recovery import NEEDS_SECOND, NO_TRIGGER, RecoveryResult
+from ..recovery import NEEDS_SECOND, NO_TRIGGER, NOT_RECOGNISED, RecoveryResult
 from .leg import HEADING_STEP, Surroundings
 from .params import SearchParams
 
@@ -74,6 +74,12 @@ class Finish:
     reason: Optional[str] = None  # why nothing is published (None: result.ok)
 
 
+def _progress(result):
+    """How far a frame got: no trigger, a trigger but no place, a place (its pose refused or
+    not). Another frame of a view that gets less far does not replace the view's result."""
+    return {NO_TRIGGER: 0, NOT_RECOGNISED: 1}.get(result.status, 2)
+
+
 class SearchPlan:
     def __init__(self, params: SearchParams, turns=True):
         self.p, self.turns = params, turns
@@ -94,8 +100,8 @@ class SearchPlan:
             while True:
                 for attempt in range(self.p.attempts_per_view):
                     look = yield Look(wait=self.p.retry_wait if attempt else 0.0)
-                    if attempt and look.status == NO_TRIGGER:
-                        continue  # someone stepped in front of the trigger: the result stands
+                    if attempt and _progress(look) < _progress(result):
+                        continue  # someone stepped in front: the view's earlier frame stands
                     result = look
                     if result.status == NEEDS_SECOND:
                         result = yield from self._second_sighting(result)
