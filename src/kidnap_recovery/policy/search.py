@@ -13,24 +13,27 @@
             action = plan.send(driven)   #   short of what is ahead; the m driven, by odometry
     action.result                        # ok: publish it; otherwise action.reason says why not
 
-A view with a trigger in sight but no place recognised is tried for attempts_per_view frames;
-then (or at once, when no trigger is in sight) the robot turns search_step, until a full turn
-is done (by odometry; what is left under half a step is no new view: odometry's error would
-otherwise add a turn of a few degrees). After a full turn with no usable view the robot drives
-a leg toward open space, chosen from the scans taken at the turn's stops (policy/leg.py: by the
-laser alone, it is lost), then turns again, drive_legs times at most; a spot where no heading is
-open ends the search there. The thesis only turns (docs/thesis_deviations.md). A room under the
-thesis's model (NEEDS_SECOND) turns by the first result's `turn` toward its second marker, then
-on by search steps, trying attempts_per_view frames at each stop, until the marker is seen or a
-full turn is done; the rotation between the sightings is what odometry measured. The recovery
-node (ros/recovery_node.py) and the evaluation (evaluation/campaigns.py) both run it.
+A view with a trigger in sight but no place recognised is tried for attempts_per_view frames,
+each after standing still retry_wait s (a person in front of an object walks on meanwhile; a
+retry that gets less far than an earlier frame of the view, a person having stepped in front
+of the trigger or an object, neither ends them nor replaces the view's result); then (or at once, when no trigger is in sight) the robot turns
+search_step, until a full turn is done (by odometry; what is left under half a step is no new
+view: odometry's error would otherwise add a turn of a few degrees). After a full turn with no
+usable view the robot drives a leg toward open space, chosen from the scans taken at the turn's
+stops (policy/leg.py: by the laser alone, it is lost), then turns again, drive_legs times at
+most; a spot where no heading is open ends the search there. The thesis only turns
+(docs/thesis_deviations.md). A room under the thesis's model (NEEDS_SECOND) turns by the first
+result's `turn` toward its second marker, then on by search steps, trying attempts_per_view
+frames at each stop, until the marker is seen or a full turn is done; the rotation between the
+sightings is what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
+(evaluation/campaigns.py) both run it.
 """
 import math
 from dataclasses import dataclass
 from typing import Optional
 
 from ..pose2d import wrap
-from ..recovery import NEEDS_SECOND, NO_TRIGGER, RecoveryResult
+from ..recovery import NEEDS_SECOND, NO_TRIGGER, NOT_RECOGNISED, RecoveryResult
 from .leg import HEADING_STEP, Surroundings
 from .params import SearchParams
 
@@ -39,11 +42,12 @@ FULL_TURN = 2 * math.pi
 
 @dataclass(frozen=True)
 class Look:
-    """Take a new frame and recover from it; with `first`, as the room's second sighting after
-    `rotation` (rad) of turning."""
+    """Take a new frame and recover from it, after standing still `wait` s; with `first`, as the
+    room's second sighting after `rotation` (rad) of turning."""
 
     first: Optional[RecoveryResult] = None
     rotation: float = 0.0
+    wait: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -70,6 +74,12 @@ class Finish:
     reason: Optional[str] = None  # why nothing is published (None: result.ok)
 
 
+def _progress(result):
+    """How far a frame got: no trigger, a trigger but no place, a place (its pose refused or
+    not). Another frame of a view that gets less far does not replace the view's result."""
+    return {NO_TRIGGER: 0, NOT_RECOGNISED: 1}.get(result.status, 2)
+
+
 class SearchPlan:
     def __init__(self, params: SearchParams, turns=True):
         self.p, self.turns = params, turns
@@ -88,8 +98,11 @@ class SearchPlan:
         while True:
             turned, around = 0.0, Surroundings()
             while True:
-                for _ in range(self.p.attempts_per_view):
-                    result = yield Look()
+                for attempt in range(self.p.attempts_per_view):
+                    look = yield Look(wait=self.p.retry_wait if attempt else 0.0)
+                    if attempt and _progress(look) < _progress(result):
+                        continue  # someone stepped in front: the view's earlier frame stands
+                    result = look
                     if result.status == NEEDS_SECOND:
                         result = yield from self._second_sighting(result)
                         if result.ok:
@@ -134,8 +147,8 @@ class SearchPlan:
         while not self._full(rotation):
             rotation += yield Turn(step, f"place {first.place} is a room: turning "
                                          f"{math.degrees(step):.0f}° to its second marker")
-            for _ in range(self.p.attempts_per_view):
-                result = yield Look(first, rotation)
+            for attempt in range(self.p.attempts_per_view):
+                result = yield Look(first, rotation, self.p.retry_wait if attempt else 0.0)
                 if result.status != NEEDS_SECOND:
                     return result
             step = math.copysign(self.p.search_step, first.turn)
