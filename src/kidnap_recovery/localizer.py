@@ -167,9 +167,12 @@ def beam_endpoints(poses, ranges, angles, laser_pose):
     cos_t, sin_t = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     lx = poses[:, 0] + cos_t * laser_pose[0] - sin_t * laser_pose[1]
     ly = poses[:, 1] + sin_t * laser_pose[0] + cos_t * laser_pose[1]
-    beam_yaw = poses[:, 2:3] + laser_pose[2] + np.asarray(angles)[None, :]
-    return (lx[:, None] + ranges[None, :] * np.cos(beam_yaw),
-            ly[:, None] + ranges[None, :] * np.sin(beam_yaw))
+    # each beam's direction by the angle sum (one cos and sin per pose and per beam, not per
+    # pair: half the time of the scan refinement's thousands of poses a frame)
+    beam = np.asarray(angles) + laser_pose[2]
+    cos_b, sin_b = np.cos(beam), np.sin(beam)
+    return (lx[:, None] + ranges * (cos_t[:, None] * cos_b - sin_t[:, None] * sin_b),
+            ly[:, None] + ranges * (sin_t[:, None] * cos_b + cos_t[:, None] * sin_b))
 
 
 class LikelihoodField:

@@ -258,6 +258,7 @@ class ScanMatcher:
         self.open = cv2.resize((to_free * gridmap.resolution <= self.OPEN_TOLERANCE).astype(
             np.uint8), (self.fine.shape[1], self.fine.shape[0]),
             interpolation=cv2.INTER_NEAREST).astype(bool)
+        self._fine_bordered = self._bordered(self.fine, self.field.max_dist)
         self._log_tables = {}
         # where a marker could hang: found once per map, here, not on a failed recovery's clock
         self.wall_spots = self._wall_spots(gridmap)
@@ -296,20 +297,32 @@ class ScanMatcher:
         inside = (col >= 0) & (row >= 0) & (col < self.fine.shape[1]) & (row < self.fine.shape[0])
         return row, col, inside
 
-    def _at_endpoints(self, table, off_map, poses, scan, beams):
-        """`table`'s values (a half-cell grid) at the beams' endpoints, `off_map` off it."""
+    @staticmethod
+    def _bordered(table, off_map):
+        """A half-cell grid with a one-cell border of `off_map` (_at_endpoints)."""
+        return np.pad(table, 1, constant_values=off_map)
+
+    def _at_endpoints(self, bordered, poses, scan, beams):
+        """The values of a half-cell grid (_bordered: its border reads as off it) at the
+        beams' endpoints. Cells are clamped into the border and read with one flat `take`:
+        twice as fast as masking the cells on the map, and the refinement's searches read
+        thousands of poses' beams a frame."""
         ranges, angles = beams
-        row, col, inside = self._fine_cells(*beam_endpoints(poses, ranges, angles, scan.mount))
-        out = np.full(row.shape, off_map, dtype=float)
-        out[inside] = table[row[inside], col[inside]]
-        return out
+        x, y = beam_endpoints(poses, ranges, angles, scan.mount)
+        grid = self.field.map
+        col = np.floor((x - grid.origin[0]) / self.fine_resolution)
+        row = np.floor((y - grid.origin[1]) / self.fine_resolution)
+        np.clip(col, -1, bordered.shape[1] - 2, out=col)
+        np.clip(row, -1, bordered.shape[0] - 2, out=row)
+        return bordered.take((row.astype(np.intp) + 1) * bordered.shape[1]
+                             + col.astype(np.intp) + 1)
 
     def _distances(self, poses, scan, beams):
         """Distances of the beams' endpoints to the nearest obstacle, looked up in the field
         interpolated to half cells (bilinear between cell centres): a nearest-cell lookup reads
         zero across a whole wall two cells thick, a flat top that leaves the pose free to slide
         a cell either way."""
-        return self._at_endpoints(self.fine, self.field.max_dist, poses, scan, beams)
+        return self._at_endpoints(self._fine_bordered, poses, scan, beams)
 
     def standable(self, poses):
         """Whether the robot can stand at each pose (N×3): its centre in the open, CLEARANCE
@@ -338,11 +351,13 @@ class ScanMatcher:
     def _log_table(self, log_floor):
         """Each half cell's log-likelihood of a beam ending there: a hit's, or in the open a
         short beam's where that is likelier (the larger, not the sum: near a wall the hit's
-        slope, and so the fit's precision, stay the likelihood field's)."""
+        slope, and so the fit's precision, stay the likelihood field's); bordered with the
+        floor (_bordered)."""
         if log_floor not in self._log_tables:
             hit = self.field.z_hit * np.exp(-self.fine ** 2 / (2 * self.SIGMA_HIT ** 2))
-            self._log_tables[log_floor] = np.log(np.maximum(hit, self.Z_SHORT * self.open)
-                                                 + math.exp(log_floor))
+            self._log_tables[log_floor] = self._bordered(
+                np.log(np.maximum(hit, self.Z_SHORT * self.open) + math.exp(log_floor)),
+                log_floor)
         return self._log_tables[log_floor]
 
     WALL_STEP = 0.1  # m between the wall spots where a marker could hang (wall_spots)
@@ -428,7 +443,7 @@ class ScanMatcher:
         table = self._log_table(log_floor)
 
         def log_lik(poses, per_beam=False):
-            each = self._at_endpoints(table, log_floor, np.atleast_2d(poses), scan, beams)
+            each = self._at_endpoints(table, np.atleast_2d(poses), scan, beams)
             return each if per_beam else each.sum(axis=1)
         return log_lik, len(beams[0]) * float(table.max())
 
