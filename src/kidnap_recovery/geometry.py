@@ -616,7 +616,19 @@ def estimate_pose(place, detection, pattern, camera, mount, model=DEFAULT_MODEL,
     sigma_px: nominal pixel noise of the matched points (PnP covariance floor).
     """
     if model == "pnp":
-        return _pnp_pose(place, detection, pattern, camera, mount, sigma_px)
+        fits = getattr(detection, "pnp_fits", None)  # a TriggerDetection's, fitted once
+        if fits is None:
+            return _pnp_pose(place, detection, pattern, camera, mount, sigma_px)
+        key = (place.marker, camera.fx, camera.fy, camera.cx, camera.cy,
+               tuple(camera.distortion), dataclasses.astuple(mount), sigma_px)
+        if key not in fits:
+            try:
+                fits[key] = _pnp_pose(place, detection, pattern, camera, mount, sigma_px)
+            except PoseError as e:
+                fits[key] = e
+        if isinstance(fits[key], PoseError):
+            raise fits[key]
+        return fits[key]
     if model == "thesis":
         if mount.pitch:
             raise ValueError("the thesis's model needs a level camera (mount pitch 0)")

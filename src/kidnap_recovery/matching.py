@@ -32,7 +32,7 @@ and "matched" would mean little; with it a detection also says where the object 
 """
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Dict, Iterable, List
 
 import cv2
@@ -175,6 +175,9 @@ class TriggerDetection:
     scene_points: np.ndarray  # Nx2 inliers, scene px
     n_matches: int  # pairs passing the ratio test
     n_inliers: int
+    # geometry.estimate_pose's PnP fits of this sighting, by marker: the copies check, the
+    # views' prediction, the pose and the scan's tiebreak of one frame fit each marker once
+    pnp_fits: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def centre(self):
@@ -213,6 +216,9 @@ class _OrbPattern:
 # setting aside the keypoints within its outline grown by this share (its border's features)
 MAX_TRIGGER_COPIES = 4
 COPY_MARGIN = 0.25
+# ... and each pattern keypoint's this many nearest scene keypoints found once, the two
+# nearest of those not set aside read from them for the next copy (_two_nearest_kept)
+COPY_NEIGHBOURS = 8
 
 
 class TriggerDetector:
@@ -236,7 +242,6 @@ class TriggerDetector:
                          for p in patterns}
         if not self.patterns:
             raise InputError("no patterns to detect")
-        self._bf = cv2.BFMatcher(cv2.NORM_HAMMING)
 
     def detect(self, gray, ids=None, copies=False) -> List[TriggerDetection]:
         """Every pattern found in `gray` (ids: restrict to these), most inliers first.
@@ -254,11 +259,13 @@ class TriggerDetector:
         found = []
         for pid in (ids if ids is not None else self.patterns):
             pat = self.patterns[pid]
+            nearest = _hamming_knn(pat.descriptors, desc, COPY_NEIGHBOURS if copies else 2)
             keep = np.ones(len(scene_pts), bool)
             for _ in range(MAX_TRIGGER_COPIES if copies else 1):
                 if keep.sum() < self.min_inliers:
                     break
-                det = self._detect_one(pat, desc[keep], scene_pts[keep], max_area)
+                det = self._detect_one(pat, _two_nearest_kept(nearest, keep, pat, desc),
+                                       scene_pts, max_area)
                 if det is None:
                     break
                 found.append(det)
@@ -276,8 +283,11 @@ class TriggerDetector:
                                                      firstLevel=first, **self._orb)
         return self._scene_orbs[first]
 
-    def _detect_one(self, pat, desc, scene_pts, max_area):
-        qi, ti, _ = ratio_pairs(self._bf.knnMatch(pat.descriptors, desc, k=2), self.ratio)
+    def _detect_one(self, pat, nearest, scene_pts, max_area):
+        """The pattern's best copy among the scene keypoints, from each pattern keypoint's two
+        nearest (_two_nearest_kept), or None."""
+        qi, ti, _ = nearest_pairs(np.arange(len(nearest[0])), nearest[1][:, 0], *nearest[0].T,
+                                  self.ratio)
         if len(qi) < self.min_inliers:
             return None
         src, dst = pat.points[qi], scene_pts[ti]
@@ -289,6 +299,35 @@ class TriggerDetector:
             return None
         return TriggerDetection(pat.id, H, corners, src[inl].astype(np.float64),
                                 dst[inl].astype(np.float64), len(qi), int(inl.sum()))
+
+
+def _hamming_knn(query, train, k):
+    """(distances, train indices), each len(query) × k: every query descriptor's k nearest
+    train descriptors by Hamming distance, nearest first, ties in train order (what
+    BFMatcher.knnMatch returns, as arrays: no DMatch objects to read one by one)."""
+    dist, idx = cv2.batchDistance(query, train, cv2.CV_32S, normType=cv2.NORM_HAMMING,
+                                  K=min(k, len(train)))
+    return dist, idx
+
+
+def _two_nearest_kept(nearest, keep, pat, desc):
+    """(distances, train indices) of each pattern keypoint's two nearest scene keypoints among
+    those `keep`s: the first two kept of its nearest found (_hamming_knn); searched again
+    among the kept for the few whose nearest were nearly all set aside. The same as a search
+    among the kept alone, whose ties also fall in train order."""
+    dist, idx = nearest
+    kept = keep[idx]
+    if kept.all():
+        return dist[:, :2], idx[:, :2]
+    col = np.argsort(~kept, axis=1, kind="stable")[:, :2]  # the first two kept columns
+    rows = np.arange(len(idx))[:, None]
+    dist, idx = dist[rows, col].copy(), idx[rows, col].copy()
+    short = np.flatnonzero(kept.sum(axis=1) < 2)
+    if len(short):
+        kept_idx = np.flatnonzero(keep)
+        d, i = _hamming_knn(pat.descriptors[short], desc[kept_idx], 2)
+        dist[short], idx[short] = d, kept_idx[i]
+    return dist, idx
 
 
 def _near_quad(points, corners, margin):
@@ -306,22 +345,30 @@ def ratio_pairs(knn, ratio):
 
     Returns (query indices, train indices, d1/d2 ratios) as arrays.
     """
-    best = {}
-    for m in knn:
-        if len(m) < 2:
-            continue
-        a, b = m
-        if b.distance <= 0 or a.distance >= ratio * b.distance:
-            continue
-        r = a.distance / b.distance
-        if a.trainIdx not in best or r < best[a.trainIdx][1]:
-            best[a.trainIdx] = (a.queryIdx, r)
-    if not best:
+    pairs = [(m[0].queryIdx, m[0].trainIdx, m[0].distance, m[1].distance)
+             for m in knn if len(m) >= 2]
+    if not pairs:
         return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
-    t = np.fromiter(best.keys(), int)
-    q = np.array([best[k][0] for k in best], int)
-    r = np.array([best[k][1] for k in best], float)
-    return q, t, r
+    query, train, d1, d2 = (np.array(c) for c in zip(*pairs))
+    return nearest_pairs(query, train, d1, d2, ratio)
+
+
+def nearest_pairs(query, train, d1, d2, ratio):
+    """ratio_pairs on arrays: each query's nearest train index and the distances to its two
+    nearest, in query order. Of the pairs that pass, one per train keypoint, the lowest ratio
+    (the first query on a tie), in the order the train keypoints are first met."""
+    d1, d2 = np.asarray(d1, float), np.asarray(d2, float)
+    ok = (d2 > 0) & (d1 < ratio * d2)
+    query, train = np.asarray(query, int)[ok], np.asarray(train, int)[ok]
+    r = d1[ok] / d2[ok]
+    if not len(query):
+        return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+    _, first_met = np.unique(train, return_index=True)
+    best = np.lexsort((query, r, train))  # by train keypoint, then ratio, then query
+    ranked = train[best]
+    best = best[np.r_[True, ranked[1:] != ranked[:-1]]]  # each train keypoint's best pair
+    best = best[np.argsort(first_met, kind="stable")]
+    return query[best], train[best], r[best]
 
 
 def roi_around(detection, size_m, frame_shape, half_size_m):

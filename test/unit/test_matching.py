@@ -10,8 +10,8 @@ from conftest import REPO
 from kidnap_recovery import artwork, scenes
 from kidnap_recovery.library import Library
 from kidnap_recovery.matching import (ObjectMatcher, SceneFeatures, TriggerDetector,
-                                      homography_inliers, match_confidence, quad_is_sane,
-                                      ratio_pairs)
+                                      _hamming_knn, _two_nearest_kept, homography_inliers,
+                                      match_confidence, quad_is_sane, ratio_pairs)
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 
@@ -60,6 +60,32 @@ def test_ratio_test_and_one_pair_per_scene_keypoint():
     q, t, r = ratio_pairs(knn, 0.7)
     got = sorted(zip(q.tolist(), t.tolist(), r.round(3).tolist()))
     assert got == [(0, 5, 0.1), (3, 4, 0.6)]
+
+
+def test_pairs_come_in_the_order_their_scene_keypoints_are_first_met():
+    # the homography's sampling sees the pairs in this order: it must not depend on the ratios
+    knn = [[cv2.DMatch(0, 9, 50.0), cv2.DMatch(0, 1, 100.0)],
+           [cv2.DMatch(1, 3, 20.0), cv2.DMatch(1, 1, 100.0)],
+           [cv2.DMatch(2, 9, 10.0), cv2.DMatch(2, 1, 100.0)],  # scene point 9 again, kept
+           [cv2.DMatch(3, 3, 20.0), cv2.DMatch(3, 1, 100.0)]]  # a tie: the first query kept
+    q, t, r = ratio_pairs(knn, 0.7)
+    assert q.tolist() == [2, 1] and t.tolist() == [9, 3] and r.tolist() == [0.1, 0.2]
+
+
+def test_two_nearest_kept_are_those_of_a_search_among_the_kept_alone():
+    # what the copies check reads for a pattern's next copy, ties (coarse descriptors) included
+    rng = np.random.default_rng(3)
+    query = (rng.integers(0, 256, (300, 32)) // 64).astype(np.uint8)
+    train = (rng.integers(0, 256, (200, 32)) // 64).astype(np.uint8)
+    train[:40] = query[:40]  # a copy's keypoints: their nearest are the ones set aside
+    keep = np.ones(len(train), bool)
+    keep[:40] = keep[100:110] = False
+    pat = type("Pattern", (), {"descriptors": query})
+    dist, idx = _two_nearest_kept(_hamming_knn(query, train, 8), keep, pat, train)
+    kept = np.flatnonzero(keep)
+    knn = cv2.BFMatcher(cv2.NORM_HAMMING).knnMatch(query, train[kept], k=2)
+    assert np.array_equal(idx, [[kept[m.trainIdx] for m in row] for row in knn])
+    assert np.array_equal(dist, [[m.distance for m in row] for row in knn])
 
 
 def test_quad_sanity():
