@@ -12,6 +12,7 @@ The thesis publishes the pose and lets amcl filter it; we check first, so that a
 never published: a place confidence under `min_confidence` or a scan that contradicts the map is
 a failure the caller can retry (turn, take another frame), not a pose.
 """
+import copy
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -267,7 +268,16 @@ class ScanMatcher:
         self.map_sigma = map_sigma if np.ndim(map_sigma) else float(map_sigma)
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
+        self.seed = seed
         self.rng = np.random.default_rng(seed)
+
+    def restarted(self):
+        """This matcher with its random stream from the start, its map's tables shared: the
+        evaluation's fresh Recoverer per trial pays for the likelihood table once, as a node
+        does once per map, not on every recovery's clock (11 ms)."""
+        again = copy.copy(self)
+        again.rng = np.random.default_rng(self.seed)
+        return again
 
     # float32 ranges at range_max read a hair under a float64 range_max: no-returns all the same
     MAX_RANGE_TOLERANCE = 1e-4  # m
@@ -659,8 +669,10 @@ class Recoverer:
 
     def __init__(self, library, camera, mount, gridmap=None, pose_model="pnp", calibration=None,
                  min_confidence=MIN_CONFIDENCE, min_scan_agreement=0.6, refine=True, recognizer=None,
-                 map_sigma=None, **recognizer_args):
-        """map_sigma: the map's own error (m), if known (ScanMatcher)."""
+                 map_sigma=None, scan_matcher=None, **recognizer_args):
+        """map_sigma: the map's own error (m), if known (ScanMatcher). scan_matcher: another
+        Recoverer's of the same map and map_sigma, to share its tables (ScanMatcher.restarted),
+        as recognizer shares the described library."""
         self.library, self.camera, self.mount = library, camera, mount
         self.pose_model, self.calibration = pose_model, calibration
         self.min_scan_agreement = min_scan_agreement
@@ -668,7 +680,8 @@ class Recoverer:
         self.recognizer = recognizer or Recognizer(library, min_confidence=min_confidence,
                                                    camera=camera, mount=mount, gridmap=gridmap,
                                                    **recognizer_args)
-        self.scan_matcher = (ScanMatcher(gridmap, map_sigma=map_sigma) if gridmap is not None
+        self.scan_matcher = (scan_matcher.restarted() if scan_matcher is not None
+                             else ScanMatcher(gridmap, map_sigma=map_sigma) if gridmap is not None
                              else None)
         self.gridmap = gridmap
         self.wall_distance = gridmap.distance_to_obstacle() if gridmap is not None else None

@@ -73,3 +73,18 @@ def test_a_marker_estimate_vaguer_than_the_laser_reaches_is_not_refined(recovere
     just = marker_estimate(place_b, (laser_reach - 0.5, 0.5, 0.3))
     _, _, _, rejected = recoverer.scan_check(place_b, just, scan_at(MARKER_POSE))
     assert rejected is None or "farther than the laser reaches" not in rejected
+
+
+def test_a_recoverer_sharing_a_scan_matcher_refines_as_a_fresh_one(lib, place_b):
+    # the evaluation's fresh Recoverer per trial shares the map's tables, not the random stream
+    gridmap = WORLD.to_gridmap()
+    first = Recoverer(lib, WORLD.camera, WORLD.camera_mount, gridmap)
+    scan = scan_at((20.05, 1.45, 0.01))
+    once = first.scan_check(place_b, marker_estimate(place_b), scan)[0]
+    shared = Recoverer(lib, WORLD.camera, WORLD.camera_mount, gridmap,
+                       recognizer=first.recognizer, scan_matcher=first.scan_matcher)
+    assert shared.scan_matcher._log_tables is first.scan_matcher._log_tables
+    again = shared.scan_check(place_b, marker_estimate(place_b), scan)[0]
+    assert (again.x, again.y, again.yaw) == (once.x, once.y, once.yaw)
+    twice = first.scan_check(place_b, marker_estimate(place_b), scan)[0]  # its stream moved on
+    assert (twice.x, twice.y) != (once.x, once.y)

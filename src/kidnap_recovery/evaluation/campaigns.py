@@ -97,19 +97,19 @@ class Evaluation:
         # map is taken as a SLAM map (the ScanMatcher's default)
         self.map_sigma = None if gridmap is not None else self.setup.map_sigma()
         self.floor = own if gridmap is None else gridmap.restricted_to(own)  # kidnaps land here
-        self._recognizer = None
+        self._recognizer = self._scan_matcher = None
         self._sims, self._cases = {}, {}
 
     # -- plumbing -----------------------------------------------------------------------------
     def recoverer(self):
         """A fresh Recoverer (its scan matcher's random stream restarts) sharing the described
-        library."""
+        library and the scan matcher's tables of the map."""
         p = self.params.publish
         rec = Recoverer(self.setup.library, self.setup.camera, self.setup.mount, self.gridmap,
                         pose_model=self.pose_model, recognizer=self._recognizer,
                         min_confidence=p.min_confidence, min_scan_agreement=p.min_scan_agreement,
-                        map_sigma=self.map_sigma)
-        self._recognizer = rec.recognizer
+                        map_sigma=self.map_sigma, scan_matcher=self._scan_matcher)
+        self._recognizer, self._scan_matcher = rec.recognizer, rec.scan_matcher
         return rec
 
     def sim(self, world, campaign):
