@@ -38,7 +38,10 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         and counts for a holder only if it landed where that holder predicts it (found in any
         holder's view), or where a holder laid out alike predicts it (both predictions within
         both tolerances of each other: where it landed cannot tell them apart); a miss weighs
-        by how findable the object was there (detectability.py)
+        by how findable the object was there (detectability.py). Once found in one holder's
+        view, it is not searched in the others': where it landed decides (it is one object,
+        seen once; a holder predicting it elsewhere takes it as a place without it, as when
+        its own view was searched and missed)
     second look: when the winner fails its confirmation, the objects the early stop never
         reached are tested too, and a place that then leads alone and holds the most of the
         objects found is the answer
@@ -368,7 +371,9 @@ class _Frame:
         results, weights, per_view = {}, {}, {}
         for pid, view in views.items():
             per_view[pid] = view.to_dict()
-            if view.testable:
+            if view.testable and any(r.matched for r in results.values()):
+                per_view[pid].update(searched=False)  # found already: its landing decides
+            elif view.testable:
                 results[pid] = self._match_view(oid, view)
                 weights[pid] = self._findable(oid, view)
                 per_view[pid].update(matched=results[pid].matched,
@@ -379,6 +384,7 @@ class _Frame:
             plain = self.rec.matcher.match(self.scene(), oid)
             for pid in free:
                 results[pid], weights[pid] = plain, 1.0
+        hits = [r for r in results.values() if r.matched]
         landed = {pid for pid, r in results.items() if r.matched}
         found = [results[pid] for pid in landed if pid in views]
         for pid, view in views.items():  # found in another holder's view, where this one's is
@@ -391,7 +397,7 @@ class _Frame:
             per_view[pid].update(matched=True, shared=True, alike=True)
         landed = frozenset(landed)
         if landed:
-            best = max((results[pid] for pid in landed), key=lambda r: r.details["n_inliers"])
+            best = max(hits, key=lambda r: r.details["n_inliers"])
             counts = landed
         else:
             best = max(results.values(), key=lambda r: r.confidence)

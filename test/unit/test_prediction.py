@@ -12,6 +12,7 @@ import pytest
 from conftest import REPO
 from kidnap_recovery.matching import TriggerDetector, to_gray
 from kidnap_recovery.prediction import OCCLUDED, OUT_OF_VIEW, ViewPredictor
+from kidnap_recovery import recognition
 from kidnap_recovery.recognition import Recognizer
 from kidnap_recovery.sim.renderer import Renderer
 from kidnap_recovery.sim.world import World
@@ -433,3 +434,22 @@ def test_the_landing_tolerance_holds_the_layouts_survey(lib):
     narrow = dataclasses.replace(lib, places={"F": surveyed})
     assert ViewPredictor(narrow, renderer.camera, renderer.mount, GRID).predict(
         found, [surveyed])[("F", "chair_2")].tolerance_m < view.tolerance_m - 0.05
+
+
+def test_an_object_found_is_not_searched_again_in_its_other_holders_views(lib, guided,
+                                                                          monkeypatch):
+    """Facing D, its door is found in D's view: F's view of the door (elsewhere on the wall) is
+    not searched, and the match, landing where D predicts it and not where F does, counts for D
+    alone, as it did when F's view was searched and missed."""
+    searched = []
+    match_region = recognition._Frame._match_region
+    monkeypatch.setattr(recognition._Frame, "_match_region", lambda self, oid, view: (
+        searched.append((view.place, oid)), match_region(self, oid, view))[1])
+    r = guided.recognize(Renderer(WORLD).render(facing(lib, "D", 4.5, 0.3, turn=0.0)))
+    door = next(x for x in r.vote.reports + r.confirmations if x.object == "door")
+    views = door.details["views"]
+    assert door.matched and views["D"]["matched"] and not views["D"].get("shared")
+    assert views["F"]["predicted"] == "in_view" and views["F"]["searched"] is False
+    assert ("F", "door") not in searched and searched.count(("D", "door")) == 1
+    assert "D" in door.counts_for and "F" not in door.counts_for
+    assert r.place is not None and r.place.id == "D"
