@@ -2,7 +2,7 @@
 """Recognition time per frame: the Broun Hall library (6 places) against a generated 60-place
 one, at 640x480 and 1280x720, in the same run. Prints a markdown table.
 
-    python3 bench/recognition.py [--seeds 3] [--layout-frames 60]
+    python3 bench/recognition.py [--seeds 3] [--layout-frames 60] [--layout-seeds 1 2 3]
 
 The 60-place library keeps A-F and adds 54 hallway places made of 2-4 objects drawn from the
 9 Broun Hall objects and 36 generated posters (images in a temporary directory); no place's
@@ -12,7 +12,8 @@ With the layout (predicted views, guided matching: the recognizer the node runs)
 generated place copies the marker and the layout slots of one of A-F (in turn), its objects
 hung in those slots, so every one of them is predicted in the frame and tested where the early
 stop reaches it; the generated posters' detectability is poster_1's. Frames are the simulated
-Broun Hall at 1280x720 (bench/guided_recognition.py's poses, seed 1), the same for both.
+Broun Hall at 1280x720 (bench/guided_recognition.py's poses, one set per --layout-seeds seed),
+the same for both; the ratio is given per seed, and the CPU time's mean and min-max over them.
 Each row's libraries run interleaved on the same frames, frame by frame (the order alternating),
 after one untimed warm-up frame each, so the machine's load weighs on both alike.
 The thesis's recovery ran at 1.2 s per frame (§4.3.3). OpenCV runs on one thread; "CPU ms"
@@ -91,8 +92,10 @@ def big_layout_library(base, tmp, n_places=60, n_posters=36, seed=0):
     return Library.from_dict(data, source="<bench 60 places, laid out>", base_dir=tmp)
 
 
-def layout_rows(base, tmp, n_frames):
-    """Guided recognition, 6 against ~60 laid-out places, on the same rendered frames."""
+def layout_rows(base, tmp, n_frames, seeds):
+    """Guided recognition, 6 against ~60 laid-out places, on the same rendered frames (poses
+    and the renderer's noise drawn from each seed): per seed, the 60-place / 6-place ratios of
+    the mean wall and CPU times."""
     from guided_recognition import CONFIG, poses
     from kidnap_recovery.detectability import Detectability
     from kidnap_recovery.matching import ObjectMatcher, to_gray
@@ -100,20 +103,29 @@ def layout_rows(base, tmp, n_frames):
     from kidnap_recovery.sim.world import World
 
     world = World.load(os.path.join(CONFIG, "world.yaml"))
-    renderer = Renderer(world, rng=np.random.default_rng(1))  # the same frames every run
     big = big_layout_library(base, tmp)
     model = Detectability.for_library(base, ObjectMatcher(base))
     table = {o: model.table.get(o, model.table["poster_1"]) for o in big.objects}
+    renderer = Renderer(world)
     recs = {name: Recognizer(lib, camera=renderer.camera, mount=renderer.mount,
                              gridmap=world.to_gridmap(), detectability=Detectability(table))
             for name, lib in (("Broun Hall", base), ("generated", big))}
-    frames = [(pid, renderer.render(pose)) for pid, pose in poses(base, n_frames, 1)]
-    frames = [(p, f) for p, f in frames if recs["generated"].detector.detect(to_gray(f))]
+    ratios = {}
+    for seed in seeds:
+        renderer = Renderer(world, rng=np.random.default_rng(seed))  # the same frames every run
+        frames = [(pid, renderer.render(pose)) for pid, pose in poses(base, n_frames, seed)]
+        frames = [(p, f) for p, f in frames if recs["generated"].detector.detect(to_gray(f))]
+        ratios[seed] = _layout_seed(recs, (base, big), frames, seed)
+    return ratios
+
+
+def _layout_seed(recs, libs, frames, seed):
     means = {}
     for (name, lib), (times, cpu, tested, correct, st) in zip(
-            (("Broun Hall", base), ("generated", big)), run(list(recs.values()), frames)):
+            zip(recs, libs), run(list(recs.values()), frames)):
         means[name] = statistics.mean(times), statistics.mean(cpu)
-        print(f"| {name}, layout | {len(lib.places)} | {len(lib.objects)} | 1280x720 rendered | "
+        print(f"| {name}, layout, seed {seed} | {len(lib.places)} | {len(lib.objects)} | "
+              f"1280x720 rendered | "
               f"{1000 * means[name][0]:.0f} | {1000 * max(times):.0f} | "
               f"{1000 * means[name][1]:.0f} | "
               f"{1000 * st['trigger']:.0f} / {1000 * st.get('describe', 0):.0f} / "
@@ -149,7 +161,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=3, help="frames per place and size (default 3)")
     ap.add_argument("--layout-frames", type=int, default=60,
-                    help="rendered poses for the layout rows (0: none; default 60)")
+                    help="rendered poses per seed for the layout rows (0: none; default 60)")
+    ap.add_argument("--layout-seeds", type=int, nargs="+", default=[1, 2, 3],
+                    help="seeds of the layout rows' poses and renderer noise (default 1 2 3)")
     args = ap.parse_args(argv)
     cv2.setNumThreads(1)  # one core, as on a robot busy with other nodes
     base = Library.load(LIB)
@@ -178,14 +192,19 @@ def main(argv=None):
                       f"{1000 * st['trigger']:.0f} / {1000 * st.get('describe', 0):.0f} / "
                       f"{1000 * (st.get('vote', 0) + st.get('confirm', 0)):.0f} | "
                       f"{statistics.mean(tested):.1f} | {correct}/{len(frames)} |")
-        ratio = layout_rows(base, tmp, args.layout_frames) if args.layout_frames else None
+        ratios = (layout_rows(base, tmp, args.layout_frames, args.layout_seeds)
+                  if args.layout_frames else {})
         print()
         for label in FRAMES:
             print(f"{label}: 60-place / 6-place time ratio "
                   f"{means['generated', label] / means['Broun Hall', label]:.2f}")
-        if ratio is not None:
-            print(f"1280x720 rendered, layout: 60-place / 6-place time ratio {ratio[0]:.2f} "
-                  f"(CPU time {ratio[1]:.2f})")
+        for seed, (wall, cpu) in ratios.items():
+            print(f"1280x720 rendered, layout, seed {seed}: 60-place / 6-place time ratio "
+                  f"{wall:.2f} (CPU time {cpu:.2f})")
+        if ratios:
+            cpu = [c for _, c in ratios.values()]
+            print(f"1280x720 rendered, layout: CPU time ratio {statistics.mean(cpu):.2f} "
+                  f"({min(cpu):.2f}-{max(cpu):.2f} over seeds {', '.join(map(str, ratios))})")
 
 
 if __name__ == "__main__":
