@@ -373,6 +373,7 @@ class _Frame:
             per_view[pid] = view.to_dict()
             if view.testable and any(r.matched for r in results.values()):
                 per_view[pid].update(searched=False)  # found already: its landing decides
+                self._asked.add((pid, oid))  # no region grows over it (_companions)
             elif view.testable:
                 results[pid] = self._match_view(oid, view)
                 weights[pid] = self._findable(oid, view)

@@ -309,6 +309,7 @@ def test_a_match_is_shared_by_holders_laid_out_alike_whatever_their_landing_chec
     frame.places = list(lib.places.values())
     frame._views = lambda oid: views
     frame._match_view = lambda oid, view: results[view.place]
+    frame._asked = set()  # the views matched so far (found in L1's: L4's and X's are not)
     assert not _Frame._lands_found(frame, results["L1"], "water_fountain", views["L4"])
     report = frame.test("water_fountain")
     assert report.matched and report.counts_for == {"L1", "L4"}
