@@ -100,23 +100,35 @@ def test_occluded_when_the_map_hides_it(lib):
         moved.places["A"]])[("A", "fire_alarm")].status != OCCLUDED
 
 
-def test_far_away_nothing_hides_what_the_arc_about_the_marker_may_see(lib, monkeypatch):
-    """9.5 m from A, a post on the map a third of the way from the fire alarm to the camera
-    hides it from the estimated camera and its 1-σ points, not from the pose turned about the
-    marker by the arc PnP leaves open there: not occluded (with no arc it would be)."""
-    from kidnap_recovery import prediction
+def _alarm_from_afar(lib, share):
+    """(renderer, the trigger found 9.5 m in front of A, the point 1/share of the way from A's
+    fire alarm to the camera)."""
     renderer = Renderer(WORLD, effects=CLEAN)
     detector = TriggerDetector(list(lib.triggers.values()))
     pose = facing(lib, "A", 9.5, 0.0, turn=0.0)
     found = detector.detect(to_gray(renderer.render_clean(pose)))[0]
     (cx, cy, _), _ = renderer.camera_pose(pose)
     alarm = lib.places["A"].layout["fire_alarm"]
-    post = np.array([alarm.x, alarm.y]) + (np.array([cx, cy]) - [alarm.x, alarm.y]) / 3
+    return renderer, found, (np.array([alarm.x, alarm.y])
+                             + (np.array([cx, cy]) - [alarm.x, alarm.y]) / share)
+
+
+def _with_post(at, radius):
+    """GRID with an occupied disc of `radius` m at `at`."""
     grid = dataclasses.replace(GRID, data=GRID.data.copy())
     rows, cols = np.mgrid[0:grid.height, 0:grid.width]
     x, y = grid.cell_to_world(rows, cols)
-    grid.data[np.hypot(x - post[0], y - post[1]) < 0.25] = 100
-    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, grid)
+    grid.data[np.hypot(x - at[0], y - at[1]) < radius] = 100
+    return grid
+
+
+def test_far_away_nothing_hides_what_the_arc_about_the_marker_may_see(lib, monkeypatch):
+    """9.5 m from A, a post on the map a third of the way from the fire alarm to the camera
+    hides it from the estimated camera and its 1-σ points, not from the pose turned about the
+    marker by the arc PnP leaves open there: not occluded (with no arc it would be)."""
+    from kidnap_recovery import prediction
+    renderer, found, post = _alarm_from_afar(lib, 3)
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, _with_post(post, 0.25))
     assert predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].testable
     monkeypatch.setattr(prediction, "ARC_PER_M", 0.0)
     assert predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].status == OCCLUDED
@@ -128,21 +140,11 @@ def test_a_speck_on_the_map_hides_nothing(lib, monkeypatch):
     walls of (mapworld.wall_mask), as what blocks the planner's sight is."""
     from kidnap_recovery import prediction
     monkeypatch.setattr(prediction, "ARC_PER_M", 0.0)  # the estimated camera and its σ points
-    renderer = Renderer(WORLD, effects=CLEAN)
-    detector = TriggerDetector(list(lib.triggers.values()))
-    pose = facing(lib, "A", 9.5, 0.0, turn=0.0)
-    found = detector.detect(to_gray(renderer.render_clean(pose)))[0]
-    (cx, cy, _), _ = renderer.camera_pose(pose)
-    alarm = lib.places["A"].layout["fire_alarm"]
     # near the alarm, where its rays from every σ point of the camera are within the speck
-    at = np.array([alarm.x, alarm.y]) + (np.array([cx, cy]) - [alarm.x, alarm.y]) / 10
+    renderer, found, at = _alarm_from_afar(lib, 10)
 
     def with_post(radius):
-        grid = dataclasses.replace(GRID, data=GRID.data.copy())
-        rows, cols = np.mgrid[0:grid.height, 0:grid.width]
-        x, y = grid.cell_to_world(rows, cols)
-        grid.data[np.hypot(x - at[0], y - at[1]) < radius] = 100
-        predictor = ViewPredictor(lib, renderer.camera, renderer.mount, grid)
+        predictor = ViewPredictor(lib, renderer.camera, renderer.mount, _with_post(at, radius))
         return predictor.predict(found, [lib.places["A"]])[("A", "fire_alarm")].status
     assert with_post(0.06) is None  # a speck: tested
     assert with_post(0.25) == OCCLUDED  # a post
