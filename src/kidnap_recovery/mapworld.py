@@ -92,10 +92,9 @@ def _kernel(shape, size_m, resolution):
 def solid_mask(grid):
     """What walls are made of, and what blocks sight: steps 1-3 of the module's rule, as a
     bool (h, w) mask (closed occupied cells and unknown regions, specks of either left out)."""
-    closed = _closed(grid)
+    closed, speck = _closed(grid), _cells(SPECK_M2, grid.resolution)
     unknown = (grid.data == UNKNOWN) & ~closed
-    return _drop_small(closed, _cells(SPECK_M2, grid.resolution)) | _drop_small(
-        unknown, _cells(SPECK_M2, grid.resolution))
+    return _drop_small(closed, speck) | _drop_small(unknown, speck)
 
 
 def wall_mask(grid):

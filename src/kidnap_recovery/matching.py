@@ -305,9 +305,8 @@ def _hamming_knn(query, train, k):
     """(distances, train indices), each len(query) × k: every query descriptor's k nearest
     train descriptors by Hamming distance, nearest first, ties in train order (what
     BFMatcher.knnMatch returns, as arrays: no DMatch objects to read one by one)."""
-    dist, idx = cv2.batchDistance(query, train, cv2.CV_32S, normType=cv2.NORM_HAMMING,
-                                  K=min(k, len(train)))
-    return dist, idx
+    return cv2.batchDistance(query, train, cv2.CV_32S, normType=cv2.NORM_HAMMING,
+                             K=min(k, len(train)))
 
 
 def _two_nearest_kept(nearest, keep, pat, desc):

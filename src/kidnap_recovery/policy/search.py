@@ -15,18 +15,18 @@
 
 A view with a trigger in sight but no place recognised is tried for attempts_per_view frames,
 each after standing still retry_wait s (a person in front of an object walks on meanwhile; a
-retry that gets less far than an earlier frame of the view, a person having stepped in front
-of the trigger or an object, neither ends them nor replaces the view's result); then (or at once, when no trigger is in sight) the robot turns
-search_step, until a full turn is done (by odometry; what is left under half a step is no new
-view: odometry's error would otherwise add a turn of a few degrees). After a full turn with no
-usable view the robot drives a leg toward open space, chosen from the scans taken at the turn's
-stops (policy/leg.py: by the laser alone, it is lost), then turns again, drive_legs times at
-most; a spot where no heading is open ends the search there. The thesis only turns
-(docs/thesis_deviations.md). A room under the thesis's model (NEEDS_SECOND) turns by the first
-result's `turn` toward its second marker, then on by search steps, trying attempts_per_view
-frames at each stop, until the marker is seen or a full turn is done; the rotation between the
-sightings is what odometry measured. The recovery node (ros/recovery_node.py) and the evaluation
-(evaluation/campaigns.py) both run it.
+retry that gets less far than an earlier frame of the view, a person having stepped in front of
+the trigger or an object, neither ends them nor replaces the view's result); then (or at once,
+when no trigger is in sight) the robot turns search_step, until a full turn is done (by
+odometry; what is left under half a step is no new view: odometry's error would otherwise add a
+turn of a few degrees). After a full turn with no usable view the robot drives a leg toward open
+space, chosen from the scans taken at the turn's stops (policy/leg.py: by the laser alone, it is
+lost), then turns again, drive_legs times at most; a spot where no heading is open ends the
+search there. The thesis only turns (docs/thesis_deviations.md). A room under the thesis's model
+(NEEDS_SECOND) turns by the first result's `turn` toward its second marker, then on by search
+steps, trying attempts_per_view frames at each stop, until the marker is seen or a full turn is
+done; the rotation between the sightings is what odometry measured. The recovery node
+(ros/recovery_node.py) and the evaluation (evaluation/campaigns.py) both run it.
 """
 import math
 from dataclasses import dataclass

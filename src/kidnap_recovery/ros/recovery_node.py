@@ -13,8 +13,8 @@ Parameters: config/recovery.yaml (policy/params.py reads them).
 What it decides lives in the policies (src/kidnap_recovery/policy/): when the robot looks
 kidnapped (KidnapWatch), which inputs are missing and when a waiting recovery is reported
 (InputHealth, PendingRequest), how it looks, retries, turns and drives on (SearchPlan),
-whether a pose goes out (PublicationGate). This module turns messages into their inputs and their answers
-into messages, frames, turns and legs.
+whether a pose goes out (PublicationGate). This module turns messages into their inputs and
+their answers into messages, frames, turns and legs.
 
 Threads: rospy's callbacks store what arrives (recovery_inputs.Inputs) and wake the main loop;
 the health timer reports the inputs on ~status; ~recover asks and waits for the outcome. The
