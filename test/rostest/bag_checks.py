@@ -66,11 +66,13 @@ class BagChecks(unittest.TestCase):
             self.assertAlmostEqual(f.mount.yaw, mount.yaw, places=6)
             self.assertIsNotNone(f.scan)
             self.assertEqual(len(f.scan.ranges), self.world.laser.count)
-            # the localizer's TF (future-dated by amcl's transform_tolerance) at the image
+            # the localizer's TF (future-dated by amcl's transform_tolerance) at the image:
+            # the localizer's belief, which trails the truth while driving (0.03-0.12 m in six
+            # runs here; a CI run failed with 0.15 m); odometry without map -> odom is metres off
             self.assertIsNotNone(f.robot_pose, f.stamp)
             self.assertIsNotNone(f.robot_covariance)
             self.assertLess(math.hypot(f.robot_pose[0] - f.truth_pose[0],
-                                       f.robot_pose[1] - f.truth_pose[1]), 0.15, f.stamp)
+                                       f.robot_pose[1] - f.truth_pose[1]), 0.3, f.stamp)
             self.assertLess(abs(math.remainder(f.robot_pose[2] - f.truth_pose[2], math.tau)),
                             math.radians(3), f.stamp)
 
