@@ -40,6 +40,9 @@ NEEDS_SECOND = "needs_second_marker"
 # the marker pins its distance (PnP's own error is 1-5 %, evaluate): a scan fit that changes it
 # by more has slid along a look-alike hallway (doors every 4 m)
 MAX_DISTANCE_CHANGE = 0.1
+# A pose this far from the truth is a wrong answer, not an error (amcl converges around it): the
+# evaluation counts it confidently wrong, and the scan must tell a rival this far off apart
+GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0
 # A place the camera could not tell from others is told apart by the scan only if every other
 # one, and every other wall spot the trigger could hang on, fits at least this share of the beams
 # fewer (ScanMatcher.agreement): a person or a box the map lacks moves a few beams, not a fifth
@@ -226,6 +229,15 @@ class ScanMatcher:
     GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
+    # A rival a wrong answer away (GROSS_ERROR_M, GROSS_ERROR_DEG) that the estimate beats by
+    # more than ALIAS_MARGIN is still an alias when its beams do not beat the rival's together:
+    # the paired test of two non-nested fits (Vuong 1989), the gap over the spread of the
+    # beams' own differences, one-sided at 95 %. On a map that is not the building, with
+    # clutter it lacks, a handful of beams decide a gap the rest do not see (Atrium Hall's
+    # pillars, a mapping-run map: a rival 0.74 m away lost by 6.7 on 8 beams of 90, z 0.5,
+    # and the estimate was the wrong one, published as certain: realistic profile, seed 4).
+    # Nearer rivals are the same fit's slopes, which a wrong answer is not.
+    TOLD_APART_Z = 1.645
     RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
     SEEN_SHARE = 1e-6  # beam_spread: a direction the scan constrains, of the most constrained's
     TINY = 1e-12  # the floor inverting a covariance or an information that may be singular
@@ -401,14 +413,21 @@ class ScanMatcher:
         x, y = grid.cell_to_world(rows[keep], cols[keep])
         return np.column_stack([x, y, np.arctan2(ny[keep], nx[keep])])
 
-    def fit_elsewhere(self, pose, cov3, marker, scan):
-        """(pose, agreement) of the best fit of `scan` with the robot where it would be had the
+    def fit_elsewhere(self, pose, cov3, marker, scan, known=()):
+        """(pose, agreement, k) of the best fit of `scan` with the robot where it would be had the
         marker it saw at `marker` (x, y, facing) hung on another wall spot, beyond where
         refine()'s alias search looks (ALIAS_SCALE gates of the marker's estimate `pose`, with
         its 3×3 covariance `cov3`); None without one where the robot can stand. Coarse (the
-        wall spots, a few turns, by agreement), then the best few refined by the scan alone."""
+        wall spots, a few turns, by agreement), then the best few refined by the scan alone.
+        known: the spots (x, y, facing) where the library hangs the same trigger elsewhere,
+        each refined whatever its coarse fit (k: the one the best fit is in front of, else
+        None): a wall spot's facing, from a mapping run's
+        dotted wall, is off by a few degrees, which at 9 m puts the robot half a metre aside,
+        and Atrium Hall's west end, a quarter turn of the north end the camera named, was
+        missed among the spots (realistic profile, seed 3 trial 106: the north end published)."""
         beams, _ = self._beams(scan)
-        spots = self.wall_spots
+        known = np.asarray(known, dtype=float).reshape(-1, 3)
+        spots = np.vstack([known, self.wall_spots])
         if len(beams[0]) < 10 or len(spots) == 0:
             return None
         dx, dy = pose[0] - marker[0], pose[1] - marker[1]
@@ -421,25 +440,30 @@ class ScanMatcher:
                                 wrap(yaw + rel[2])])
         wide = np.linalg.inv((np.asarray(cov3, dtype=float) + np.diag(self.MIN_SIGMA ** 2))
                              * self.ALIAS_SCALE ** 2)
-        hyps = hyps[self.standable(hyps) & (mahalanobis2(hyps - np.asarray(pose, dtype=float),
-                                                         wide) > self.GATE_CHI2)]
+        kept = self.standable(hyps) & (mahalanobis2(hyps - np.asarray(pose, dtype=float), wide)
+                                       > self.GATE_CHI2)
+        spot = np.repeat(np.arange(len(spots)), len(self.WALL_TURNS))[kept]
+        is_known = spot < len(known)
+        hyps = hyps[kept]
         if len(hyps) == 0:
             return None
         coarse = np.mean(self._distances(hyps, scan, beams) <= self.hit_distance, axis=1)
         log_lik, _ = self._log_likelihood(scan, beams)
         spread = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2
-        best, best_ll = None, -np.inf
+        best, best_ll, best_spot = None, -np.inf, None
         tried = []
-        for i in np.argsort(-coarse):
-            if len(tried) == self.ELSEWHERE_TRIES:
+        # the known spots first (their best turn each), then the wall spots' best coarse fits
+        order = np.lexsort((-coarse, ~is_known))
+        for i in order:
+            if len(tried) == self.ELSEWHERE_TRIES + len(known):
                 break
             if any(math.hypot(*(hyps[i, :2] - t)) < 0.5 for t in tried):
                 continue
             tried.append(hyps[i, :2])
             found, ll = self._search(log_lik, hyps[i], spread, self.standable, best=hyps[i].copy())
             if ll > best_ll:
-                best, best_ll = found, ll
-        return best, self.agreement(best, scan)
+                best, best_ll, best_spot = found, ll, int(spot[i])
+        return best, self.agreement(best, scan), (best_spot if best_spot < len(known) else None)
 
     def agreement(self, pose, scan: Scan):
         beams, _ = self._beams(scan)
@@ -496,25 +520,41 @@ class ScanMatcher:
         the beams follow the field. τ = tr(H⁻¹ J) / rank H, the mean over the directions the
         scan constrains: a 1 cm laser on the world's own map ends far closer to its walls than
         the field's 8 cm (τ ≈ 0.01), a map off or clutter scatters wider (τ up to 1 and more).
-        Neighbouring beams land on one stretch of wall and share its error: J sums their scores'
-        products up to a few beams apart (Newey and West 1987, Bartlett weights, their lag
-        rule), not only each beam's own. Also returned: the projection onto the directions
+        Neighbouring beams share their wall's error: J sums their scores' products up to a few
+        beams apart (_long_run), not only each beam's own. Also returned: the projection onto the directions
         the scan constrains (H's range; none: τ = 1), the only ones τ speaks for."""
         h = self._steps(reach)
         p = np.asarray(pose, dtype=float)
         each = log_lik(np.array([p + s * e for e in np.diag(h) for s in (1, -1)]), per_beam=True)
         scores = (each[0::2] - each[1::2]).T / (2 * h)  # beams × (x, y, yaw)
-        lag = int(4 * (len(scores) / 100) ** (2 / 9))
-        spread = scores.T @ scores
-        for k in range(1, lag + 1):
-            shared = scores[k:].T @ scores[:-k]
-            spread += (1 - k / (lag + 1)) * (shared + shared.T)
+        spread = self._long_run(scores)
         w, v = np.linalg.eigh(self.information(log_lik, p, reach))
         seen = w > self.SEEN_SHARE * max(w.max(), 0.0)
         if not seen.any():
             return 1.0, np.zeros((3, 3))
         tau = float(np.trace((v[:, seen] / w[seen]) @ v[:, seen].T @ spread)) / int(seen.sum())
         return tau, v[:, seen] @ v[:, seen].T
+
+    @staticmethod
+    def _long_run(values):
+        """Σ over beams of the products of `values` (beams × k), with those of beams up to a
+        few apart (Newey and West 1987, Bartlett weights, their lag rule): neighbouring beams
+        land on one stretch of wall and share its error."""
+        lag = int(4 * (len(values) / 100) ** (2 / 9))
+        spread = values.T @ values
+        for k in range(1, lag + 1):
+            shared = values[k:].T @ values[:-k]
+            spread += (1 - k / (lag + 1)) * (shared + shared.T)
+        return spread
+
+    def told_apart(self, log_lik, best, rival, gap):
+        """z: how well the beams tell `best` from `rival`, which it beats by `gap` (its
+        posterior over the rival's): the gap over the long-run spread of the beams' differences
+        in log-likelihood (TOLD_APART_Z and more: told apart)."""
+        each = log_lik(np.array([best, rival]), per_beam=True)
+        diff = (each[0] - each[1])[:, None]
+        spread = float(self._long_run(diff - diff.mean())[0, 0])
+        return gap / math.sqrt(max(spread, self.TINY))
 
     def _posterior(self, posterior, best, laplace, inside):
         """(mean, covariance) of the posterior inside the gate, by importance sampling: drawn
@@ -610,7 +650,7 @@ class ScanMatcher:
         cov = fused + np.diag(self.MIN_SIGMA ** 2)
         fit = ScanFit(estimate, cov, info, in_range)
 
-        def alias(found, inside_gate):
+        def alias(found, inside_gate, z=None):
             # the scan's own uncertainty there (boundless along what it does not see)
             scan_cov = ScanFit(found, None, self.information(log_lik, found, reach),
                                in_range).scan_covariance()
@@ -619,7 +659,8 @@ class ScanMatcher:
                          "log_likelihood_gain": float(log_lik(found)[0] - log_lik(best)[0]),
                          "mahalanobis2": float(gate(found[None, :])[0]),
                          "mahalanobis2_both": float(mahalanobis2(found - mean,
-                                                                 np.linalg.inv(prior + scan_cov)))}
+                                                                 np.linalg.inv(prior + scan_cov))),
+                         "told_apart_z": z}
             return fit
 
         # a rival inside the gate, beyond the estimate's own 3σ and the likelihood field's reach
@@ -639,15 +680,31 @@ class ScanMatcher:
             moved = (np.hypot(dev[:, 0], dev[:, 1]) > near[0]) | (np.abs(wrap(dev[:, 2])) > near[1])
             return moved & (own(poses) > self.GATE_CHI2) & inside(poses)
 
-        rival_post = -np.inf
-        for _ in range(self.RIVAL_RESTARTS):
-            found, _ = self._search(
-                lambda q: posterior(q) + 0.5 * np.minimum(own(q), 2 * self.GATE_CHI2), mean,
-                prior, apart, samples=self.samples // self.RIVAL_RESTARTS)
-            if found is not None and posterior(found[None, :])[0] > rival_post:
-                rival, rival_post = found, posterior(found[None, :])[0]
+        def gross(poses):
+            dev = poses - estimate
+            return ((np.hypot(dev[:, 0], dev[:, 1]) > GROSS_ERROR_M)
+                    | (np.abs(wrap(dev[:, 2])) > math.radians(GROSS_ERROR_DEG)))
+
+        def rival_among(allowed):
+            found_best, found_post = None, -np.inf
+            for _ in range(self.RIVAL_RESTARTS):
+                found, _ = self._search(
+                    lambda q: posterior(q) + 0.5 * np.minimum(own(q), 2 * self.GATE_CHI2), mean,
+                    prior, allowed, samples=self.samples // self.RIVAL_RESTARTS)
+                if found is not None and posterior(found[None, :])[0] > found_post:
+                    found_best, found_post = found, posterior(found[None, :])[0]
+            return found_best, found_post
+
+        rival, rival_post = rival_among(apart)
         if rival_post > best_post - self.ALIAS_MARGIN:
             return alias(rival, True)
+        # a rival a wrong answer away, which the estimate beats only on a few beams
+        if rival is not None and not gross(rival[None, :])[0]:
+            rival, rival_post = rival_among(lambda q: apart(q) & gross(q))
+        if rival is not None:
+            z = self.told_apart(log_lik, best, rival, best_post - rival_post)
+            if z < self.TOLD_APART_Z:
+                return alias(rival, True, z)
         # beyond the gate, out to ALIAS_SCALE gates: does the scan fit clearly better there? It
         # cannot when the fit inside is within the margin of a perfect one (every beam on an
         # obstacle), and the search is skipped
@@ -853,17 +910,24 @@ class Recoverer:
             return out, None
         marker = self.library.places[winner].marker
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
+        same_trigger = [pid for pid, p in self.library.places.items()
+                        if pid != winner and p.trigger == rec.trigger.id]
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
-            (marker.x, marker.y, marker.yaw), scan)
+            (marker.x, marker.y, marker.yaw), scan,
+            known=[(m.x, m.y, m.yaw) for m in (self.library.places[p].marker
+                                               for p in same_trigger)])
         timings["scan_tiebreak"] = time.perf_counter() - t0
         if elsewhere is not None:
-            out["elsewhere"] = {"x": float(elsewhere[0][0]), "y": float(elsewhere[0][1]),
-                                "yaw": float(elsewhere[0][2]), "agreement": elsewhere[1]}
-            if elsewhere[1] > agreement - TIEBREAK_MARGIN:
-                out["why"] = (f"the scan fits {winner}, and as well a pose at "
-                              f"({elsewhere[0][0]:.1f}, {elsewhere[0][1]:.1f}) in front of a wall "
-                              "with no marker (a trigger there would look the same)")
+            (x, y, yaw), fits, spot = elsewhere
+            out["elsewhere"] = {"x": float(x), "y": float(y), "yaw": float(yaw),
+                                "agreement": fits,
+                                "place": None if spot is None else same_trigger[spot]}
+            if fits > agreement - TIEBREAK_MARGIN:
+                there = ("a wall with no marker (a trigger there would look the same)"
+                         if spot is None else f"{same_trigger[spot]}'s marker")
+                out["why"] = (f"the scan fits {winner}, and as well a pose at ({x:.1f}, {y:.1f}) "
+                              f"in front of {there}")
                 return out, None
         out.update(place=winner, why=None)
         return out, (pose, agreement, fit)
@@ -940,6 +1004,10 @@ class Recoverer:
         alias = fit.alias if fit is not None else None
         if alias is not None:
             away = math.hypot(alias["x"] - pose.x, alias["y"] - pose.y)
+            if alias["told_apart_z"] is not None:
+                return pose, agreement, fit, (
+                    f"the scan prefers the pose to one {away:.2f} m away on a few beams only "
+                    f"(z {alias['told_apart_z']:.1f}), inside the marker's uncertainty")
             if alias["inside_gate"]:
                 return pose, agreement, fit, (f"the scan fits a pose {away:.2f} m away about as "
                                               "well, inside the marker's uncertainty")

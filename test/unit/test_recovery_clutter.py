@@ -46,14 +46,18 @@ def test_a_box_in_front_of_a_wall_does_not_draw_the_pose_onto_it(room):
     """A box 0.5 m in front of the north wall covers a third of the scan: moving the pose 0.5 m
     north lays it on the wall (more beams on the map than at the truth), but sends the wall's
     beams beside the box through the wall, where the map never saw free space. The likelihood
-    field alone scored both alike and moved 0.47 m."""
+    field alone scored both alike and moved 0.47 m. The two groups of beams (30 through the
+    wall, 33 on the box) still leave the pose 0.5 m north a rival the scan does not tell apart
+    (ScanMatcher.told_apart): reported, and never taken."""
     truth = (0.0, 0.0, math.pi / 2)
     scan = scan_with(room, [outline(-1.0, 1.5, 1.0, 1.8)], truth)
     matcher = ScanMatcher(room.to_gridmap())
     for dx, dy, dyaw in ESTIMATES:
         fit = matcher.refine((dx, dy, truth[2] + dyaw), MARKER_COV, scan)
         assert math.hypot(fit.pose[0], fit.pose[1]) < 0.05, fit.pose
-        assert fit.alias is None
+        rival = fit.alias
+        assert rival is not None and rival["told_apart_z"] < matcher.TOLD_APART_Z
+        assert 0.45 < rival["y"] < 0.7 and rival["inside_gate"]
 
 
 def test_a_beam_through_a_mapped_wall_is_evidence_a_short_one_is_not(room):

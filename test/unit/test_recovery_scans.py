@@ -202,6 +202,40 @@ def test_a_rival_inside_the_gate_publishes_nothing(pillar_row):
     assert rejected is not None and "about as well" in rejected and fit.alias["inside_gate"]
 
 
+def test_a_rival_only_a_few_beams_lose_is_still_a_rival(pillar_row, tmp_path):
+    """A small box the map has 1.5 m from where it stands (furniture moved since the mapping
+    run): on the row, six beams on it favour the pose 1.5 m off by 2 each, the other 84 tie. The
+    gap is far beyond ALIAS_MARGIN, yet it rests on one small thing: the truth stays a rival."""
+    box = pillar(1.0, 3.0, 0.08)
+    building = World.load(write_world(tmp_path, [HALL] + ROW + [box], name="building"))
+    moved = [[x + 1.5, y] for x, y in box]
+    mapped = World.load(write_world(tmp_path, [HALL] + ROW + [moved], name="map")).to_gridmap()
+    truth = (0.0, 0.0, math.pi / 2)
+    scan, cov = laser_scan(building, truth), np.diag([0.6, 0.1, math.radians(2)]) ** 2
+    margin_only = ScanMatcher(mapped)
+    margin_only.TOLD_APART_Z = 0.0
+    fit = margin_only.refine((0.3, 0.0, math.pi / 2), cov, scan)
+    assert fit.alias is None and abs(fit.pose[0] - 1.5) < 0.05  # 1.5 m off, as certain
+    fit = ScanMatcher(mapped).refine((0.3, 0.0, math.pi / 2), cov, scan)
+    rival = fit.alias
+    assert rival is not None and rival["inside_gate"] and abs(rival["x"] - truth[0]) < 0.1
+    assert rival["log_likelihood_gain"] < -ScanMatcher.ALIAS_MARGIN
+    assert rival["told_apart_z"] < ScanMatcher.TOLD_APART_Z
+
+
+def test_beams_that_all_agree_tell_two_poses_apart():
+    matcher = ScanMatcher.__new__(ScanMatcher)
+    rng = np.random.default_rng(3)
+    spread_out = 0.1 + 0.05 * rng.standard_normal(90)  # every beam a little better at the best
+    few = np.where(np.arange(90) < 6, 2.0, 0.0) + 0.05 * rng.standard_normal(90)
+
+    def log_lik_of(diff):
+        return lambda poses, per_beam=True: np.vstack([diff, np.zeros(90)])
+    z = ScanMatcher.TOLD_APART_Z
+    assert matcher.told_apart(log_lik_of(spread_out), None, None, float(spread_out.sum())) > z
+    assert matcher.told_apart(log_lik_of(few), None, None, float(few.sum())) < z
+
+
 # -- what the recovery publishes -----------------------------------------------------------------
 def estimate_at(x, y, yaw, cov3, marker):
     return PoseEstimate(x, y, yaw, covariance_6x6(cov3), 0.0, 0.0, "pnp", {})
@@ -252,7 +286,8 @@ def test_an_alias_within_both_uncertainties_publishes_the_marker_pose(corridor, 
     def loose_alias(pose, cov3, scan):
         fit = refine(pose, cov3, scan)
         fit.alias = {"x": 1.5, "y": 0.0, "yaw": 0.0, "inside_gate": False,
-                     "log_likelihood_gain": 5.0, "mahalanobis2": 25.0, "mahalanobis2_both": 2.0}
+                     "log_likelihood_gain": 5.0, "mahalanobis2": 25.0, "mahalanobis2_both": 2.0,
+                     "told_apart_z": None}
         return fit
     monkeypatch.setattr(rec.scan_matcher, "refine", loose_alias)
     pose, agreement, fit, rejected = rec.scan_check(place, est, laser_scan(corridor, (0, 0, 0)))

@@ -71,7 +71,8 @@ def building(tmp_path, monkeypatch):
     """(walls, {place: marker pose}) -> (Recoverer, the scan taken at a pose)."""
     def make(walls, markers, recognizer=TiedRecognizer):
         world = World.load(write_world(tmp_path, [walls]))
-        places = {pid: SimpleNamespace(id=pid, kind="corridor", marker=marker(*m), objects=())
+        places = {pid: SimpleNamespace(id=pid, kind="corridor", marker=marker(*m), objects=(),
+                                       trigger="t")
                   for pid, m in markers.items()}
         library = SimpleNamespace(places=places, triggers={"t": None}, room_marker=None)
 
@@ -167,6 +168,20 @@ def test_a_stray_trigger_on_a_twin_of_the_place_wall_is_refused(building):
     assert math.hypot(stray.tiebreak["elsewhere"]["x"] + 6.0, stray.tiebreak["elsewhere"]["y"]) < 0.3
     # at P itself the laser cannot tell either: the same scan, refused alike
     assert rec.recover(None, scan_at(seen_from(markers["P"]))).place is None
+
+
+def test_a_place_the_camera_left_out_of_the_tie_is_tried_where_its_marker_hangs(building):
+    """The camera tied P and Q; the robot faces R, P's twin, whose objects it missed. The wall
+    spots alone can miss R's (their facing is a mapping run's, a few degrees off: none at all
+    here); R's marker, where the library hangs the same trigger, is tried whatever they say."""
+    markers = {"P": (9.0, 0.0, math.pi), "Q": (0.0, 3.0, -math.pi / 2), "R": (-9.0, 0.0, 0.0)}
+    rec, scan_at = building(DUMBBELL, markers, lambda places: TiedRecognizer(["P", "Q"]))
+    rec.scan_matcher.wall_spots = rec.scan_matcher.wall_spots[:0]
+    result = rec.recover(None, scan_at(seen_from(markers["R"])))
+    assert result.status == NOT_RECOGNISED and result.place is None
+    assert result.tiebreak["checks"]["P"]["rejected"] is None  # P's pose alone would pass
+    assert result.tiebreak["elsewhere"]["place"] == "R"
+    assert result.reason.endswith("in front of R's marker")
 
 
 def test_the_wall_spots_are_found_with_the_map_not_on_a_failure(building, monkeypatch):

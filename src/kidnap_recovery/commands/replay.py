@@ -176,7 +176,7 @@ def write_outputs(out, rows, summary, gridmap):
     import cv2
 
     from ..evaluation.report import plot_map
-    from ..evaluation.scoring import GROSS_ERROR_DEG, GROSS_ERROR_M
+    from ..recovery import GROSS_ERROR_DEG, GROSS_ERROR_M
 
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)

@@ -13,9 +13,10 @@ import cv2
 import numpy as np
 
 from ..gridmap import FREE, OCCUPIED
+from ..recovery import GROSS_ERROR_DEG, GROSS_ERROR_M
 from . import fiducial
-from .scoring import (FAILURE, GOALS, GROSS_ERROR, GROSS_ERROR_DEG, GROSS_ERROR_M,
-                      RECOVERED_OUTCOME, WRONG_PLACE, goals, named_right, stats, summarize)
+from .scoring import (FAILURE, GOALS, GROSS_ERROR, RECOVERED_OUTCOME, WRONG_PLACE, goals,
+                      named_right, stats, summarize)
 
 # Thesis Table 11 (§4.3.1): place, vote weighting, confidence, distance, measured (mm), angle
 # error (deg), coordinate error (mm); D's fourth trial (15 m) failed.

@@ -23,13 +23,12 @@ import math
 import numpy as np
 
 from ..pose2d import wrap
-from ..recovery import RECOVERED
+from ..recovery import GROSS_ERROR_DEG, GROSS_ERROR_M, RECOVERED
 from ..sim.geometry import point_segment_distance
 from .views import floor_symmetries
 
 RECOVERED_OUTCOME, WRONG_PLACE, GROSS_ERROR, FAILURE = ("recovered", "wrong_place",
                                                         "gross_error", "failure")
-GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0  # a published pose this far off is confidently wrong
 CHI2_2DOF_95, NORMAL_95 = 5.991, 1.960  # the 95 % ellipse (x, y) and interval (yaw)
 COVERAGE_GOAL = (0.90, 0.98)  # of the 95 % ellipse: neither overconfident nor needlessly wide
 STAGES = ("recognition_trigger", "recognition_describe", "recognition_vote",
