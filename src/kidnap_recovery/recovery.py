@@ -234,8 +234,8 @@ class ScanMatcher:
     # the paired test of two non-nested fits (Vuong 1989), the gap over the spread of the
     # beams' own differences, one-sided at 95 %. On a map that is not the building, with
     # clutter it lacks, a handful of beams decide a gap the rest do not see (Atrium Hall's
-    # pillars, a mapping-run map: a rival 0.74 m away lost by 6.7 on 8 beams of 90, z 0.5,
-    # and the estimate was the wrong one, published as certain: realistic profile, seed 4).
+    # pillars, a mapping-run map: a rival 0.74 m away lost by 6.7, 14 beams against 7 of 90,
+    # z 0.5, and the estimate was the wrong one, published as certain: realistic, seed 4).
     # Nearer rivals are the same fit's slopes, which a wrong answer is not.
     TOLD_APART_Z = 1.645
     RIVAL_RESTARTS = 4  # independent searches for a rival inside the gate, the samples shared
@@ -421,10 +421,10 @@ class ScanMatcher:
         wall spots, a few turns, by agreement), then the best few refined by the scan alone.
         known: the spots (x, y, facing) where the library hangs the same trigger elsewhere,
         each refined whatever its coarse fit (k: the one the best fit is in front of, else
-        None): a wall spot's facing, from a mapping run's
-        dotted wall, is off by a few degrees, which at 9 m puts the robot half a metre aside,
-        and Atrium Hall's west end, a quarter turn of the north end the camera named, was
-        missed among the spots (realistic profile, seed 3 trial 106: the north end published)."""
+        None): a wall spot's facing, from a mapping run's dotted wall, is off by a few degrees,
+        which at 9 m puts the robot half a metre aside, and Atrium Hall's west end, a quarter
+        turn of the north end the camera named, was missed among the spots (realistic profile,
+        seed 3 trial 106: the north end published)."""
         beams, _ = self._beams(scan)
         known = np.asarray(known, dtype=float).reshape(-1, 3)
         spots = np.vstack([known, self.wall_spots])
@@ -521,8 +521,8 @@ class ScanMatcher:
         scan constrains: a 1 cm laser on the world's own map ends far closer to its walls than
         the field's 8 cm (τ ≈ 0.01), a map off or clutter scatters wider (τ up to 1 and more).
         Neighbouring beams share their wall's error: J sums their scores' products up to a few
-        beams apart (_long_run), not only each beam's own. Also returned: the projection onto the directions
-        the scan constrains (H's range; none: τ = 1), the only ones τ speaks for."""
+        beams apart (_long_run), not only each beam's own. Also returned: the projection onto
+        the directions the scan constrains (H's range; none: τ = 1), the only ones τ speaks for."""
         h = self._steps(reach)
         p = np.asarray(pose, dtype=float)
         each = log_lik(np.array([p + s * e for e in np.diag(h) for s in (1, -1)]), per_beam=True)
@@ -860,10 +860,11 @@ class Recoverer:
         """What the scan says of the places the camera could not tell apart
         (Recognizer.tied_places; not in the thesis, docs/thesis_deviations.md), or None when
         there are none or no scan: (a dict with the candidates, each one's check, the place told
-        apart (or None) and why not; that place's (pose, agreement, ScanFit) or None). Each tied place's pose comes from the trigger with its own
-        marker and is refined and checked as a recognised place's is (scan_check). A place is
-        named only when its check passes, every other tied place's is rejected with
-        TIEBREAK_MARGIN fewer beams on the map, and nowhere else a marker could hang (the map's
+        apart (or None) and why not; that place's (pose, agreement, ScanFit) or None). Each
+        tied place's pose comes from the trigger with its own marker and is refined and checked
+        as a recognised place's is (scan_check). A place is named only when its check passes,
+        every other tied place's is rejected with TIEBREAK_MARGIN fewer beams on the map, and
+        nowhere else a marker could hang (the library's other markers of this trigger, the map's
         other wall spots, seen as the trigger is) fits as well either: a stray trigger on a twin
         of the place's wall, where the laser sees what it sees at the place, must not be named."""
         if self.scan_matcher is None or scan is None or self.room_detector is not None:
