@@ -911,22 +911,21 @@ class Recoverer:
             return out, None
         marker = self.library.places[winner].marker
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
-        same_trigger = [pid for pid, p in self.library.places.items()
+        same_trigger = [(pid, p.marker) for pid, p in self.library.places.items()
                         if pid != winner and p.trigger == rec.trigger.id]
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
             (marker.x, marker.y, marker.yaw), scan,
-            known=[(m.x, m.y, m.yaw) for m in (self.library.places[p].marker
-                                               for p in same_trigger)])
+            known=[(m.x, m.y, m.yaw) for _, m in same_trigger])
         timings["scan_tiebreak"] = time.perf_counter() - t0
         if elsewhere is not None:
             (x, y, yaw), fits, spot = elsewhere
             out["elsewhere"] = {"x": float(x), "y": float(y), "yaw": float(yaw),
                                 "agreement": fits,
-                                "place": None if spot is None else same_trigger[spot]}
+                                "place": None if spot is None else same_trigger[spot][0]}
             if fits > agreement - TIEBREAK_MARGIN:
                 there = ("a wall with no marker (a trigger there would look the same)"
-                         if spot is None else f"{same_trigger[spot]}'s marker")
+                         if spot is None else f"{same_trigger[spot][0]}'s marker")
                 out["why"] = (f"the scan fits {winner}, and as well a pose at ({x:.1f}, {y:.1f}) "
                               f"in front of {there}")
                 return out, None
