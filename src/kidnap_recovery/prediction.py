@@ -142,7 +142,7 @@ class ViewPredictor:
         # what hides an object: the map's walls as `world` makes them (dotted gaps closed,
         # specks left out), not every occupied cell: a SLAM map's chair leg, a 0.1 m speck on
         # the rays to Willow Garage's pictures, took them for hidden where they were in view
-        self._walls = None if gridmap is None else wall_mask(gridmap)
+        self._walls = None if gridmap is None else _Walls.of(gridmap)
 
     def predict(self, detection, places) -> Optional[Dict[Tuple[str, str], PredictedView]]:
         """(place id, object id) -> PredictedView for every laid-out object of `places`; None
@@ -281,28 +281,46 @@ class ViewPredictor:
 
     def view(self, sighting, place, oid) -> PredictedView:
         """The predicted view of `place`'s laid-out object `oid` in this sighting."""
-        m, o, pattern = place.marker, place.layout[oid], self.library.objects[oid]
-        z = o.z if o.z is not None else (m.z if m.z is not None else sighting.marker_z)
-        surveyed_m = layout_sigma(m, o)
-        key = (m.x, m.y, m.yaw, o.x, o.y, o.yaw, z, pattern.width, pattern.height, surveyed_m)
-        if key not in sighting.views:
+        return self.views(sighting, [(place, oid)])[0]
+
+    def views(self, sighting, pairs):
+        """The predicted views of (place, laid-out object id) `pairs` in this sighting, in
+        order; those not predicted yet are judged for occlusion all at once (_hidden_all: the
+        rays of every view in one pass, not one small pass per view)."""
+        keys, pending = [], {}
+        for place, oid in pairs:
+            m, o, pattern = place.marker, place.layout[oid], self.library.objects[oid]
+            z = o.z if o.z is not None else (m.z if m.z is not None else sighting.marker_z)
+            surveyed_m = layout_sigma(m, o)
+            key = (m.x, m.y, m.yaw, o.x, o.y, o.yaw, z, pattern.width, pattern.height,
+                   surveyed_m)
+            keys.append(key)
+            if key in sighting.views or key in pending:
+                continue
             if (m.x, m.y, m.yaw) not in sighting.robots:  # the robot: once per marker
                 at = _se2(m.x, m.y, m.yaw)
                 poses = [_pose_of(at @ r) for r in sighting.relative]
                 cameras = [self._camera_position(p) for p in
                            poses + [_pose_of(at @ r) for r in sighting.arc]]
                 sighting.robots[m.x, m.y, m.yaw] = poses, cameras
-            sighting.views[key] = self._view(place.id, oid, o, z,
-                                             *sighting.robots[m.x, m.y, m.yaw],
-                                             sighting.mount, surveyed_m)
-        return dataclasses.replace(sighting.views[key], place=place.id, object=oid)
+            poses, cameras = sighting.robots[m.x, m.y, m.yaw]
+            pending[key] = (self._outline(place.id, oid, o, z, poses[0], sighting.mount),
+                            o, z, poses, cameras, surveyed_m)
+        looked = [(k, v) for k, v in pending.items() if v[0].testable]
+        hidden = self._hidden_all([(cameras, o, self.library.objects[view.object])
+                                   for _, (view, o, z, poses, cameras, _) in looked])
+        for (key, (view, o, z, poses, _, surveyed_m)), occluded in zip(looked, hidden):
+            pending[key] = (dataclasses.replace(view, status=OCCLUDED) if occluded else
+                            dataclasses.replace(view, tolerance_m=self._tolerance(
+                                o, z, poses, view.wall_to_px, sighting.mount, surveyed_m)),)
+        sighting.views.update((k, v[0]) for k, v in pending.items())
+        return [dataclasses.replace(sighting.views[key], place=place.id, object=oid)
+                for key, (place, oid) in zip(keys, pairs)]
 
-    def _view(self, pid, oid, o, z, poses, cameras, mount, surveyed_m):
-        """poses: the nominal pose and its 1-σ points; cameras: the camera's positions from
-        those and the arc's ends (module docstring); surveyed_m: the σ of the object's place
-        relative to its marker."""
+    def _outline(self, pid, oid, o, z, pose, mount):
+        """The view of the object laid out at `o` (height `z`) from the nominal `pose`, before
+        the occlusion test: OUT_OF_VIEW, TOO_SMALL, or testable with no tolerance yet."""
         pattern = self.library.objects[oid]
-        pose = poses[0]
         cam = self.camera
         corners_m = marker_corners(pattern)
         origin = np.array([o.x, o.y, z])
@@ -326,18 +344,14 @@ class ViewPredictor:
         size_px = math.sqrt(area)
         ppm = size_px / math.sqrt(pattern.width * pattern.height)
         edges = np.linalg.norm(np.roll(quad, -1, axis=0) - quad, axis=1)
-        status, tolerance = None, 0.0
+        status = None
         in_frame = _in_frame(quad, cam.width, cam.height)
         if in_frame < min(MIN_IN_FRAME * area, MIN_IN_FRAME_PX):
             status = OUT_OF_VIEW
         elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
             status = TOO_SMALL
-        elif self._hidden(cameras, o, pattern):
-            status = OCCLUDED
-        else:
-            tolerance = self._tolerance(o, z, poses, wall_to_px, mount, surveyed_m)
         return PredictedView(pid, oid, quad, wall_to_px, ppm, size_px, angle, distance,
-                             tolerance, min(1.0, in_frame / area), status)
+                             0.0, min(1.0, in_frame / area), status)
 
     def _to_camera(self, world, pose, mount):
         """Map points (Nx3) in the optical frame of the camera (on `mount`) on a robot at pose
@@ -360,55 +374,91 @@ class ViewPredictor:
         shifts = np.linalg.norm(cv2.perspectiveTransform(px, cv2.invert(wall_to_px)[1]), axis=2)
         return max(MIN_TOLERANCE_M, 3.0 * math.hypot(float(shifts.max(initial=0.0)), surveyed_m))
 
-    def _hidden(self, cameras, o, pattern):
-        """Whether walls on the map stand between the camera and most of the object (its two
-        edges and its centre, taken just in front of its own wall), seen from every camera
-        position of the pose's spread: an uncertain pose hides nothing it might not. The first
-        CAMERA_CLEARANCE metres of a ray are not looked at: a robot stands in free space, and
-        a camera estimated inside a wall is the pose's error, not a wall."""
+    def _hidden_all(self, items):
+        """For each (cameras, o, pattern) of `items`: whether walls on the map stand between
+        the camera and most of the object laid out at `o` (its two edges and its centre, taken
+        just in front of its own wall), seen from every camera position of the pose's spread:
+        an uncertain pose hides nothing it might not. The first CAMERA_CLEARANCE metres of a
+        ray are not looked at: a robot stands in free space, and a camera estimated inside a
+        wall is the pose's error, not a wall."""
         grid = self.gridmap
-        if grid is None:
-            return False
-        normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
-        along = np.array([-normal[1], normal[0]])
+        if grid is None or not items:
+            return [False] * len(items)
         front = (WALL_CLEARANCE_CELLS + 1) * grid.resolution
-        targets = np.array([np.array([o.x, o.y]) + normal * front + along * k * pattern.width
-                            for k in (-0.4, 0.0, 0.4)])
-        cams = np.array([cam[:2] for cam in cameras])
+        targets, cams = [], []
+        for cameras, o, pattern in items:
+            normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
+            along = np.array([-normal[1], normal[0]])
+            targets.append(np.array([np.array([o.x, o.y]) + normal * front
+                                     + along * k * pattern.width for k in (-0.4, 0.0, 0.4)]))
+            cams.append(np.array([cam[:2] for cam in cameras]))
+        hidden = np.ones(len(items), bool)
         # the first camera alone first: most objects are seen from it, and then that is all
-        for group in (cams[:1], cams[1:]):
-            blocked = _blocked(grid, self._walls, group, targets).reshape(len(group),
-                                                                          len(targets))
-            if (blocked.sum(axis=1) < 2).any():
-                return False
-        return True
+        for first in (True, False):
+            rest = np.flatnonzero(hidden)
+            groups = [cams[i][:1] if first else cams[i][1:] for i in rest]
+            if not len(rest):
+                break
+            start = np.vstack([np.repeat(g, 3, axis=0) for g in groups])
+            end = np.vstack([np.tile(targets[i], (len(g), 1)) for i, g in zip(rest, groups)])
+            blocked = _blocked(grid, self._walls, start, end).reshape(-1, 3).sum(axis=1) < 2
+            seen = np.maximum.reduceat(blocked, np.cumsum([0] + [len(g) for g in groups[:-1]]))
+            hidden[rest[seen]] = False
+        return hidden.tolist()
 
 
-def _blocked(grid, walls, cams, targets):
-    """For every ray from one of `cams` to one of `targets` (camera-major), whether `walls` (a
-    bool mask of `grid`'s cells) has a wall on it past CAMERA_CLEARANCE: all rays at once,
-    sampled every half cell exactly as one np.linspace per ray would."""
-    start = np.repeat(cams, len(targets), axis=0)
-    end = np.tile(targets, (len(cams), 1))
+def _blocked(grid, walls, start, end):
+    """For every ray from a row of `start` to the same row of `end`, whether `walls` (a
+    _Walls of `grid`) has a wall on it past CAMERA_CLEARANCE, sampled every half cell exactly
+    as one np.linspace per ray would. All rays at once, each skipping the samples its
+    clearance from the walls proves wall-free: a sample in a cell whose centre lies d cells
+    from the nearest wall cell's is more than d - sqrt(2) cells from any point of one, so
+    the samples nearer than d - 2 cells are not looked at (most of a ray crosses open floor)."""
     span = np.array([math.sqrt(d @ d) for d in end - start])  # as np.linalg.norm, bit for bit
     looked = span > CAMERA_CLEARANCE
     blocked = np.zeros(len(span), bool)
-    if looked.any():
-        start, end, span = start[looked], end[looked], span[looked]
-        n = np.maximum(2, (span / (grid.resolution / 2)).astype(int))
-        first = CAMERA_CLEARANCE / span
-        ray = np.repeat(np.arange(len(n)), n)
-        index = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
-        t = index * np.repeat((1.0 - first) / (n - 1), n) + first[ray]
-        t[np.cumsum(n) - 1] = 1.0
-        xs = start[ray, 0] + t * (end[ray, 0] - start[ray, 0])
-        ys = start[ray, 1] + t * (end[ray, 1] - start[ray, 1])
+    if not looked.any():
+        return blocked
+    start, end, span = start[looked], end[looked], span[looked]
+    n = np.maximum(2, (span / (grid.resolution / 2)).astype(int))
+    first = CAMERA_CLEARANCE / span
+    dt = (1.0 - first) / (n - 1)
+    step_cells = span * dt / grid.resolution  # between samples
+    index = np.zeros(len(n), int)
+    hit = np.zeros(len(n), bool)
+    rays = np.arange(len(n))  # those still being followed
+    while len(rays):
+        i = index[rays]
+        t = np.where(i == n[rays] - 1, 1.0, i * dt[rays] + first[rays])
+        xs = start[rays, 0] + t * (end[rays, 0] - start[rays, 0])
+        ys = start[rays, 1] + t * (end[rays, 1] - start[rays, 1])
         row, col = grid.world_to_cell(xs, ys)
         inside = grid.inside(row, col)
-        wall = np.zeros(len(xs), np.int8)
-        wall[inside] = walls[row[inside], col[inside]]
-        blocked[looked] = np.maximum.reduceat(wall, np.cumsum(n) - n) > 0
+        wall = np.zeros(len(rays), bool)
+        wall[inside] = walls.mask[row[inside], col[inside]]
+        clear = np.zeros(len(rays))
+        clear[inside] = walls.clearance[row[inside], col[inside]]
+        hit[rays[wall]] = True
+        index[rays] = i + np.maximum(1, np.floor((clear - 2.0) / step_cells[rays])).astype(int)
+        rays = rays[~wall & (index[rays] < n[rays])]
+    blocked[looked] = hit
     return blocked
+
+
+@dataclass
+class _Walls:
+    """What hides a picture (mapworld.wall_mask) and each cell's distance in cells from the
+    nearest wall cell, centre to centre (_blocked skips by it)."""
+
+    mask: np.ndarray
+    clearance: np.ndarray
+
+    @classmethod
+    def of(cls, grid):
+        mask = wall_mask(grid)
+        clearance = cv2.distanceTransform(np.where(mask, 0, 255).astype(np.uint8), cv2.DIST_L2,
+                                          cv2.DIST_MASK_PRECISE)
+        return cls(mask, clearance)
 
 
 def layout_sigma(marker, o):

@@ -345,6 +345,9 @@ class _Frame:
         # views are predicted as they are needed (one per place and object), and kept
         self.sighting = sighting
         self._predicted = {}
+        if sighting is not None:  # every view at once (their occlusion test in one pass)
+            rec.predictor.views(sighting, [(p, oid) for p in places for oid in p.objects
+                                           if oid in (p.layout or {})])
         self.untested = {}
         for oid in rec.library.voting_order(places):
             laid = self._laid_out(oid)

@@ -260,7 +260,7 @@ def test_the_recoverer_predicts_views_and_reports_them(lib):
 
 
 def _hidden_ray_by_ray(grid, cameras, o, pattern):
-    """prediction.ViewPredictor._hidden as it was written before it cast every ray at once:
+    """prediction.ViewPredictor's occlusion test as it was written before it cast every ray at once:
     one np.linspace per (camera, target), the reference the vectorised rays must equal."""
     from kidnap_recovery.gridmap import OCCUPIED
     from kidnap_recovery.library import WALL_CLEARANCE_CELLS
@@ -287,13 +287,14 @@ def _hidden_ray_by_ray(grid, cameras, o, pattern):
 
 def test_occlusion_cast_at_once_equals_ray_by_ray(lib):
     """Every laid-out object of Broun Hall seen from 300 random camera spreads on the floor
-    (some within CAMERA_CLEARANCE of a target): the same verdict as one ray at a time."""
+    (some within CAMERA_CLEARANCE of a target), all judged in one pass: the same verdict as
+    one ray at a time, and as each judged alone."""
     renderer = Renderer(WORLD, effects=CLEAN)
     predictor = ViewPredictor(lib, renderer.camera, renderer.mount, GRID)
     rng = np.random.default_rng(3)
     slots = [(lib.objects[oid], o) for p in lib.places.values() for oid, o in p.layout.items()]
     free = np.argwhere(GRID.data == 0)
-    verdicts = []
+    verdicts, items = [], []
     for _ in range(300):
         pattern, o = slots[int(rng.integers(len(slots)))]
         if rng.random() < 0.1:  # right in front of it: some rays too short to look at
@@ -302,9 +303,10 @@ def test_occlusion_cast_at_once_equals_ray_by_ray(lib):
             row, col = free[int(rng.integers(len(free)))]
             centre = np.array(GRID.cell_to_world(row, col), float)
         cameras = [np.array([*(centre + rng.normal(0, 0.3, 2)), 0.4]) for _ in range(9)]
-        expected = _hidden_ray_by_ray(GRID, cameras, o, pattern)
-        assert predictor._hidden(cameras, o, pattern) == expected
-        verdicts.append(expected)
+        verdicts.append(_hidden_ray_by_ray(GRID, cameras, o, pattern))
+        items.append((cameras, o, pattern))
+    assert predictor._hidden_all(items) == verdicts
+    assert [predictor._hidden_all([item])[0] for item in items[:50]] == verdicts[:50]
     assert 10 < sum(verdicts) < 290  # both verdicts were tried
 
 
