@@ -609,23 +609,14 @@ class ViewRegion:
         while it stays within SHARE_GROWTH times its area (class docstring)."""
         left, top, right, bottom = self.extent
         area = (right - left) * (bottom - top)
-        ppm = self.px_per_m
-        x0, y0, x1, y1 = self.frame_box
+        boxes = {}  # companions laid out alike (one view's warp): their box is found once
         for view, size_m, photo_px_per_m, margin_m in companions:
-            reach = margin_m * view.px_per_m  # first a glance at the frame: near enough?
-            (u0, v0), (u1, v1) = view.corners.min(axis=0), view.corners.max(axis=0)
-            if (view.wall_to_px is self._wall_to_px or u0 - reach > x1 or u1 + reach < x0
-                    or v0 - reach > y1 or v1 + reach < y0):
+            key = (id(view.wall_to_px), size_m, photo_px_per_m, margin_m)
+            if key not in boxes:
+                boxes[key] = self._box_of(view, size_m, photo_px_per_m, margin_m, max_pixels)
+            m = boxes[key]
+            if m is None:
                 continue
-            theirs = _region_scale(view, size_m, photo_px_per_m, margin_m, max_pixels)
-            if not SHARE_SCALES[0] <= ppm / theirs <= SHARE_SCALES[1]:
-                continue
-            w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
-            px = self._on_plane(view.wall_to_px, (-w_m / 2, -h_m / 2, w_m / 2, h_m / 2), 0.0)
-            if px is None:
-                continue
-            # their box in our wall metres
-            m = (px + 0.5) / ppm + [self.extent[0], self.extent[1]]
             grown = (min(left, m[:, 0].min()), min(top, m[:, 1].min()),
                      max(right, m[:, 0].max()), max(bottom, m[:, 1].max()))
             overlap = (max(0.0, min(right, m[:, 0].max()) - max(left, m[:, 0].min()))
@@ -635,6 +626,25 @@ class ViewRegion:
             left, top, right, bottom = grown
         if (left, top, right, bottom) != self.extent:
             self._place(self._wall_to_px, (left, top, right, bottom))
+
+    def _box_of(self, view, size_m, photo_px_per_m, margin_m, max_pixels):
+        """A companion's region in our wall metres (corners), or None when it is not near,
+        not on our plane or not at our scale (_grow)."""
+        ppm = self.px_per_m
+        x0, y0, x1, y1 = self.frame_box
+        reach = margin_m * view.px_per_m  # first a glance at the frame: near enough?
+        (u0, v0), (u1, v1) = view.corners.min(axis=0), view.corners.max(axis=0)
+        if (view.wall_to_px is self._wall_to_px or u0 - reach > x1 or u1 + reach < x0
+                or v0 - reach > y1 or v1 + reach < y0):
+            return None
+        theirs = _region_scale(view, size_m, photo_px_per_m, margin_m, max_pixels)
+        if not SHARE_SCALES[0] <= ppm / theirs <= SHARE_SCALES[1]:
+            return None
+        w_m, h_m = size_m[0] + 2 * margin_m, size_m[1] + 2 * margin_m
+        px = self._on_plane(view.wall_to_px, (-w_m / 2, -h_m / 2, w_m / 2, h_m / 2), 0.0)
+        if px is None:
+            return None
+        return (px + 0.5) / ppm + [self.extent[0], self.extent[1]]
 
     def knn(self, descriptors):
         if self.n < 2:

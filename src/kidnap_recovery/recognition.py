@@ -344,10 +344,12 @@ class _Frame:
         self._asked = set()  # (place, object) of the views matched so far
         # views are predicted as they are needed (one per place and object), and kept
         self.sighting = sighting
+        # every view at once (their occlusion test in one pass), taken up as they are needed
+        pairs = [] if sighting is None else [(p, oid) for p in places for oid in p.objects
+                                             if oid in (p.layout or {})]
+        self._views_at = dict(zip(((p.id, oid) for p, oid in pairs),
+                                  rec.predictor.views(sighting, pairs) if pairs else []))
         self._predicted = {}
-        if sighting is not None:  # every view at once (their occlusion test in one pass)
-            rec.predictor.views(sighting, [(p, oid) for p in places for oid in p.objects
-                                           if oid in (p.layout or {})])
         self.untested = {}
         for oid in rec.library.voting_order(places):
             laid = self._laid_out(oid)
@@ -368,9 +370,7 @@ class _Frame:
         return [p.id for p in self.places if oid in p.objects and oid in (p.layout or {})]
 
     def _view(self, pid, oid):
-        if (pid, oid) not in self._predicted:
-            self._predicted[(pid, oid)] = self.rec.predictor.view(
-                self.sighting, self.rec.library.places[pid], oid)
+        self._predicted.setdefault((pid, oid), self._views_at[(pid, oid)])
         return self._predicted[(pid, oid)]
 
     def _views(self, oid):
