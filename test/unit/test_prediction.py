@@ -310,6 +310,33 @@ def test_occlusion_cast_at_once_equals_ray_by_ray(lib):
     assert 10 < sum(verdicts) < 290  # both verdicts were tried
 
 
+def test_rays_skipping_clear_floor_equal_every_sample():
+    """_blocked skips the samples a ray's clearance from the walls proves wall-free: on 3000
+    random rays across Broun Hall (some ending off the map, some shorter than
+    CAMERA_CLEARANCE), the same verdict as looking at every sample of one np.linspace per ray."""
+    from kidnap_recovery.prediction import CAMERA_CLEARANCE, _blocked, _Walls
+    walls = _Walls.of(GRID)
+    rng = np.random.default_rng(5)
+    free = np.argwhere(GRID.free)
+    ends = [np.stack(GRID.cell_to_world(*free[rng.integers(len(free), size=3000)].T), axis=1)
+            + rng.normal(0, 0.02, (3000, 2)) for _ in range(2)]
+    start, end = ends
+    end[:100] += 40.0  # off the map
+    end[100:200] = start[100:200] + rng.normal(0, 0.2, (100, 2))  # too short to look at
+    expected = []
+    for a, b in zip(start, end):
+        span = float(np.linalg.norm(b - a))
+        if span <= CAMERA_CLEARANCE:
+            expected.append(False)
+            continue
+        t = np.linspace(CAMERA_CLEARANCE / span, 1.0, max(2, int(span / (GRID.resolution / 2))))
+        row, col = GRID.world_to_cell(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+        inside = GRID.inside(row, col)
+        expected.append(bool(walls.mask[row[inside], col[inside]].any()))
+    assert _blocked(GRID, walls, start, end).tolist() == expected
+    assert 300 < sum(expected) < 2700  # both verdicts were tried
+
+
 def _laid_out_like_d(lib):
     """Broun Hall and a place G at D's marker, poster_2 (poster_1's size) in poster_1's slot."""
     from kidnap_recovery.library import Library
