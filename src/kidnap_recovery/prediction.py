@@ -245,18 +245,21 @@ class ViewPredictor:
             return {}
         to_free = self._to_free()
         grid = self.gridmap
-        refuted = {}
+        refuted, why = {}, {}  # why: marker pose -> the verdict (places may share a marker)
         for place in places:
             m = place.marker
-            at = _se2(m.x, m.y, m.yaw)
-            xy = np.array([_pose_of(at @ r)[:2] for r in sighting.relative + sighting.arc])
-            row, col = grid.world_to_cell(xy[:, 0], xy[:, 1])
-            inside = grid.inside(row, col)
-            gap = np.full(len(xy), np.inf)
-            gap[inside] = to_free[row[inside], col[inside]]
-            if gap.min() > FLOOR_TOLERANCE_M:
-                refuted[place.id] = (f"the robot would stand {gap.min():.2f} m from the floor "
-                                     f"at ({xy[0, 0]:.2f}, {xy[0, 1]:.2f})")
+            if (m.x, m.y, m.yaw) not in why:
+                at = _se2(m.x, m.y, m.yaw)
+                xy = np.array([_pose_of(at @ r)[:2] for r in sighting.relative + sighting.arc])
+                row, col = grid.world_to_cell(xy[:, 0], xy[:, 1])
+                inside = grid.inside(row, col)
+                gap = np.full(len(xy), np.inf)
+                gap[inside] = to_free[row[inside], col[inside]]
+                why[m.x, m.y, m.yaw] = (
+                    f"the robot would stand {gap.min():.2f} m from the floor at "
+                    f"({xy[0, 0]:.2f}, {xy[0, 1]:.2f})" if gap.min() > FLOOR_TOLERANCE_M else None)
+            if why[m.x, m.y, m.yaw] is not None:
+                refuted[place.id] = why[m.x, m.y, m.yaw]
         return refuted
 
     def _to_free(self):
