@@ -633,7 +633,7 @@ class ViewRegion:
         ppm = self.px_per_m
         x0, y0, x1, y1 = self.frame_box
         reach = margin_m * view.px_per_m  # first a glance at the frame: near enough?
-        (u0, v0), (u1, v1) = view.corners.min(axis=0), view.corners.max(axis=0)
+        u0, v0, u1, v1 = view.frame_box
         if (view.wall_to_px is self._wall_to_px or u0 - reach > x1 or u1 + reach < x0
                 or v0 - reach > y1 or v1 + reach < y0):
             return None

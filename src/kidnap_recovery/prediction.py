@@ -80,6 +80,13 @@ class PredictedView:
         return self.status is None
 
     @functools.cached_property
+    def frame_box(self):
+        """Its outline's bounding box in the frame (x0, y0, x1, y1), found once: every region
+        described in the frame glances at it (matching.ViewRegion's companions)."""
+        (x0, y0), (x1, y1) = self.corners.min(axis=0), self.corners.max(axis=0)
+        return x0, y0, x1, y1
+
+    @functools.cached_property
     def px_to_wall(self):
         """wall_to_px's inverse, inverted once (V_binary checks many landings against it)."""
         return np.linalg.inv(self.wall_to_px)
