@@ -260,7 +260,7 @@ def test_the_recoverer_predicts_views_and_reports_them(lib):
 
 
 def _hidden_ray_by_ray(grid, cameras, o, pattern):
-    """prediction.ViewPredictor._hidden as it was written before it cast every ray at once:
+    """prediction.ViewPredictor's occlusion test as it was written before it cast every ray at once:
     one np.linspace per (camera, target), the reference the vectorised rays must equal."""
     from kidnap_recovery.gridmap import OCCUPIED
     from kidnap_recovery.library import WALL_CLEARANCE_CELLS
@@ -287,13 +287,14 @@ def _hidden_ray_by_ray(grid, cameras, o, pattern):
 
 def test_occlusion_cast_at_once_equals_ray_by_ray(lib):
     """Every laid-out object of Broun Hall seen from 300 random camera spreads on the floor
-    (some within CAMERA_CLEARANCE of a target): the same verdict as one ray at a time."""
+    (some within CAMERA_CLEARANCE of a target), all judged in one pass: the same verdict as
+    one ray at a time, and as each judged alone."""
     renderer = Renderer(WORLD, effects=CLEAN)
     predictor = ViewPredictor(lib, renderer.camera, renderer.mount, GRID)
     rng = np.random.default_rng(3)
     slots = [(lib.objects[oid], o) for p in lib.places.values() for oid, o in p.layout.items()]
     free = np.argwhere(GRID.data == 0)
-    verdicts = []
+    verdicts, items = [], []
     for _ in range(300):
         pattern, o = slots[int(rng.integers(len(slots)))]
         if rng.random() < 0.1:  # right in front of it: some rays too short to look at
@@ -302,10 +303,38 @@ def test_occlusion_cast_at_once_equals_ray_by_ray(lib):
             row, col = free[int(rng.integers(len(free)))]
             centre = np.array(GRID.cell_to_world(row, col), float)
         cameras = [np.array([*(centre + rng.normal(0, 0.3, 2)), 0.4]) for _ in range(9)]
-        expected = _hidden_ray_by_ray(GRID, cameras, o, pattern)
-        assert predictor._hidden(cameras, o, pattern) == expected
-        verdicts.append(expected)
+        verdicts.append(_hidden_ray_by_ray(GRID, cameras, o, pattern))
+        items.append((cameras, o, pattern))
+    assert predictor._hidden_all(items) == verdicts
+    assert [predictor._hidden_all([item])[0] for item in items[:50]] == verdicts[:50]
     assert 10 < sum(verdicts) < 290  # both verdicts were tried
+
+
+def test_rays_skipping_clear_floor_equal_every_sample():
+    """_blocked skips the samples a ray's clearance from the walls proves wall-free: on 3000
+    random rays across Broun Hall (some ending off the map, some shorter than
+    CAMERA_CLEARANCE), the same verdict as looking at every sample of one np.linspace per ray."""
+    from kidnap_recovery.prediction import CAMERA_CLEARANCE, _blocked, _Walls
+    walls = _Walls.of(GRID)
+    rng = np.random.default_rng(5)
+    free = np.argwhere(GRID.free)
+    ends = [np.stack(GRID.cell_to_world(*free[rng.integers(len(free), size=3000)].T), axis=1)
+            + rng.normal(0, 0.02, (3000, 2)) for _ in range(2)]
+    start, end = ends
+    end[:100] += 40.0  # off the map
+    end[100:200] = start[100:200] + rng.normal(0, 0.2, (100, 2))  # too short to look at
+    expected = []
+    for a, b in zip(start, end):
+        span = float(np.linalg.norm(b - a))
+        if span <= CAMERA_CLEARANCE:
+            expected.append(False)
+            continue
+        t = np.linspace(CAMERA_CLEARANCE / span, 1.0, max(2, int(span / (GRID.resolution / 2))))
+        row, col = GRID.world_to_cell(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+        inside = GRID.inside(row, col)
+        expected.append(bool(walls.mask[row[inside], col[inside]].any()))
+    assert _blocked(GRID, walls, start, end).tolist() == expected
+    assert 300 < sum(expected) < 2700  # both verdicts were tried
 
 
 def _laid_out_like_d(lib):
