@@ -133,7 +133,7 @@ def mahalanobis2(dev, information):
     information: the inverse of their covariance."""
     dev = np.array(dev, dtype=float)
     dev[..., 2] = wrap(dev[..., 2])
-    return np.einsum("...i,ij,...j->...", dev, information, dev)
+    return ((dev @ information) * dev).sum(axis=-1)
 
 
 @dataclass
@@ -329,27 +329,50 @@ class ScanMatcher:
         """A half-cell grid with a one-cell border of `off_map` (_at_endpoints)."""
         return np.pad(table, 1, constant_values=off_map)
 
-    def _at_endpoints(self, bordered, poses, scan, beams):
-        """The values of a half-cell grid (_bordered: its border reads as off it) at the
-        beams' endpoints. Cells are clamped into the border and read with one flat `take`:
-        twice as fast as masking the cells on the map, and the refinement's searches read
-        thousands of poses' beams a frame."""
-        ranges, angles = beams
-        x, y = beam_endpoints(poses, ranges, angles, scan.mount)
-        grid = self.field.map
-        col = np.floor((x - grid.origin[0]) / self.fine_resolution)
-        row = np.floor((y - grid.origin[1]) / self.fine_resolution)
-        np.clip(col, -1, bordered.shape[1] - 2, out=col)
-        np.clip(row, -1, bordered.shape[0] - 2, out=row)
-        return bordered.take((row.astype(np.intp) + 1) * bordered.shape[1]
-                             + col.astype(np.intp) + 1)
+    CHUNK = 512  # poses whose beams _at_endpoints lays out at once: its arrays stay in cache
 
-    def _distances(self, poses, scan, beams):
+    def _at_endpoints(self, bordered, poses, scan, beams, combine=None):
+        """The values of a half-cell grid (_bordered: its border reads as off it) at the
+        beams' endpoints (poses × beams), or `combine`d over each pose's beams (poses). The
+        endpoints are laid out in the bordered grid's cells directly (beam_endpoints' sums,
+        each beam scaled to cells once), clamped into the border and read with one flat
+        `take`, CHUNK poses at a time: the refinement's searches read thousands of poses' beams
+        a frame, the tiebreak's tens of thousands, and in one piece their arrays leave the
+        cache (8,700 poses: 23 ms, 9 ms in chunks)."""
+        ranges, angles = beams
+        grid = self.field.map
+        cell = self.fine_resolution
+        mx, my, myaw = (float(v) for v in scan.mount)
+        bx, by = ranges * np.cos(angles + myaw) / cell, ranges * np.sin(angles + myaw) / cell
+        out = np.empty((len(poses),) if combine else (len(poses), len(ranges)))
+        for start in range(0, len(poses), self.CHUNK):
+            some = poses[start:start + self.CHUNK]
+            cos_t, sin_t = np.cos(some[:, 2])[:, None], np.sin(some[:, 2])[:, None]
+            # the laser's position, in half cells from the border's corner (hence the + 1)
+            lx = (some[:, :1] + cos_t * mx - sin_t * my - grid.origin[0]) / cell + 1
+            ly = (some[:, 1:2] + sin_t * mx + cos_t * my - grid.origin[1]) / cell + 1
+            col = cos_t * bx
+            col -= sin_t * by
+            col += lx
+            row = sin_t * bx
+            row += cos_t * by
+            row += ly
+            for at, size in ((col, bordered.shape[1]), (row, bordered.shape[0])):
+                np.floor(at, out=at)
+                np.maximum(at, 0, out=at)
+                np.minimum(at, size - 1, out=at)
+            row *= bordered.shape[1]
+            row += col
+            values = bordered.take(row.astype(np.intp))
+            out[start:start + self.CHUNK] = combine(values, axis=1) if combine else values
+        return out
+
+    def _distances(self, poses, scan, beams, combine=None):
         """Distances of the beams' endpoints to the nearest obstacle, looked up in the field
         interpolated to half cells (bilinear between cell centres): a nearest-cell lookup reads
         zero across a whole wall two cells thick, a flat top that leaves the pose free to slide
         a cell either way."""
-        return self._at_endpoints(self._fine_bordered, poses, scan, beams)
+        return self._at_endpoints(self._fine_bordered, poses, scan, beams, combine)
 
     def standable(self, poses):
         """Whether the robot can stand at each pose (N×3): its centre in the open, CLEARANCE
@@ -379,12 +402,13 @@ class ScanMatcher:
         """Each half cell's log-likelihood of a beam ending there: a hit's, or in the open a
         short beam's where that is likelier (the larger, not the sum: near a wall the hit's
         slope, and so the fit's precision, stay the likelihood field's); bordered with the
-        floor (_bordered)."""
+        floor (_bordered); and its largest value."""
         if log_floor not in self._log_tables:
             hit = self.field.z_hit * np.exp(-self.fine ** 2 / (2 * self.SIGMA_HIT ** 2))
-            self._log_tables[log_floor] = self._bordered(
+            table = self._bordered(
                 np.log(np.maximum(hit, self.Z_SHORT * self.open) + math.exp(log_floor)),
                 log_floor)
+            self._log_tables[log_floor] = table, float(table.max())
         return self._log_tables[log_floor]
 
     WALL_STEP = 0.1  # m between the wall spots where a marker could hang (wall_spots)
@@ -447,22 +471,20 @@ class ScanMatcher:
         hyps = hyps[kept]
         if len(hyps) == 0:
             return None
-        coarse = np.mean(self._distances(hyps, scan, beams) <= self.hit_distance, axis=1)
+        coarse = self._distances(hyps, scan, beams,
+                                 lambda d, axis: np.mean(d <= self.hit_distance, axis=axis))
         log_lik, _ = self._log_likelihood(scan, beams)
         spread = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2
-        best, best_ll, best_spot = None, -np.inf, None
         tried = []
         # the known spots first (their best turn each), then the wall spots' best coarse fits
-        order = np.lexsort((-coarse, ~is_known))
-        for i in order:
+        for i in np.lexsort((-coarse, ~is_known)):
             if len(tried) == self.ELSEWHERE_TRIES + len(known):
                 break
-            if any(math.hypot(*(hyps[i, :2] - t)) < 0.5 for t in tried):
-                continue
-            tried.append(hyps[i, :2])
-            found, ll = self._search(log_lik, hyps[i], spread, self.standable, best=hyps[i].copy())
-            if ll > best_ll:
-                best, best_ll, best_spot = found, ll, int(spot[i])
+            if all(math.hypot(*(hyps[i, :2] - hyps[t, :2])) >= 0.5 for t in tried):
+                tried.append(i)
+        found, ll = self._search(log_lik, hyps[tried], spread, self.standable, best=hyps[tried])
+        winner = int(np.argmax(ll))
+        best, best_spot = found[winner], int(spot[tried[winner]])
         return best, self.agreement(best, scan), (best_spot if best_spot < len(known) else None)
 
     def agreement(self, pose, scan: Scan):
@@ -479,12 +501,12 @@ class ScanMatcher:
         # z_rand's density over the laser's range; a scan without a finite one: as the localizer
         norm = scan.range_max if np.isfinite(scan.range_max) else max(float(beams[0].max()), 1.0)
         log_floor = float(np.log(self.field.z_rand / norm))
-        table = self._log_table(log_floor)
+        table, best_cell = self._log_table(log_floor)
 
         def log_lik(poses, per_beam=False):
-            each = self._at_endpoints(table, np.atleast_2d(poses), scan, beams)
-            return each if per_beam else each.sum(axis=1)
-        return log_lik, len(beams[0]) * float(table.max())
+            return self._at_endpoints(table, np.atleast_2d(poses), scan, beams,
+                                      None if per_beam else np.sum)
+        return log_lik, len(beams[0]) * best_cell
 
     def _steps(self, reach):
         """The central differences' steps (x, y, yaw): half the field's width, the heading's
@@ -563,7 +585,7 @@ class ScanMatcher:
         posterior over the proposal; then once more from what that found, widened by √2."""
         mean, proposal, cov = best, 4.0 * laplace, laplace
         for _ in range(2):
-            poses = self.rng.multivariate_normal(mean, proposal, size=self.samples)
+            poses = self._draws(mean[None], proposal[None], self.samples)[0]
             log_w = posterior(poses) + 0.5 * mahalanobis2(poses - mean, np.linalg.inv(proposal))
             log_w[~inside(poses)] = -np.inf
             if not np.isfinite(log_w.max()):  # no draw where the robot can stand: keep the last
@@ -578,27 +600,53 @@ class ScanMatcher:
             proposal = 2.0 * cov + np.diag(self.MIN_SIGMA ** 2)
         return mean, cov
 
-    def _search(self, score, centre, spread, allowed, best=None, samples=None):
-        """Cross-entropy search for the best score among poses `allowed` (N×3 -> mask) passes:
-        a few rounds of samples around the best so far, spread as the best tenth were."""
+    def _draws(self, centres, spreads, size):
+        """`size` draws (k × size × 3) from each Gaussian (centres k×3, spreads k×3×3) through
+        its Cholesky factor: multivariate_normal's SVD each time was a fifth of a refinement."""
+        factors = np.linalg.cholesky(spreads)
+        return centres[:, None, :] + np.einsum("ksj,kij->ksi",
+                                               self.rng.standard_normal((len(centres), size, 3)),
+                                               factors)
+
+    def _search(self, score, centres, spread, allowed, best=None, samples=None):
+        """Cross-entropy searches for the best score among poses `allowed` (N×3 -> mask) passes,
+        one from each of `centres` (k×3, or one pose): a few rounds of samples around each one's
+        best so far, spread as its best tenth were. The searches run side by side, each on its
+        own, their poses scored in one call a round: the refinement's many small searches cost
+        their calls more than their poses. best: each one's start (k×3), scored with its
+        samples. Returns each one's best (None where it found no pose allowed) and score."""
         samples = samples or self.samples
-        best_score = -np.inf if best is None else score(best[None, :])[0]
+        centres = np.array(centres, dtype=float).reshape(-1, 3)
+        k = len(centres)
+        spreads = np.repeat(np.asarray(spread, dtype=float)[None], k, axis=0)
+        bests = [None] * k if best is None else list(np.array(best, dtype=float).reshape(k, 3))
+        best_scores = np.full(k, -np.inf) if best is None else score(np.array(bests))
+        elite_size, floor = max(10, samples // 10), np.diag(self.MIN_SIGMA ** 2)
         for _ in range(self.rounds):
-            poses = self.rng.multivariate_normal(centre, spread, size=samples)
-            poses = poses[allowed(poses)]
-            if best is not None:
-                poses = np.vstack([poses, best])
+            drawn = self._draws(centres, spreads, samples).reshape(-1, 3)
+            ok = allowed(drawn)
+            starts = [b for b in bests if b is not None]
+            poses = np.vstack([drawn[ok]] + starts)
+            which = np.concatenate([np.repeat(np.arange(k), samples)[ok],
+                                    np.array([j for j, b in enumerate(bests) if b is not None],
+                                             dtype=int)])
             if len(poses) == 0:
                 continue
             scores = score(poses)
-            i = int(np.argmax(scores))
-            if scores[i] > best_score:
-                best, best_score = poses[i].copy(), scores[i]
-            elite = poses[np.argsort(scores)[-max(10, samples // 10):]]
-            centre = best
-            if len(elite) > 3:
-                spread = np.cov(elite.T) + np.diag(self.MIN_SIGMA ** 2)
-        return best, best_score
+            order = np.lexsort((scores, which))  # each search's poses together, worst first
+            ends = np.cumsum(np.bincount(which, minlength=k))
+            for j in range(k):
+                mine = order[ends[j] - min(ends[j] - (ends[j - 1] if j else 0), elite_size):ends[j]]
+                if len(mine) == 0:
+                    continue
+                top = mine[-1]
+                if scores[top] > best_scores[j]:
+                    bests[j], best_scores[j] = poses[top].copy(), scores[top]
+                centres[j] = bests[j]
+                if len(mine) > 3:
+                    elite = poses[mine] - poses[mine].mean(axis=0)
+                    spreads[j] = elite.T @ elite / (len(mine) - 1) + floor
+        return bests, best_scores
 
     def refine(self, pose, cov3, scan: Scan) -> ScanFit:
         """The marker's estimate (x, y, yaw) and its 3×3 covariance, refined with the scan; the
@@ -622,7 +670,7 @@ class ScanMatcher:
         def inside(poses):
             return (gate(poses) <= self.GATE_CHI2) & self.standable(poses)
 
-        best, best_post = self._search(posterior, mean, prior, inside, best=mean)
+        (best,), (best_post,) = self._search(posterior, mean, prior, inside, best=mean)
         best[2] = wrap(best[2])
         if not inside(best[None, :])[0]:  # the search found nowhere to stand inside the gate
             return ScanFit(mean, np.asarray(cov3, dtype=float), np.zeros((3, 3)), in_range,
@@ -686,14 +734,14 @@ class ScanMatcher:
                     | (np.abs(wrap(dev[:, 2])) > math.radians(GROSS_ERROR_DEG)))
 
         def rival_among(allowed):
-            found_best, found_post = None, -np.inf
-            for _ in range(self.RIVAL_RESTARTS):
-                found, _ = self._search(
-                    lambda q: posterior(q) + 0.5 * np.minimum(own(q), 2 * self.GATE_CHI2), mean,
-                    prior, allowed, samples=self.samples // self.RIVAL_RESTARTS)
-                if found is not None and posterior(found[None, :])[0] > found_post:
-                    found_best, found_post = found, posterior(found[None, :])[0]
-            return found_best, found_post
+            found = [f for f in self._search(
+                lambda q: posterior(q) + 0.5 * np.minimum(own(q), 2 * self.GATE_CHI2),
+                np.repeat(mean[None], self.RIVAL_RESTARTS, axis=0), prior, allowed,
+                samples=self.samples // self.RIVAL_RESTARTS)[0] if f is not None]
+            if not found:
+                return None, -np.inf
+            post = posterior(np.array(found))
+            return found[int(np.argmax(post))], float(post.max())
 
         rival, rival_post = rival_among(apart)
         if rival_post > best_post - self.ALIAS_MARGIN:
@@ -711,10 +759,10 @@ class ScanMatcher:
         if perfect - log_lik(best)[0] <= self.ALIAS_MARGIN:
             return fit
         wide = self.GATE_CHI2 * self.ALIAS_SCALE ** 2
-        far, far_ll = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
-                                   lambda q: ((gate(q) > self.GATE_CHI2) & (gate(q) <= wide)
-                                              & self.standable(q)),
-                                   samples=self.samples // 2)
+        (far,), (far_ll,) = self._search(log_lik, mean, prior * self.ALIAS_SCALE ** 2,
+                                         lambda q: ((gate(q) > self.GATE_CHI2) & (gate(q) <= wide)
+                                                    & self.standable(q)),
+                                         samples=self.samples // 2)
         if far is not None and far_ll - log_lik(best)[0] > self.ALIAS_MARGIN:
             return alias(far, False)
         return fit

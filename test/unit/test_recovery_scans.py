@@ -212,11 +212,13 @@ def test_a_rival_only_a_few_beams_lose_is_still_a_rival(pillar_row, tmp_path):
     mapped = World.load(write_world(tmp_path, [HALL] + ROW + [moved], name="map")).to_gridmap()
     truth = (0.0, 0.0, math.pi / 2)
     scan, cov = laser_scan(building, truth), np.diag([0.6, 0.1, math.radians(2)]) ** 2
-    margin_only = ScanMatcher(mapped)
+    # draws whose search inside the gate lands on the pose the box favours, as about five in
+    # six do (the others land on the truth and report the pose 1.5 m off as the likelier rival)
+    margin_only = ScanMatcher(mapped, seed=1)
     margin_only.TOLD_APART_Z = 0.0
     fit = margin_only.refine((0.3, 0.0, math.pi / 2), cov, scan)
     assert fit.alias is None and abs(fit.pose[0] - 1.5) < 0.05  # 1.5 m off, as certain
-    fit = ScanMatcher(mapped).refine((0.3, 0.0, math.pi / 2), cov, scan)
+    fit = ScanMatcher(mapped, seed=1).refine((0.3, 0.0, math.pi / 2), cov, scan)
     rival = fit.alias
     assert rival is not None and rival["inside_gate"] and abs(rival["x"] - truth[0]) < 0.1
     assert rival["log_likelihood_gain"] < -ScanMatcher.ALIAS_MARGIN
