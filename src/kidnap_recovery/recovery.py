@@ -602,8 +602,12 @@ class ScanMatcher:
 
     def _draws(self, centres, spreads, size):
         """`size` draws (k × size × 3) from each Gaussian (centres k×3, spreads k×3×3) through
-        its Cholesky factor: multivariate_normal's SVD each time was a fifth of a refinement."""
-        factors = np.linalg.cholesky(spreads)
+        a square root of its spread, all k in one decomposition: multivariate_normal's checks
+        and SVD, one call per search and round, were a fifth of a refinement. Its eigenvectors
+        scaled, not a Cholesky factor: a marker's covariance only semi-definite by a rounding
+        still draws, as multivariate_normal's does."""
+        w, v = np.linalg.eigh(spreads)
+        factors = v * np.sqrt(np.clip(w, 0.0, None))[:, None, :]
         return centres[:, None, :] + np.einsum("ksj,kij->ksi",
                                                self.rng.standard_normal((len(centres), size, 3)),
                                                factors)

@@ -51,7 +51,9 @@ def test_a_box_in_front_of_a_wall_does_not_draw_the_pose_onto_it(room):
     (ScanMatcher.told_apart): reported, and never taken."""
     truth = (0.0, 0.0, math.pi / 2)
     scan = scan_with(room, [outline(-1.0, 1.5, 1.0, 1.8)], truth)
-    matcher = ScanMatcher(room.to_gridmap())
+    # draws whose rival search finds it from both estimates: four in five find it from each
+    # (48 of 60, the searches run one by one or side by side alike); a miss publishes the truth
+    matcher = ScanMatcher(room.to_gridmap(), seed=1)
     for dx, dy, dyaw in ESTIMATES:
         fit = matcher.refine((dx, dy, truth[2] + dyaw), MARKER_COV, scan)
         assert math.hypot(fit.pose[0], fit.pose[1]) < 0.05, fit.pose
