@@ -117,6 +117,19 @@ def clean_free_space(grid):
     return _drop_small(free, _cells(ISLAND_M2, grid.resolution))
 
 
+def floor_edge_distance(grid):
+    """Distance (m) from every cell of `grid` to the edge of its floor (clean_free_space), from
+    either side: to the walls `world` traces, where the pictures hang. A SLAM map's wall is
+    often unknown cells between the floor and the occupied ones (Willow Garage's grey walls:
+    0.3-0.5 m of them), which the occupied cells alone put a picture on it that far off."""
+    floor = clean_free_space(grid)
+    if floor.all() or not floor.any():  # no edge: nothing hangs anywhere
+        return np.full(floor.shape, np.inf, dtype=np.float32)
+    to_edge = [cv2.distanceTransform(np.where(side, 255, 0).astype(np.uint8), cv2.DIST_L2,
+                                     cv2.DIST_MASK_PRECISE) for side in (floor, ~floor)]
+    return np.where(floor, to_edge[0], to_edge[1]) * grid.resolution
+
+
 def thicker_than(mask, width_m, resolution):
     """`mask` without its parts thinner than width_m: an opening by a disc that wide."""
     disc = _kernel(cv2.MORPH_ELLIPSE, width_m, resolution)

@@ -25,6 +25,7 @@ from .footprint import ROBOT_RADIUS
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
                        marker_sighting, picture_in_map, room_turn)
 from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_beams
+from .mapworld import floor_edge_distance
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
 from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
@@ -746,7 +747,7 @@ class Recoverer:
                              else ScanMatcher(gridmap, map_sigma=map_sigma) if gridmap is not None
                              else None)
         self.gridmap = gridmap
-        self.wall_distance = gridmap.distance_to_obstacle() if gridmap is not None else None
+        self.wall_distance = floor_edge_distance(gridmap) if gridmap is not None else None
         self.refine = refine
         # the thesis's room model takes the room marker from a second frame (§3.4.2)
         self.room_detector = (TriggerDetector([library.room_marker])
