@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6, picture_in_map
+from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.library import Library
+from kidnap_recovery.mapworld import floor_edge_distance
 from kidnap_recovery.recognition import Recognition
 from kidnap_recovery.recovery import NO_POSE, RECOVERED, Recoverer
 from kidnap_recovery.sim.world import World
@@ -150,3 +152,34 @@ def test_a_place_told_apart_by_the_scan_passes_the_same_final_check(recoverer, l
     result = recoverer.recover(None)
     assert result.status == NO_POSE and result.pose is None and "not this place's" in result.reason
     assert result.tiebreak["place"] == "A"
+
+
+def grey_walled(grid):
+    """`grid` as a SLAM map draws faint walls: every occupied cell unknown (Willow Garage's
+    grey walls, 0.3-0.5 m of unknown between the floor and the nearest occupied cell)."""
+    data = grid.data.copy()
+    data[data == OCCUPIED] = UNKNOWN
+    return GridMap(data, grid.resolution, grid.origin, grid.source)
+
+
+def test_a_grey_wall_holds_its_pictures_and_still_refuses_a_wrong_pose(lib):
+    # the walls are where the floor ends (mapworld.floor_edge_distance), as `world` traces them
+    grey = Recoverer(lib, WORLD.camera, WORLD.camera_mount, grey_walled(WORLD.to_gridmap()))
+    assert not grey.gridmap.occupied.any()
+    seen = [seen_from(TRUTH, "fiducial_1", "A"), seen_from(TRUTH, "poster_3", "A")]
+    assert grey.pictures_off_the_walls(recognition(lib, "A", seen), estimate(TRUTH)) is None
+    why = grey.pictures_off_the_walls(recognition(lib, "A", seen[:1]), estimate(WRONG))
+    assert why is not None and "fiducial_1" in why
+
+
+def test_the_floor_edge_is_measured_from_either_side():
+    # a 0.8 m room of floor, 0.4 m of unknown round it, then an occupied wall
+    data = np.full((40, 40), OCCUPIED, dtype=np.int8)
+    data[4:36, 4:36] = UNKNOWN
+    data[12:28, 12:28] = FREE
+    grid = GridMap(data, 0.05, (0.0, 0.0, 0.0), "room")
+    edge = floor_edge_distance(grid)
+    assert edge[20, 20] == pytest.approx(0.4, abs=0.03)  # the room's middle: 8 cells in
+    assert max(edge[20, 12], edge[20, 11]) < 0.051  # either side of the edge: a cell
+    assert edge[20, 5] == pytest.approx(0.35, abs=0.03)  # deep in the unknown, behind the wall
+    assert grid.distance_to_obstacle()[20, 12] == pytest.approx(0.45, abs=0.03)  # 9 cells
