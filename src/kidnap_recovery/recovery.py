@@ -25,7 +25,7 @@ from .footprint import ROBOT_RADIUS
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
                        marker_sighting, picture_in_map, room_turn)
 from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_beams
-from .mapworld import floor_edge_distance
+from .mapworld import floor_edge_distance, with_wall_faces
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
 from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
@@ -266,7 +266,9 @@ class ScanMatcher:
                  map_sigma=None):
         """map_sigma: the σ (m) of where the map's walls are, when known (the evaluation's own
         maps: evaluation/realistic.py map_sigma): one for the whole map, or one per cell (an
-        array of the map's shape, NaN away from walls); default MAP_SIGMA_CELLS cells."""
+        array of the map's shape, NaN away from walls); default MAP_SIGMA_CELLS cells. The
+        map's walls are its occupied cells and the faces of its unknown ones (with_wall_faces)."""
+        gridmap = with_wall_faces(gridmap)
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
         self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
