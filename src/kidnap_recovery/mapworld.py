@@ -121,13 +121,14 @@ def floor_edge_distance(grid):
     """Distance (m) from every cell of `grid` to the edge of its floor (clean_free_space), from
     either side: to the walls `world` traces, where the pictures hang. A SLAM map's wall is
     often unknown cells between the floor and the occupied ones (Willow Garage's grey walls:
-    0.3-0.5 m of them), which the occupied cells alone put a picture on it that far off."""
-    floor = clean_free_space(grid)
-    if floor.all() or not floor.any():  # no edge: nothing hangs anywhere
-        return np.full(floor.shape, np.inf, dtype=np.float32)
+    0.3-0.5 m of them), which the occupied cells alone put a picture on it that far off. The
+    floor ends at the map's border too, as `world` traces it."""
+    floor = np.pad(clean_free_space(grid), 1, constant_values=False)
+    if not floor.any():  # no edge: nothing hangs anywhere
+        return np.full(grid.data.shape, np.inf, dtype=np.float32)
     to_edge = [cv2.distanceTransform(np.where(side, 255, 0).astype(np.uint8), cv2.DIST_L2,
                                      cv2.DIST_MASK_PRECISE) for side in (floor, ~floor)]
-    return np.where(floor, to_edge[0], to_edge[1]) * grid.resolution
+    return (np.where(floor, to_edge[0], to_edge[1]) * grid.resolution)[1:-1, 1:-1]
 
 
 def with_wall_faces(grid):

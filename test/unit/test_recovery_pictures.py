@@ -183,3 +183,11 @@ def test_the_floor_edge_is_measured_from_either_side():
     assert max(edge[20, 12], edge[20, 11]) < 0.051  # either side of the edge: a cell
     assert edge[20, 5] == pytest.approx(0.35, abs=0.03)  # deep in the unknown, behind the wall
     assert grid.distance_to_obstacle()[20, 12] == pytest.approx(0.45, abs=0.03)  # 9 cells
+
+
+def test_the_floor_ends_at_the_maps_border_too():
+    # a map all floor (a SLAM map cropped at its walls): its border is where `world` hangs
+    grid = GridMap(np.full((20, 30), FREE, dtype=np.int8), 0.05, (0.0, 0.0, 0.0), "cropped")
+    edge = floor_edge_distance(grid)
+    assert edge[0, 15] < 0.051 and edge[10, 29] < 0.051
+    assert edge[10, 15] == pytest.approx(0.5, abs=0.03)  # 10 cells from the bottom and the top
