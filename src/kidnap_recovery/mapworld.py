@@ -33,7 +33,7 @@ import numpy as np
 
 from . import artwork
 from .errors import InputError
-from .gridmap import OCCUPIED, UNKNOWN, GridMap
+from .gridmap import OCCUPIED, UNKNOWN
 from .library import MarkerPose
 from .sim.geometry import point_segment_distance
 from .sim.world import WorldError
@@ -129,21 +129,6 @@ def floor_edge_distance(grid):
     to_edge = [cv2.distanceTransform(np.where(side, 255, 0).astype(np.uint8), cv2.DIST_L2,
                                      cv2.DIST_MASK_PRECISE) for side in (floor, ~floor)]
     return (np.where(floor, to_edge[0], to_edge[1]) * grid.resolution)[1:-1, 1:-1]
-
-
-def with_wall_faces(grid):
-    """`grid` with the faces of its unknown walls occupied: the unknown cells `world` makes
-    solid (solid_mask) that border the floor (clean_free_space), where the floor ends and a
-    laser's beam does. Willow Garage's grey walls left 38-53 % of the beams from a right pose
-    0.15 m or more from any occupied cell, and the scan check refused it."""
-    floor = clean_free_space(grid)
-    beside = cv2.dilate(floor.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
-    face = beside & solid_mask(grid) & (grid.data == UNKNOWN)
-    if not face.any():
-        return grid
-    data = grid.data.copy()
-    data[face] = OCCUPIED
-    return GridMap(data, grid.resolution, grid.origin, grid.source)
 
 
 def thicker_than(mask, width_m, resolution):

@@ -25,7 +25,7 @@ from .footprint import ROBOT_RADIUS
 from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, estimate_pose,
                        marker_sighting, picture_in_map, room_turn)
 from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_beams
-from .mapworld import floor_edge_distance, with_wall_faces
+from .mapworld import floor_edge_distance
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
 from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
@@ -266,9 +266,7 @@ class ScanMatcher:
                  map_sigma=None):
         """map_sigma: the σ (m) of where the map's walls are, when known (the evaluation's own
         maps: evaluation/realistic.py map_sigma): one for the whole map, or one per cell (an
-        array of the map's shape, NaN away from walls); default MAP_SIGMA_CELLS cells. The
-        map's walls are its occupied cells and the faces of its unknown ones (with_wall_faces)."""
-        gridmap = with_wall_faces(gridmap)
+        array of the map's shape, NaN away from walls); default MAP_SIGMA_CELLS cells."""
         self.field = LikelihoodField(gridmap, max_dist=1.0, sigma_hit=self.SIGMA_HIT, z_hit=0.9,
                                      z_rand=0.1)
         self.fine = cv2.resize(self.field.dist, None, fx=2, fy=2,
@@ -801,7 +799,11 @@ class Recoverer:
                              else ScanMatcher(gridmap, map_sigma=map_sigma) if gridmap is not None
                              else None)
         self.gridmap = gridmap
-        self.wall_distance = floor_edge_distance(gridmap) if gridmap is not None else None
+        # a wall is an occupied cell or the floor's edge: a SLAM map's grey walls put unknown
+        # cells between the two, a mapping run's dotted walls let the floor leak past its cells
+        self.wall_distance = (np.minimum(gridmap.distance_to_obstacle(),
+                                         floor_edge_distance(gridmap))
+                              if gridmap is not None else None)
         self.refine = refine
         # the thesis's room model takes the room marker from a second frame (§3.4.2)
         self.room_detector = (TriggerDetector([library.room_marker])

@@ -191,3 +191,15 @@ def test_the_floor_ends_at_the_maps_border_too():
     edge = floor_edge_distance(grid)
     assert edge[0, 15] < 0.051 and edge[10, 29] < 0.051
     assert edge[10, 15] == pytest.approx(0.5, abs=0.03)  # 10 cells from the bottom and the top
+
+
+def test_a_dotted_wall_the_floor_leaks_past_still_holds_its_pictures(lib):
+    # a mapping run's sparse wall: cells too far apart to close and each a speck, so the floor
+    # runs on through it and its edge lies beyond; its occupied cells are a wall all the same
+    data = np.full((40, 60), FREE, dtype=np.int8)
+    data[20, ::5] = OCCUPIED  # one cell in five along the wall: 0.2 m gaps
+    grid = GridMap(data, 0.05, (0.0, 0.0, 0.0), "dotted")
+    assert floor_edge_distance(grid)[20, 30] > 0.5  # no floor edge near the wall
+    walls = Recoverer(lib, WORLD.camera, WORLD.camera_mount, grid).wall_distance
+    assert walls[20, 30] < 0.051 and walls[20, 32] < 0.11
+    assert walls[5, 30] == pytest.approx(0.3, abs=0.03)  # the map's border, 6 cells, is nearer
