@@ -342,9 +342,9 @@ class _Frame:
         self._described = {}  # warp -> keypoints: regions warped alike (matching.ViewRegion)
         self._hosts = []  # regions described, for those lying in them (matching.ViewRegion)
         self._asked = set()  # (place, object) of the views matched so far
-        # views are predicted as they are needed (one per place and object), and kept
         self.sighting = sighting
-        # every view at once (their occlusion test in one pass), taken up as they are needed
+        # every view predicted at once (their occlusion test in one pass), taken up as the vote
+        # needs them: a region's growth reads the views taken up so far (matching.ViewRegion)
         pairs = [] if sighting is None else [(p, oid) for p in places for oid in p.objects
                                              if oid in (p.layout or {})]
         self._views_at = dict(zip(((p.id, oid) for p, oid in pairs),
