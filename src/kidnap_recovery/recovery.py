@@ -336,7 +336,8 @@ class ScanMatcher:
         """The values of a half-cell grid (_bordered: its border reads as off it) at the
         beams' endpoints (poses × beams), or `combine`d over each pose's beams (poses). The
         endpoints are laid out in the bordered grid's cells directly (beam_endpoints' sums,
-        each beam scaled to cells once), clamped into the border and read with one flat
+        each beam scaled to cells once: 16 ms for 8,700 poses against 27 through
+        beam_endpoints, the same cells to the bit), clamped into the border and read with one flat
         `take`, CHUNK poses at a time: the refinement's searches read thousands of poses' beams
         a frame, the tiebreak's tens of thousands, and in one piece their arrays leave the
         cache (8,700 poses: 23 ms, 9 ms in chunks)."""
@@ -639,9 +640,10 @@ class ScanMatcher:
                 continue
             scores = score(poses)
             order = np.lexsort((scores, which))  # each search's poses together, worst first
-            ends = np.cumsum(np.bincount(which, minlength=k))
+            counts = np.bincount(which, minlength=k)
+            ends = np.cumsum(counts)
             for j in range(k):
-                mine = order[ends[j] - min(ends[j] - (ends[j - 1] if j else 0), elite_size):ends[j]]
+                mine = order[max(ends[j] - counts[j], ends[j] - elite_size):ends[j]]  # its elite
                 if len(mine) == 0:
                     continue
                 top = mine[-1]
