@@ -11,9 +11,10 @@ import pytest
 from kidnap_recovery.cli import main
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.evaluation import Evaluation, fiducial, summarize, views
-from kidnap_recovery.evaluation.realistic import (PARTS, Profile, load_profiles, map_difference,
+from kidnap_recovery.evaluation.realistic import (MAPPING_CLEARANCE, PARTS, Profile,
+                                                  _mapping_stops, load_profiles, map_difference,
                                                   mapping_run)
-from kidnap_recovery.gridmap import OCCUPIED
+from kidnap_recovery.gridmap import FREE, OCCUPIED
 from kidnap_recovery.library import PoseSigma
 from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.sim.geometry import point_segment_distance
@@ -152,6 +153,22 @@ def test_mapping_run_map_differs_from_the_worlds_as_listed(world, library):
                                 pose_sigma=0.0, spacing=1.0, beams=720))
     assert (map_difference(no_range, truth)["wall_cells_missing"]
             < d["wall_cells_missing"])  # the run's sizes make the difference
+
+
+def test_mapping_run_stops_in_every_block_the_robot_can_stand_in(world, library):
+    grid, spacing = world.to_gridmap(), 2.5
+    stops = _mapping_stops(world, grid, np.random.default_rng(3), spacing)
+    assert np.min(point_segment_distance(stops[:, 0:1], stops[:, 1:2], world.segments.T),
+                  axis=1).min() > MAPPING_CLEARANCE
+    rows, cols = np.nonzero(grid.data == FREE)
+    x, y = grid.cell_to_world(rows, cols)
+    standable = np.min(point_segment_distance(x[:, None], y[:, None], world.segments.T),
+                       axis=1) > MAPPING_CLEARANCE + 2 * grid.resolution
+    blocks = {(int(a // spacing), int(b // spacing)) for a, b in zip(x[standable], y[standable])}
+    visited = {(int(a // spacing), int(b // spacing)) for a, b in stops}
+    assert blocks <= visited and len(stops) == len(visited)
+    again = _mapping_stops(world, grid, np.random.default_rng(4), spacing)
+    assert not np.allclose(again, stops)  # drawn anywhere in a block, not at one corner
 
 
 def test_mapping_run_states_its_walls_error(world, library):

@@ -634,15 +634,7 @@ def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
     grid = world.to_gridmap(resolution)
     truth = grid.data.copy()
     laser = world.laser
-    rows, cols = np.nonzero(truth == FREE)
-    x, y = grid.cell_to_world(rows, cols)
-    s = sizes["spacing"]
-    _, first = np.unique(np.column_stack([np.floor(x / s), np.floor(y / s)]), axis=0,
-                         return_index=True)
-    stops = np.column_stack([x[first], y[first]]) + rng.uniform(-s / 3, s / 3, (len(first), 2))
-    clear = np.min(point_segment_distance(stops[:, 0:1], stops[:, 1:2], world.segments.T),
-                   axis=1) > 0.25
-    stops = stops[clear & (grid.value_at(stops[:, 0], stops[:, 1]) == FREE)]
+    stops = _mapping_stops(world, grid, rng, sizes["spacing"])
     angles = np.linspace(0, 2 * math.pi, sizes["beams"], endpoint=False)
     dirs = np.column_stack([np.cos(angles), np.sin(angles)])
     hits = np.zeros(truth.shape, np.int32)
@@ -694,6 +686,31 @@ def mapping_run(world, rng, sizes, resolution=0.05, with_sigma=False):
                                                          (2 * reach + 1, 2 * reach + 1)))
     near = cv2.dilate(wall.astype(np.uint8), np.ones((2 * reach + 1,) * 2, np.uint8)) > 0
     return mapped, np.where(near, spread, np.nan)
+
+
+MAPPING_CLEARANCE = 0.25  # m: the mapping robot's centre stays this far from any wall
+
+
+def _mapping_stops(world, grid, rng, spacing):
+    """Where the mapping run stops: one place in every `spacing` × `spacing` block of the
+    floor the robot can stand in, drawn uniformly over that block's standable cells (a mapping
+    run drives through every part of the building it can reach). Drawing one jittered point per
+    block and dropping those in a wall left half of Broun Hall's blocks unvisited, a hallway's
+    end among them, unlike any mapping run a user would keep."""
+    clearance = cv2.distanceTransform(np.where(grid.data == OCCUPIED, 0, 255).astype(np.uint8),
+                                      cv2.DIST_L2, cv2.DIST_MASK_PRECISE) * grid.resolution
+    # a cell centre this far from an occupied cell is the clearance from the wall inside it
+    rows, cols = np.nonzero((grid.data == FREE)
+                            & (clearance > MAPPING_CLEARANCE + grid.resolution))
+    order = rng.permutation(len(rows))
+    x, y = grid.cell_to_world(rows[order], cols[order])
+    _, first = np.unique(np.column_stack([np.floor(x / spacing), np.floor(y / spacing)]),
+                         axis=0, return_index=True)
+    half = grid.resolution / 2
+    stops = np.column_stack([x[first], y[first]]) + rng.uniform(-half, half, (len(first), 2))
+    clear = np.min(point_segment_distance(stops[:, 0:1], stops[:, 1:2], world.segments.T),
+                   axis=1) > MAPPING_CLEARANCE
+    return stops[clear]
 
 
 def _accumulate(grid, counts, x, y):
