@@ -417,6 +417,7 @@ class ScanMatcher:
     # the wall's direction read from the map is this good (rad); the turns tried about it
     WALL_TURNS = np.radians([-3.0, -1.5, 0.0, 1.5, 3.0])
     ELSEWHERE_TRIES = 5  # the best coarse fits refined, at least 0.5 m apart
+    WALL_SPOT_SPREAD = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2  # a wall spot's pose error
 
     @classmethod
     def _wall_spots(cls, grid):
@@ -476,7 +477,6 @@ class ScanMatcher:
         coarse = self._distances(hyps, scan, beams,
                                  lambda d, axis: np.mean(d <= self.hit_distance, axis=axis))
         log_lik, _ = self._log_likelihood(scan, beams)
-        spread = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2
         tried = []
         # the known spots first (their best turn each), then the wall spots' best coarse fits
         for i in np.lexsort((-coarse, ~is_known)):
@@ -484,7 +484,17 @@ class ScanMatcher:
                 break
             if all(math.hypot(*(hyps[i, :2] - hyps[t, :2])) >= 0.5 for t in tried):
                 tried.append(i)
-        found, ll = self._search(log_lik, hyps[tried], spread, self.standable, best=hyps[tried])
+        # a wall spot's pose is the spot's error only; a known spot's is the marker estimate's
+        # too, turned with it (at 9 m it is half a metre: Atrium Hall's west end, a quarter
+        # turn of the north end named, searched 0.1 m about it, fitted 0.28 of the beams where
+        # the truth fits 0.8, realistic profile, seed 3 trial 106 after f9f55c8)
+        spreads = np.repeat(self.WALL_SPOT_SPREAD[None], len(tried), axis=0)
+        for j, i in enumerate(tried):
+            if is_known[i]:
+                c, s = math.cos(hyps[i, 2] - pose[2]), math.sin(hyps[i, 2] - pose[2])
+                turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+                spreads[j] += turn @ np.asarray(cov3, dtype=float) @ turn.T
+        found, ll = self._search(log_lik, hyps[tried], spreads, self.standable, best=hyps[tried])
         winner = int(np.argmax(ll))
         best, best_spot = found[winner], int(spot[tried[winner]])
         return best, self.agreement(best, scan), (best_spot if best_spot < len(known) else None)
@@ -616,15 +626,17 @@ class ScanMatcher:
 
     def _search(self, score, centres, spread, allowed, best=None, samples=None):
         """Cross-entropy searches for the best score among poses `allowed` (N×3 -> mask) passes,
-        one from each of `centres` (k×3, or one pose): a few rounds of samples around each one's
-        best so far, spread as its best tenth were. The searches run side by side, each on its
+        one from each of `centres` (k×3, or one pose), spread first as `spread` (3×3, or k×3×3:
+        each its own): a few rounds of samples around each one's best so far, spread as its best
+        tenth were. The searches run side by side, each on its
         own, their poses scored in one call a round: the refinement's many small searches cost
         their calls more than their poses. best: each one's start (k×3), scored with its
         samples. Returns each one's best (None where it found no pose allowed) and score."""
         samples = samples or self.samples
         centres = np.array(centres, dtype=float).reshape(-1, 3)
         k = len(centres)
-        spreads = np.repeat(np.asarray(spread, dtype=float)[None], k, axis=0)
+        spread = np.asarray(spread, dtype=float)
+        spreads = (spread.copy() if spread.ndim == 3 else np.repeat(spread[None], k, axis=0))
         bests = [None] * k if best is None else list(np.array(best, dtype=float).reshape(k, 3))
         best_scores = np.full(k, -np.inf) if best is None else score(np.array(bests))
         elite_size, floor = max(10, samples // 10), np.diag(self.MIN_SIGMA ** 2)
@@ -950,7 +962,8 @@ class Recoverer:
             pose, agreement, fit, rejected = self.scan_check(place, pose, scan)
             if agreement is None:  # rejected before it was scored
                 agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
-            checks[pid] = {"rejected": rejected, "agreement": agreement}
+            checks[pid] = {"rejected": rejected, "agreement": agreement,
+                           "best_agreement": self._best_agreement(agreement, fit, scan)}
             checked[pid] = (pose, agreement, fit, marker_pose)
             if rejected is None:
                 passed.append(pid)
@@ -963,8 +976,8 @@ class Recoverer:
             return out, None
         (winner,) = passed
         pose, agreement, fit, marker_pose = checked[winner]
-        close = [pid for pid in tied if pid != winner and (checks[pid]["agreement"] or 0.0)
-                 > agreement - TIEBREAK_MARGIN]
+        close = [pid for pid in tied if pid != winner
+                 and checks[pid]["best_agreement"] > agreement - TIEBREAK_MARGIN]
         if close:
             out["why"] = (f"the scan fits {winner}, and {', '.join(close)} nearly as well")
             return out, None
@@ -990,6 +1003,20 @@ class Recoverer:
                 return out, None
         out.update(place=winner, why=None)
         return out, (pose, agreement, fit)
+
+    def _best_agreement(self, agreement, fit, scan):
+        """The most beams on the map a tied place's check saw: at the pose it kept, at its
+        refined estimate and at its alias. A place the scan could not decide (a rival, an
+        alias) keeps its marker's pose, which at 9-10 m leaves every beam off the map, and
+        is not ruled out by it: the truth's, so rejected, lost to its half-turn twin at 0.0
+        against 0.71 (Atrium Hall, realistic profile, seed 1 trial 197 after f9f55c8)."""
+        poses = []
+        if fit is not None:
+            poses.append(fit.pose)
+            if fit.alias is not None:
+                poses.append([fit.alias["x"], fit.alias["y"], fit.alias["yaw"]])
+        return max([agreement or 0.0] + [self.scan_matcher.agreement(p, scan) or 0.0
+                                         for p in poses])
 
     def pictures_off_the_walls(self, rec, pose):
         """Why the winner's matched pictures, placed in the map from `pose`, do not hang on

@@ -255,3 +255,52 @@ def test_a_tied_place_without_a_pose_is_not_ruled_out(building, monkeypatch):
     monkeypatch.setattr(recovery, "estimate_pose", no_pose_for_q)
     result = rec.recover(None, scan_at(seen_from(markers["P"])))
     assert result.place is None and "Q has no pose from the trigger" in result.reason
+
+
+def test_a_known_spot_is_searched_as_widely_as_the_marker_estimate_is_uncertain(building,
+                                                                                 monkeypatch):
+    """The marker estimate is 1 m aside (far away the side-to-side position is that
+    uncertain: σ 0.6 m), and the robot faces R, P's twin. P's own check finds P's twin pose
+    inside its gate and passes; R's marker must be searched over the estimate's uncertainty
+    too, or the scan fits R worse than P and P is named."""
+    markers = {"P": (9.0, 0.0, math.pi), "Q": (0.0, 3.0, -math.pi / 2), "R": (-9.0, 0.0, 0.0)}
+    rec, scan_at = building(DUMBBELL, markers, lambda places: TiedRecognizer(["P", "Q"]))
+    rec.scan_matcher.wall_spots = rec.scan_matcher.wall_spots[:0]
+    vague = np.diag([0.05, 0.6, math.radians(1.0)]) ** 2
+
+    def estimate_pose(place, *args, **kw):
+        m = place.marker
+        x, y, yaw = seen_from((m.x, m.y, m.yaw))
+        return PoseEstimate(x - math.sin(m.yaw), y + math.cos(m.yaw), yaw,
+                            covariance_6x6(vague), 3.0, 0.0, "pnp", {})
+    monkeypatch.setattr(recovery, "estimate_pose", estimate_pose)
+    result = rec.recover(None, scan_at(seen_from(markers["R"])))
+    assert result.tiebreak["checks"]["P"]["rejected"] is None  # P's twin pose alone would pass
+    assert result.place is None and result.reason.endswith("in front of R's marker")
+    found = result.tiebreak["elsewhere"]
+    truth = seen_from(markers["R"])
+    assert math.hypot(found["x"] - truth[0], found["y"] - truth[1]) < 0.1
+
+
+def test_a_tied_place_the_scan_cannot_decide_counts_its_best_fit(building, monkeypatch):
+    """Q's check found a rival and kept Q's marker pose, which leaves the beams off the map;
+    the rival is the truth. Q is not ruled out by the marker pose: P is not named."""
+    markers = {"P": (6.0, 0.0, math.pi), "Q": (-6.0, 0.0, 0.0)}
+    rec, scan_at = building(HALL, markers)
+    truth = seen_from(markers["Q"])
+    checked = rec.scan_check
+
+    def undecided_q(place, pose, scan):
+        out = checked(place, pose, scan)
+        if place.id != "Q":
+            return out
+        kept = recovery.replace(pose, x=pose.x + 1.5, y=pose.y + 1.0)
+        fit = recovery.ScanFit(np.array([kept.x, kept.y, kept.yaw]), np.eye(3), np.zeros((3, 3)),
+                               out[2].beams, alias={"x": truth[0], "y": truth[1],
+                                                    "yaw": truth[2]})
+        return kept, rec.scan_matcher.agreement((kept.x, kept.y, kept.yaw), scan), fit, "a rival"
+    monkeypatch.setattr(rec, "scan_check", undecided_q)
+    result = rec.recover(None, scan_at(truth))
+    q = result.tiebreak["checks"]["Q"]
+    assert q["agreement"] < 0.5 and q["best_agreement"] > 0.9
+    assert result.place is None and "Q nearly as well" in result.reason
