@@ -226,7 +226,10 @@ class ScanMatcher:
     """
 
     SIGMA_HIT = 0.08  # m: the likelihood field's width (the URG-04LX's ±30 mm and map cells)
-    MIN_SIGMA = np.array([0.005, 0.005, np.radians(0.1)])  # floor of the prior, and of the result
+    # floor of the prior, and of the result: on a map whose error is stated 0 (the world's own)
+    # the beams' spread leaves the fit 1-3 mm, below what the walls' rasterising leaves it; the
+    # world traced from marked Broun Hall's map covered the truth in 78.5 % without it (issue 15)
+    MIN_SIGMA = np.array([0.005, 0.005, np.radians(0.1)])
     GATE_CHI2 = 14.16  # chi-square, 3 dof, 99.73 %: the 3σ of one dimension
     ALIAS_SCALE = 3.0  # the alias search looks this many gates' widths out
     ALIAS_MARGIN = 3.0  # log-likelihood an alias must win by (a likelihood ratio of e³)
