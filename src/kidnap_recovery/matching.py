@@ -441,6 +441,33 @@ def _keypoints(crop, sift, scale, offset):
             float(min(k.size for k in kps)) / scale, desc)
 
 
+# shrunk_for_warp: the warp reads its source within this many pixels of its outline there
+# (cubic: 1 before, 2 after, and the fixed-point rounding of where it samples)
+WARP_READ_MARGIN_PX = 4
+
+
+def shrunk_for_warp(gray, factor, to_src, size):
+    """cv2.resize(gray, fx=factor, fy=factor, INTER_AREA) as far as a warp by `to_src` (output
+    px -> shrunk px, as WARP_INVERSE_MAP) to `size` (w, h) reads it, the same bytes: the frame's
+    top-left part that holds what it reads, shrunk (OpenCV's area weights of a shrunk pixel
+    depend on the frame's size only where the frame ends). Shrinking a whole 1280x720 frame
+    cost 2-4 ms, for each of up to 20 regions a frame."""
+    h, w = gray.shape
+    scale = 1.0 / factor
+    outline = np.array([[0, 0, 1], [size[0] - 1, 0, 1], [size[0] - 1, size[1] - 1, 1],
+                        [0, size[1] - 1, 1]], float) @ to_src.T
+    if (abs(scale - round(scale)) < np.finfo(float).eps or not np.all(np.isfinite(outline))
+            or np.any(outline[:, 2] <= 0)):  # OpenCV's integer shrink; a warp over the horizon
+        return cv2.resize(gray, None, fx=factor, fy=factor, interpolation=cv2.INTER_AREA)
+    # the shrunk pixels it reads lie before `reach` (beyond the frame's top or left: its first)
+    reach = (np.maximum(np.ceil((outline[:, :2] / outline[:, 2:]).max(axis=0)), 0)
+             + WARP_READ_MARGIN_PX + 1)
+    # ... and the frame pixels they cover, and one more, before cols, rows
+    cols, rows = (int(min(n, np.floor(r * scale) + 2)) for n, r in zip((w, h), reach))
+    return cv2.resize(gray[:rows, :cols], None, fx=factor, fy=factor,
+                      interpolation=cv2.INTER_AREA)
+
+
 class SceneFeatures:
     """SIFT keypoints of one frame's region of interest, with a FLANN KD-tree index built once;
     every object of the vote is matched against it.
@@ -533,8 +560,7 @@ class ViewRegion:
         described = {} if described is None else described
         key = (self.size, shrink, to_src.tobytes(), self.exposure)
         if key not in described:
-            src = gray if shrink is None else cv2.resize(gray, None, fx=shrink, fy=shrink,
-                                                         interpolation=cv2.INTER_AREA)
+            src = gray if shrink is None else shrunk_for_warp(gray, shrink, to_src, self.size)
             rect = cv2.warpPerspective(src, to_src, self.size, flags=cv2.INTER_CUBIC
                                        | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REPLICATE)
             if photo_mean is not None:

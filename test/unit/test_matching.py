@@ -11,7 +11,8 @@ from kidnap_recovery import artwork, scenes
 from kidnap_recovery.library import Library
 from kidnap_recovery.matching import (ObjectMatcher, SceneFeatures, TriggerDetector,
                                       _hamming_knn, _two_nearest_kept, homography_inliers,
-                                      match_confidence, quad_is_sane, ratio_pairs)
+                                      match_confidence, quad_is_sane, ratio_pairs,
+                                      shrunk_for_warp)
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 
@@ -86,6 +87,31 @@ def test_two_nearest_kept_are_those_of_a_search_among_the_kept_alone():
     knn = cv2.BFMatcher(cv2.NORM_HAMMING).knnMatch(query, train[kept], k=2)
     assert np.array_equal(idx, [[kept[m.trainIdx] for m in row] for row in knn])
     assert np.array_equal(dist, [[m.distance for m in row] for row in knn])
+
+
+def test_a_warp_reads_the_same_of_the_frame_shrunk_where_it_reads_as_shrunk_whole():
+    """shrunk_for_warp shrinks only the part of the frame a warp reads: the warp is byte for
+    byte the one of the frame shrunk whole, for regions inside the frame, across its edges and
+    beyond it, and shrinks by whole factors."""
+    rng = np.random.default_rng(3)
+    frame = cv2.GaussianBlur((rng.random((720, 1280)) * 255).astype(np.uint8), (3, 3), 1.0)
+    flags = cv2.INTER_CUBIC | cv2.WARP_INVERSE_MAP
+    partial = 0
+    for k in range(60):
+        factor = (0.5, 1 / 3)[k % 2] if k % 10 == 0 else rng.uniform(0.25, 0.99)
+        size = (int(rng.integers(16, 170)), int(rng.integers(16, 170)))
+        out = np.float32([[0, 0], [size[0], 0], [size[0], size[1]], [0, size[1]]])
+        centre = rng.uniform(-0.2, 1.2, 2) * np.array([1280, 720]) * factor
+        quad = centre + (out - out.mean(axis=0)) * rng.uniform(0.3, 2.0) * (
+            1 + rng.uniform(-0.3, 0.3, (4, 2)))
+        to_src = cv2.getPerspectiveTransform(out, np.float32(quad)).astype(np.float64)
+        whole = cv2.resize(frame, None, fx=factor, fy=factor, interpolation=cv2.INTER_AREA)
+        part = shrunk_for_warp(frame, factor, to_src, size)
+        partial += part.shape != whole.shape
+        assert np.array_equal(
+            cv2.warpPerspective(part, to_src, size, flags=flags, borderMode=cv2.BORDER_REPLICATE),
+            cv2.warpPerspective(whole, to_src, size, flags=flags, borderMode=cv2.BORDER_REPLICATE))
+    assert partial > 20  # many shrunk in part
 
 
 def test_quad_sanity():
