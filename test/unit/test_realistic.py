@@ -208,6 +208,11 @@ def test_clutter_is_seen_by_the_laser_and_the_camera(world, library):
     # the share of the trigger the person hides (views.hidden_pictures, the field of view)
     assert sim.renderer.hidden(pose, trigger) > 0.5
     assert sim.renderer.hidden((*back, yaw + math.pi), trigger) == 0.0  # behind the camera
+    # the camera sees the trigger past the legs (the person covers part of it, in the frame):
+    # in view for naming its place, though rays against the laser's world meet the legs
+    assert trigger in views.triggers_in_view(sim.renderer, pose, threshold=0.01)
+    assert (views.in_view(sim.renderer, s.world.segments, pose, trigger)
+            < views.in_view(sim.renderer, sim.renderer.world.segments, pose, trigger))
 
 
 def behind(person, picture, distance=1.5):

@@ -271,7 +271,7 @@ class Evaluation:
             if action.first is None:
                 views += 1
                 # what the camera looks at: any trigger partly in the picture is a right answer
-                seen = triggers_in_view(sim.renderer, case.world, truth, threshold=0.01)
+                seen = triggers_in_view(sim.renderer, truth, threshold=0.01)
                 cover = Cover(sim.renderer, truth)
                 in_view = in_view or self._in_view(sim, case, seen, truth, cover)
                 # a place to name in some frame: its trigger not hidden by a person, ...

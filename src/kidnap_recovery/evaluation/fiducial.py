@@ -152,7 +152,7 @@ def trials(ev, count):
         r = ev.trial("fiducial", i, both)
         truth = (r["true_x"], r["true_y"], r["true_yaw"])
         seen = {k for k, o in tag_objects.items()
-                if in_view(renderer, world.segments, truth, o) >= 0.01}
+                if in_view(renderer, renderer.world.segments, truth, o) >= 0.01}
         r.update(peer_scores(both.last, truth, seen))
         r["confidently_wrong"] = confidently_wrong(r)
         out.append(r)

@@ -81,8 +81,13 @@ def in_view(renderer, segments, pose, obj, cover=None):
     return float(min(1.0, inside / area) * seen * uncovered)
 
 
-def triggers_in_view(renderer, world, pose, threshold=0.999):
-    """The trigger pictures of `world` the camera sees (at least `threshold` of each)."""
+def triggers_in_view(renderer, pose, threshold=0.999):
+    """The trigger pictures the camera sees (at least `threshold` of each), past the walls it
+    draws: the laser's obstacles (a person's legs, a box) are not walls to it, and what stands
+    in front is a Cover's to judge. Tested against the robot's world, legs a few metres away
+    hid marked Broun Hall's G in a frame that shows it whole, and naming G counted as a wrong
+    place (realistic profile, seed 4 trial 52, the pose 5 cm off)."""
+    world = renderer.world
     return [o for o in world.objects if o.label == "trigger"
             and in_view(renderer, world.segments, pose, o) >= threshold]
 
