@@ -490,7 +490,7 @@ class ScanMatcher:
         # a wall spot's pose is the spot's error only; a known spot's is the marker estimate's
         # too, turned with it (at 9 m it is half a metre: Atrium Hall's west end, a quarter
         # turn of the north end named, searched 0.1 m about it, fitted 0.28 of the beams where
-        # the truth fits 0.8, realistic profile, seed 3 trial 106 after f9f55c8)
+        # the truth fits 0.97, realistic profile, seed 3 trial 106 after f9f55c8)
         spreads = np.repeat(self.WALL_SPOT_SPREAD[None], len(tried), axis=0)
         for j, i in enumerate(tried):
             if is_known[i]:
@@ -631,9 +631,9 @@ class ScanMatcher:
         """Cross-entropy searches for the best score among poses `allowed` (N×3 -> mask) passes,
         one from each of `centres` (k×3, or one pose), spread first as `spread` (3×3, or k×3×3:
         each its own): a few rounds of samples around each one's best so far, spread as its best
-        tenth were. The searches run side by side, each on its
-        own, their poses scored in one call a round: the refinement's many small searches cost
-        their calls more than their poses. best: each one's start (k×3), scored with its
+        tenth were. The searches run side by side, each on its own, their poses scored in one
+        call a round: the refinement's many small searches cost their calls more than their
+        poses. best: each one's start (k×3), scored with its
         samples. Returns each one's best (None where it found no pose allowed) and score."""
         samples = samples or self.samples
         centres = np.array(centres, dtype=float).reshape(-1, 3)
@@ -1010,7 +1010,7 @@ class Recoverer:
     def _best_agreement(self, agreement, fit, scan):
         """The most beams on the map a tied place's check saw: at the pose it kept, at its
         refined estimate and at its alias. A place the scan could not decide (a rival, an
-        alias) keeps its marker's pose, which at 9-10 m leaves every beam off the map, and
+        alias) keeps its marker's pose, which at 9-10 m leaves nearly every beam off the map, and
         is not ruled out by it: the truth's, so rejected, lost to its half-turn twin at 0.0
         against 0.71 (Atrium Hall, realistic profile, seed 1 trial 197 after f9f55c8)."""
         poses = []
