@@ -965,8 +965,10 @@ class Recoverer:
             pose, agreement, fit, rejected = self.scan_check(place, pose, scan)
             if agreement is None:  # rejected before it was scored
                 agreement = self.scan_matcher.agreement((pose.x, pose.y, pose.yaw), scan)
+            # a passed place's pose is its best fit; only a rejected one is looked at again
             checks[pid] = {"rejected": rejected, "agreement": agreement,
-                           "best_agreement": self._best_agreement(agreement, fit, scan)}
+                           "best_agreement": (agreement if rejected is None else
+                                              self._best_agreement(agreement, fit, scan))}
             checked[pid] = (pose, agreement, fit, marker_pose)
             if rejected is None:
                 passed.append(pid)
