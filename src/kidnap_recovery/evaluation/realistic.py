@@ -537,10 +537,11 @@ class CrowdSimulation(Simulation):
     `interval` s after the last; the laser sees the people's legs where they are, the camera
     their figures (set on the renderer before each frame)."""
 
-    def __init__(self, world, walkers, interval, standing=None, **kw):
-        super().__init__(world, **kw)
+    def __init__(self, world, walkers, interval, standing=None, seed=0, **kw):
+        super().__init__(world, seed=seed, **kw)
         self.walkers, self.interval, self.clock = walkers, interval, 0.0
         self.standing, self.kidnaps, self.standing_now = standing, 0, []
+        self.seed = [int(v) for v in np.atleast_1d(seed)]
 
     def positions(self, robot):
         """Where the people are now: the standing ones where this kidnap put them, the walkers
@@ -569,10 +570,19 @@ class CrowdSimulation(Simulation):
         return self.laser.scan(self.segments(self.robot.pose), self.robot.pose, self.rng)
 
     def scan_at(self, pose, rng):
-        """A kidnap's first scan: the walkers walked on, the standing people stand elsewhere."""
-        self.clock += self.interval
+        """A kidnap's first scan: the walkers walked on, the standing people stand elsewhere.
+        Kidnap k starts k + 1 intervals into the walk, and the robot's and the camera's noise
+        from kidnap k's own streams, however long the recoveries before it took: each trial is
+        the same whatever the others did, so that a change to the recovery changes only the
+        trials it changes (a retry's wait used to move every later trial's walkers)."""
+        k = self.kidnaps
+        self.clock = (k + 1) * self.interval
+        motion, camera = np.random.SeedSequence(self.seed + [k]).spawn(2)
+        self.rng = self.robot.rng = np.random.default_rng(motion)
+        self.renderer.webcam.rng = np.random.default_rng(camera)
+        self.renderer.webcam.log_gain = 0.0
         if self.standing is not None:
-            self.standing_now = self.standing.at_kidnap(self.kidnaps, pose)
+            self.standing_now = self.standing.at_kidnap(k, pose)
         self.kidnaps += 1
         return self.laser.scan(self.segments(pose), pose, rng)
 
