@@ -26,6 +26,15 @@ in Broun Hall at 9-10 m (seeds 1-5) it was off by 6-11° where its covariance cl
 put the camera in the hallway's wall and took every object, the place's own too, for hidden.
 
 An object that cannot be tested from here neither confirms nor refutes its place (recognition.py).
+
+What the map lacks may stand in front of an object too: a person, a trolley. Given the scan taken
+with the frame, a testable view says how much of it is `covered`: the share of its width, seen
+from the camera, behind laser returns at least IN_FRONT_M nearer than its wall, each return
+widened by OBSTACLE_WIDEN_M to either side (the laser sees a person's legs, the camera their
+body, a little wider). The laser cannot tell a person from a low box, so a return close to the
+wall, where a box under a picture does not reach the camera's line to it, is not counted. A
+miss of a covered object weighs that much less (recognition.py): the vote must not read a person
+in front of B's fire extinguisher as its absence.
 """
 import dataclasses
 import functools
@@ -40,6 +49,7 @@ from .geometry import PoseError, _arc_rotate, _rz, estimate_pose, marker_axes, m
     survey_sigma
 from .library import WALL_CLEARANCE_CELLS
 from .mapworld import wall_mask
+from .policy.leg import endpoints
 
 OUT_OF_VIEW, OCCLUDED, TOO_SMALL = "out_of_view", "occluded", "too_small"
 MIN_IN_FRAME = 0.5  # fraction of the outline's area that must be in the frame...
@@ -58,6 +68,9 @@ COPY_DEPTH_RATIO = 2.0  # ... at a depth within this factor of the one its size 
 # map's floor over the whole spread of the pose is no candidate (its σ points and arc carry the
 # pose's error; this, the robot's own size and a SLAM map's ragged edge)
 FLOOR_TOLERANCE_M = 0.5
+IN_FRONT_M = 0.75  # a laser return this much nearer than an object's wall may cover it
+OBSTACLE_WIDEN_M = 0.1  # ... over its own width and this much to either side
+COVER_BINS = 32  # the object's width seen from the camera, in this many bearings
 
 
 @dataclass
@@ -74,6 +87,7 @@ class PredictedView:
     tolerance_m: float  # on the wall, how far from its centre a match may land
     visible: float = 1.0  # the fraction of its outline inside the frame
     status: Optional[str] = None  # None: testable; else OUT_OF_VIEW, OCCLUDED or TOO_SMALL
+    covered: float = 0.0  # the share of its width behind obstacles the laser sees (docstring)
 
     @property
     def testable(self):
@@ -94,7 +108,8 @@ class PredictedView:
     def to_dict(self):
         return {"predicted": self.status or "in_view", "size_px": round(self.size_px, 1),
                 "angle_deg": round(math.degrees(self.angle), 1),
-                "distance_m": round(self.distance, 2), "tolerance_m": round(self.tolerance_m, 3)}
+                "distance_m": round(self.distance, 2), "tolerance_m": round(self.tolerance_m, 3),
+                "covered": round(self.covered, 2)}
 
 
 @dataclass
@@ -112,6 +127,7 @@ class Sighting:
     # out alike (the same marker pose and slot, an object of the same size) share one
     views: dict = field(default_factory=dict)
     robots: dict = field(default_factory=dict)  # marker pose -> the robot's poses, its cameras
+    obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
 
 
 def _se2(x, y, yaw):
@@ -160,9 +176,10 @@ class ViewPredictor:
         return {(p.id, oid): self.view(sighting, p, oid) for p in sighting.places
                 for oid in p.layout}
 
-    def sighting(self, detection, places) -> Optional["Sighting"]:
+    def sighting(self, detection, places, scan=None) -> Optional["Sighting"]:
         """What every view of this detection shares: the robot's pose relative to the marker
-        (PnP), its 1-σ points and the arc's ends; None without a laid-out place or a pose.
+        (PnP), its 1-σ points and the arc's ends, and the returns of `scan` (recovery.Scan, taken
+        with the frame; None: nothing covers anything); None without a laid-out place or a pose.
         Views are then predicted one by one (view()), as recognition needs them."""
         laid = [p for p in places if p.layout]
         if not laid:
@@ -190,7 +207,8 @@ class ViewPredictor:
         q = np.array([est.x, est.y, est.yaw, 0.0])
         arc = [to_ref @ _se2(*_arc_rotate(q, ref.marker, s * ARC_PER_M * est.distance)[:3])
                for s in (1.0, -1.0)]
-        return Sighting(laid, rel, arc, est.details.get("marker_z", ref.marker.z), seen_by)
+        return Sighting(laid, rel, arc, est.details.get("marker_z", ref.marker.z), seen_by,
+                        obstacles=None if scan is None else endpoints(scan)[0])
 
     def unexplained_copies(self, detection, copies, places) -> Dict[str, str]:
         """{place id: why} for each of `places` that cannot be the place whose marker
@@ -319,10 +337,12 @@ class ViewPredictor:
         looked = [(k, v) for k, v in pending.items() if v[0].testable]
         hidden = self._hidden_all([(cameras, o, self.library.objects[view.object])
                                    for _, (view, o, z, poses, cameras, _) in looked])
-        for (key, (view, o, z, poses, _, surveyed_m)), occluded in zip(looked, hidden):
+        for (key, (view, o, z, poses, cameras, surveyed_m)), occluded in zip(looked, hidden):
             pending[key] = (dataclasses.replace(view, status=OCCLUDED) if occluded else
                             dataclasses.replace(view, tolerance_m=self._tolerance(
-                                o, z, poses, view.wall_to_px, sighting.mount, surveyed_m)),)
+                                o, z, poses, view.wall_to_px, sighting.mount, surveyed_m),
+                                covered=_covered(sighting.obstacles, poses[0], cameras[0], o,
+                                                 self.library.objects[view.object].width)),)
         sighting.views.update((k, v[0]) for k, v in pending.items())
         return [dataclasses.replace(sighting.views[key], place=place.id, object=oid)
                 for key, (place, oid) in zip(keys, pairs)]
@@ -415,6 +435,37 @@ class ViewPredictor:
             seen = np.maximum.reduceat(blocked, np.cumsum([0] + [len(g) for g in groups[:-1]]))
             hidden[rest[seen]] = False
         return hidden.tolist()
+
+
+def _covered(obstacles, pose, camera, o, width):
+    """The share of the width of the object laid out at `o` that the laser's returns
+    (`obstacles`, robot frame) stand in front of, seen from `camera` on a robot at `pose` (the
+    module docstring)."""
+    if obstacles is None or not len(obstacles):
+        return 0.0
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    rel = obstacles @ np.array([[c, s], [-s, c]]) + [pose[0] - camera[0], pose[1] - camera[1]]
+    normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
+    centre = np.array([o.x, o.y]) - camera[:2]
+    half = 0.5 * width * np.array([-normal[1], normal[0]])
+    toward = math.atan2(centre[1], centre[0])
+    lo, hi = sorted(math.remainder(math.atan2(e[1], e[0]) - toward, math.tau)
+                    for e in (centre - half, centre + half))
+    if hi - lo <= 0:
+        return 0.0
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    bearing = np.remainder(np.arctan2(rel[:, 1], rel[:, 0]) - toward + math.pi, math.tau) - math.pi
+    # how far its wall is along each return's bearing (the wall faces the camera: centre·n < 0)
+    along = -(np.cos(bearing + toward) * normal[0] + np.sin(bearing + toward) * normal[1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        wall = np.where(along > 1e-6, -(centre @ normal) / along, np.inf)
+    widen = np.arctan2(OBSTACLE_WIDEN_M, np.maximum(r, 1e-6))
+    near = (r < wall - IN_FRONT_M) & (bearing + widen > lo) & (bearing - widen < hi)
+    if not near.any():
+        return 0.0
+    bins = lo + (np.arange(COVER_BINS) + 0.5) * (hi - lo) / COVER_BINS
+    shadow = np.abs(bins[:, None] - bearing[near]) <= widen[near]
+    return float(shadow.any(axis=1).mean())
 
 
 def _blocked(grid, walls, start, end):

@@ -136,7 +136,9 @@ class Recognizer:
             if detectability is None and library.has_layout:
                 self.detectability = Detectability.for_library(library, self.matcher)
 
-    def recognize(self, image) -> Recognition:
+    def recognize(self, image, scan=None) -> Recognition:
+        """scan: the recovery.Scan taken with the frame, if any: what it sees in front of an
+        object covers it (prediction.py), and its miss weighs less."""
         t0 = time.perf_counter()
         gray = to_gray(image)
         found = self.detector.detect(gray, copies=self.predictor is not None)
@@ -151,17 +153,17 @@ class Recognizer:
         # other copy), and that place's trigger is the one to go by
         first = None
         for trig in found:
-            rec = self._recognize_at(gray, trig, found, dict(timings))
+            rec = self._recognize_at(gray, trig, found, dict(timings), scan)
             rec.timings["total"] = time.perf_counter() - t0
             if rec.recognised:
                 return rec
             first = first or rec
         return first
 
-    def _recognize_at(self, gray, trig, found, timings):
+    def _recognize_at(self, gray, trig, found, timings, scan):
         """The recognition by the trigger detection `trig` (one of `found`, the frame's)."""
         t1 = time.perf_counter()
-        places, refuted, sighting = self._places(trig, found)
+        places, refuted, sighting = self._places(trig, found, scan)
         if not places:
             return Recognition(trig, None, None, timings, refuted=refuted)
         frame = _Frame(self, gray, trig, places, sighting)
@@ -188,7 +190,7 @@ class Recognizer:
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
                            list(frame.untested.values()), second, refuted)
 
-    def _places(self, trigger, found):
+    def _places(self, trigger, found, scan):
         """The trigger's places that the other copies of it in view and the map's floor leave
         (the module docstring), {place: why} for the others, and the sighting (predicted views,
         or None)."""
@@ -197,7 +199,7 @@ class Recognizer:
             return places, {}, None
         copies = [d for d in found if d is not trigger and d.id == trigger.id]
         refuted = self.predictor.unexplained_copies(trigger, copies, places)
-        sighting = self.predictor.sighting(trigger, places)
+        sighting = self.predictor.sighting(trigger, places, scan)
         if sighting is not None:
             refuted.update(self.predictor.off_the_floor(
                 sighting, [p for p in places if p.id not in refuted]))
@@ -529,8 +531,10 @@ class _Frame:
         return None
 
     def _findable(self, oid, view):
+        """How much a miss of `oid` in `view` tells: how often it is found seen so, in the part
+        of it nothing the laser sees stands in front of."""
         d = self.rec.detectability
-        return 1.0 if d is None else d.rate(oid, view.size_px, view.angle)
+        return (1.0 if d is None else d.rate(oid, view.size_px, view.angle)) * (1.0 - view.covered)
 
 
 def annotate(image, rec: Recognition):

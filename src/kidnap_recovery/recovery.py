@@ -829,7 +829,7 @@ class Recoverer:
 
     def recover(self, image, scan: Optional[Scan] = None) -> RecoveryResult:
         t0 = time.perf_counter()
-        rec = self.recognizer.recognize(image)
+        rec = self.recognizer.recognize(image, scan)
         timings = {f"recognition_{k}": v for k, v in rec.timings.items()}
         if rec.trigger is None:
             return self._done(NO_TRIGGER, "no trigger marker in sight", rec, None, None, timings,

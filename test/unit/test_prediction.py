@@ -510,3 +510,73 @@ def test_an_object_found_is_not_searched_again_in_its_other_holders_views(lib, g
     assert ("F", "door") not in searched and searched.count(("D", "door")) == 1
     assert "D" in door.counts_for and "F" not in door.counts_for
     assert r.place is not None and r.place.id == "D"
+
+
+def _legs_between(lib, pose, place, oid, share, renderer):
+    """A person's legs (laser segments) `share` of the way from the camera at `pose` to
+    `place`'s laid-out object `oid`."""
+    from kidnap_recovery.evaluation.realistic import legs
+    (cx, cy, _), _ = renderer.camera_pose(pose)
+    o = lib.places[place].layout[oid]
+    at = np.array([cx, cy]) + share * (np.array([o.x, o.y]) - [cx, cy])
+    return legs(tuple(at))
+
+
+def _scan(world, pose, clutter=()):
+    from kidnap_recovery.recovery import Scan
+    laser = world.laser
+    ranges = laser.scan(np.vstack([world.segments, *clutter]), pose, np.random.default_rng(0))
+    return Scan(ranges, laser.angles, laser.range_min, laser.range_max,
+                (laser.x, laser.y, laser.yaw))
+
+
+def test_a_person_the_laser_sees_in_front_of_an_object_covers_it(lib):
+    """B seen from 5 m: a person halfway to its fire extinguisher covers it in the scan's eyes,
+    not the door beside it; a box against the wall under it (0.3 m out) does not, nor does
+    anything without a scan."""
+    renderer = Renderer(WORLD, effects=CLEAN)
+    detector = TriggerDetector(list(lib.triggers.values()))
+    predictor = ViewPredictor(lib, renderer.camera, renderer.mount, GRID)
+    pose = facing(lib, "B", 5.0, 0.3, turn=0.0)
+    found = detector.detect(to_gray(renderer.render_clean(pose)))[0]
+
+    def covered(clutter, scan=True):
+        sighting = predictor.sighting(found, lib.branch("trigger"),
+                                      _scan(WORLD, pose, clutter) if scan else None)
+        views = predictor.views(sighting, [(lib.places["B"], o) for o in
+                                           ("fire_extinguisher", "door")])
+        assert all(v.testable for v in views)
+        return [v.covered for v in views]
+
+    person = _legs_between(lib, pose, "B", "fire_extinguisher", 0.5, renderer)
+    extinguisher, door = covered(person)
+    assert extinguisher > 0.9 and door == 0.0
+    assert covered(person, scan=False) == [0.0, 0.0]
+    assert covered([]) == [0.0, 0.0]
+    o = lib.places["B"].layout["fire_extinguisher"]
+    n = np.array([math.cos(o.yaw), math.sin(o.yaw)])
+    box = (np.array([o.x, o.y]) + 0.3 * n)
+    from kidnap_recovery.evaluation.realistic import _rectangle
+    assert covered([_rectangle(*box, 0.4, 0.4, o.yaw)]) == [0.0, 0.0]
+
+
+def test_a_miss_behind_a_person_the_laser_sees_weighs_little(lib):
+    """B's fire extinguisher taken off its wall: missed, it votes against B with how findable it
+    was; with a person's legs in the scan between the camera and it, with almost nothing."""
+    bare = dataclasses.replace(WORLD, objects=[o for o in WORLD.objects if not (
+        o.place == "B" and o.label == "fire_extinguisher")])
+    renderer = Renderer(bare, effects=CLEAN)
+    rec = Recognizer(lib, camera=renderer.camera, mount=renderer.mount, gridmap=GRID)
+    pose = facing(lib, "B", 5.0, 0.3, turn=0.0)
+    frame = renderer.render_clean(pose)
+    person = _legs_between(lib, pose, "B", "fire_extinguisher", 0.5, renderer)
+
+    def weight(scan):
+        out = rec.recognize(frame, scan)
+        report = next(r for r in list(out.vote.reports) + out.confirmations
+                      if r.object == "fire_extinguisher")
+        assert not report.matched
+        return report.weights["B"]
+
+    assert weight(None) > 0.9 and weight(_scan(bare, pose)) == weight(None)
+    assert weight(_scan(bare, pose, person)) < 0.1
