@@ -43,8 +43,9 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         seen once; a holder predicting it elsewhere takes it as a place without it, as when
         its own view was searched and missed)
     second look: when the winner fails its confirmation, the objects the early stop never
-        reached are tested too, and a place that then leads alone and holds the most of the
-        objects found is the answer
+        reached are tested too, and a place that then leads alone and passes the confirmation
+        (the others' failures not forgotten, the most of the objects found) is the answer, its
+        confidence its share of those votes
 Places or objects without a layout are matched in the region around the trigger, as above.
 
 With the camera (layout or not): every copy of the trigger in the frame is found, and a place
@@ -210,13 +211,16 @@ class Recognizer:
         leads the whole vote alone, holds the most objects found and is confident enough."""
         tested = {r.object for r in list(vote.reports) + confirmations}
         confirmations += [frame.test(o) for o in order if o not in tested]
-        votes = self._votes_after(places, vote, confirmations)
-        leader = sole_leader(votes)
-        if leader is None or not self._best_supported(places, leader, vote, confirmations):
+        leader = sole_leader(self._votes_after(places, vote, confirmations))
+        if leader is None or not self.confirmed(places, vote, confirmations, leader):
             return None
         vb = v_binary(places, order, leader, self.threshold,
                       frame.ideal if frame.sighting is not None else None)
-        weight = weights_of(votes)[leader]
+        # its share as the confirmation judges it: no other place forgetting its own failures
+        # (Broun Hall, realistic: B's fire alarm and door found, its extinguisher behind a
+        # person; C, whose fiducial had failed first, kept 0.71 of its door and B got 0.64)
+        judged = self._judged(places, vote, confirmations, leader)
+        weight = weights_of({pid: max(0.0, v) for pid, v in judged.items()})[leader]
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
         if confidence < self.min_confidence:
             return None
@@ -228,10 +232,16 @@ class Recognizer:
         docstring): after the reports on its untested objects it still leads alone, no other
         place forgetting its own failures, and holds the most of the objects found."""
         winner = vote.winner if winner is None else winner
+        return (sole_leader(cls._judged(places, vote, confirmations, winner)) == winner
+                and cls._best_supported(places, winner, vote, confirmations))
+
+    @classmethod
+    def _judged(cls, places, vote, confirmations, winner):
+        """The votes the confirmation judges `winner` by: its own floored as the thesis's, every
+        other place's summed (_evidence)."""
         votes = cls._evidence(places, vote, confirmations)
         votes[winner] = cls._votes_after(places, vote, confirmations)[winner]
-        return (sole_leader(votes) == winner
-                and cls._best_supported(places, winner, vote, confirmations))
+        return votes
 
     @staticmethod
     def _best_supported(places, winner, vote, confirmations):

@@ -88,8 +88,8 @@ def test_second_look_finds_the_place_whose_own_object_came_last():
     vote = match_then_vote(places, order, test)
     assert vote.winner == "P0" and "e" not in [r.object for r in vote.reports]
     rec = SimpleNamespace(threshold=None, min_confidence=0.6,
-                          _votes_after=Recognizer._votes_after,
-                          _best_supported=Recognizer._best_supported)
+                          _votes_after=Recognizer._votes_after, confirmed=Recognizer.confirmed,
+                          _judged=Recognizer._judged)
     assert not Recognizer._best_supported(places, "P0", vote, [])
     reports = []
     second = Recognizer._second_look(rec, places, order, vote, reports,

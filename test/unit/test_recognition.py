@@ -248,6 +248,37 @@ def test_a_place_that_failed_first_does_not_forget_it_in_the_confirmation():
     assert Recognizer.confirmed(places, vote, [moon])
 
 
+def test_the_second_look_judges_its_leader_as_the_confirmation_does():
+    """Realistic profile, Broun Hall (seed 3, trial 7), a frame of B: C's fiducial fails first,
+    the fire alarm is found (B's and E's), B's extinguisher is missed behind a person (its miss
+    weighs 0.12) and E leads; E's poster missed, E is not confirmed. The second look finds the
+    door (B's and C's): B leads alone and holds the most objects found, but C, its vote floored,
+    forgot its fiducial and kept all of its door: B's share was 0.65, under the confidence
+    asked. Judged as the confirmation judges (C summed: below zero), B is the answer."""
+    from types import SimpleNamespace
+    from kidnap_recovery.voting import Report, match_then_vote
+
+    lib = _places_holding({"B": ["fire_alarm", "extinguisher", "door"],
+                           "C": ["fiducial", "door"], "E": ["fire_alarm", "poster"]})
+    places = lib.branch("t")
+    order = ["fiducial", "fire_alarm", "extinguisher", "poster", "door"]
+    reports = {"fiducial": Report("fiducial", False, 1.0),
+               "fire_alarm": Report("fire_alarm", True, 0.9),
+               "extinguisher": Report("extinguisher", False, 1.0, weights={"B": 0.12}),
+               "poster": Report("poster", False, 1.0), "door": Report("door", True, 0.9)}
+    vote = match_then_vote(places, order, reports.get)
+    assert vote.winner == "E" and [r.object for r in vote.reports] == order[:3]
+    confirmations = [reports["poster"]]
+    assert not Recognizer.confirmed(places, vote, confirmations)
+    rec = Recognizer.__new__(Recognizer)
+    rec.threshold, rec.min_confidence = None, 0.9
+    second = rec._second_look(places, order, vote, confirmations,
+                              SimpleNamespace(test=reports.get, sighting=None))
+    assert second is not None and second["place"] == "B" and second["confidence"] == 1.0
+    floored = Recognizer._votes_after(places, vote, confirmations)
+    assert floored["B"] / sum(floored.values()) < 0.7  # the share the floor left B
+
+
 def test_the_winner_keeps_the_floor_a_stray_trigger_is_not_named_by_the_others_failures():
     """Adversarial campaign: a stray trigger with E's fire alarm beside it and no poster. The fire
     alarm lands where E has it; E's poster missed in the confirmation takes E's vote back to
