@@ -285,6 +285,31 @@ def test_walking_people_move_between_kidnaps_and_are_seen_where_they_are(world, 
                                               people_per_place=0).world.segments)
 
 
+def test_a_kidnap_is_the_same_whatever_the_recoveries_before_it_took(world, library):
+    """Kidnap k meets the walkers where k alone puts them, and draws the robot's and the
+    camera's noise from its own streams: a run whose first recovery turned and waited a while
+    sees the second kidnap as one that did not."""
+    s = setup(world, library, ["clutter"], walking=1.0)
+    pose = (6.5, 1.5, math.pi)
+
+    def second_kidnap(wait):
+        sim = s.simulation(s.world, seed=1)
+        sim.kidnap(pose)
+        sim.scan_at(pose, np.random.default_rng(0))
+        sim.image()  # a run's first frame draws the webcam's noise fields, once
+        for _ in range(wait):  # the first recovery turns, drives, waits for people to pass
+            sim.step(0.0, 0.5, 0.1)
+            sim.scan()
+            sim.image()
+        sim.kidnap(pose)
+        first = np.asarray(sim.scan_at(pose, np.random.default_rng(1)))
+        return first, sim.positions(pose), np.asarray(sim.scan()), sim.image()
+
+    quick, slow = second_kidnap(0), second_kidnap(40)
+    assert np.array_equal(quick[0], slow[0]) and quick[1] == slow[1]
+    assert np.array_equal(quick[2], slow[2]) and np.array_equal(quick[3], slow[3])
+
+
 def test_standing_people_are_drawn_again_at_each_kidnap(world, library):
     s = setup(world, library, ["clutter"], walking=0.0)
     assert len(s.figures) == 8 and s.standing is not None  # the boxes; the people are the crowd's
