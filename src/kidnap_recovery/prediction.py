@@ -126,7 +126,8 @@ class Sighting:
     # views already predicted, keyed by what they depend on (ViewPredictor.view): places laid
     # out alike (the same marker pose and slot, an object of the same size) share one
     views: dict = field(default_factory=dict)
-    robots: dict = field(default_factory=dict)  # marker pose -> the robot's poses, its cameras
+    # marker pose -> the robot's poses, its cameras, the laser's returns seen from the first
+    robots: dict = field(default_factory=dict)
     obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
 
 
@@ -330,18 +331,20 @@ class ViewPredictor:
                 poses = [_pose_of(at @ r) for r in sighting.relative]
                 cameras = [self._camera_position(p) for p in
                            poses + [_pose_of(at @ r) for r in sighting.arc]]
-                sighting.robots[m.x, m.y, m.yaw] = poses, cameras
-            poses, cameras = sighting.robots[m.x, m.y, m.yaw]
+                sighting.robots[m.x, m.y, m.yaw] = (
+                    poses, cameras, _seen_from(sighting.obstacles, poses[0], cameras[0]))
+            poses, cameras, seen = sighting.robots[m.x, m.y, m.yaw]
             pending[key] = (self._outline(place.id, oid, o, z, poses[0], sighting.mount),
-                            o, z, poses, cameras, surveyed_m)
+                            o, z, poses, cameras, seen, surveyed_m)
         looked = [(k, v) for k, v in pending.items() if v[0].testable]
         hidden = self._hidden_all([(cameras, o, self.library.objects[view.object])
-                                   for _, (view, o, z, poses, cameras, _) in looked])
-        for (key, (view, o, z, poses, cameras, surveyed_m)), occluded in zip(looked, hidden):
+                                   for _, (view, o, z, poses, cameras, _, _) in looked])
+        for (key, (view, o, z, poses, cameras, seen, surveyed_m)), occluded in zip(looked,
+                                                                                   hidden):
             pending[key] = (dataclasses.replace(view, status=OCCLUDED) if occluded else
                             dataclasses.replace(view, tolerance_m=self._tolerance(
                                 o, z, poses, view.wall_to_px, sighting.mount, surveyed_m),
-                                covered=_covered(sighting.obstacles, poses[0], cameras[0], o,
+                                covered=_covered(seen, cameras[0], o,
                                                  self.library.objects[view.object].width)),)
         sighting.views.update((k, v[0]) for k, v in pending.items())
         return [dataclasses.replace(sighting.views[key], place=place.id, object=oid)
@@ -437,14 +440,22 @@ class ViewPredictor:
         return hidden.tolist()
 
 
-def _covered(obstacles, pose, camera, o, width):
-    """The share of the width of the object laid out at `o` that the laser's returns
-    (`obstacles`, robot frame) stand in front of, seen from `camera` on a robot at `pose` (the
-    module docstring)."""
+def _seen_from(obstacles, pose, camera):
+    """The laser's returns (`obstacles`, robot frame) as `camera` on a robot at `pose` sees
+    them: their bearings (map frame), ranges, and half-widths seen from there; None without."""
     if obstacles is None or not len(obstacles):
-        return 0.0
+        return None
     c, s = math.cos(pose[2]), math.sin(pose[2])
     rel = obstacles @ np.array([[c, s], [-s, c]]) + [pose[0] - camera[0], pose[1] - camera[1]]
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    return np.arctan2(rel[:, 1], rel[:, 0]), r, np.arctan2(OBSTACLE_WIDEN_M, np.maximum(r, 1e-6))
+
+
+def _covered(seen, camera, o, width):
+    """The share of the width of the object laid out at `o` that the laser's returns (`seen`,
+    _seen_from) stand in front of, seen from `camera` (the module docstring)."""
+    if seen is None:
+        return 0.0
     normal = np.array([math.cos(o.yaw), math.sin(o.yaw)])
     centre = np.array([o.x, o.y]) - camera[:2]
     half = 0.5 * width * np.array([-normal[1], normal[0]])
@@ -453,14 +464,17 @@ def _covered(obstacles, pose, camera, o, width):
                     for e in (centre - half, centre + half))
     if hi - lo <= 0:
         return 0.0
-    r = np.hypot(rel[:, 0], rel[:, 1])
-    bearing = np.remainder(np.arctan2(rel[:, 1], rel[:, 0]) - toward + math.pi, math.tau) - math.pi
+    bearings, r, widen = seen
+    bearing = np.remainder(bearings - toward + math.pi, math.tau) - math.pi
+    inside = (bearing + widen > lo) & (bearing - widen < hi)
+    if not inside.any():
+        return 0.0
+    bearing, r, widen = bearing[inside], r[inside], widen[inside]
     # how far its wall is along each return's bearing (the wall faces the camera: centre·n < 0)
     along = -(np.cos(bearing + toward) * normal[0] + np.sin(bearing + toward) * normal[1])
     with np.errstate(divide="ignore", invalid="ignore"):
         wall = np.where(along > 1e-6, -(centre @ normal) / along, np.inf)
-    widen = np.arctan2(OBSTACLE_WIDEN_M, np.maximum(r, 1e-6))
-    near = (r < wall - IN_FRONT_M) & (bearing + widen > lo) & (bearing - widen < hi)
+    near = r < wall - IN_FRONT_M
     if not near.any():
         return 0.0
     bins = lo + (np.arange(COVER_BINS) + 0.5) * (hi - lo) / COVER_BINS
