@@ -218,7 +218,9 @@ class Recognizer:
                       frame.ideal if frame.sighting is not None else None)
         # its share as the confirmation judges it: no other place forgetting its own failures
         # (Broun Hall, realistic: B's fire alarm and door found, its extinguisher behind a
-        # person; C, whose fiducial had failed first, kept 0.71 of its door and B got 0.64)
+        # person; C, whose fiducial had failed first, kept 0.71 of its door and B got 0.64).
+        # V_binary stays the thesis's floored ideal vote, which that rule can only raise
+        # the leader's share of: the confidence asked is, if anything, the harder to reach
         judged = self._judged(places, vote, confirmations, leader)
         weight = weights_of({pid: max(0.0, v) for pid, v in judged.items()})[leader]
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
