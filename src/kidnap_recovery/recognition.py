@@ -219,8 +219,9 @@ class Recognizer:
         # its share as the confirmation judges it: no other place forgetting its own failures
         # (Broun Hall, realistic: B's fire alarm and door found, its extinguisher behind a
         # person; C, whose fiducial had failed first, kept 0.71 of its door and B got 0.64).
-        # V_binary stays the thesis's floored ideal vote, which that rule can only raise
-        # the leader's share of: the confidence asked is, if anything, the harder to reach
+        # V_binary stays the thesis's floored ideal vote; judged by the same rule it could only
+        # be higher, so this confidence is the more lenient of the two: the leader must still
+        # lead alone, pass the confirmation and hold the most of the objects found
         judged = self._judged(places, vote, confirmations, leader)
         weight = weights_of({pid: max(0.0, v) for pid, v in judged.items()})[leader]
         confidence = min(1.0, weight / vb) if vb > 0 else 0.0
