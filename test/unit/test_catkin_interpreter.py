@@ -9,6 +9,7 @@ environment (no venv on PATH), roslaunch, and the node's process is checked for 
 interpreter and the venv's cv2.
 """
 import os
+import random
 import signal
 import socket
 import subprocess
@@ -113,9 +114,19 @@ LAUNCH = """<launch>
 
 
 def _free_port():
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
+    """A free port below the kernel's ephemeral range. A port the kernel hands out for port 0
+    and takes back is soon handed out again, here to roslaunch's own XML-RPC server, which it
+    starts before the master: "port 44571 is already in use", and the master never came up."""
+    with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+        ephemeral = int(f.read().split()[0])
+    for port in random.Random().sample(range(20000, min(ephemeral, 30000)), 200):
+        with socket.socket() as s:
+            try:
+                s.bind(("localhost", port))
+            except OSError:
+                continue
+            return port
+    raise RuntimeError("no free port in 20000-30000")
 
 
 def test_roslaunch_from_the_devel_space_starts_the_node_with_the_pinned_opencv(workspace):
