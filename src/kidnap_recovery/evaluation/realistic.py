@@ -577,10 +577,7 @@ class CrowdSimulation(Simulation):
         trials it changes (a retry's wait used to move every later trial's walkers)."""
         k = self.kidnaps
         self.clock = (k + 1) * self.interval
-        motion, camera = np.random.SeedSequence(self.seed + [k]).spawn(2)
-        self.rng = self.robot.rng = np.random.default_rng(motion)
-        self.renderer.webcam.rng = np.random.default_rng(camera)
-        self.renderer.webcam.log_gain = 0.0
+        self.reseed(self.seed + [k])
         if self.standing is not None:
             self.standing_now = self.standing.at_kidnap(k, pose)
         self.kidnaps += 1

@@ -25,9 +25,13 @@ class Webcam:
 
     def __init__(self, effects, rng=None):
         self.effects = effects
-        self.rng = rng if rng is not None else np.random.default_rng()
-        self.log_gain = 0.0
+        self.restart(rng if rng is not None else np.random.default_rng())
         self._noise = self._vignette = None
+
+    def restart(self, rng):
+        """Draw from `rng` on, the exposure settled back at its mean (the noise fields drawn
+        for the first frame are kept)."""
+        self.rng, self.log_gain = rng, 0.0
 
     def _cached(self, shape):
         h, w = shape[:2]

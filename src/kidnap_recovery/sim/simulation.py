@@ -18,18 +18,22 @@ class Simulation:
         """gridmap: the map random kidnaps land in (free there and clear of the world's walls);
         default the world's own (World.to_gridmap), else e.g. the SLAM map it was made from."""
         self.world = world
-        # the camera renders in its own thread in the node: it gets its own random stream
-        motion_seed, camera_seed = np.random.SeedSequence(seed).spawn(2)
-        self.rng = np.random.default_rng(motion_seed)
-        self.robot = Robot(world.start, noise=world.odometry, rng=self.rng, max_v=world.max_v,
+        self.robot = Robot(world.start, noise=world.odometry, max_v=world.max_v,
                            max_w=world.max_w)
         self.laser = world.laser
         effects_cfg = world.effects if effects else _no_effects(world.effects)
-        self.renderer = Renderer(world, camera=camera, effects=effects_cfg,
-                                 rng=np.random.default_rng(camera_seed))
+        self.renderer = Renderer(world, camera=camera, effects=effects_cfg)
+        self.reseed(seed)
         self.bumped = False
         self._map = gridmap
         self._gridmap = None
+
+    def reseed(self, seed):
+        """The robot's (motion, laser) and the camera's noise drawn from `seed` on; the camera
+        renders in its own thread in the node, so it gets its own stream."""
+        motion_seed, camera_seed = np.random.SeedSequence(seed).spawn(2)
+        self.rng = self.robot.rng = np.random.default_rng(motion_seed)
+        self.renderer.webcam.restart(np.random.default_rng(camera_seed))
 
     @property
     def camera(self):
