@@ -130,6 +130,11 @@ class Sighting:
     robots: dict = field(default_factory=dict)
     obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
 
+    def robot_at(self, marker):
+        """The robot's poses (nominal, then the 1-σ points) had it seen `marker`."""
+        at = _se2(marker.x, marker.y, marker.yaw)
+        return [_pose_of(at @ r) for r in self.relative]
+
 
 def _se2(x, y, yaw):
     c, s = math.cos(yaw), math.sin(yaw)
@@ -328,7 +333,7 @@ class ViewPredictor:
                 continue
             if (m.x, m.y, m.yaw) not in sighting.robots:  # the robot: once per marker
                 at = _se2(m.x, m.y, m.yaw)
-                poses = [_pose_of(at @ r) for r in sighting.relative]
+                poses = sighting.robot_at(m)
                 cameras = [self._camera_position(p) for p in
                            poses + [_pose_of(at @ r) for r in sighting.arc]]
                 sighting.robots[m.x, m.y, m.yaw] = (

@@ -137,9 +137,11 @@ class Recognizer:
             if detectability is None and library.has_layout:
                 self.detectability = Detectability.for_library(library, self.matcher)
 
-    def recognize(self, image, scan=None) -> Recognition:
+    def recognize(self, image, scan=None, scan_fits=None) -> Recognition:
         """scan: the recovery.Scan taken with the frame, if any: what it sees in front of an
-        object covers it (prediction.py), and its miss weighs less."""
+        object covers it (prediction.py), and its miss weighs less. scan_fits: poses (N×3) ->
+        the scan's agreement with the map at each (recovery.ScanMatcher.agreements), or None:
+        the objects of the places it fits best are tested first (_scan_ranked)."""
         t0 = time.perf_counter()
         gray = to_gray(image)
         found = self.detector.detect(gray, copies=self.predictor is not None)
@@ -154,14 +156,14 @@ class Recognizer:
         # other copy), and that place's trigger is the one to go by
         first = None
         for trig in found:
-            rec = self._recognize_at(gray, trig, found, dict(timings), scan)
+            rec = self._recognize_at(gray, trig, found, dict(timings), scan, scan_fits)
             rec.timings["total"] = time.perf_counter() - t0
             if rec.recognised:
                 return rec
             first = first or rec
         return first
 
-    def _recognize_at(self, gray, trig, found, timings, scan):
+    def _recognize_at(self, gray, trig, found, timings, scan, scan_fits):
         """The recognition by the trigger detection `trig` (one of `found`, the frame's)."""
         t1 = time.perf_counter()
         places, refuted, sighting = self._places(trig, found, scan)
@@ -170,6 +172,8 @@ class Recognizer:
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
+        if scan_fits is not None and sighting is not None:
+            order = self._scan_ranked(order, places, sighting, scan_fits)
         ideal = frame.ideal if frame.sighting is not None else None
         vote = match_then_vote(places, order, frame.test, self.threshold, ideal)
         t3 = time.perf_counter()
@@ -190,6 +194,27 @@ class Recognizer:
         timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
                            list(frame.untested.values()), second, refuted)
+
+    @staticmethod
+    def _scan_ranked(order, places, sighting, scan_fits):
+        """`order` with the objects of the place whose pose (from this trigger, at its marker)
+        the scan fits best first, then the next place's, and so on; ties and each place's own
+        objects keep the voting order. A place's fit is its best over the pose and its 1-σ
+        points (the marker's error moves the scan as much). Not in the thesis
+        (docs/thesis_deviations.md): the vote stops at the first object that singles a place
+        out, so which objects come first decides how many views are searched, not which place
+        can win."""
+        fits = {}
+        for p in places:
+            shares = scan_fits(sighting.robot_at(p.marker))
+            if shares is None:  # the scan measured nothing: the voting order stands
+                return order
+            fits[p.id] = float(np.max(shares))
+        rank = {}
+        for i, p in enumerate(sorted(places, key=lambda p: -fits[p.id])):
+            for o in p.objects:
+                rank.setdefault(o, i)
+        return sorted(order, key=lambda o: rank[o])
 
     def _places(self, trigger, found, scan):
         """The trigger's places that the other copies of it in view and the map's floor leave

@@ -477,8 +477,7 @@ class ScanMatcher:
         hyps = hyps[kept]
         if len(hyps) == 0:
             return None
-        coarse = self._distances(hyps, scan, beams,
-                                 lambda d, axis: np.mean(d <= self.hit_distance, axis=axis))
+        coarse = self._distances(hyps, scan, beams, self._hit_share)
         log_lik, _ = self._log_likelihood(scan, beams)
         tried = []
         # the known spots first (their best turn each), then the wall spots' best coarse fits
@@ -503,11 +502,20 @@ class ScanMatcher:
         return best, self.agreement(best, scan), (best_spot if best_spot < len(known) else None)
 
     def agreement(self, pose, scan: Scan):
+        shares = self.agreements([pose], scan)
+        return None if shares is None else float(shares[0])
+
+    def agreements(self, poses, scan: Scan):
+        """agreement() at each of `poses` (N×3) at once; None when the scan measured nothing
+        (it can neither confirm nor contradict)."""
         beams, _ = self._beams(scan)
         if len(beams[0]) == 0:
-            return None  # nothing measured: the scan cannot confirm or contradict
-        d = self._distances(np.array([pose], dtype=float), scan, beams)
-        return float(np.mean(d <= self.hit_distance))
+            return None
+        return self._distances(np.atleast_2d(np.asarray(poses, dtype=float)), scan, beams,
+                               self._hit_share)
+
+    def _hit_share(self, d, axis):
+        return np.mean(d <= self.hit_distance, axis=axis)
 
     def _log_likelihood(self, scan, beams):
         """(poses (N×3) -> the scan's log-likelihood at each, the beams taken as independent;
@@ -829,7 +837,9 @@ class Recoverer:
 
     def recover(self, image, scan: Optional[Scan] = None) -> RecoveryResult:
         t0 = time.perf_counter()
-        rec = self.recognizer.recognize(image, scan)
+        fits = (None if self.scan_matcher is None or scan is None else
+                (lambda poses: self.scan_matcher.agreements(poses, scan)))
+        rec = self.recognizer.recognize(image, scan, fits)
         timings = {f"recognition_{k}": v for k, v in rec.timings.items()}
         if rec.trigger is None:
             return self._done(NO_TRIGGER, "no trigger marker in sight", rec, None, None, timings,

@@ -580,3 +580,22 @@ def test_a_miss_behind_a_person_the_laser_sees_weighs_little(lib):
 
     assert weight(None) > 0.9 and weight(_scan(bare, pose)) == weight(None)
     assert weight(_scan(bare, pose, person)) < 0.1
+
+
+def test_the_objects_of_the_place_the_scan_fits_best_are_tested_first(lib):
+    """F seen from 5 m: its objects come last in the voting order, so without the scan the vote
+    searches A's, B's and C's first; the scan fits F's pose (the trigger taken for F's marker)
+    best, F's door is tested first and F is named after one object instead of four."""
+    from kidnap_recovery.recovery import ScanMatcher
+    renderer = Renderer(WORLD, effects=CLEAN)
+    rec = Recognizer(lib, camera=renderer.camera, mount=renderer.mount, gridmap=GRID)
+    matcher = ScanMatcher(GRID)
+    pose = facing(lib, "F", 5.0, 0.3, turn=0.0)
+    frame, scan = renderer.render_clean(pose), _scan(WORLD, pose)
+    plain = rec.recognize(frame, scan)
+    ranked = rec.recognize(frame, scan, lambda poses: matcher.agreements(poses, scan))
+    assert plain.place.id == ranked.place.id == "F"
+    assert [r.object for r in plain.vote.reports] == ["fiducial_1", "fire_alarm",
+                                                      "fire_extinguisher", "door"]
+    assert [r.object for r in ranked.vote.reports] == ["door"]
+    assert ranked.vote.confidence == plain.vote.confidence == 1.0
