@@ -292,6 +292,12 @@ class ScanMatcher:
         self.seed = seed
         self.rng = np.random.default_rng(seed)
 
+    def reseed(self, seed):
+        """Its random stream drawn from `seed` on: the evaluation gives each trial its own, so
+        that a trial's refinements do not depend on how many the trials before it drew."""
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+
     def restarted(self):
         """This matcher with its random stream from the start, its map's tables shared: the
         evaluation's fresh Recoverer per trial pays for the likelihood table once, as a node

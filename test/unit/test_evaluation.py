@@ -382,3 +382,20 @@ def test_a_retried_frame_is_taken_after_the_wait_the_people_walking_on(world, li
     assert t1 - t0 == pytest.approx(search.retry_wait + 1.0 / world.camera_rate)
     assert pose1 == pose0  # standing still meanwhile
     assert crowd1 != crowd0  # the walkers walked on
+
+
+
+def test_a_trials_refinement_does_not_depend_on_the_trials_before_it(world, library, tmp_path):
+    """Each trial draws the scan matcher's random stream from its own seed: a trial refines
+    its pose the same however many draws the refinements before it took."""
+    def third_trial(drawn_before):
+        ev = Evaluation(world, library, seed=5, asset_dir=str(tmp_path))
+        rec = ev.recoverer()
+        for i in range(2):
+            ev.trial("random", i, rec)
+        rec.scan_matcher.rng.standard_normal(drawn_before)  # earlier refinements drew more
+        return ev.trial("random", 2, rec)
+    few, many = third_trial(0), third_trial(5000)
+    assert few["outcome"] == many["outcome"] == RECOVERED_OUTCOME
+    assert (few["est_x"], few["est_y"], few["est_yaw"]) == (
+        many["est_x"], many["est_y"], many["est_yaw"])

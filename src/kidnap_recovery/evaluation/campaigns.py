@@ -239,6 +239,8 @@ class Evaluation:
         case, pose, ranges, extra = self.kidnap(campaign, i, anywhere)
         sim = self.sim(case.world, campaign)
         sim.kidnap(pose)
+        if recoverer.scan_matcher is not None:  # each trial's refinements draw their own
+            recoverer.scan_matcher.reseed([self.seed, CAMPAIGNS.index(campaign), i])
         latency, views, in_view, told, trigger_hidden = 0.0, 0, False, False, None
         legs, driven = 0, 0.0  # Drive steps taken, m driven (by odometry)
         told_well = False  # told apart by an object the quality report does not warn about
