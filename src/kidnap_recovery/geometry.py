@@ -32,7 +32,6 @@ DEFAULT_MODEL = "pnp"  # bench/pose_accuracy.py: see docs/pose_estimation.md
 MIN_POINTS = 4  # a homography, and so the marker's corners, needs four
 MAX_INCIDENCE = math.radians(75)  # beyond this the marker is edge-on: width collapses
 MIN_AREA_PX = 16.0
-MAX_TILT = math.radians(30)  # a PnP solution tilting the robot more than this is not physical
 # What the pixel noise leaves out of the PnP covariance (it claims a millimetre and a thousandth
 # of a degree near the marker): errors that move every pixel alike, so that many points do not
 # average them away. Each is what a tape measure and a calibration leave (docs/pose_estimation.md):
@@ -329,20 +328,20 @@ def _thesis_pose(place, detection, pattern, mount, cal, second):
 # -- PnP --------------------------------------------------------------------------------------
 
 def _robot_from_solution(rvec, tvec, marker, mount):
-    """(q = [x, y, yaw, marker z, pitch offset 0], tilt, camera position in the marker frame)
-    of a PnP solution."""
+    """(q = [x, y, yaw, marker z, pitch offset 0], camera position in the marker frame) of a
+    PnP solution: its heading and position, its tilt dropped (the refinement fits an upright
+    robot)."""
     import cv2
     r_cm, _ = cv2.Rodrigues(rvec)
     cam_m = -r_cm.T @ np.asarray(tvec, float).ravel()
     r_wm = marker_axes(marker)
     r_wb = r_wm @ r_cm.T @ mount.rotation.T  # base orientation in the map
-    tilt = math.acos(max(-1.0, min(1.0, r_wb[2, 2])))
     yaw = math.atan2(r_wb[1, 0], r_wb[0, 0])
     cam_w = r_wm @ cam_m  # relative to the marker centre
     base = cam_w - _rz(yaw) @ mount.translation
     # with the marker's height unknown, the camera's (the mount's) fixes it
     mz = marker.z if marker.z is not None else mount.z - cam_w[2]
-    return np.array([marker.x + base[0], marker.y + base[1], yaw, mz, 0.0]), tilt, cam_m
+    return np.array([marker.x + base[0], marker.y + base[1], yaw, mz, 0.0]), cam_m
 
 
 def _tilted(mount, offset):
@@ -557,9 +556,16 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
     free_z = marker.z is None
     modes = []  # distinct refined minima: (cost, q, residuals, Jacobian)
     for rvec, tvec in zip(rvecs, tvecs):
-        q0, tilt, cam_m = _robot_from_solution(rvec, tvec, marker, mount)
-        if cam_m[2] >= 0 or tilt > MAX_TILT:
-            continue  # behind the marker's plane, or a robot lying on its side
+        q0, cam_m = _robot_from_solution(rvec, tvec, marker, mount)
+        # behind the marker's plane. A solution that tilts the robot is refined all the same:
+        # the refinement stands it upright, and the right one may be it. In Broun Hall (realistic,
+        # seed 1, trial 137) a person covered half of F's trigger from 6.3 m; the right solution
+        # tilted 30.3°, was dropped, and the other, refined, stood the robot 6 m off, mirrored
+        # about the marker's axis, with a covariance that did not reach the truth. Refined, the
+        # dropped one lands 0.16 m from the truth at a cost (30.9) close to the other's (28.2):
+        # two modes, and the covariance that covers both lets the scan choose
+        if cam_m[2] >= 0:
+            continue
         q, res, jac = _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px)
         if _in_front(marker, q[0], q[1]) and not any(_same_pose(q, m[1]) for m in modes):
             modes.append((float(res @ res), q, res, jac))

@@ -42,6 +42,10 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         view, it is not searched in the others': where it landed decides (it is one object,
         seen once; a holder predicting it elsewhere takes it as a place without it, as when
         its own view was searched and missed)
+    with the scan taken with the frame (the recovery's): the objects of the place whose pose,
+        the trigger taken for its marker, the scan fits best are tested first, then the next
+        place's (_scan_ranked): the vote stops at the first object that singles a place out,
+        so the order decides how many views are searched before it
     second look: when the winner fails its confirmation, the objects the early stop never
         reached are tested too, and a place that then leads alone and passes the confirmation
         (the others' failures not forgotten, the most of the objects found) is the answer, its
@@ -200,10 +204,11 @@ class Recognizer:
         """`order` with the objects of the place whose pose (from this trigger, at its marker)
         the scan fits best first, then the next place's, and so on; ties and each place's own
         objects keep the voting order. A place's fit is its best over the pose and its 1-σ
-        points (the marker's error moves the scan as much). Not in the thesis
+        points (the pose is the marker's estimate, as uncertain). Not in the thesis
         (docs/thesis_deviations.md): the vote stops at the first object that singles a place
-        out, so which objects come first decides how many views are searched, not which place
-        can win."""
+        out, so which objects come first decides how many views are searched. The rules that
+        name a place (the early stop, V_binary in this same order, the confirmation, the
+        second look) are unchanged; the scan only says where to look first."""
         fits = {}
         for p in places:
             shares = scan_fits(sighting.robot_at(p.marker))

@@ -289,8 +289,7 @@ class ScanMatcher:
         self.map_sigma = map_sigma if np.ndim(map_sigma) else float(map_sigma)
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
-        self.seed = seed
-        self.rng = np.random.default_rng(seed)
+        self.reseed(seed)
 
     def reseed(self, seed):
         """Its random stream drawn from `seed` on: the evaluation gives each trial its own, so

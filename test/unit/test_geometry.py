@@ -290,3 +290,32 @@ def test_the_refinements_jacobian_is_the_residuals_derivative(distortion):
     analytic = geometry._jacobian(q, pts_m, marker, camera, mount, 0.5)
     assert np.abs(numeric).max() > 100  # pixels move, this is a real check
     assert np.abs(analytic - numeric).max() < 1e-5
+
+
+def test_a_solution_that_tilts_the_robot_is_refined_not_dropped(lib):
+    """F's trigger half behind a person from 6.3 m (recorded in the simulation): the homography
+    is skewed and both PnP solutions tilt the robot, the right one by 30.3°. Dropped for its
+    tilt, it left only the other, which stood the robot 6 m off, mirrored about the marker's
+    axis, with a covariance that did not reach the truth. Refined, it is a mode 0.16 m from
+    the truth, and the published covariance reaches both."""
+    import json
+    from kidnap_recovery.matching import TriggerDetection
+    with open(os.path.join(REPO, "test", "data", "half_covered_trigger.json")) as f:
+        data = json.load(f)
+    d = data["detection"]
+    detection = TriggerDetection(d["id"], np.array(d["homography"]), np.array(d["corners"]),
+                                 np.array(d["pattern_points"]), np.array(d["scene_points"]),
+                                 d["n_matches"], d["n_inliers"])
+    camera, mount = CameraModel(**data["camera"]), CameraMount(**data["mount"])
+    m = data["marker"]
+    marker = MarkerPose(m["x"], m["y"], m["yaw"], m["z"], PoseSigma(**m["sigma"]))
+    place = dataclasses.replace(lib.places["F"], marker=marker)
+    est = estimate_pose(place, detection, lib.triggers[d["id"]], camera, mount)
+    truth = np.array(data["truth"])
+    assert min(math.hypot(m["x"] - truth[0], m["y"] - truth[1])
+               for m in est.details["modes"]) < 0.3
+    # the truth inside the gate the scan's refinement searches (it was 6 m out of it)
+    from kidnap_recovery.recovery import ScanMatcher
+    cov = np.asarray(est.covariance).reshape(6, 6)[np.ix_([0, 1, 5], [0, 1, 5])]
+    off = truth - [est.x, est.y, est.yaw]
+    assert off @ np.linalg.solve(cov, off) < ScanMatcher.GATE_CHI2
