@@ -298,6 +298,8 @@ def test_an_anywhere_search_turns_as_the_node_does(world, library, tmp_path):
     yaws = []
 
     class NothingInSight:
+        scan_matcher = None
+
         def recover(self, image, scan):
             yaws.append(ev.sim(world, "random").robot.pose[2])
             return RecoveryResult(NO_TRIGGER, "no trigger marker in sight",
@@ -323,6 +325,8 @@ def test_an_anywhere_search_drives_on_after_each_full_turn(world, library, tmp_p
     spots = []
 
     class NothingInSight:
+        scan_matcher = None
+
         def recover(self, image, scan):
             spots.append(sim.robot.pose[:2])
             return RecoveryResult(NO_TRIGGER, "no trigger marker in sight",
@@ -352,6 +356,8 @@ def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tm
     frames = []
 
     class NeverRecognised:
+        scan_matcher = None
+
         def recover(self, image, scan):
             frames.append(image)
             return RecoveryResult(NOT_RECOGNISED, "place B not confirmed",
@@ -369,6 +375,8 @@ def test_a_retried_frame_is_taken_after_the_wait_the_people_walking_on(world, li
     looks = []
 
     class NeverRecognised:
+        scan_matcher = None
+
         def recover(self, image, scan):
             sim = ev.sim(ev.world, "random")
             looks.append((sim.clock, sim.robot.pose, [(f.x, f.y) for f in sim.renderer.crowd]))
