@@ -28,7 +28,7 @@ from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_be
 from .mapworld import floor_edge_distance
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
-from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
+from .recognition import MIN_CONFIDENCE, TIEBREAK_MARGIN, Recognition, Recognizer
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
 RECOVERED = "recovered"
@@ -44,10 +44,6 @@ MAX_DISTANCE_CHANGE = 0.1
 # A pose this far from the truth is a wrong answer, not an error (amcl converges around it): the
 # evaluation counts it confidently wrong, and the scan must tell a rival this far off apart
 GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0
-# A place the camera could not tell from others is told apart by the scan only if every other
-# one, and every other wall spot the trigger could hang on, fits at least this share of the beams
-# fewer (ScanMatcher.agreement): a person or a box the map lacks moves a few beams, not a fifth
-TIEBREAK_MARGIN = 0.2
 # The winner's pictures, placed in the map by the pose (their own PnP from the camera it puts
 # there), must hang on the map's walls: a pose from another place's trigger (the same pattern
 # hangs at every place, and the objects matched beside it may be the next place's) puts them in

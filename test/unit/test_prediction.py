@@ -599,3 +599,38 @@ def test_the_objects_of_the_place_the_scan_fits_best_are_tested_first(lib):
                                                       "fire_extinguisher", "door"]
     assert [r.object for r in ranked.vote.reports] == ["door"]
     assert ranked.vote.confidence == plain.vote.confidence == 1.0
+
+
+
+def test_the_objects_of_the_winners_rivals_are_tested_in_the_confirmation(lib, tmp_path):
+    """A stray trigger at C's twin with A's and C's fiducial and D's poster (the adversarial
+    campaign's; Broun Hall seed 4 trial 124 was this one 7.4 m away): the scan fitted C's pose
+    and D's alike, D's a little better. Ranked so, D's objects came first, its poster named D
+    and the vote stopped; the fiducial, never tested, would have left D without the most
+    objects found, and D was published. The confirmation now tests the objects of every place
+    the scan does not tell from the winner: the fiducial is found, and no place is named. Were
+    C's pose to fit far worse, the scan would have told C out, and D stands."""
+    from kidnap_recovery.evaluation.views import adversarial_cases
+    from kidnap_recovery.recognition import TIEBREAK_MARGIN
+    case = next(c for c in adversarial_cases(WORLD, lib, str(tmp_path), GRID)
+                if c.name.startswith("stray trigger with fiducial_1 and poster_1"))
+    pose = (28.621, 7.46751, -1.51801)
+    renderer = Renderer(case.world, effects=CLEAN)
+    rec = Recognizer(lib, camera=renderer.camera, mount=renderer.mount, gridmap=GRID)
+    frame, scan = renderer.render_clean(pose), _scan(case.world, pose)
+    found = rec.detector.detect(to_gray(frame), copies=True)[0]
+    sighting = rec.predictor.sighting(found, lib.branch("trigger"), scan)
+
+    def fitting(shares):
+        """scan_fits giving each place's poses its share of `shares` (0.3 if not named)."""
+        by_pose = {tuple(np.round(sighting.robot_at(p.marker)[0], 6)): shares.get(p.id, 0.3)
+                   for p in lib.places.values()}
+        return lambda poses: np.full(len(poses), by_pose[tuple(np.round(poses[0], 6))])
+
+    alike = rec.recognize(frame, scan, fitting({"D": 1.0, "C": 1.0 - TIEBREAK_MARGIN / 2}))
+    assert alike.vote.reports[0].object in lib.places["D"].objects  # ranked: D's first
+    assert alike.vote.winner == "D" and alike.place is None
+    reports = list(alike.vote.reports) + alike.confirmations
+    assert {"fiducial_1", "poster_1"} <= {r.object for r in reports if r.matched}
+    told = rec.recognize(frame, scan, fitting({"D": 1.0, "C": 1.0 - 2 * TIEBREAK_MARGIN}))
+    assert told.place.id == "D"
