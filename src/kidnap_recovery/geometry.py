@@ -563,7 +563,7 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
         # tilted 30.3°, was dropped, and the other, refined, stood the robot 6 m off, mirrored
         # about the marker's axis, with a covariance that did not reach the truth. Refined, the
         # dropped one lands 0.16 m from the truth at a cost (30.9) close to the other's (28.2):
-        # two modes, and the covariance that covers both lets the scan choose
+        # two modes, and the covariance that covers both leaves it to the scan (which refused)
         if cam_m[2] >= 0:
             continue
         q, res, jac = _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px)

@@ -130,11 +130,6 @@ class Sighting:
     robots: dict = field(default_factory=dict)
     obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
 
-    def robot_at(self, marker):
-        """The robot's poses (nominal, then the 1-σ points) had it seen `marker`."""
-        at = _se2(marker.x, marker.y, marker.yaw)
-        return [_pose_of(at @ r) for r in self.relative]
-
 
 def _se2(x, y, yaw):
     c, s = math.cos(yaw), math.sin(yaw)
@@ -333,7 +328,7 @@ class ViewPredictor:
                 continue
             if (m.x, m.y, m.yaw) not in sighting.robots:  # the robot: once per marker
                 at = _se2(m.x, m.y, m.yaw)
-                poses = sighting.robot_at(m)
+                poses = [_pose_of(at @ r) for r in sighting.relative]
                 cameras = [self._camera_position(p) for p in
                            poses + [_pose_of(at @ r) for r in sighting.arc]]
                 sighting.robots[m.x, m.y, m.yaw] = (

@@ -42,10 +42,6 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         view, it is not searched in the others': where it landed decides (it is one object,
         seen once; a holder predicting it elsewhere takes it as a place without it, as when
         its own view was searched and missed)
-    with the scan taken with the frame (the recovery's): the objects of the place whose pose,
-        the trigger taken for its marker, the scan fits best are tested first, then the next
-        place's (_scan_ranked): the vote stops at the first object that singles a place out,
-        so the order decides how many views are searched before it
     second look: when the winner fails its confirmation, the objects the early stop never
         reached are tested too, and a place that then leads alone and passes the confirmation
         (the others' failures not forgotten, the most of the objects found) is the answer, its
@@ -83,12 +79,6 @@ MIN_INLIER_SHARE = 0.2
 
 # The place confidence a winner needs (Recognizer, Recoverer, the CLI and the node's default).
 MIN_CONFIDENCE = 0.9
-# The scan tells two places apart only where one's pose (the trigger taken for its marker) fits
-# at least this share of the beams fewer than the other's (recovery.ScanMatcher.agreement): a
-# person or a box the map lacks moves a few beams, not a fifth. The tiebreak names a place only
-# so (recovery.py); the confirmation tests the objects of every place not told apart so from
-# the winner (_scan_rivals)
-TIEBREAK_MARGIN = 0.2
 # Summed evidence this close to the best tied place's is a tie (Recognizer.tied_places): less
 # than one certain report, as one object a person stands in front of, tells the places apart
 TIE_MARGIN = 1.0
@@ -147,11 +137,9 @@ class Recognizer:
             if detectability is None and library.has_layout:
                 self.detectability = Detectability.for_library(library, self.matcher)
 
-    def recognize(self, image, scan=None, scan_fits=None) -> Recognition:
+    def recognize(self, image, scan=None) -> Recognition:
         """scan: the recovery.Scan taken with the frame, if any: what it sees in front of an
-        object covers it (prediction.py), and its miss weighs less. scan_fits: poses (N×3) ->
-        the scan's agreement with the map at each (recovery.ScanMatcher.agreements), or None:
-        the objects of the places it fits best are tested first (_scan_ranked)."""
+        object covers it (prediction.py), and its miss weighs less."""
         t0 = time.perf_counter()
         gray = to_gray(image)
         found = self.detector.detect(gray, copies=self.predictor is not None)
@@ -166,14 +154,14 @@ class Recognizer:
         # other copy), and that place's trigger is the one to go by
         first = None
         for trig in found:
-            rec = self._recognize_at(gray, trig, found, dict(timings), scan, scan_fits)
+            rec = self._recognize_at(gray, trig, found, dict(timings), scan)
             rec.timings["total"] = time.perf_counter() - t0
             if rec.recognised:
                 return rec
             first = first or rec
         return first
 
-    def _recognize_at(self, gray, trig, found, timings, scan, scan_fits):
+    def _recognize_at(self, gray, trig, found, timings, scan):
         """The recognition by the trigger detection `trig` (one of `found`, the frame's)."""
         t1 = time.perf_counter()
         places, refuted, sighting = self._places(trig, found, scan)
@@ -182,10 +170,6 @@ class Recognizer:
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
-        fits = (None if scan_fits is None or sighting is None else
-                self._scan_fits(places, sighting, scan_fits))
-        if fits is not None:
-            order = self._scan_ranked(order, places, fits)
         ideal = frame.ideal if frame.sighting is not None else None
         vote = match_then_vote(places, order, frame.test, self.threshold, ideal)
         t3 = time.perf_counter()
@@ -194,11 +178,8 @@ class Recognizer:
             place = self.library.places[vote.winner]
             if self.confirm:
                 tested = {r.object for r in vote.reports}
-                own = [o for o in place.objects if o in order and o not in tested]
-                rivals = [self.library.places[pid] for pid in self._scan_rivals(vote.winner, fits)]
-                theirs = [o for o in order if o not in tested and o not in own
-                          and any(o in p.objects for p in rivals)]
-                confirmations = [frame.test(o) for o in own + theirs]
+                confirmations = [frame.test(o) for o in place.objects
+                                 if o in order and o not in tested]
                 if not self.confirmed(places, vote, confirmations):
                     place = None
                     if self.second_look:
@@ -209,46 +190,6 @@ class Recognizer:
         timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
                            list(frame.untested.values()), second, refuted)
-
-    @staticmethod
-    def _scan_fits(places, sighting, scan_fits):
-        """{place: the scan's agreement at the place's pose (from this trigger, at its marker)},
-        the best over the pose and its 1-σ points (the pose is the marker's estimate, as
-        uncertain); None when the scan measured nothing."""
-        fits = {}
-        for p in places:
-            shares = scan_fits(sighting.robot_at(p.marker))
-            if shares is None:
-                return None
-            fits[p.id] = float(np.max(shares))
-        return fits
-
-    @staticmethod
-    def _scan_ranked(order, places, fits):
-        """`order` with the objects of the place the scan fits best (_scan_fits) first, then
-        the next place's, and so on; ties and each place's own objects keep the voting order.
-        Not in the thesis (docs/thesis_deviations.md): the vote stops at the first object that
-        singles a place out, so which objects come first decides how many views are searched.
-        What the early stop then leaves untested the thesis's order might have tested first,
-        so the confirmation tests the objects of the winner's rivals too (_scan_rivals)."""
-        rank = {}
-        for i, p in enumerate(sorted(places, key=lambda p: -fits[p.id])):
-            for o in p.objects:
-                rank.setdefault(o, i)
-        return sorted(order, key=lambda o: rank[o])
-
-    @staticmethod
-    def _scan_rivals(winner, fits):
-        """The places the scan does not tell from the winner (within TIEBREAK_MARGIN of its
-        fit): their objects in view are tested in the confirmation, so that one found there
-        counts against the winner whatever the order stopped before. A stray trigger at C's
-        twin with A's fiducial and D's poster (Broun Hall, adversarial, seed 4 trial 124): the
-        scan fits C and D alike, D's poster came first and named D; the fiducial, C's, never
-        tested, would have left D without the most objects found. None without fits."""
-        if fits is None:
-            return []
-        return [pid for pid, fit in fits.items()
-                if pid != winner and fit > fits[winner] - TIEBREAK_MARGIN]
 
     def _places(self, trigger, found, scan):
         """The trigger's places that the other copies of it in view and the map's floor leave

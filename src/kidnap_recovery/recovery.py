@@ -28,7 +28,7 @@ from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_be
 from .mapworld import floor_edge_distance
 from .matching import TriggerDetector, to_gray
 from .pose2d import wrap
-from .recognition import MIN_CONFIDENCE, TIEBREAK_MARGIN, Recognition, Recognizer
+from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
 
 # Statuses of a RecoveryResult; only RECOVERED carries a pose to publish.
 RECOVERED = "recovered"
@@ -44,6 +44,10 @@ MAX_DISTANCE_CHANGE = 0.1
 # A pose this far from the truth is a wrong answer, not an error (amcl converges around it): the
 # evaluation counts it confidently wrong, and the scan must tell a rival this far off apart
 GROSS_ERROR_M, GROSS_ERROR_DEG = 0.5, 10.0
+# A place the camera could not tell from others is told apart by the scan only if every other
+# one, and every other wall spot the trigger could hang on, fits at least this share of the beams
+# fewer (ScanMatcher.agreement): a person or a box the map lacks moves a few beams, not a fifth
+TIEBREAK_MARGIN = 0.2
 # The winner's pictures, placed in the map by the pose (their own PnP from the camera it puts
 # there), must hang on the map's walls: a pose from another place's trigger (the same pattern
 # hangs at every place, and the objects matched beside it may be the next place's) puts them in
@@ -478,7 +482,8 @@ class ScanMatcher:
         hyps = hyps[kept]
         if len(hyps) == 0:
             return None
-        coarse = self._distances(hyps, scan, beams, self._hit_share)
+        coarse = self._distances(hyps, scan, beams,
+                                 lambda d, axis: np.mean(d <= self.hit_distance, axis=axis))
         log_lik, _ = self._log_likelihood(scan, beams)
         tried = []
         # the known spots first (their best turn each), then the wall spots' best coarse fits
@@ -503,20 +508,11 @@ class ScanMatcher:
         return best, self.agreement(best, scan), (best_spot if best_spot < len(known) else None)
 
     def agreement(self, pose, scan: Scan):
-        shares = self.agreements([pose], scan)
-        return None if shares is None else float(shares[0])
-
-    def agreements(self, poses, scan: Scan):
-        """agreement() at each of `poses` (N×3) at once; None when the scan measured nothing
-        (it can neither confirm nor contradict)."""
         beams, _ = self._beams(scan)
         if len(beams[0]) == 0:
-            return None
-        return self._distances(np.atleast_2d(np.asarray(poses, dtype=float)), scan, beams,
-                               self._hit_share)
-
-    def _hit_share(self, d, axis):
-        return np.mean(d <= self.hit_distance, axis=axis)
+            return None  # nothing measured: the scan cannot confirm or contradict
+        d = self._distances(np.array([pose], dtype=float), scan, beams)
+        return float(np.mean(d <= self.hit_distance))
 
     def _log_likelihood(self, scan, beams):
         """(poses (N×3) -> the scan's log-likelihood at each, the beams taken as independent;
@@ -838,9 +834,7 @@ class Recoverer:
 
     def recover(self, image, scan: Optional[Scan] = None) -> RecoveryResult:
         t0 = time.perf_counter()
-        fits = (None if self.scan_matcher is None or scan is None else
-                (lambda poses: self.scan_matcher.agreements(poses, scan)))
-        rec = self.recognizer.recognize(image, scan, fits)
+        rec = self.recognizer.recognize(image, scan)
         timings = {f"recognition_{k}": v for k, v in rec.timings.items()}
         if rec.trigger is None:
             return self._done(NO_TRIGGER, "no trigger marker in sight", rec, None, None, timings,

@@ -45,7 +45,7 @@ def test_a_frame_with_two_triggers_goes_by_the_other_when_the_first_names_no_pla
     first, second = object(), object()
     monkeypatch.setattr(rec.detector, "detect", lambda gray, copies=False: [first, second])
 
-    def at(gray, trig, found, timings, scan, scan_fits):
+    def at(gray, trig, found, timings, scan):
         seen.append(trig)
         return Recognition(trig, None, named.get(trig), timings)
     monkeypatch.setattr(rec, "_recognize_at", at)

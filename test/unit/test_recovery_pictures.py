@@ -141,8 +141,7 @@ def test_a_place_told_apart_by_the_scan_passes_the_same_final_check(recoverer, l
     reports = [seen_from(TRUTH, "fiducial_1", "A")]
     rec = Recognition(SimpleNamespace(id="trigger"), VoteResult("A", 0.5, 0.5, False, 1, [],
                                                                  reports), None)
-    monkeypatch.setattr(recoverer, "recognizer",
-                        SimpleNamespace(recognize=lambda image, scan=None, scan_fits=None: rec))
+    monkeypatch.setattr(recoverer, "recognizer", SimpleNamespace(recognize=lambda image, scan=None: rec))
 
     def told_apart(pose):
         tiebreak = {"candidates": ["A", "G"], "checks": {}, "place": "A", "why": None}

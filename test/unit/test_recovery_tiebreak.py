@@ -47,7 +47,7 @@ class TiedRecognizer:
     def __init__(self, tied):
         self.tied = tied
 
-    def recognize(self, image, scan=None, scan_fits=None):
+    def recognize(self, image, scan=None):
         vote = VoteResult(self.tied[0], 1.0, 1.0, False, 2, [], [])
         return Recognition(SimpleNamespace(id="t"), vote, None)
 
@@ -58,7 +58,7 @@ class TiedRecognizer:
 class NamingRecognizer(TiedRecognizer):
     """The camera's answer: the first of `tied` named, confirmed."""
 
-    def recognize(self, image, scan=None, scan_fits=None):
+    def recognize(self, image, scan=None):
         rec = super().recognize(image)
         return Recognition(rec.trigger, rec.vote, self.places[self.tied[0]])
 
