@@ -557,13 +557,9 @@ def _pnp_pose(place, detection, pattern, camera, mount, sigma_px):
     modes = []  # distinct refined minima: (cost, q, residuals, Jacobian)
     for rvec, tvec in zip(rvecs, tvecs):
         q0, cam_m = _robot_from_solution(rvec, tvec, marker, mount)
-        # behind the marker's plane. A solution that tilts the robot is refined all the same:
-        # the refinement stands it upright, and the right one may be it. In Broun Hall (realistic,
-        # seed 1, trial 137) a person covered half of F's trigger from 6.3 m; the right solution
-        # tilted 30.3°, was dropped, and the other, refined, stood the robot 6 m off, mirrored
-        # about the marker's axis, with a covariance that did not reach the truth. Refined, the
-        # dropped one lands 0.16 m from the truth at a cost (30.9) close to the other's (28.2):
-        # two modes, and the covariance that covers both leaves it to the scan (which refused)
+        # only a camera behind the marker's plane is ruled out: a solution that tilts the robot
+        # is refined all the same (the refinement stands it upright), for the right one may be
+        # it (a half-hidden trigger; docs/pose_estimation.md, step 2)
         if cam_m[2] >= 0:
             continue
         q, res, jac = _refine(q0, pts_m, scene, marker, camera, mount, free_z, sigma_px)

@@ -289,12 +289,12 @@ class ScanMatcher:
         self.map_sigma = map_sigma if np.ndim(map_sigma) else float(map_sigma)
         self.hit_distance, self.max_beams = hit_distance, max_beams
         self.samples, self.rounds = samples, rounds
+        self.seed = seed
         self.reseed(seed)
 
     def reseed(self, seed):
         """Its random stream drawn from `seed` on: the evaluation gives each trial its own, so
         that a trial's refinements do not depend on how many the trials before it drew."""
-        self.seed = seed
         self.rng = np.random.default_rng(seed)
 
     def restarted(self):
@@ -302,7 +302,7 @@ class ScanMatcher:
         evaluation's fresh Recoverer per trial pays for the likelihood table once, as a node
         does once per map, not on every recovery's clock (11 ms)."""
         again = copy.copy(self)
-        again.rng = np.random.default_rng(self.seed)
+        again.reseed(self.seed)
         return again
 
     # float32 ranges at range_max read a hair under a float64 range_max: no-returns all the same

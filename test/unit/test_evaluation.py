@@ -392,7 +392,6 @@ def test_a_retried_frame_is_taken_after_the_wait_the_people_walking_on(world, li
     assert crowd1 != crowd0  # the walkers walked on
 
 
-
 def test_a_trials_refinement_does_not_depend_on_the_trials_before_it(world, library, tmp_path):
     """Each trial draws the scan matcher's random stream from its own seed: a trial refines
     its pose the same however many draws the refinements before it took."""
