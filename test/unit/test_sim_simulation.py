@@ -50,3 +50,27 @@ def test_same_seed_same_run(world):
 def test_images_without_effects_are_the_clean_rendering(world):
     sim = Simulation(world, seed=5, effects=False)
     assert np.array_equal(sim.image(), sim.renderer.render_clean(sim.robot.pose))
+
+
+def test_a_kidnap_draws_its_own_noise_whatever_the_recoveries_before_it_took(world):
+    """The evaluation's trials compare one by one only if trial k sees the same frames and
+    scans whatever trial k - 1 did: its camera and motion noise come from kidnap k's streams."""
+    pose = (6.5, 1.5, math.pi)
+
+    def second_kidnap(frames_before):
+        sim = Simulation(world, seed=[1, 0])
+        sim.kidnap(pose)
+        sim.scan_at(pose, np.random.default_rng(0))
+        for _ in range(frames_before):  # the first recovery turns, scans, takes frames
+            sim.step(0.0, 0.5, 0.1)
+            sim.scan()
+            sim.image()
+        sim.kidnap(pose)
+        sim.scan_at(pose, np.random.default_rng(1))
+        frame, scan = sim.image(), sim.scan()
+        sim.step(0.3, 0.2, 0.5)
+        return frame, scan, sim.robot.pose
+
+    quick, slow = second_kidnap(1), second_kidnap(12)
+    assert np.array_equal(quick[0], slow[0]) and np.array_equal(quick[1], slow[1])
+    assert quick[2] == slow[2]

@@ -540,8 +540,7 @@ class CrowdSimulation(Simulation):
     def __init__(self, world, walkers, interval, standing=None, seed=0, **kw):
         super().__init__(world, seed=seed, **kw)
         self.walkers, self.interval, self.clock = walkers, interval, 0.0
-        self.standing, self.kidnaps, self.standing_now = standing, 0, []
-        self.seed = [int(v) for v in np.atleast_1d(seed)]
+        self.standing, self.standing_now = standing, []
 
     def positions(self, robot):
         """Where the people are now: the standing ones where this kidnap put them, the walkers
@@ -571,16 +570,12 @@ class CrowdSimulation(Simulation):
 
     def scan_at(self, pose, rng):
         """A kidnap's first scan: the walkers walked on, the standing people stand elsewhere.
-        Kidnap k starts k + 1 intervals into the walk, and the robot's and the camera's noise
-        from kidnap k's own streams, however long the recoveries before it took: each trial is
-        the same whatever the others did, so that a change to the recovery changes only the
-        trials it changes (a retry's wait used to move every later trial's walkers)."""
-        k = self.kidnaps
+        Kidnap k starts k + 1 intervals into the walk, its noise from its own streams
+        (Simulation.next_kidnap): a retry's wait used to move every later trial's walkers."""
+        k = self.next_kidnap()
         self.clock = (k + 1) * self.interval
-        self.reseed(self.seed + [k])
         if self.standing is not None:
             self.standing_now = self.standing.at_kidnap(k, pose)
-        self.kidnaps += 1
         return self.laser.scan(self.segments(pose), pose, rng)
 
     def image(self, pose=None, dt=0.1, yaw_rate=None):

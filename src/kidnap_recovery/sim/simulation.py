@@ -23,6 +23,8 @@ class Simulation:
         self.laser = world.laser
         effects_cfg = world.effects if effects else _no_effects(world.effects)
         self.renderer = Renderer(world, camera=camera, effects=effects_cfg)
+        self.seed = None if seed is None else [int(v) for v in np.atleast_1d(seed)]
+        self.kidnaps = 0
         self.reseed(seed)
         self.bumped = False
         self._map = gridmap
@@ -69,8 +71,22 @@ class Simulation:
         return self.laser.scan(self.world.segments, self.robot.pose, self.rng)
 
     def scan_at(self, pose, rng):
-        """The scan a robot kidnapped to `pose` takes first, drawn from `rng`."""
+        """The scan a robot kidnapped to `pose` takes first, drawn from `rng`; the kidnap's
+        own noise from here on (next_kidnap)."""
+        self.next_kidnap()
         return self.laser.scan(self.world.segments, pose, rng)
+
+    def next_kidnap(self):
+        """The number k of the kidnap starting now (0, 1, ...): with a seed, the robot's and
+        the camera's noise are drawn from kidnap k's own streams from here on, however long the
+        recoveries before it took, so that a change to the recovery changes only the trials it
+        changes (they ran on from trial to trial: the ideal profile's trial 124 of a campaign
+        saw other frames than when run alone)."""
+        k = self.kidnaps
+        if self.seed is not None:
+            self.reseed(self.seed + [k])
+        self.kidnaps += 1
+        return k
 
     def image(self, pose=None, dt=0.1, yaw_rate=None):
         """A camera frame at the robot's pose (or `pose`), with the robot's turn rate's blur."""
