@@ -80,8 +80,7 @@ class Simulation:
         """The number k of the kidnap starting now (0, 1, ...): with a seed, the robot's and
         the camera's noise are drawn from kidnap k's own streams from here on, however long the
         recoveries before it took, so that a change to the recovery changes only the trials it
-        changes (they ran on from trial to trial: the ideal profile's trial 124 of a campaign
-        saw other frames than when run alone)."""
+        changes (docs/evaluation.md)."""
         k = self.kidnaps
         if self.seed is not None:
             self.reseed(self.seed + [k])
