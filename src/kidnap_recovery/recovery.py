@@ -482,8 +482,7 @@ class ScanMatcher:
         hyps = hyps[kept]
         if len(hyps) == 0:
             return None
-        coarse = self._distances(hyps, scan, beams,
-                                 lambda d, axis: np.mean(d <= self.hit_distance, axis=axis))
+        coarse = self._distances(hyps, scan, beams, self._hit_share)
         log_lik, _ = self._log_likelihood(scan, beams)
         tried = []
         # the known spots first (their best turn each), then the wall spots' best coarse fits
@@ -512,7 +511,12 @@ class ScanMatcher:
         if len(beams[0]) == 0:
             return None  # nothing measured: the scan cannot confirm or contradict
         d = self._distances(np.array([pose], dtype=float), scan, beams)
-        return float(np.mean(d <= self.hit_distance))
+        return float(self._hit_share(d))
+
+    def _hit_share(self, d, axis=None):
+        """The share of beams whose endpoint distances `d` lie within hit_distance of the map
+        (agreement's rule, over `axis`: per pose)."""
+        return np.mean(d <= self.hit_distance, axis=axis)
 
     def _log_likelihood(self, scan, beams):
         """(poses (N×3) -> the scan's log-likelihood at each, the beams taken as independent;
