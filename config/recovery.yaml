@@ -15,6 +15,10 @@ frame_timeout: 3.0         # s without a fresh camera frame before reporting the
 attempts_per_view: 3       # frames tried per view when a trigger is seen but not recognised
 retry_wait: 1.0            # s to stand still before each retry: a person in front of an object
                            # walks on (a frame taken at once shows them again)
+approach_legs: 1           # a trigger seen but no pose published after attempts_per_view frames:
+                           # drive to its head-on view that shows its places' objects (this
+                           # many times a recovery; 0: never, as the thesis) ...
+approach_tolerance: 1.0    # ... unless the robot stands within this many m of that view
 drive_legs: 3              # after a full turn with no usable view: legs driven toward open space
                            # (by the laser alone), each followed by a full turn; 0: give up
 drive_leg_length: 2.0      # m per leg at most (less where the laser shows something closer)

@@ -71,6 +71,33 @@ FLOOR_TOLERANCE_M = 0.5
 IN_FRONT_M = 0.75  # a laser return this much nearer than an object's wall may cover it
 OBSTACLE_WIDEN_M = 0.1  # ... over its own width and this much to either side
 COVER_BINS = 32  # the object's width seen from the camera, in this many bearings
+# Standoff: the head-on view of a marker from which STANDOFF_IN_FRAME of each of its candidates'
+# objects lies inside the frame, STANDOFF_EDGE of it left free at each edge (the pose's error
+# moves them; a door needs not show its top to be found), searched from
+# STANDOFF_RANGE_M[0] out to STANDOFF_RANGE_M[1] in STANDOFF_STEP_M steps; nearer than the first
+# the objects beside a marker leave the frame, beyond the last they shrink
+STANDOFF_EDGE = 0.08
+STANDOFF_IN_FRAME = 0.8
+STANDOFF_RANGE_M = (2.0, 6.0)
+STANDOFF_STEP_M = 0.25
+
+
+@dataclass(frozen=True)
+class Standoff:
+    """A head-on view of the marker seen (ViewPredictor.standoff): where the robot would stand,
+    and the marker, in the robot's frame (base_footprint) when the frame was taken (m; x ahead,
+    y left), the standoff's distance from the marker (m), and the camera's yaw on the robot
+    (rad): the robot heads its camera, not itself, at the marker."""
+
+    marker: Tuple[float, float]
+    position: Tuple[float, float]
+    distance: float
+    camera_yaw: float
+
+    @property
+    def away(self):
+        """How far the robot stands from the standoff (m)."""
+        return math.hypot(*self.position)
 
 
 @dataclass
@@ -129,6 +156,11 @@ class Sighting:
     # marker pose -> the robot's poses, its cameras, the laser's returns seen from the first
     robots: dict = field(default_factory=dict)
     obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
+
+
+def _inside(lo, hi, span):
+    """The share of each interval [lo, hi] inside `span` (lo, hi)."""
+    return np.clip(np.minimum(hi, span[1]) - np.maximum(lo, span[0]), 0, None) / (hi - lo)
 
 
 def _se2(x, y, yaw):
@@ -210,6 +242,48 @@ class ViewPredictor:
                for s in (1.0, -1.0)]
         return Sighting(laid, rel, arc, est.details.get("marker_z", ref.marker.z), seen_by,
                         obstacles=None if scan is None else endpoints(scan)[0])
+
+    def standoff(self, sighting: "Sighting", places) -> Optional[Standoff]:
+        """The nearest head-on view of the marker (on its normal, STANDOFF_RANGE_M) from which
+        every laid-out object of `places` is in the frame (STANDOFF_IN_FRAME of it, with
+        STANDOFF_EDGE to spare), by the camera as the fit found it (its height and pitch); the
+        farthest when none is. From far off or obliquely an object is small or foreshortened
+        where a view like this one finds it (docs/thesis_deviations.md, "Approaching the marker"). None without a laid-out
+        place."""
+        laid = [p for p in places if p.layout]
+        if not laid:
+            return None
+        cam, mount = self.camera, sighting.mount
+        # each object in its marker's frame: along the normal, its edges along the wall and up
+        edges = []
+        for p in laid:
+            to_marker = _se2_inverse(p.marker.x, p.marker.y, p.marker.yaw)
+            for oid, pose in p.layout.items():
+                obj = self.library.objects[oid]
+                n, lat, _ = to_marker @ (pose.x, pose.y, 1.0)
+                edges.append((n, lat - obj.width / 2, lat + obj.width / 2,
+                              pose.z - obj.height / 2, pose.z + obj.height / 2))
+        n, left, right, low, high = np.array(edges).T
+        free_u = (STANDOFF_EDGE * cam.width, (1 - STANDOFF_EDGE) * cam.width)
+        free_v = (STANDOFF_EDGE * cam.height, (1 - STANDOFF_EDGE) * cam.height)
+        distance = STANDOFF_RANGE_M[1]
+        for d in np.arange(STANDOFF_RANGE_M[0], STANDOFF_RANGE_M[1], STANDOFF_STEP_M):
+            depth = d - n  # the camera faces the wall head-on from d along the normal
+            if np.any(depth <= 0):
+                continue
+            # the camera's right is the marker frame's +y; up is up, tilted by the pitch
+            u0, u1 = (cam.cx + cam.fx * e / depth for e in (left, right))
+            v0, v1 = (cam.cy - cam.fy * np.tan(np.arctan2(z - mount.z, depth) + mount.pitch)
+                      for z in (high, low))
+            if np.all(_inside(u0, u1, free_u) * _inside(v0, v1, free_v) >= STANDOFF_IN_FRAME):
+                distance = float(d)
+                break
+        to_robot = np.linalg.inv(sighting.relative[0])  # the reference marker's frame -> robot's
+        # the robot's base behind its camera, both on the normal
+        position = to_robot @ (distance + mount.x, mount.y, 1.0)
+        marker = to_robot @ (0.0, 0.0, 1.0)
+        return Standoff((float(marker[0]), float(marker[1])),
+                        (float(position[0]), float(position[1])), distance, mount.yaw)
 
     def unexplained_copies(self, detection, copies, places) -> Dict[str, str]:
         """{place id: why} for each of `places` that cannot be the place whose marker

@@ -67,7 +67,7 @@ from .opencv_check import require_opencv
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
     ViewRegion, landing_error, project, roi_around, to_gray
 from .detectability import Detectability
-from .prediction import ViewPredictor
+from .prediction import Standoff, ViewPredictor
 from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_binary, \
     weights_of
 
@@ -97,6 +97,8 @@ class Recognition:
     # places of the trigger's branch that other copies of it in the frame or the map's floor
     # rule out, and why; the recovery adds a winner the map refutes (Recoverer._refuted)
     refuted: Dict[str, str] = field(default_factory=dict)
+    # the head-on view of the trigger that shows its candidates' objects (prediction.Standoff)
+    standoff: Optional[Standoff] = None
 
     @property
     def recognised(self):
@@ -167,6 +169,7 @@ class Recognizer:
         places, refuted, sighting = self._places(trig, found, scan)
         if not places:
             return Recognition(trig, None, None, timings, refuted=refuted)
+        standoff = None if sighting is None else self.predictor.standoff(sighting, places)
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
@@ -189,7 +192,7 @@ class Recognizer:
         t4 = time.perf_counter()
         timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
-                           list(frame.untested.values()), second, refuted)
+                           list(frame.untested.values()), second, refuted, standoff)
 
     def _places(self, trigger, found, scan):
         """The trigger's places that the other copies of it in view and the map's floor leave

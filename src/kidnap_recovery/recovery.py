@@ -167,6 +167,13 @@ class RecoveryResult:
         return rec.vote.winner if rec is not None and rec.vote is not None else None
 
     @property
+    def standoff(self):
+        """The head-on view of the trigger seen that would show its candidates' objects
+        (prediction.Standoff), or None (no trigger, no layout, no pose)."""
+        rec = self.recognition
+        return rec.standoff if rec is not None else None
+
+    @property
     def scan_alias(self):
         """A pose outside the marker's uncertainty the scan fits clearly better (never taken)."""
         return self.scan.alias if self.scan is not None else None

@@ -5,9 +5,11 @@ from types import SimpleNamespace
 from kidnap_recovery.recovery import RECOVERED, RecoveryResult
 
 
-def result(status, place="B", pose=None, confidence=1.0, agreement=1.0, turn=None):
+def result(status, place="B", pose=None, confidence=1.0, agreement=1.0, turn=None,
+           standoff=None):
     vote = SimpleNamespace(confidence=confidence, winner=place)
-    recognition = SimpleNamespace(place=SimpleNamespace(id=place) if place else None, vote=vote)
+    recognition = SimpleNamespace(place=SimpleNamespace(id=place) if place else None, vote=vote,
+                                  standoff=standoff)
     if status == RECOVERED and pose is None:
         pose = (0.0, 0.0, 0.0)
     estimate = SimpleNamespace(x=pose[0], y=pose[1], yaw=pose[2]) if pose else None

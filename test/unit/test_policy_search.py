@@ -10,6 +10,7 @@ from kidnap_recovery.policy.search import Drive, Finish, Look, SearchPlan, Surve
 from kidnap_recovery.recovery import (NEEDS_SECOND, NO_TRIGGER, NOT_RECOGNISED, RECOVERED,
                                       SCAN_REJECTED, Scan)
 from kidnap_recovery.pose2d import wrap
+from kidnap_recovery.prediction import Standoff
 from kidnap_recovery.sim.laser import Laser
 
 from policy_helpers import result
@@ -123,6 +124,54 @@ def test_without_turns_it_gives_up_at_this_view():
     assert kinds(actions) == "LL" and done.reason == "not_recognised B"
     actions, done = play(SearchPlan(P, turns=False), [result(NO_TRIGGER, place=None)])
     assert kinds(actions) == "L" and not done.result.ok
+
+
+def test_a_trigger_seen_without_a_pose_is_approached_head_on_once():
+    # the marker 5 m ahead and 2 m to the left, its head-on view 4 m out: 3 m ahead, 3 m right
+    standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
+    far = result(NOT_RECOGNISED, standoff=standoff)
+    actions, done = play(SearchPlan(P, turns=False), [far, far, result(RECOVERED)])
+    assert kinds(actions) == "LLTDTL" and done.result.ok
+    toward, drive, face = actions[2:5]
+    assert toward.angle == pytest.approx(math.radians(-45))
+    assert drive.distance == pytest.approx(math.hypot(3.0, 3.0))
+    # from (3, -3) the marker is at (2, 5): its bearing, less the 45° turned right
+    assert face.angle == pytest.approx(math.atan2(5.0, 2.0) + math.radians(45))
+    assert drive.status.startswith("approaching the trigger")
+    # once a recovery: the head-on view that fails too ends it as any other view
+    actions, done = play(SearchPlan(P, turns=False), [far] * 4)
+    assert kinds(actions) == "LLTDTLL" and done.reason == "not_recognised B"
+
+
+def test_the_camera_faces_the_marker_from_where_the_drive_stopped():
+    standoff = Standoff(marker=(4.0, 0.0), position=(0.0, -2.0), distance=4.0,
+                        camera_yaw=math.radians(10))
+    plan = SearchPlan(P, turns=False)
+    action = plan.start()
+    for _ in range(2):
+        action = plan.send(result(NOT_RECOGNISED, standoff=standoff))
+    assert isinstance(action, Turn) and action.angle == pytest.approx(-math.pi / 2)
+    assert isinstance(plan.send(-math.pi / 2), Drive)
+    face = plan.send(0.5)  # stopped short: at (0, -0.5), the marker ahead-left of it
+    bearing = math.atan2(0.5, 4.0)
+    assert face.angle == pytest.approx(bearing - math.radians(10) + math.pi / 2)
+
+
+def test_no_approach_near_the_head_on_view_without_one_or_when_asked_for_none():
+    near = Standoff(marker=(4.0, 0.0), position=(0.5, 0.5), distance=4.0, camera_yaw=0.0)
+    actions, _ = play(SearchPlan(P, turns=False), [result(NOT_RECOGNISED, standoff=near)] * 2)
+    assert kinds(actions) == "LL"
+    far = Standoff(marker=(8.0, 0.0), position=(4.0, 0.0), distance=4.0, camera_yaw=0.0)
+    never = SearchParams(attempts_per_view=2, drive_legs=0, approach_legs=0)  # the thesis
+    actions, _ = play(SearchPlan(never, turns=False), [result(NOT_RECOGNISED, standoff=far)] * 2)
+    assert kinds(actions) == "LL"
+    # straight ahead: no turn toward it, none to face it
+    actions, done = play(SearchPlan(P, turns=False),
+                         [result(NOT_RECOGNISED, standoff=far)] * 2 + [result(RECOVERED)])
+    assert kinds(actions) == "LLDL" and done.result.ok
+    # a view without a trigger is not approached: there is no marker to go by
+    actions, _ = play(SearchPlan(P, turns=False), [result(NO_TRIGGER, standoff=far)])
+    assert kinds(actions) == "L"
 
 
 def test_room_second_sighting():

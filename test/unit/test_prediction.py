@@ -580,3 +580,37 @@ def test_a_miss_behind_a_person_the_laser_sees_weighs_little(lib):
 
     assert weight(None) > 0.9 and weight(_scan(bare, pose)) == weight(None)
     assert weight(_scan(bare, pose, person)) < 0.1
+
+
+@pytest.mark.parametrize("place", "ABF")
+def test_the_head_on_view_shows_every_object_of_the_markers_places(lib, guided, place):
+    """The standoff, taken from a far oblique frame and driven to by the robot's own frame,
+    is on the marker's normal, and the camera turned to the marker there sees every object
+    of the places the marker can be, most of each inside the frame."""
+    renderer = Renderer(WORLD, effects=CLEAN)
+    pose = facing(lib, place, 6.0, 1.5)
+    rec = guided.recognize(renderer.render_clean(pose))
+    standoff = rec.standoff
+    assert standoff is not None
+    m = lib.places[place].marker
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    at = (pose[0] + c * standoff.position[0] - s * standoff.position[1],
+          pose[1] + s * standoff.position[0] + c * standoff.position[1])
+    marker = (pose[0] + c * standoff.marker[0] - s * standoff.marker[1],
+              pose[1] + s * standoff.marker[0] + c * standoff.marker[1])
+    assert math.hypot(marker[0] - m.x, marker[1] - m.y) < 0.3  # the frame's marker, by PnP
+    along = (at[0] - m.x) * math.cos(m.yaw) + (at[1] - m.y) * math.sin(m.yaw)
+    across = -(at[0] - m.x) * math.sin(m.yaw) + (at[1] - m.y) * math.cos(m.yaw)
+    assert abs(across) < 0.3 and along == pytest.approx(standoff.distance + 0.1, abs=0.3)
+    there = (*at, math.atan2(m.y - at[1], m.x - at[0]))
+    size = (renderer.camera.width, renderer.camera.height)
+    for p in lib.branch("trigger"):  # each place's objects beside this marker, were it its
+        c, s = math.cos(m.yaw - p.marker.yaw), math.sin(m.yaw - p.marker.yaw)
+        for oid in p.objects:
+            corners = world_object(p.id, oid).corners() - (p.marker.x, p.marker.y, 0.0)
+            corners = corners @ np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]]) + (m.x, m.y, 0.0)
+            px = renderer.project(there, corners)
+            lo, hi = px.min(axis=0), px.max(axis=0)
+            inside = np.prod(np.clip(np.minimum(hi, size) - np.maximum(lo, 0), 0, None)
+                             / (hi - lo))
+            assert inside > 0.75, (p.id, oid, inside)

@@ -57,6 +57,10 @@ class SearchParams:
     # s to stand still before another frame of a view whose trigger is seen but whose place is
     # not recognised: a person in front of an object walks on (a frame at once shows them again)
     retry_wait: float = field(default=1.0, metadata=_key("retry_wait"))
+    # a trigger seen, no pose published after the view's frames: drive to its head-on view
+    # (prediction.Standoff) this many times a recovery, unless already within the tolerance (m)
+    approach_legs: int = field(default=1, metadata=_key("approach_legs", kind=int))
+    approach_tolerance: float = field(default=1.0, metadata=_key("approach_tolerance"))
     # after a full turn with no usable view: drive a leg toward open space, by the laser alone
     # (policy/leg.py), and turn again; 0 legs: give up after the first turn, as the thesis
     drive_legs: int = field(default=3, metadata=_key("drive_legs", kind=int))

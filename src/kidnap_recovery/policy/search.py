@@ -19,7 +19,12 @@ retry that gets less far than an earlier frame of the view, a person having step
 the trigger or an object, neither ends them nor replaces the view's result); then (or at once,
 when no trigger is in sight) the robot turns search_step, until a full turn is done (by
 odometry; what is left under half a step is no new view: odometry's error would otherwise add a
-turn of a few degrees). After a full turn with no usable view the robot drives a leg toward open
+turn of a few degrees). Before either, a view whose trigger is seen but whose frames publish no
+pose sends the robot to that trigger's head-on view that shows its places' objects
+(prediction.Standoff), approach_legs times a recovery at most: it turns toward it, drives there
+(stopping short of what is ahead) and turns its camera to the marker, and the view there is
+tried as any other. Far off or obliquely, a picture with little texture is lost where head-on, at
+the right distance, it is found (docs/thesis_deviations.md, "Approaching the marker"). After a full turn with no usable view the robot drives a leg toward open
 space, chosen from the scans taken at the turn's stops (policy/leg.py: by the laser alone, it is
 lost), then turns again, drive_legs times at most; a spot where no heading is open ends the
 search there. The thesis only turns (docs/thesis_deviations.md). A room under the thesis's model
@@ -95,6 +100,7 @@ class SearchPlan:
 
     def _run(self):
         yaw, came_from, legs, result = 0.0, None, 0, None  # yaw: by odometry, from the start
+        approaches = 0
         while True:
             turned, around = 0.0, Surroundings()
             while True:
@@ -113,6 +119,11 @@ class SearchPlan:
                         yield Finish(result)
                     if result.status == NO_TRIGGER:
                         break
+                if self._approachable(result, approaches):
+                    approaches += 1
+                    yaw += yield from self._approach(result.standoff)
+                    turned, around = 0.0, Surroundings()  # a new spot: its own turn and scans
+                    continue
                 if not self.turns:
                     yield Finish(result, result.reason)
                 if self.p.drive_legs:
@@ -138,6 +149,33 @@ class SearchPlan:
             yield Drive(leg.distance, f"searching: driving {leg.distance:.1f} m toward open "
                                       f"space (leg {legs + 1} of {self.p.drive_legs})")
             came_from, legs = wrap(yaw + math.pi), legs + 1
+
+    def _approachable(self, result, approaches):
+        """Whether to drive to the head-on view of the trigger this view saw without a pose."""
+        standoff = result.standoff
+        return (result.status != NO_TRIGGER and standoff is not None
+                and approaches < self.p.approach_legs and standoff.away > self.p.approach_tolerance)
+
+    def _approach(self, standoff):
+        """Turn toward the standoff, drive there (stopping short of what is ahead), turn the
+        camera to the marker from where the drive stopped: the angle turned in all."""
+        (mx, my), (sx, sy) = standoff.marker, standoff.position
+        turned = yield from self._turned(math.atan2(sy, sx), "toward its head-on view "
+                                         f"{standoff.distance:.1f} m out")
+        driven = yield Drive(standoff.away, f"approaching the trigger: driving "
+                                            f"{standoff.away:.1f} m to its head-on view")
+        px, py = driven * math.cos(turned), driven * math.sin(turned)
+        face = wrap(math.atan2(my - py, mx - px) - standoff.camera_yaw - turned)
+        return turned + (yield from self._turned(face, "to face it"))
+
+    @staticmethod
+    def _turned(angle, why):
+        """A turn of `angle` toward the trigger (none under half a heading step: odometry's
+        error): the angle turned."""
+        if abs(angle) < HEADING_STEP / 2:
+            return 0.0
+        return (yield Turn(angle, f"approaching the trigger: turning "
+                                  f"{math.degrees(angle):.0f}° {why}"))
 
     def _full(self, turned):
         return FULL_TURN - abs(turned) < self.p.search_step / 2
