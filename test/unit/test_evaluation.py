@@ -406,3 +406,36 @@ def test_a_trials_refinement_does_not_depend_on_the_trials_before_it(world, libr
     assert few["outcome"] == many["outcome"] == RECOVERED_OUTCOME
     assert (few["est_x"], few["est_y"], few["est_yaw"]) == (
         many["est_x"], many["est_y"], many["est_yaw"])
+
+
+def test_a_view_without_a_pose_is_approached_to_the_triggers_head_on_view(world, library,
+                                                                          tmp_path):
+    """A trigger seen in every frame of the kidnap's view without a pose published: the robot
+    drives (in the simulator, by its odometry) to the trigger's head-on view, and frames there
+    see the marker on their camera's axis from about the standoff's distance."""
+    ev = Evaluation(world, library, seed=3, asset_dir=str(tmp_path))
+    real, sim = ev.recoverer(), ev.sim(world, "random")
+    seen = []
+
+    class NeverTold:
+        scan_matcher = None
+
+        def recover(self, image, scan):
+            result = real.recover(image, scan)
+            seen.append((sim.robot.pose, result.standoff))
+            return dataclasses.replace(result, status=NOT_RECOGNISED, reason="not told")
+
+    record = ev.trial("random", 4, NeverTold())
+    attempts = ev.params.search.attempts_per_view
+    assert record["approaches"] == 1 and record["drive_legs"] == 0
+    assert record["views"] == 2 * attempts and record["reason"] == "not told"
+    (x, y, yaw), standoff = seen[attempts]  # the first frame at the head-on view
+    m = library.places[record["true_place"]].marker
+    along = (x - m.x) * math.cos(m.yaw) + (y - m.y) * math.sin(m.yaw)
+    across = -(x - m.x) * math.sin(m.yaw) + (y - m.y) * math.cos(m.yaw)
+    assert along == pytest.approx(seen[0][1].distance + 0.1, abs=0.3) and abs(across) < 0.3
+    assert abs(wrap(math.atan2(m.y - y, m.x - x) - yaw)) < math.radians(5)
+    assert standoff.away < ev.params.search.approach_tolerance  # there: no second approach
+    assert record["approached_m"] == pytest.approx(seen[0][1].away, abs=0.1)
+    went = build_summary({"random": [record]}, {})["approaches"]
+    assert went["trials"] == 1 and went["recovered"] == 0

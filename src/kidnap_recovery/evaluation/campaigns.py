@@ -242,7 +242,8 @@ class Evaluation:
         if recoverer.scan_matcher is not None:  # each trial's refinements draw their own
             recoverer.scan_matcher.reseed([self.seed, CAMPAIGNS.index(campaign), i])
         latency, views, in_view, told, trigger_hidden = 0.0, 0, False, False, None
-        legs, driven = 0, 0.0  # Drive steps taken, m driven (by odometry)
+        legs, driven = 0, 0.0  # search legs driven, m driven on them (by odometry)
+        approaches, approached = 0, 0.0  # drives to a trigger's head-on view, and their m
         told_well = False  # told apart by an object the quality report does not warn about
         plan = SearchPlan(self.params.search, turns=anywhere)
         action = plan.start()
@@ -254,8 +255,11 @@ class Evaluation:
             if not isinstance(action, Look):
                 looked = False
                 if isinstance(action, Drive):
-                    legs, leg = legs + 1, self._drive(sim, action.distance)
-                    driven += leg
+                    leg = self._drive(sim, action.distance)
+                    if action.approach:
+                        approaches, approached = approaches + 1, approached + leg
+                    else:
+                        legs, driven = legs + 1, driven + leg
                     action = plan.send(leg)
                 else:
                     action = plan.send(self._turn(sim, action.angle))
@@ -311,6 +315,7 @@ class Evaluation:
             "trigger_hidden": trigger_hidden,
             "views": views,
             "drive_legs": legs, "driven_m": driven,
+            "approaches": approaches, "approached_m": approached,
             "weight": vote.weight if vote else None,
             "confidence": vote.confidence if vote else None,
             "objects_tested": (vote.tested if vote else 0) + len(rec.confirmations if rec else []),
@@ -352,8 +357,10 @@ class Evaluation:
 
     def _drive(self, sim, distance, dt=0.05):
         """Drive straight ahead `distance` m at the node's drive speed, stopping before the robot
-        comes within leg.BAND of a wall of the world (the building, not its map: the node stops
-        on its laser), then stand still; the distance driven, by odometry."""
+        comes within leg.BAND of a wall of the world, or nearer one within it (the building,
+        not its map: the node stops on its laser, on what is ahead: a robot kidnapped 0.24 m
+        beside a wall drives away from it), then stand still; the distance driven, by
+        odometry."""
         search = self.params.search
         x0, y0, _ = sim.robot.odom
         left = distance
@@ -361,7 +368,8 @@ class Evaluation:
             step = min(dt, left / search.drive_speed)
             x, y, yaw = sim.robot.pose
             ahead = search.drive_speed * step
-            if sim.clearance(x + ahead * math.cos(yaw), y + ahead * math.sin(yaw)) < BAND:
+            clearance = sim.clearance(x + ahead * math.cos(yaw), y + ahead * math.sin(yaw))
+            if clearance < BAND and clearance <= sim.clearance(x, y):
                 break
             sim.step(search.drive_speed, 0.0, step)
             left -= ahead

@@ -56,7 +56,8 @@ THESIS = {  # the thesis's headline figures and where they are
 CSV_FIELDS = (
     "campaign", "trial", "case", "true_place", "places_in_view", "place", "outcome", "status",
     "published", "in_view", "answerable", "answerable_by_detectable", "trigger_hidden",
-    "trigger_distance_m", "views", "drive_legs", "driven_m", "weight",
+    "trigger_distance_m", "views", "drive_legs", "driven_m", "approaches", "approached_m",
+    "weight",
     "confidence", "objects_tested", "true_x", "true_y", "true_yaw",
     "est_x", "est_y", "est_yaw", "distance_true_m", "distance_est_m", "distance_error_m",
     "distance_error_pct", "position_error_m", "heading_error_deg", "marker_position_error_m",
@@ -84,6 +85,15 @@ def mcl_summary(records):
                                       if r["mcl_outcome"] == "true")}
 
 
+def approach_summary(records):
+    """The trials whose robot drove to a trigger's head-on view (a view that saw the trigger
+    published no pose), how many of them recovered, and the distance driven there."""
+    went = [r for r in records if r.get("approaches")]
+    return {"trials": len(went),
+            "recovered": sum(r["outcome"] == RECOVERED_OUTCOME for r in went),
+            "distance_m": stats(r["approached_m"] for r in went)}
+
+
 def drive_summary(records):
     """How far the anywhere search drove: the trials that needed a leg (a full turn showed no
     usable view), how many of them recovered, the legs and the distance driven per trial."""
@@ -108,6 +118,8 @@ def build_summary(by_campaign, settings):
             campaigns[c]["side_by_side"] = fiducial.side_by_side(recs)
         if c != "mcl" and settings.get("anywhere"):
             campaigns[c]["drives"] = drive_summary(recs)
+        if c != "mcl":
+            campaigns[c]["approaches"] = approach_summary(recs)
     main = next((c for c in by_campaign if c != "mcl"), None)
     top = dict(campaigns[main]) if main else {
         "trials": campaigns["mcl"]["trials"], "recognition_rate": None, "wrong_place_rate": None,
@@ -330,6 +342,13 @@ def _random_section(s, recs, settings):
                    f"{_f(d['distance_m']['mean'], '{:.2f}')} m per trial mean, "
                    f"{_f(d['distance_m']['max'], '{:.2f}')} m max); "
                    f"{d['recovered_after_driving']} of them recovered.\n")
+    if s.get("approaches", {}).get("trials"):
+        a = s["approaches"]
+        out.append(f"\nApproaching: {a['trials']} of {s['trials']} trials saw a trigger but "
+                   f"published no pose there and drove to its head-on view "
+                   f"({_f(a['distance_m']['mean'], '{:.2f}')} m mean, "
+                   f"{_f(a['distance_m']['max'], '{:.2f}')} m max); {a['recovered']} of them "
+                   "recovered.\n")
     bands = _by_distance(recs)
     if bands:
         out.append("\nBy distance from the camera to the trigger:\n")

@@ -71,6 +71,7 @@ class Survey:
 class Drive:
     distance: float  # m straight ahead at most; stop short of anything within leg.BAND
     status: str
+    approach: bool = False  # toward a trigger's head-on view (else a search leg)
 
 
 @dataclass(frozen=True)
@@ -163,7 +164,7 @@ class SearchPlan:
         turned = yield from self._turned(math.atan2(sy, sx), "toward its head-on view "
                                          f"{standoff.distance:.1f} m out")
         driven = yield Drive(standoff.away, f"approaching the trigger: driving "
-                                            f"{standoff.away:.1f} m to its head-on view")
+                                            f"{standoff.away:.1f} m to its head-on view", True)
         px, py = driven * math.cos(turned), driven * math.sin(turned)
         face = wrap(math.atan2(my - py, mx - px) - standoff.camera_yaw - turned)
         return turned + (yield from self._turned(face, "to face it"))
