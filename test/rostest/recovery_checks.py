@@ -221,7 +221,7 @@ class RecoveryChecks(unittest.TestCase):
         turned = abs(angle_diff(self.rec.truth_at(stamp)[2], yaw0))
         self.assertGreater(turned, math.radians(20), "recovered without turning")
 
-    def test_g_nothing_recognisable_fails_without_a_pose(self):
+    def test_g_nothing_recognisable_here_it_searches_then_recovers_or_fails_without_a_pose(self):
         before = len(self.rec.results)
         kidnapped = self.rec.kidnap(NOWHERE)
         res = self.rec.recover()
@@ -229,15 +229,23 @@ class RecoveryChecks(unittest.TestCase):
         # turn, as the evaluation's (test_evaluation.py's
         # test_an_anywhere_search_turns_as_the_node_does); then a turn to the most open heading
         # and a leg of drive_leg_length at most, drive_legs times at most
+        # A trigger seen far off without a pose is approached: once at most, toward its
+        # head-on view (not a leg: as far as it is)
         step = self.search_step()
         spot = math.ceil(2 * math.pi / step)
-        legs = self.legs(kidnapped)
+        drives = self.legs(kidnapped)
+        approaches = [d for d in drives if (self.rec.said_last_before(d[0]) or "").startswith(
+            "approaching the trigger: driving")]
+        legs = [d for d in drives if d not in approaches]
         param = rospy.get_param
-        self.assertLessEqual(len(legs), param("/kidnap_recovery/drive_legs"), legs)
+        self.assertLessEqual(len(approaches), param("/kidnap_recovery/approach_legs"), drives)
+        self.assertLessEqual(len(legs), param("/kidnap_recovery/drive_legs"), drives)
         for _, moved in legs:
             self.assertGreater(moved, 0.1, legs)
             self.assertLessEqual(moved, param("/kidnap_recovery/drive_leg_length") + 0.1, legs)
-        turns = self.search_turns(kidnapped, legs[0][0] if legs else None)
+        turns = self.search_turns(kidnapped, drives[0][0] if drives else None)
+        if approaches and drives[0] is approaches[0]:
+            turns = turns[:-1]  # the turn toward the head-on view: not a search step
         for turn in turns[:spot - 1]:  # the spot's last turn is what remains of the full turn
             self.assertAlmostEqual(turn, step, delta=math.radians(5), msg=turns)
         if res.success:  # a far trigger was recognised after all: its pose must be right
@@ -250,8 +258,9 @@ class RecoveryChecks(unittest.TestCase):
         wait_for(lambda: len(self.rec.results) > before, 2, "the failure on ~result")
         self.assertEqual(self.rec.poses_since(kidnapped), [], "a pose published by a failure")
         self.assertEqual(len(legs), param("/kidnap_recovery/drive_legs"), legs)  # an open hall
-        self.assertIn(len(turns), (spot, spot + 1), turns)  # and the turn to the open heading
-        self.assertAlmostEqual(sum(turns[:spot]), 2 * math.pi, delta=step / 2, msg=turns)
+        if not approaches or drives[0] is not approaches[0]:  # a full turn before the first leg
+            self.assertIn(len(turns), (spot, spot + 1), turns)  # and the turn to the open heading
+            self.assertAlmostEqual(sum(turns[:spot]), 2 * math.pi, delta=step / 2, msg=turns)
         result = self.rec.results[-1]
         self.assertIn(result["status"], ("no_trigger", "not_recognised", "no_pose",
                                          "scan_rejected"))

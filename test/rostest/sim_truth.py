@@ -50,8 +50,8 @@ class Recorder:
         rospy.Subscriber("initialpose", PoseWithCovarianceStamped, self._on_pose, queue_size=10)
         rospy.Subscriber(f"{node}/result", String,
                          lambda m: self.results.append(json.loads(m.data)), queue_size=10)
-        rospy.Subscriber(f"{node}/status", DiagnosticStatus, self.statuses.append,
-                         queue_size=20)
+        self.said = []  # (receipt time, message) of every ~status
+        rospy.Subscriber(f"{node}/status", DiagnosticStatus, self._on_status, queue_size=20)
         self.kidnap_pub = rospy.Publisher("simulator/kidnap_to", PoseStamped, queue_size=1,
                                           latch=True)
         rospy.wait_for_service(f"{node}/recover", timeout=60)
@@ -62,6 +62,14 @@ class Recorder:
         with self.lock:
             self.truth_t.append(msg.header.stamp.to_sec())
             self.truth.append(xy_yaw_from_pose(msg.pose.pose))
+
+    def _on_status(self, msg):
+        self.said.append((rospy.Time.now(), msg.message))
+        self.statuses.append(msg)
+
+    def said_last_before(self, stamp):
+        """The last ~status message that came before `stamp` (None: none did)."""
+        return next((m for t, m in reversed(list(self.said)) if t <= stamp), None)
 
     def _on_pose(self, msg):
         with self.lock:
