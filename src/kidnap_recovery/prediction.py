@@ -248,8 +248,8 @@ class ViewPredictor:
         every laid-out object of `places` is in the frame (STANDOFF_IN_FRAME of it, with
         STANDOFF_EDGE to spare), by the camera as the fit found it (its height and pitch); the
         farthest when none is. From far off or obliquely an object is small or foreshortened
-        where a view like this one finds it (docs/thesis_deviations.md, "Approaching the marker"). None without a laid-out
-        place."""
+        where a view like this one finds it (docs/thesis_deviations.md, "A trigger seen without
+        a pose is approached head-on"). None without a laid-out place."""
         laid = [p for p in places if p.layout]
         if not laid:
             return None

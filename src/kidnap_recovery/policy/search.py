@@ -24,7 +24,8 @@ pose sends the robot to that trigger's head-on view that shows its places' objec
 (prediction.Standoff), approach_legs times a recovery at most: it turns toward it, drives there
 (stopping short of what is ahead) and turns its camera to the marker, and the view there is
 tried as any other. Far off or obliquely, a picture with little texture is lost where head-on, at
-the right distance, it is found (docs/thesis_deviations.md, "Approaching the marker"). After a full turn with no usable view the robot drives a leg toward open
+the right distance, it is found (docs/thesis_deviations.md, "A trigger seen without a pose is
+approached head-on"). After a full turn with no usable view the robot drives a leg toward open
 space, chosen from the scans taken at the turn's stops (policy/leg.py: by the laser alone, it is
 lost), then turns again, drive_legs times at most; a spot where no heading is open ends the
 search there. The thesis only turns (docs/thesis_deviations.md). A room under the thesis's model
