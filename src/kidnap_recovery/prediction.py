@@ -158,6 +158,13 @@ class Sighting:
     obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
 
 
+def _height(marker, pose, sighting):
+    """A laid-out object's centre height: its own, else its marker's, else the marker's as the
+    sighting's fit found it (a layout may leave z out)."""
+    return (pose.z if pose.z is not None else
+            marker.z if marker.z is not None else sighting.marker_z)
+
+
 def _inside(lo, hi, span):
     """The share of each interval [lo, hi] inside `span` (lo, hi)."""
     return np.clip(np.minimum(hi, span[1]) - np.maximum(lo, span[0]), 0, None) / (hi - lo)
@@ -261,8 +268,9 @@ class ViewPredictor:
             for oid, pose in p.layout.items():
                 obj = self.library.objects[oid]
                 n, lat, _ = to_marker @ (pose.x, pose.y, 1.0)
+                z = _height(p.marker, pose, sighting)
                 edges.append((n, lat - obj.width / 2, lat + obj.width / 2,
-                              pose.z - obj.height / 2, pose.z + obj.height / 2))
+                              z - obj.height / 2, z + obj.height / 2))
         n, left, right, low, high = np.array(edges).T
         free_u = (STANDOFF_EDGE * cam.width, (1 - STANDOFF_EDGE) * cam.width)
         free_v = (STANDOFF_EDGE * cam.height, (1 - STANDOFF_EDGE) * cam.height)
@@ -393,7 +401,7 @@ class ViewPredictor:
         keys, pending = [], {}
         for place, oid in pairs:
             m, o, pattern = place.marker, place.layout[oid], self.library.objects[oid]
-            z = o.z if o.z is not None else (m.z if m.z is not None else sighting.marker_z)
+            z = _height(m, o, sighting)
             surveyed_m = layout_sigma(m, o)
             key = (m.x, m.y, m.yaw, o.x, o.y, o.yaw, z, pattern.width, pattern.height,
                    surveyed_m)

@@ -56,9 +56,10 @@ copy seen is published at the other place's marker. With a layout and a map, nei
 that would stand the robot in a wall (ViewPredictor.off_the_floor). Where the copy most seen
 names no place, each other trigger found in the frame is tried in turn.
 """
+import functools
 import time
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
+from typing import Callable, Dict, List, Optional
 
 import cv2
 import numpy as np
@@ -97,12 +98,17 @@ class Recognition:
     # places of the trigger's branch that other copies of it in the frame or the map's floor
     # rule out, and why; the recovery adds a winner the map refutes (Recoverer._refuted)
     refuted: Dict[str, str] = field(default_factory=dict)
-    # the head-on view of the trigger that shows its candidates' objects (prediction.Standoff)
-    standoff: Optional[Standoff] = None
+    # () -> the head-on view of the trigger that shows its candidates' objects
+    # (prediction.Standoff): worked out only when asked, as most frames publish without it
+    standoff_of: Optional[Callable[[], Optional[Standoff]]] = field(default=None, repr=False)
 
     @property
     def recognised(self):
         return self.place is not None
+
+    @functools.cached_property
+    def standoff(self) -> Optional[Standoff]:
+        return None if self.standoff_of is None else self.standoff_of()
 
 
 class Recognizer:
@@ -169,7 +175,8 @@ class Recognizer:
         places, refuted, sighting = self._places(trig, found, scan)
         if not places:
             return Recognition(trig, None, None, timings, refuted=refuted)
-        standoff = None if sighting is None else self.predictor.standoff(sighting, places)
+        standoff_of = (None if sighting is None
+                       else functools.partial(self.predictor.standoff, sighting, places))
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
@@ -192,7 +199,7 @@ class Recognizer:
         t4 = time.perf_counter()
         timings.update(describe=frame.describe_time + t2 - t1, vote=t3 - t2, confirm=t4 - t3)
         return Recognition(trig, vote, place, timings, frame.roi, confirmations,
-                           list(frame.untested.values()), second, refuted, standoff)
+                           list(frame.untested.values()), second, refuted, standoff_of)
 
     def _places(self, trigger, found, scan):
         """The trigger's places that the other copies of it in view and the map's floor leave

@@ -614,3 +614,28 @@ def test_the_head_on_view_shows_every_object_of_the_markers_places(lib, guided, 
             inside = np.prod(np.clip(np.minimum(hi, size) - np.maximum(lo, 0), 0, None)
                              / (hi - lo))
             assert inside > 0.75, (p.id, oid, inside)
+
+
+def test_a_layout_without_heights_hangs_its_objects_at_the_markers_for_the_standoff(lib):
+    """A layout may leave an object's z out (its marker's, else the fitted marker's, as for
+    its predicted view): the standoff is then the one of objects hung at that height."""
+    from kidnap_recovery.library import Library
+    renderer = Renderer(WORLD, effects=CLEAN)
+    found = TriggerDetector(list(lib.triggers.values())).detect(
+        to_gray(renderer.render_clean(facing(lib, "B", 5.0, 0.2))))[0]
+
+    def standoff(drop_z):
+        data = lib.to_dict()
+        for place in data["places"].values():
+            for pose in place["layout"].values():
+                if drop_z:
+                    del pose["z"]
+                else:
+                    pose["z"] = place["marker"]["z"]
+        laid = Library.from_dict(data, source="<no heights>", base_dir=lib.base_dir)
+        predictor = ViewPredictor(laid, renderer.camera, renderer.mount, GRID)
+        places = laid.branch("trigger")
+        return predictor.standoff(predictor.sighting(found, places), places)
+
+    unset, at_marker = standoff(True), standoff(False)
+    assert unset is not None and unset.distance == at_marker.distance
