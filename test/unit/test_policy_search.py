@@ -143,6 +143,24 @@ def test_a_trigger_seen_without_a_pose_is_approached_head_on_once():
     assert kinds(actions) == "LLTDTLL" and done.reason == "not_recognised B"
 
 
+def test_a_search_without_a_pose_reports_its_farthest_frame_not_its_last():
+    standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
+    refused = result(SCAN_REJECTED, place="C", standoff=standoff)
+    lost = result(NO_TRIGGER, place=None)
+    # the pose refused far off, the trigger lost from its head-on view
+    actions, done = play(SearchPlan(P, turns=False), [refused, refused, lost])
+    assert kinds(actions) == "LLTDTL"
+    assert done.result is refused and done.reason == "scan_rejected C"
+    # turning on: each later view finds less, the refusal stands for the search
+    actions, done = play(SearchPlan(P), [refused, refused] + [lost] * 20)
+    assert done.result is refused
+    assert done.reason == "no usable view after a full turn: scan_rejected C"
+    # of frames that get as far, the latest stands
+    later = result(NOT_RECOGNISED, place="D")
+    _, done = play(SearchPlan(P), [result(NOT_RECOGNISED)] * 2 + [lost, later, later] + [lost] * 20)
+    assert done.result is later
+
+
 def test_the_camera_faces_the_marker_from_where_the_drive_stopped():
     standoff = Standoff(marker=(4.0, 0.0), position=(0.0, -2.0), distance=4.0,
                         camera_yaw=math.radians(10))

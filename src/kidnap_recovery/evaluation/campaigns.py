@@ -248,6 +248,7 @@ class Evaluation:
         plan = SearchPlan(self.params.search, turns=anywhere)
         action = plan.start()
         frame_period, looked = 1.0 / case.world.camera_rate, False  # looked: at this view
+        taken_at = {}  # id(result) -> (result, the pose and the triggers seen of its frame)
         while not isinstance(action, Finish):
             if isinstance(action, Survey):
                 action = plan.send(self.scan(ranges))
@@ -293,8 +294,10 @@ class Evaluation:
                 result = recoverer.recover_second(action.first, frame, action.rotation,
                                                   self.scan(ranges))
             latency += result.timings["total"]
+            taken_at[id(result)] = result, truth, seen
             action = plan.send(result)
-        result = action.result
+        # the search reports its farthest frame, not always its last: scored where it was taken
+        result, truth, seen = taken_at[id(action.result)]
         true_places = {o.place for o in seen if o.place}
         if case.place is not None:
             true_places.add(case.place)

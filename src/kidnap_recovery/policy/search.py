@@ -31,7 +31,10 @@ lost), then turns again, drive_legs times at most; a spot where no heading is op
 search there. The thesis only turns (docs/thesis_deviations.md). A room under the thesis's model
 (NEEDS_SECOND) turns by the first result's `turn` toward its second marker, then on by search
 steps, trying attempts_per_view frames at each stop, until the marker is seen or a full turn is
-done; the rotation between the sightings is what odometry measured. The recovery node
+done; the rotation between the sightings is what odometry measured. A search that ends without
+a pose reports the frame that got farthest of all its views (the latest of those): a trigger
+recognised far off whose pose the scan refused, then lost from its standoff, reports the
+refusal, not "no trigger". The recovery node
 (ros/recovery_node.py) and the evaluation (evaluation/campaigns.py) both run it.
 """
 import math
@@ -83,7 +86,8 @@ class Finish:
 
 def _progress(result):
     """How far a frame got: no trigger, a trigger but no place, a place (its pose refused or
-    not). Another frame of a view that gets less far does not replace the view's result."""
+    not). Another frame of a view that gets less far does not replace the view's result, nor
+    does a later view's replace the search's."""
     return {NO_TRIGGER: 0, NOT_RECOGNISED: 1}.get(result.status, 2)
 
 
@@ -102,7 +106,7 @@ class SearchPlan:
 
     def _run(self):
         yaw, came_from, legs, result = 0.0, None, 0, None  # yaw: by odometry, from the start
-        approaches = 0
+        approaches, best = 0, None  # best: the frame that got farthest, of the whole search
         while True:
             turned, around = 0.0, Surroundings()
             while True:
@@ -111,6 +115,8 @@ class SearchPlan:
                     if attempt and _progress(look) < _progress(result):
                         continue  # someone stepped in front: the view's earlier frame stands
                     result = look
+                    if best is None or _progress(result) >= _progress(best):
+                        best = result
                     if result.status == NEEDS_SECOND:
                         result = yield from self._second_sighting(result)
                         if result.ok:
@@ -127,7 +133,7 @@ class SearchPlan:
                     turned, around = 0.0, Surroundings()  # a new spot: its own turn and scans
                     continue
                 if not self.turns:
-                    yield Finish(result, result.reason)
+                    yield Finish(best, best.reason)
                 if self.p.drive_legs:
                     around.add((yield Survey()), yaw)
                 if self._full(turned):
@@ -138,12 +144,12 @@ class SearchPlan:
                 turned, yaw = turned + step, yaw + step
             where = f" at each of {legs + 1} spots" if legs else ""
             if legs == self.p.drive_legs:
-                yield Finish(result, f"no usable view after a full turn{where}: {result.reason}")
+                yield Finish(best, f"no usable view after a full turn{where}: {best.reason}")
             leg = around.leg(yaw, self.p.drive_leg_length, self.p.drive_min_leg, came_from)
             if leg is None:
-                yield Finish(result, f"no usable view after a full turn{where}, and no heading "
-                                     f"the laser shows open for {self.p.drive_min_leg:g} m to "
-                                     f"drive on: {result.reason}")
+                yield Finish(best, f"no usable view after a full turn{where}, and no heading "
+                                   f"the laser shows open for {self.p.drive_min_leg:g} m to "
+                                   f"drive on: {best.reason}")
             turn = wrap(leg.heading - yaw)
             if abs(turn) >= HEADING_STEP / 2:  # less is odometry's error, not another heading
                 yaw += yield Turn(turn, f"searching: nothing usable after a full turn; turning "
