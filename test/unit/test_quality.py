@@ -20,6 +20,7 @@ def test_show_reports_findability_of_the_shipped_library(capsys):
     # A = {fiducial 1, fire alarm}: without its fire alarm it is C's fiducial alone
     assert "warning: place A is not told apart when its weakest object (fire_alarm)" in out
     assert "place F is not told apart" not in out  # four objects: one missed is no loss
+    assert "has one object" not in out  # every place has two or more
     order = out.split("proposed voting order (most telling first): ")[1].split("\n")[0]
     # the fire alarm (3 of the 6 places) and the door (4 of 6) split the places most evenly and
     # are found far; which comes first is the detectability model's figures
@@ -58,3 +59,13 @@ def test_a_plain_object_gets_a_warning(tmp_path):
     assert figures["disc"]["warning"].startswith("disc: ") and "beyond 4 m in 20% of views" in \
         figures["disc"]["warning"]
     assert figures["poster"]["warning"] is None and figures["poster"]["reach_m"] > 10
+
+
+def test_a_place_of_one_object_is_warned_of(capsys):
+    from kidnap_recovery.commands.library import print_findability
+    print_findability({"objects": {"poster": {"keypoints": 900, "reach_m": 9.0,
+                                              "max_angle_deg": 60, "warning": None}},
+                       "without_weakest": {"P": {"weakest": "poster", "told_apart": False}},
+                       "lookalikes": [], "one_picture": ["P"], "proposed_order": ["poster"]})
+    out = capsys.readouterr().out
+    assert "warning: place P has one object: a stray trigger beside a copy of its picture" in out

@@ -137,6 +137,7 @@ def findability(lib, camera_file):
             "without_weakest": {p: {"weakest": w, "told_apart": ok} for p, (w, ok) in
                                 apart.items()},
             "lookalikes": [list(pair) for pair in quality.lookalikes(lib, matcher)],
+            "one_picture": [p.id for p in lib.places.values() if len(p.objects) == 1],
             "proposed_order": quality.proposed_order(lib, figures)}
 
 
@@ -155,4 +156,9 @@ def print_findability(f):
                   f"({r['weakest']}) is missed")
     for a, b in f["lookalikes"]:
         print(f"warning: look-alike objects: {a}'s photo is found in {b}'s")
+    for p in f["one_picture"]:
+        print(f"warning: place {p} has one object: a stray trigger beside a copy of its picture "
+              "looks the same to the camera, and only the scan tells them apart (the recovery "
+              "refuses it where a bare wall fits the scan as well); hang a second object if the "
+              "wall has room")
     print(f"proposed voting order (most telling first): {', '.join(f['proposed_order'])}")
