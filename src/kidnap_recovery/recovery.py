@@ -872,10 +872,6 @@ class Recoverer:
                 why += f"; {tiebreak['why']}"
             return replace(self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0),
                            tiebreak=tiebreak)
-        if len(rec.place.objects) == 1:
-            told = self._told_from_a_stray(rec, scan, timings, t0)
-            if told is not None:
-                return told
         if self.room_detector is not None and rec.place.kind == "room":
             try:
                 turn = room_turn(rec.place, rec.trigger, self.library.triggers[rec.trigger.id],
@@ -950,29 +946,7 @@ class Recoverer:
         rec = replace(rec, place=None, refuted={**rec.refuted, pid: why})
         return self._done(status, f"place {pid}: {why}", rec, pose, agreement, timings, t0, fit)
 
-    def _told_from_a_stray(self, rec, scan, timings, t0):
-        """A place of one picture, named: to the camera a trigger on any wall with a copy of
-        that picture beside it is the place. In AWS RoboMaker's house, where only one object
-        fitted beside 9 of the 30 triggers, such a stray trigger was published as the place
-        (scan agreement 0.70-0.80) 5 times in 600 adversarial trials. The scan tells them
-        apart as it tells a tied place from a stray trigger (_scan_tiebreak), the other places'
-        markers left out: at one of them the camera would see that place's pictures. The
-        result, published or refused; None without a scan to ask."""
-        tiebreak, checked = self._scan_tiebreak(rec, scan, timings, [rec.place.id],
-                                                other_markers=False)
-        if tiebreak is None:
-            return None
-        if checked is None:
-            return replace(self._refuted(SCAN_REJECTED, "one picture, which a stray trigger "
-                                         "beside a copy of it shows alike, and "
-                                         f"{tiebreak['why']}", rec, None, None, timings, t0),
-                           tiebreak=tiebreak)
-        pose, agreement, fit = checked
-        return replace(self._published(f"place {rec.place.id}: told by the scan from a stray "
-                                       "trigger with its object", rec, None, pose, agreement,
-                                       timings, t0, fit), tiebreak=tiebreak)
-
-    def _scan_tiebreak(self, rec, scan, timings, tied=None, other_markers=True):
+    def _scan_tiebreak(self, rec, scan, timings):
         """What the scan says of the places the camera could not tell apart
         (Recognizer.tied_places; not in the thesis, docs/thesis_deviations.md), or None when
         there are none or no scan: (a dict with the candidates, each one's check, the place told
@@ -985,7 +959,7 @@ class Recoverer:
         of the place's wall, where the laser sees what it sees at the place, must not be named."""
         if self.scan_matcher is None or scan is None or self.room_detector is not None:
             return None, None
-        tied = self.recognizer.tied_places(rec) if tied is None else tied
+        tied = self.recognizer.tied_places(rec)
         if not tied:
             return None, None
         t0 = time.perf_counter()
@@ -1031,7 +1005,7 @@ class Recoverer:
         marker = self.library.places[winner].marker
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
         same_trigger = [(pid, p.marker) for pid, p in self.library.places.items()
-                        if other_markers and pid != winner and p.trigger == rec.trigger.id]
+                        if pid != winner and p.trigger == rec.trigger.id]
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
             (marker.x, marker.y, marker.yaw), scan,

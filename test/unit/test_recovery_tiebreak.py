@@ -304,26 +304,3 @@ def test_a_tied_place_the_scan_cannot_decide_counts_its_best_fit(building, monke
     q = result.tiebreak["checks"]["Q"]
     assert q["agreement"] < 0.5 and q["best_agreement"] > 0.9
     assert result.place is None and "Q nearly as well" in result.reason
-
-
-def test_a_place_of_one_picture_is_named_only_where_no_bare_wall_fits_the_scan_as_well(building):
-    """A stray trigger with a copy of a one-picture place's picture beside it shows the camera
-    the place itself: the camera names it, and the scan must tell the two apart. At P the scan
-    fits P's pose and no wall spot as well; on the west hallway's end wall, P's twin, it fits
-    P's pose as well as at P, and the same wall spot is where it fits."""
-    markers = {"P": (6.0, 0.0, math.pi)}
-    rec, scan_at = building(WIDE_AND_NARROW, markers, NamingRecognizer)
-    rec.library.places["P"].objects = ("poster",)
-    result = rec.recover(None, scan_at(seen_from(markers["P"])))
-    assert result.status == RECOVERED and result.place == "P", result.reason
-    assert result.reason == "place P: told by the scan from a stray trigger with its object"
-    assert result.tiebreak["candidates"] == ["P"]
-    twin, at_twin = building(DUMBBELL, {"P": (9.0, 0.0, math.pi)}, NamingRecognizer)
-    twin.library.places["P"].objects = ("poster",)
-    stray = twin.recover(None, at_twin(seen_from((-9.0, 0.0, 0.0))))
-    assert stray.status == recovery.SCAN_REJECTED and stray.place is None
-    assert stray.candidate == "P" and "in front of a wall with no marker" in stray.reason
-    assert stray.reason.startswith("place P: one picture, which a stray trigger beside a copy")
-    # a place of two pictures, both found, is the camera's to name: the scan only checks it
-    twin.library.places["P"].objects = ("poster", "door")
-    assert twin.recover(None, at_twin(seen_from((-9.0, 0.0, 0.0)))).place == "P"
