@@ -158,7 +158,6 @@ def print_findability(f):
         print(f"warning: look-alike objects: {a}'s photo is found in {b}'s")
     for p in f["one_picture"]:
         print(f"warning: place {p} has one object: a stray trigger beside a copy of its picture "
-              "looks the same to the camera, and only the scan tells them apart (the recovery "
-              "refuses it where a bare wall fits the scan as well); hang a second object if the "
-              "wall has room")
+              "looks the same to the camera, and only the scan check of the pose stands between "
+              "them; hang a second object if the wall has room")
     print(f"proposed voting order (most telling first): {', '.join(f['proposed_order'])}")
