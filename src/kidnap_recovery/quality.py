@@ -61,6 +61,13 @@ def told_apart_without_weakest(library, figures):
     return out
 
 
+def one_picture_warning(place_id):
+    """The warning for a place of one object (`library show`, `mark`)."""
+    return (f"place {place_id} has one object: a stray trigger beside a copy of its picture "
+            "looks the same to the camera, and only the scan check of the pose stands between "
+            "them; hang a second object if the wall has room")
+
+
 def lookalikes(library, matcher):
     """Pairs (a, b) of objects held by different places whose photo a is found in photo b."""
     scenes = {oid: SceneFeatures(read_gray(p.image)) for oid, p in library.objects.items()}

@@ -554,6 +554,25 @@ def test_cli_plans_within_the_trigger_detectors_angle_by_default(tmp_path, capsy
     assert "warning: --angle 60 is beyond the trigger detector's 50 deg" in out.err
 
 
+def test_cli_warns_of_a_place_of_one_object(tmp_path, capsys):
+    start = write_inputs(tmp_path)
+    data = yaml.safe_load((tmp_path / "cands.yaml").read_text())
+    first = next(iter(data["candidates"].values()))
+    first["objects"] = first["objects"][:1]  # one candidate offers one object
+    (tmp_path / "cands.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    out = tmp_path / "lib.yaml"
+    assert cli.main(["mark", "--map", str(tmp_path / "map.yaml"), "--candidates",
+                     str(tmp_path / "cands.yaml"), "--fov", "2,14", "--start",
+                     f"{start[0]},{start[1]}", "-o", str(out)]) == 0
+    printed = capsys.readouterr().out
+    lib = Library.load(str(out), check_images=False)
+    single = [p.id for p in lib.places.values() if len(p.objects) == 1]
+    assert single and len(single) < len(lib.places)
+    for pid in lib.places:
+        assert (f"warning: place {pid} has one object: a stray trigger beside a copy of its "
+                "picture" in printed) == (pid in single)
+
+
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     write_inputs(tmp_path)
     rc = cli.main(["mark", "--map", str(tmp_path / "map.yaml"), "--candidates",

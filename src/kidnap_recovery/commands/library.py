@@ -156,8 +156,7 @@ def print_findability(f):
                   f"({r['weakest']}) is missed")
     for a, b in f["lookalikes"]:
         print(f"warning: look-alike objects: {a}'s photo is found in {b}'s")
+    from ..quality import one_picture_warning
     for p in f["one_picture"]:
-        print(f"warning: place {p} has one object: a stray trigger beside a copy of its picture "
-              "looks the same to the camera, and only the scan check of the pose stands between "
-              "them; hang a second object if the wall has room")
+        print(f"warning: {one_picture_warning(p)}")
     print(f"proposed voting order (most telling first): {', '.join(f['proposed_order'])}")
