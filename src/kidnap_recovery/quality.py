@@ -61,6 +61,11 @@ def told_apart_without_weakest(library, figures):
     return out
 
 
+def one_picture_places(library):
+    """The ids of the places that hold one object (one_picture_warning)."""
+    return [p.id for p in library.places.values() if len(p.objects) == 1]
+
+
 def one_picture_warning(place_id):
     """The warning for a place of one object (`library show`, `mark`)."""
     return (f"place {place_id} has one object: a stray trigger beside a copy of its picture "

@@ -137,7 +137,7 @@ def findability(lib, camera_file):
             "without_weakest": {p: {"weakest": w, "told_apart": ok} for p, (w, ok) in
                                 apart.items()},
             "lookalikes": [list(pair) for pair in quality.lookalikes(lib, matcher)],
-            "one_picture": [p.id for p in lib.places.values() if len(p.objects) == 1],
+            "one_picture": quality.one_picture_places(lib),
             "proposed_order": quality.proposed_order(lib, figures)}
 
 

@@ -113,14 +113,14 @@ def run(args):
             print(f"room {room}: no place chosen")
     for warning in poor.values():
         print(f"warning: {warning}")
-    from ..quality import one_picture_warning
+    from ..quality import one_picture_places, one_picture_warning
     for p in m.library.places.values():
         held = [o for o in p.objects if o in poor]
         if held:
             print(f"warning: place {p.id} holds {', '.join(held)}: no candidate without "
                   "passed there")
-        if len(p.objects) == 1:
-            print(f"warning: {one_picture_warning(p.id)}")
+    for pid in one_picture_places(m.library):
+        print(f"warning: {one_picture_warning(pid)}")
     return 0
 
 
