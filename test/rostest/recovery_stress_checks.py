@@ -83,7 +83,9 @@ class StressChecks(unittest.TestCase):
         wait_for(lambda: self.rec.results, 20, "the waiting recovery on ~result")
         self.assertEqual(self.rec.results[-1]["status"], "failed")
         self.assertIn("map: waiting for", self.rec.results[-1]["reason"])
-        self.assertEqual(self.rec.status.level, DiagnosticStatus.ERROR)
+        # ~status follows ~result (recovery_node._fail): on another topic it may arrive later
+        wait_for(lambda: self.rec.status.level == DiagnosticStatus.ERROR, 5,
+                 f"~status to report the failure (last: {self.rec.status.message})")
         res = self.rec.recover()
         self.assertFalse(res.success)
         self.assertIn("map", res.message)
