@@ -437,18 +437,22 @@ class ScanMatcher:
     @classmethod
     def _wall_spots(cls, grid):
         """Poses (N×3: x, y, the direction the face points to) where a marker could hang: the
-        map's obstacle cells next to free space, every WALL_STEP along a wall, facing away
-        from the obstacle (the gradient of the map blurred over a few cells)."""
+        map's obstacle cells next to free space, every WALL_STEP along a wall, facing the free
+        space (the gradient of its mask blurred over a few cells). Not away from the obstacle:
+        a SLAM map's wall is often one cell thick with unknown behind it, where the obstacle's
+        blur has no gradient (a fifth of AWS RoboMaker's house's wall cells had none, and half
+        the rest faced the unknown: the stray test never tried the wall a stray trigger hung
+        on). Where the map has no unknown beside its walls the two are the same."""
         free, occupied = grid.free, grid.occupied
         beside = np.zeros_like(free)
         beside[1:] |= free[:-1]
         beside[:-1] |= free[1:]
         beside[:, 1:] |= free[:, :-1]
         beside[:, :-1] |= free[:, 1:]
-        blur = cv2.GaussianBlur(occupied.astype(np.float32), (0, 0), 2.0)
+        blur = cv2.GaussianBlur(free.astype(np.float32), (0, 0), 2.0)
         gy, gx = np.gradient(blur)
         rows, cols = np.nonzero(occupied & beside & (np.hypot(gx, gy) > 1e-3))
-        nx, ny = -gx[rows, cols], -gy[rows, cols]
+        nx, ny = gx[rows, cols], gy[rows, cols]
         step = max(1, int(round(cls.WALL_STEP / grid.resolution)))
         along = np.where(np.abs(ny) > np.abs(nx), cols, rows)  # thinned along the wall
         keep = along % step == 0

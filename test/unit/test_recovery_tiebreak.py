@@ -10,6 +10,7 @@ import pytest
 
 from kidnap_recovery import recovery
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6
+from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.recognition import Recognition
 from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, Recoverer, Scan
 from kidnap_recovery.sim.world import World
@@ -199,6 +200,18 @@ def test_the_wall_spots_are_found_with_the_map_not_on_a_failure(building, monkey
     monkeypatch.setattr(recovery.ScanMatcher, "_wall_spots", None)  # no second look-up
     stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
     assert "in front of a wall with no marker" in stray.reason
+
+
+def test_a_wall_one_cell_thick_with_unknown_behind_has_spots_facing_the_floor():
+    """A SLAM map's wall is often one cell thick with the unknown behind it: the spots along it
+    face the floor (its blurred obstacle has no gradient there: no spots at all, before)."""
+    data = np.full((60, 80), UNKNOWN, np.int8)
+    data[10:50, 10:40] = FREE  # a room whose east wall is x = 40 cells, one cell thick
+    data[10:50, 40] = OCCUPIED
+    spots = recovery.ScanMatcher._wall_spots(GridMap(data, 0.05, (0.0, 0.0, 0.0), "thin"))
+    east = spots[(np.abs(spots[:, 0] - 40.5 * 0.05) < 1e-9) & (np.abs(spots[:, 1] - 1.5) < 0.75)]
+    assert len(east) >= 14  # along the wall but for its ends, one every WALL_STEP
+    assert np.all(np.abs(np.cos(east[:, 2]) + 1) < 0.05)  # facing west, into the room
 
 
 def test_no_tie_without_a_scan_or_a_map(building):
