@@ -15,6 +15,7 @@ a failure the caller can retry (turn, take another frame), not a pose.
 import copy
 import math
 import time
+from statistics import NormalDist
 from dataclasses import dataclass, field, replace
 from typing import Optional
 
@@ -604,6 +605,20 @@ class ScanMatcher:
             spread += (1 - k / (lag + 1)) * (shared + shared.T)
         return spread
 
+    def beats(self, pose, other, scan, z_min=None):
+        """z (told_apart) when the scan fits `pose` clearly better than `other`, as an alias
+        beyond the marker's gate must: by ALIAS_MARGIN in log-likelihood and TOLD_APART_Z (or
+        `z_min`) over its beams' spread; else None."""
+        beams, _ = self._beams(scan)
+        if len(beams[0]) < 10:
+            return None
+        log_lik, _ = self._log_likelihood(scan, beams)
+        gap = float(np.diff(log_lik(np.array([other, pose], dtype=float)))[0])
+        if gap <= self.ALIAS_MARGIN:
+            return None
+        z = self.told_apart(log_lik, pose, other, gap)
+        return z if z >= (self.TOLD_APART_Z if z_min is None else z_min) else None
+
     def told_apart(self, log_lik, best, rival, gap):
         """z: how well the beams tell `best` from `rival`, which it beats by `gap` (its
         posterior over the rival's): the gap over the long-run spread of the beams' differences
@@ -920,13 +935,47 @@ class Recoverer:
         timings["pose"] = t2 - t1
         agreement, fit, rejected = None, None, None
         if self.scan_matcher is not None and scan is not None:
+            marker_pose = pose
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
+            if not rejected and len(rec.place.objects) == 1:
+                rejected = self._a_stray_fits_better(rec.place, marker_pose, pose, scan)
             timings["scan"] = time.perf_counter() - t2
         if rejected:
             return self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings, t0,
                                  fit)
         return self._published(f"place {rec.place.id}", rec, second, pose, agreement, timings,
                                t0, fit)
+
+    # _a_stray_fits_better's test: the best of fit_elsewhere's ELSEWHERE_TRIES refined poses
+    # must beat the place's at the alias test's level (TOLD_APART_Z: one-sided 95 %) shared
+    # among them (Bonferroni): the best of several fits the scan better than the truth by
+    # chance more often than one does. Its z at the right places it refused in Willow Garage
+    # at TOLD_APART_Z: 1.9 and 2.2; at stray triggers in AWS RoboMaker's house: 3.2-3.9.
+    STRAY_Z = NormalDist().inv_cdf(1 - 0.05 / ScanMatcher.ELSEWHERE_TRIES)
+
+    def _a_stray_fits_better(self, place, marker_pose, pose, scan):
+        """Why a place of one picture is not named, or None: to the camera a trigger on any wall
+        with a copy of that picture beside it is the place, so the scan must not fit a pose in
+        front of a wall with no marker (seen as the trigger is) clearly better than the place's
+        `pose`, by the rule an alias beyond the marker's gate wins by (ScanMatcher.beats).
+        Better, not as well: in a house's rooms some bare wall spot fits nearly as well as the
+        truth (0.83-1.0 of the beams against 1.0), and refusing on that refused a tenth of the
+        right places (commit b624ebe). In AWS RoboMaker's house a stray trigger with P24's only
+        picture fitted P24's pose with 0.70-0.83 of the beams and its own wall with all of them
+        (5 of 600 adversarial trials published P24 before)."""
+        cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
+        elsewhere = self.scan_matcher.fit_elsewhere(
+            (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
+            (place.marker.x, place.marker.y, place.marker.yaw), scan)
+        if elsewhere is None:
+            return None
+        found, fits, _ = elsewhere
+        z = self.scan_matcher.beats(found, (pose.x, pose.y, pose.yaw), scan, self.STRAY_Z)
+        if z is None:
+            return None
+        return (f"its one picture, which a stray trigger beside a copy of it shows alike, and "
+                f"the scan fits a pose at ({found[0]:.1f}, {found[1]:.1f}) in front of a wall "
+                f"with no marker far better ({100 * fits:.0f} % of beams on the map, z {z:.1f})")
 
     def _published(self, reason, rec, second, pose, agreement, timings, t0, fit):
         """The one way to a RECOVERED result, whichever way the place was named (recognised, or

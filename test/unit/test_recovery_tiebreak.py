@@ -12,7 +12,7 @@ from kidnap_recovery import recovery
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6
 from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.recognition import Recognition
-from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, Recoverer, Scan
+from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, SCAN_REJECTED, Recoverer, Scan
 from kidnap_recovery.sim.world import World
 from kidnap_recovery.voting import VoteResult
 
@@ -70,10 +70,10 @@ class NamingRecognizer(TiedRecognizer):
 @pytest.fixture
 def building(tmp_path, monkeypatch):
     """(walls, {place: marker pose}) -> (Recoverer, the scan taken at a pose)."""
-    def make(walls, markers, recognizer=TiedRecognizer):
+    def make(walls, markers, recognizer=TiedRecognizer, objects=()):
         world = World.load(write_world(tmp_path, [walls]))
-        places = {pid: SimpleNamespace(id=pid, kind="corridor", marker=marker(*m), objects=(),
-                                       trigger="t")
+        places = {pid: SimpleNamespace(id=pid, kind="corridor", marker=marker(*m),
+                                       objects=objects, trigger="t")
                   for pid, m in markers.items()}
         library = SimpleNamespace(places=places, triggers={"t": None}, room_marker=None)
 
@@ -200,6 +200,23 @@ def test_the_wall_spots_are_found_with_the_map_not_on_a_failure(building, monkey
     monkeypatch.setattr(recovery.ScanMatcher, "_wall_spots", None)  # no second look-up
     stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
     assert "in front of a wall with no marker" in stray.reason
+
+
+def test_a_place_of_one_picture_is_not_named_where_a_bare_wall_fits_the_scan_far_better(
+        building):
+    """The camera named P, a place of one picture: at P it is published; in front of the
+    hallway's bare west end (a stray trigger with a copy of P's picture) P's pose still has
+    most beams on the map, but the end's own pose has every one: the scan tells them apart."""
+    hallway = [[-9, -1.5], [9, -1.5], [9, 1.5], [8, 1.5], [8, 4], [5.5, 4], [5.5, 1.5],
+               [-9, 1.5], [-9, -1.5]]  # a room opens off it near its east end, where P is
+    markers = {"P": (9.0, 0.0, math.pi)}
+    rec, scan_at = building(hallway, markers, NamingRecognizer, objects=("poster",))
+    result = rec.recover(None, scan_at(seen_from(markers["P"])))
+    assert result.status == RECOVERED and result.reason == "place P", result.reason
+    stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
+    assert stray.status == SCAN_REJECTED and stray.place is None, stray.reason
+    assert "its one picture" in stray.reason and "in front of a wall with no marker" in stray.reason
+    assert 0.6 <= stray.scan_agreement < 0.8  # the scan check alone passes P's pose
 
 
 def test_a_wall_one_cell_thick_with_unknown_behind_has_spots_facing_the_floor():
