@@ -69,8 +69,8 @@ def one_picture_places(library):
 def one_picture_warning(place_id):
     """The warning for a place of one object (`library show`, `mark`)."""
     return (f"place {place_id} has one object: a stray trigger beside a copy of its picture "
-            "looks the same to the camera, and only the scan check of the pose stands between "
-            "them; hang a second object if the wall has room")
+            "looks the same to the camera, and only the laser tells them apart (not on a wall "
+            "whose surroundings look alike); hang a second object if the wall has room")
 
 
 def lookalikes(library, matcher):
