@@ -219,6 +219,19 @@ def test_a_place_of_one_picture_is_not_named_where_a_bare_wall_fits_the_scan_far
     assert 0.6 <= stray.scan_agreement < 0.8  # the scan check alone passes P's pose
 
 
+def test_a_place_of_one_picture_is_named_where_a_bare_wall_fits_only_as_well(building):
+    """Better, not as well: in a hall the same under a half turn, the bare west end fits the
+    scan taken at P as well as P's pose does, and P is still named (a rule asking that no bare
+    wall fit as well refused a tenth of the right places in a house's rooms)."""
+    markers = {"P": (6.0, 0.0, math.pi)}
+    rec, scan_at = building(HALL, markers, NamingRecognizer, objects=("poster",))
+    scan = scan_at(seen_from(markers["P"]))
+    twin = rec.scan_matcher.agreement(seen_from((-6.0, 0.0, 0.0)), scan)
+    assert twin >= rec.scan_matcher.agreement(seen_from(markers["P"]), scan) - 0.05
+    result = rec.recover(None, scan)
+    assert result.status == RECOVERED and result.reason == "place P", result.reason
+
+
 def test_a_wall_one_cell_thick_with_unknown_behind_has_spots_facing_the_floor():
     """A SLAM map's wall is often one cell thick with the unknown behind it: the spots along it
     face the floor (its blurred obstacle has no gradient there: no spots at all, before)."""
