@@ -85,6 +85,24 @@ def test_without_twins_strays_go_to_the_barest_walls(monkeypatch, tmp_path):
     assert len(strays(views.adversarial_cases(world, library, str(tmp_path), grid))) == 5
 
 
+def test_a_site_the_campaign_cannot_view_is_passed_over(building, tmp_path):
+    """stray_sites' `seen`: a site whose stray trigger and pictures no kidnap pose views (an
+    aisle the robot does not fit in) gives way to the next one, whose case views them."""
+    world, library, grid = building
+    first = views.stray_sites(world, library, grid)
+    asked = []
+
+    def seen(case):
+        asked.append(case)
+        return (case.target.x, case.target.y) != (first[0].x, first[0].y)
+    sites = views.stray_sites(world, library, grid, seen=seen)
+    assert len(sites) == 3 and (first[0].x, first[0].y) not in [(s.x, s.y) for s in sites]
+    assert [(s.x, s.y) for s in sites[:2]] == [(s.x, s.y) for s in first[1:]]
+    case = asked[0]  # the first site's trigger, with its place's pictures at their offsets
+    assert case.place is None and case.target.id == "stray_trigger_0"
+    assert len(case.objects) == len(library.places[first[0].place].objects)
+
+
 def test_lookalike_of_a_photograph_is_its_mirror_image(tmp_path):
     import cv2
 

@@ -181,7 +181,8 @@ class Evaluation:
             return covered_cases(self.world, self.library)
         if campaign == "fiducial":
             return fiducial.cases(self.world, self.library, self.asset_dir)
-        return adversarial_cases(self.world, self.library, self.asset_dir, self.gridmap)
+        return adversarial_cases(self.world, self.library, self.asset_dir, self.gridmap,
+                                 seen=self._viewable)
 
     def kidnap(self, campaign, i, anywhere=False):
         """(case, pose, scan ranges, extra record fields) of trial i; deterministic."""
@@ -198,13 +199,27 @@ class Evaluation:
             if campaign == "offcentre":
                 pose, extra = self._offcentre_pose(rng, case, i // len(cases))
             else:
-                # covered and adversarial stay within 8 m: beyond, small objects are lost to
-                # distance (A's fire alarm), which would hide what the cover does
-                far = self.band(case) if campaign in ("random", "mcl", "fiducial") else (
-                    self.distance[0], min(8.0, self.distance[1]))
+                far = self.band(case) if campaign in ("random", "mcl", "fiducial") else self.near
                 pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
         ranges = self.sim(case.world, campaign).scan_at(pose, rng)
         return case, pose, ranges, extra
+
+    @property
+    def near(self):
+        """The band the covered and adversarial campaigns' kidnaps are sampled in: within 8 m,
+        where beyond small objects are lost to distance (A's fire alarm), which would hide what
+        the cover does."""
+        return self.distance[0], min(8.0, self.distance[1])
+
+    def _viewable(self, case):
+        """Whether the adversarial campaign finds a pose that views `case` (stray_sites): the
+        search its kidnaps make, from a stream of its own (the trials' are untouched)."""
+        try:
+            sample_in_view(np.random.default_rng(0), self.sim(self.world, "adversarial"),
+                           self.gridmap, case, self.near)
+        except EvaluationError:
+            return False
+        return True
 
     def band(self, case):
         """(min, max) distances from its trigger a case's kidnaps are sampled in: its place's

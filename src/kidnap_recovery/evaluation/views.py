@@ -356,8 +356,7 @@ def _fits(world, gridmap, site, trigger, objects):
     """The site hangs the trigger and the objects at their offsets on a wall, bare of pictures
     on its side, with free floor in front."""
     n = np.array([math.cos(site.yaw), math.sin(site.yaw)])
-    offsets = [0.0] + [float((np.array([o.x, o.y]) - [trigger.x, trigger.y]) @ trigger.right)
-                       for o in objects]
+    offsets = [0.0] + [_offset(trigger, o) for o in objects]
     pts = np.array([site.x, site.y]) + np.outer(offsets, site.right)
     on_wall = point_segment_distance(pts[:, 0:1], pts[:, 1:2], world.segments.T).min(axis=1)
     if not np.all(on_wall <= ON_WALL):
@@ -382,17 +381,22 @@ def _snapped(yaw):
     return k * math.pi / 4 if abs(yaw - k * math.pi / 4) < 1e-6 else yaw
 
 
-def stray_sites(world, library, gridmap, count=3):
+def stray_sites(world, library, gridmap, count=3, seen=None):
     """Up to `count` bare wall spots for stray triggers. First the places' twins: a place's
     marker under a symmetry of the floor, where the LIDAR sees what it sees at the place (the
     symmetries in turn, the places from the last: in Broun Hall the half turn gives E's, D's
     and C's twins, the cases of issue 10); then, in a building with too few, bare walls, those
-    farthest from any picture first."""
+    farthest from any picture first. seen: Case -> whether the campaign finds a pose that views
+    it (its trigger hung at the site with its place's pictures beside it); a site it does not is
+    passed over (in AWS RoboMaker's bookstore the first bare wall faced an aisle the robot does
+    not fit in, and the campaign stopped)."""
     sites = []
 
     def add(site, trigger, objects):
         if (len(sites) < count and _fits(world, gridmap, site, trigger, objects)
-                and all(math.hypot(s.x - site.x, s.y - site.y) > BARE_RADIUS for s in sites)):
+                and all(math.hypot(s.x - site.x, s.y - site.y) > BARE_RADIUS for s in sites)
+                and (seen is None or seen(stray_case(world, site, trigger, [
+                    (o, _offset(trigger, o)) for o in objects])))):
             sites.append(site)
 
     places = list(reversed(library.places))
@@ -424,12 +428,30 @@ def stray_sites(world, library, gridmap, count=3):
     return sites
 
 
+def _offset(trigger, o):
+    """Where picture `o` hangs beside `trigger`, along its wall (m, to its right)."""
+    return float((np.array([o.x, o.y]) - [trigger.x, trigger.y]) @ trigger.right)
+
+
+def stray_case(world, site, trigger, objects, k=0, note=""):
+    """The Case of a stray trigger (like `trigger`) hung at `site` with `objects`, (picture,
+    offset along the wall) pairs, beside it: site k's."""
+    t = _picture(trigger, f"stray_trigger_{k}", site.x, site.y, site.yaw)
+    hung = []
+    for o, offset in objects:
+        x, y = np.array([site.x, site.y]) + offset * site.right
+        hung.append(_picture(o, f"stray_{k}_{o.id}", float(x), float(y), site.yaw))
+    what = f"with {_names(hung)}" if hung else "alone"
+    name = f"stray trigger {what} ({site.place}'s {site.why}{note})"
+    return Case(name, with_objects(world, [t] + hung), t, None, hung)
+
+
 def _names(objects):
     return " and ".join(o.label or f"a look-alike of {o.id.split('lookalike_', 1)[-1]}"
                         for o in objects)
 
 
-def adversarial_cases(world, library, asset_dir, gridmap=None):
+def adversarial_cases(world, library, asset_dir, gridmap=None, seen=None):
     """Covered objects (§4.3.2), stray triggers and look-alike pictures (issue 10), from the
     building's own places and walls. Stray triggers stand at stray_sites(): the first alone,
     with the first object of its place and with that and a look-alike of the place's last
@@ -438,25 +460,16 @@ def adversarial_cases(world, library, asset_dir, gridmap=None):
     place with its last object replaced by a look-alike: it is still that place, or nothing."""
     gridmap = gridmap if gridmap is not None else world.to_gridmap()
     cases = covered_cases(world, library)
-    sites = stray_sites(world, library, gridmap)
+    sites = stray_sites(world, library, gridmap, seen=seen)
     pictures = {s.place: _place_pictures(world, library, s.place) for s in sites}
 
     def stray(k, objects, note=""):
         """Site k's stray trigger with `objects`: (picture, offset from the trigger) pairs."""
         site = sites[k]
-        trig = pictures[site.place][0]
-        t = _picture(trig, f"stray_trigger_{k}", site.x, site.y, site.yaw)
-        hung = []
-        for o, offset in objects:
-            x, y = np.array([site.x, site.y]) + offset * site.right
-            hung.append(_picture(o, f"stray_{k}_{o.id}", float(x), float(y), site.yaw))
-        what = f"with {_names(hung)}" if hung else "alone"
-        name = f"stray trigger {what} ({site.place}'s {site.why}{note})"
-        return Case(name, with_objects(world, [t] + hung), t, None, hung)
+        return stray_case(world, site, pictures[site.place][0], objects, k, note)
 
     def offset(pid, o):
-        trig = pictures[pid][0]
-        return float((np.array([o.x, o.y]) - [trig.x, trig.y]) @ trig.right)
+        return _offset(pictures[pid][0], o)
 
     def lookalike(o, seed):
         return dataclasses.replace(o, id=f"lookalike_{o.label}", label=None,
