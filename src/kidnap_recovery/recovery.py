@@ -15,8 +15,8 @@ a failure the caller can retry (turn, take another frame), not a pose.
 import copy
 import math
 import time
-from statistics import NormalDist
 from dataclasses import dataclass, field, replace
+from statistics import NormalDist
 from typing import Optional
 
 import cv2
@@ -951,7 +951,8 @@ class Recoverer:
     # among them (Bonferroni): the best of several fits the scan better than the truth by
     # chance more often than one does. Its z at the right places it refused in Willow Garage
     # at TOLD_APART_Z: 1.9 and 2.2; at stray triggers in AWS RoboMaker's house: 3.2-3.9.
-    STRAY_Z = NormalDist().inv_cdf(1 - 0.05 / ScanMatcher.ELSEWHERE_TRIES)
+    STRAY_Z = NormalDist().inv_cdf(1 - (1 - NormalDist().cdf(ScanMatcher.TOLD_APART_Z))
+                                   / ScanMatcher.ELSEWHERE_TRIES)
 
     def _a_stray_fits_better(self, place, marker_pose, pose, scan):
         """Why a place of one picture is not named, or None: to the camera a trigger on any wall
