@@ -24,10 +24,11 @@ DIR/willow.yaml with free_thresh 0.1 and occupied_thresh 0.2, so that every pixe
 unknown is an obstacle (at map_server's default 0.65 the grey walls are unknown: the scan check
 then finds 35 % of the laser's beams off the map, on walls `world` made of unknown regions).
 
-Two real map_saver maps the package was never tuned on (README, "Two real SLAM maps never used
-while designing"): maps/turtlebot3_waffle_pi/map.yaml and map.pgm of
-aws-robotics/aws-robomaker-small-house-world and aws-robotics/aws-robomaker-bookstore-world
-(MIT-0), passed as MAP.yaml as they are.
+Real map_saver maps the package was not tuned on (README, "Real SLAM maps never used while
+designing"): maps/turtlebot3_waffle_pi/map.yaml and map.pgm of
+aws-robotics/aws-robomaker-small-house-world and aws-robotics/aws-robomaker-bookstore-world, and
+maps/002/map.yaml of aws-robotics/aws-robomaker-small-warehouse-world (MIT-0), passed as MAP.yaml
+as they are.
 
 Prints the planner's figures and one row per seed.
 """
