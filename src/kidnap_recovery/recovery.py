@@ -606,9 +606,10 @@ class ScanMatcher:
         return spread
 
     def beats(self, pose, other, scan, z_min=None):
-        """z (told_apart) when the scan fits `pose` clearly better than `other`, as an alias
-        beyond the marker's gate must: by ALIAS_MARGIN in log-likelihood and TOLD_APART_Z (or
-        `z_min`) over its beams' spread; else None."""
+        """z (told_apart) when the scan fits `pose` clearly better than `other`: by ALIAS_MARGIN
+        in log-likelihood, as an alias beyond the marker's gate must, and told apart over its
+        beams' spread at TOLD_APART_Z (or `z_min`), as a rival a wrong answer away must; else
+        None."""
         beams, _ = self._beams(scan)
         if len(beams[0]) < 10:
             return None
@@ -958,7 +959,7 @@ class Recoverer:
         """Why a place of one picture is not named, or None: to the camera a trigger on any wall
         with a copy of that picture beside it is the place, so the scan must not fit a pose in
         front of a wall with no marker (seen as the trigger is) clearly better than the place's
-        `pose`, by the rule an alias beyond the marker's gate wins by (ScanMatcher.beats).
+        `pose`, by the refinement's own tests of an alias and a rival (ScanMatcher.beats).
         Better, not as well: in a house's rooms some bare wall spot fits nearly as well as the
         truth (0.83-1.0 of the beams against 1.0), and refusing on that refused a tenth of the
         right places (commit b624ebe). In AWS RoboMaker's house a stray trigger with P24's only
