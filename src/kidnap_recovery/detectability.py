@@ -17,6 +17,10 @@ weighs it so); a match with far fewer inliers than the object gets at that size 
 
 Cached next to the library (LIBRARY.detectability.json), each object keyed on the SHA-256 of its
 photo and the measurement's parameters: a missing or stale entry is measured again, and says so.
+About 1.5 s of CPU an object, so the objects missing are measured side by side
+(matching.side_by_side): a building made from a large map has hundreds (AWS RoboMaker's
+warehouse 64, a 99 x 77 m production plant's map 512). Each object draws from its own seeded
+stream, so the figures are the same however many threads measure them.
 """
 import glob
 import hashlib
@@ -30,7 +34,7 @@ import cv2
 import numpy as np
 
 from .artwork import photograph
-from .matching import ViewRegion, read_gray
+from .matching import ViewRegion, read_gray, side_by_side
 
 SIZES_PX = (16, 24, 32, 48, 64, 96, 128, 192, 256)
 ANGLES_DEG = (0, 30, 50, 65, 75)
@@ -156,18 +160,20 @@ class Detectability:
             for entry in _read_cache(name).values():
                 if isinstance(entry, dict) and isinstance(entry.get("key"), str):
                     known[entry["key"]] = entry
-        table, fresh = {}, []
-        sift = cv2.SIFT_create()
+        table, fresh = {}, {}
         for oid, pattern in library.objects.items():
             key = _key(pattern)
             if key in known:
                 table[oid] = known[key]
             else:
-                fresh.append(oid)
-                table[oid] = dict(measure(pattern, matcher, sift), key=key)
+                fresh[oid] = key
         if fresh:
             log(f"detectability of {', '.join(fresh)}: no current entry in {directory}, "
-                f"measured; kept in {path or 'memory (the library has no file)'}")
+                f"measuring {len(fresh)} objects; kept in "
+                f"{path or 'memory (the library has no file)'}")
+            table.update(zip(fresh, side_by_side(lambda oid: dict(
+                measure(library.objects[oid], matcher, cv2.SIFT_create()), key=fresh[oid]),
+                fresh)))
             if path:
                 try:
                     with open(path, "w") as f:

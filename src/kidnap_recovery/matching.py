@@ -399,6 +399,23 @@ GUIDED_MIN_INLIERS = 6
 _INDEX_THREAD = ThreadPoolExecutor(max_workers=1, thread_name_prefix="flann-index")
 
 
+def side_by_side(work, items):
+    """[work(item) for item in items], one thread per core this process may run on: OpenCV
+    lets go of the GIL while it works, so describing or measuring a large building's hundreds
+    of photos takes a fraction of the time. For work that draws on no shared random stream
+    (SIFT, brute-force matching and USAC, seeded per call, draw on none): the results are the
+    same on any number of threads."""
+    items = list(items)
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        cores = os.cpu_count() or 1
+    if len(items) < 2 or cores < 2:
+        return [work(item) for item in items]
+    with ThreadPoolExecutor(min(len(items), cores)) as pool:
+        return list(pool.map(work, items))
+
+
 # ViewRegion's sharing: a region served by another lies in it but for this much of its margin
 # (the margin beyond the landing tolerance, recognition.VIEW_MARGIN_M), on a plane the other's
 # maps to within this many px of a similarity of the same scale (to this share: the same
@@ -749,9 +766,10 @@ class ObjectMatcher:
                  max_features=1000, min_area_px=150.0):
         self.ratio, self.min_inliers, self.reproj_px, self.r = ratio, min_inliers, reproj_px, r
         self.min_area_px = min_area_px
-        sift = cv2.SIFT_create(nfeatures=max_features)
-        self.objects: Dict[str, _SiftObject] = {
-            oid: _SiftObject(p, sift) for oid, p in library.objects.items()}
+        # a SIFT each (side_by_side): OpenCV does not promise that one can be shared
+        self.objects: Dict[str, _SiftObject] = dict(zip(library.objects, side_by_side(
+            lambda p: _SiftObject(p, cv2.SIFT_create(nfeatures=max_features)),
+            library.objects.values())))
 
     def match(self, scene, object_id, refuse=None) -> Report:
         """Report on `object_id` in `scene` (SceneFeatures or ViewRegion). refuse(corners,

@@ -5,6 +5,7 @@ import os
 import shutil
 from types import SimpleNamespace
 
+import cv2
 import pytest
 import yaml
 
@@ -61,6 +62,25 @@ def test_missing_or_stale_cache_is_measured_again_and_says_so(tmp_path, small_gr
     Detectability.for_library(lib, ObjectMatcher(lib), log=said.append)
     assert len(said) == 1 and "no current entry" in said[0]
     assert json.load(open(cache))["fiducial_1"]["key"] != first.table["fiducial_1"]["key"]
+
+
+def test_objects_measured_side_by_side_get_the_figures_measured_one_by_one(tmp_path, small_grid,
+                                                                          monkeypatch):
+    """Missing objects are measured on several threads (a large building's hundreds): each is
+    seeded by its own photo, so the table is the one a measurement object by object gives."""
+    shutil.copytree(os.path.join(BASE, "images"), tmp_path / "images")
+    data = yaml.safe_load(open(os.path.join(BASE, "library.yaml")))
+    path = tmp_path / "lib.yaml"
+    path.write_text(yaml.safe_dump(data))
+    lib = Library.load(str(path))
+    matcher = ObjectMatcher(lib)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2})  # three cores
+    said = []
+    model = Detectability.for_library(lib, matcher, log=said.append)
+    assert len(said) == 1 and f"measuring {len(lib.objects)} objects" in said[0]
+    for oid, pattern in lib.objects.items():
+        alone = detectability.measure(pattern, matcher, cv2.SIFT_create())
+        assert {k: v for k, v in model.table[oid].items() if k != "key"} == alone, oid
 
 
 def test_a_library_from_the_parameter_server_uses_the_caches_in_its_directory(lib):

@@ -228,6 +228,21 @@ def test_every_library_picture_is_feature_rich(lib, matcher, detector):
         assert len(pat.points) >= 300, pid
 
 
+def test_photos_described_side_by_side_are_described_as_one_by_one(lib, monkeypatch):
+    """ObjectMatcher describes its photos on one thread per core (a large building's hundreds
+    took 44 s on one); the keypoints and descriptors are those of one thread."""
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0})
+    alone = ObjectMatcher(lib).objects
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2})
+    side_by_side = ObjectMatcher(lib).objects
+    assert list(side_by_side) == list(alone) == list(lib.objects)
+    for oid, one in alone.items():
+        other = side_by_side[oid]
+        assert (other.size_px, other.mean) == (one.size_px, one.mean)
+        assert np.array_equal(other.points, one.points), oid
+        assert np.array_equal(other.descriptors, one.descriptors), oid
+
+
 def test_artwork_is_deterministic():
     a = artwork.poster(120, 160, 7)
     assert np.array_equal(a, artwork.poster(120, 160, 7))
