@@ -7,15 +7,25 @@ import argparse
 import importlib
 import os
 import pkgutil
+import re
 import sys
 
 from . import commands
 from .errors import InputError
 from .opencv_check import require_opencv
 
+NUMBERS = re.compile(r"^-(\d+\.?\d*|\.\d+)(,-?(\d+\.?\d*|\.\d+))*$")  # -3, -.5, -3.5,4.2,-1
+
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line too (argparse prints the whole usage first); exit 2."""
+    """Usage errors as one line too (argparse prints the whole usage first); exit 2. A value
+    that starts with a minus is a value when it is numbers: argparse's own test takes one
+    number only, so `mark --start -3.5,4.2` (most maps' origins are negative) read the point as
+    an unknown option ("expected one argument")."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NUMBERS
 
     def error(self, message):
         self.exit(2, f"{self.prog}: {message} (see --help)\n")

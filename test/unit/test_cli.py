@@ -4,7 +4,7 @@ import os
 
 import yaml
 
-from kidnap_recovery.cli import main
+from kidnap_recovery.cli import build_parser, main
 
 from conftest import REPO
 
@@ -117,3 +117,16 @@ def test_library_show_stays_readable_with_many_places_and_long_ids(tmp_path, cap
     assert main(["library", "show", LIB, "--no-images"]) == 0
     small = capsys.readouterr().out.splitlines()
     assert small[2].split() == ["A", "B", "C", "D", "E", "F"]  # the matrix, as before
+
+
+def test_a_negative_point_is_a_value_not_an_option(tmp_path, capsys):
+    """Most maps' origins are negative: `--pose -1.5,-2,0` is the pose, not an unknown option
+    (argparse's own test for a negative number takes one number only)."""
+    out = tmp_path / "view.png"
+    world = os.path.join(REPO, "config/atrium_hall/world.yaml")
+    assert main(["render", "--world", world, "--pose", "-1.5,-2,0.3", "-o", str(out),
+                 "--resolution", "160x120"]) == 0
+    assert out.is_file()
+    args = build_parser().parse_args(["mark", "--map", "m.yaml", "--candidates", "c.yaml", "--fov",
+                               "2,10", "--start", "-3.5,-.5", "-o", "out.yaml"])
+    assert args.start == (-3.5, -0.5)
