@@ -11,7 +11,7 @@ the distances the plan recorded for it (random campaign; with --anywhere at any 
 turning to search) and localizes against the map itself.
 
     python3 bench/slam_building.py MAP.yaml --out DIR [--trials 40] [--seeds 1 2 3]
-        [--fov MIN,MAX] [--angle DEG] [--anywhere] [--jobs 1]
+        [--fov MIN,MAX] [--angle DEG] [--anywhere] [--jobs 1] [--triggers 1]
     python3 bench/slam_building.py --willow willow-full.pgm --out DIR ...
 
 --willow: Willow Garage's map from ros-simulation/stage_ros (world/willow-full.pgm, BSD; kept
@@ -59,8 +59,14 @@ OBJECT_SIZES = ((0.3, 0.4), (0.4, 0.5), (0.3, 0.3), (0.35, 0.45))
 MIN_WALL_M = TRIGGER[0] + OBJECT_GAP_M + min(w for w, _ in OBJECT_SIZES) + 2 * WALL_END_MARGIN_M
 
 
-def candidates(grid):
+def trigger_ids(n):
+    """The ids of n trigger designs: the shipped "trigger" first (one design: as before)."""
+    return ["trigger"] + [f"trigger_{i}" for i in range(2, n + 1)]
+
+
+def candidates(grid, triggers=1):
     walls = trace_walls(grid)
+    ids = trigger_ids(triggers)
     spec, objects, shared = {}, {}, None
     for k, spot in enumerate(wall_spots(grid, walls, SPACING_M, MIN_WALL_M)):
         own = [f"obj_{k}_{i}" for i in range(2)]
@@ -75,12 +81,12 @@ def candidates(grid):
         x, y = centred(spot, [sizes[o][0] for o in listed])
         for o in own:
             objects[o] = {"width": sizes[o][0], "height": sizes[o][1]}
-        spec[f"P{k}"] = {"kind": "hallway", "objects": listed,
+        spec[f"P{k}"] = {"kind": "hallway", "objects": listed, "trigger": ids[k % len(ids)],
                          "marker": {"x": round(x, 3), "y": round(y, 3), "z": MARKER_Z,
                                     "yaw": round(spot.yaw, 4)}}
         shared = own[0]
     return {"name": os.path.splitext(os.path.basename(grid.source))[0],
-            "triggers": {"trigger": {"width": TRIGGER[0], "height": TRIGGER[1]}},
+            "triggers": {t: {"width": TRIGGER[0], "height": TRIGGER[1]} for t in ids},
             "fiducials": {f"fiducial_{i}": {"width": 0.3, "height": 0.3} for i in range(2, 12)},
             "objects": objects, "candidates": spec}
 
@@ -146,6 +152,9 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--anywhere", action="store_true", help="evaluate --anywhere")
     ap.add_argument("--jobs", type=int, default=1, help="seeds evaluated at once")
+    ap.add_argument("--triggers", type=int, default=1,
+                    help="trigger designs, given to the wall spots in turn (default 1): each is "
+                         "its own branch of places (thesis §3.1.4), so a vote weighs fewer")
     ap.add_argument("--fov", help="the planner's MIN,MAX (m), which the random campaign "
                                   "then samples; default 2,10, with --anywhere 1.8,12")
     ap.add_argument("--angle", help="the planner's angle limit (degrees); default mark's: the "
@@ -159,7 +168,7 @@ def main():
     grid = GridMap.load(map_path)
     cands = os.path.join(args.out, "candidates.yaml")
     with open(cands, "w") as f:
-        yaml.safe_dump(candidates(grid), f, sort_keys=False)
+        yaml.safe_dump(candidates(grid, args.triggers), f, sort_keys=False)
     start = next(iter(rooms_from(grid, trace_walls(grid).free).values()))
     marked = os.path.join(args.out, "marked.yaml")
     run(["mark", "--map", map_path, "--candidates", cands, "--fov", fov,

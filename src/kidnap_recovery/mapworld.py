@@ -369,17 +369,18 @@ class Pictures:
         self.out_dir = out_dir
         self.generated = {}  # pattern id -> (texture path, photo path)
 
-    def texture(self, pid, pattern):
+    def texture(self, pid, pattern, marker=False):
+        """marker: a trigger (or the room marker), drawn as a printed grid marker."""
         if pattern.image is not None:
             from .scenes import texture_path
 
             return texture_path(dataclasses.replace(pattern, id=pid)), False
         if pid not in self.generated:
-            img = _draw(pid, pattern)
+            img = _draw(pid, pattern, marker)
             paths = []
+            # a printed marker's photo is its print file: its corners are the marker's
             for sub, picture in (("textures", img),
-                                 ("images", artwork.photograph(img, _rng(pid),
-                                                               pid not in artwork.PRINTED))):
+                                 ("images", artwork.photograph(img, _rng(pid), not marker))):
                 d = os.path.join(self.out_dir, sub)
                 os.makedirs(d, exist_ok=True)
                 paths.append(os.path.join(d, f"{pid}.png"))
@@ -393,17 +394,20 @@ def _rng(pid):
     return np.random.default_rng(zlib.crc32(pid.encode()))
 
 
-def _draw(pid, pattern):
+def _draw(pid, pattern, marker=False):
     """A picture for a pattern the library has no image of: a fiducial for fiducial_N, Broun
-    Hall's drawing for its ids, else a picture of its own: a mottled ground and bold random
-    shapes, seeded by its id. No text: SIFT matches shared glyphs across pictures ("POSTER A"
-    and "POSTER B" look alike to it, as posters from one generator do)."""
+    Hall's drawing for its ids, a grid marker of its own for any other trigger (`marker`: each
+    trigger its own branch of places, thesis §3.1.4), else a picture of its own: a mottled ground
+    and bold random shapes, seeded by its id. No text: SIFT matches shared glyphs across pictures
+    ("POSTER A" and "POSTER B" look alike to it, as posters from one generator do)."""
     w, h = artwork.pixel_size(pattern.width, pattern.height, LONG_SIDE_PX)
     fiducial = re.fullmatch(r"fiducial_(\d+)", pid)
     if fiducial and int(fiducial.group(1)) < 50:
         return artwork.fiducial(w, h, int(fiducial.group(1)))
     if pid in artwork.BROUN_HALL:
         return artwork.BROUN_HALL[pid](w, h)
+    if marker:
+        return artwork.trigger(w, h, zlib.crc32(pid.encode()))
     rng = np.random.default_rng(zlib.crc32(pid.encode()))
     light = [tuple(int(v) for v in rng.integers(170, 256, 3)) for _ in range(2)]
     dark = [tuple(int(v) for v in rng.integers(0, 140, 3)) for _ in range(4)]
@@ -429,13 +433,13 @@ def hang(library, segments, pictures):
                                 f"{needed_length(trig.width, [q.width for _, q in free]):.2f} m "
                                 f"along the wall at ({wall.x:.2f}, {wall.y:.2f}); the wall "
                                 f"there is {wall.left + wall.right:.2f} m long")
-        tex, gen = pictures.texture(p.trigger, trig)
+        tex, gen = pictures.texture(p.trigger, trig, marker=True)
         out.append(Hung(f"{p.id}_trigger", "trigger", p.id, wall.x, wall.y,
                         _height(trig, m.z), wall.yaw, trig.width, trig.height, tex, gen))
         if p.second_marker is not None:
             s = p.second_marker
             w2 = hung_on(segments, s, library.room_marker.width, src, f"{key}.second_marker")
-            tex, gen = pictures.texture("room_marker", library.room_marker)
+            tex, gen = pictures.texture("room_marker", library.room_marker, marker=True)
             out.append(Hung(f"{p.id}_room_marker", "room_marker", p.id, w2.x, w2.y,
                             _height(library.room_marker, s.z), w2.yaw, library.room_marker.width,
                             library.room_marker.height, tex, gen))

@@ -85,6 +85,39 @@ def test_markers_and_objects_are_hung_on_the_nearest_wall(tmp_path):
     assert mw.data["rooms"] and all(h["generated"] for h in mw.data["objects"])
 
 
+def test_each_trigger_design_is_drawn_as_a_printed_marker_of_its_own(tmp_path):
+    """Several triggers, each its own branch of places (thesis §3.1.4): `world` draws every one
+    as a grid marker of its own, its photo the print itself (the pose is taken from its
+    corners), and the detector tells them apart (a trigger drawn as an object was a mottled
+    picture photographed askew)."""
+    import cv2
+    import yaml
+
+    from kidnap_recovery.matching import TriggerDetector
+    data = {"triggers": {t: {"width": 0.3, "height": 0.6} for t in ("trigger", "trigger_2")},
+            "objects": {"poster": {"width": 0.6, "height": 0.8}},
+            "places": {"W": {"trigger": "trigger", "kind": "hallway", "objects": ["poster"],
+                             "marker": {"x": 0.1, "y": 3.0, "yaw": 0.0}},
+                       "E": {"trigger": "trigger_2", "kind": "hallway", "objects": ["poster"],
+                             "marker": {"x": 9.9, "y": 3.0, "yaw": math.pi}}}}
+    path = tmp_path / "lib.yaml"
+    path.write_text(yaml.safe_dump(data))
+    mw = build(slam_map(), Library.load(str(path), check_images=False), str(tmp_path))
+    triggers = mw.library.triggers
+    prints = {t: cv2.imread(str(tmp_path / "textures" / f"{t}.png")) for t in triggers}
+    for t, pattern in triggers.items():
+        photo = cv2.imread(pattern.image)
+        assert photo.shape == prints[t].shape  # not cropped, not warped
+        assert np.abs(photo.astype(int) - prints[t]).mean() < 25  # only exposed and noised
+        assert (prints[t][:5, :5] < 50).all() and (prints[t][:5, -5:] < 50).all()  # its border
+    assert np.abs(prints["trigger"].astype(int) - prints["trigger_2"]).mean() > 40
+    detector = TriggerDetector(triggers.values())
+    for t, img in prints.items():
+        frame = cv2.copyMakeBorder(img, 120, 120, 200, 200, cv2.BORDER_CONSTANT,
+                                   value=(200, 200, 200))
+        assert [d.id for d in detector.detect(frame)] == [t]
+
+
 def test_the_library_written_with_the_world_has_its_poses_where_they_hang(tmp_path):
     """A marker given 0.1 m off the traced wall hangs on it; the library the evaluation uses
     says so (else the `ideal` profile would carry an unstated survey error)."""
