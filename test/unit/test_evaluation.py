@@ -211,6 +211,25 @@ def test_random_kidnaps_keep_to_each_places_planned_distances(world, library, tm
                               "places_by_default": list("ACDEF")}
 
 
+def test_a_place_no_kidnap_pose_views_is_passed_over_and_said_so(world, library, tmp_path,
+                                                                    capsys):
+    """A place the camera cannot view from its band (here a plan promising B from 40 m, more than
+    the hallway holds) has no recognition to measure: the campaign runs over the others, and says
+    which it passed over and why, instead of stopping (ipa320's apartment, a trigger hidden in a
+    corner)."""
+    planned = dataclasses.replace(library, extra={"marking": {"places": [
+        {"id": "B", "distance_m": [40.0, 41.0]}]}})
+    ev = Evaluation(world, planned, seed=2, asset_dir=str(tmp_path))
+    kidnapped = {ev.kidnap("random", i)[0].place for i in range(10)}
+    assert kidnapped == set("ACDEF")
+    assert list(ev.unviewable) == ["B"] and "no pose 40.0-41.0 m" in ev.unviewable["B"]
+    assert "passing over place B" in capsys.readouterr().err
+    everywhere = dataclasses.replace(library, extra={"marking": {"places": [
+        {"id": p, "distance_m": [40.0, 41.0]} for p in library.places]}})
+    with pytest.raises(InputError, match="no place is in view of any kidnap pose"):
+        Evaluation(world, everywhere, seed=2, asset_dir=str(tmp_path)).kidnap("random", 0)
+
+
 def test_a_wrong_plan_record_stops_the_evaluation_naming_file_and_key(world, library, tmp_path):
     planned = dataclasses.replace(library, extra={"marking": {"places": [
         {"id": "B", "distance_m": [7.0]}]}})

@@ -71,6 +71,7 @@ def evaluate(world_path, library_path, trials, seed, out_dir, resolution=None, p
                 "mcl_params": mcl_source, "thesis_building": is_thesis_library(library),
                 "recovery_params": os.path.relpath(RECOVERY_PARAMS),  # the node's search
                 "profile": ev.profile.describe(),
+                "unviewable_places": ev.unviewable,
                 "command": command_line(world_path, library_path, trials, seed, out_dir,
                                         resolution, pose_model, anywhere, campaigns, map_path,
                                         ev.profile)}

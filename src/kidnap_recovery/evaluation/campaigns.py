@@ -29,6 +29,7 @@ and a campaign's figures do not depend on which other campaigns ran.
 import functools
 import math
 import os
+import sys
 import time
 
 import numpy as np
@@ -105,6 +106,7 @@ class Evaluation:
         self.floor = own if gridmap is None else gridmap.restricted_to(own)  # kidnaps land here
         self._recognizer = self._scan_matcher = None
         self._sims, self._cases = {}, {}
+        self.unviewable = {}  # place -> why no kidnap pose views it (cases: passed over)
 
     # -- plumbing -----------------------------------------------------------------------------
     def recoverer(self):
@@ -176,7 +178,8 @@ class Evaluation:
                                     OFFCENTRE["distance"], OFFCENTRE["offsets"]))
             return [place_case(self.world, pid) for pid in ids]
         if campaign in ("random", "mcl"):
-            return [place_case(self.world, pid) for pid in self.library.places]
+            return self._viewed(campaign,
+                                [place_case(self.world, pid) for pid in self.library.places])
         if campaign == "covered":
             return covered_cases(self.world, self.library)
         if campaign == "fiducial":
@@ -210,6 +213,29 @@ class Evaluation:
         where beyond small objects are lost to distance (A's fire alarm), which would hide what
         the cover does."""
         return self.distance[0], min(8.0, self.distance[1])
+
+    def _viewed(self, campaign, cases):
+        """The place cases a kidnap pose views, each other one passed over, said on stderr and
+        kept in `unviewable` (summary.json's settings): a place the plan counts but the camera
+        cannot view from the band its kidnaps are sampled in (in ipa320's apartment a trigger
+        the map's one-cell wall stub hung on a corner, where the wall it meets hides it) has no
+        recognition to measure, and the other places still have theirs. Searched from a stream
+        of their own (the trials' are untouched)."""
+        kept = []
+        for case in cases:
+            try:
+                sample_in_view(np.random.default_rng(0), self.sim(case.world, campaign),
+                               self.gridmap, case, self.band(case))
+            except EvaluationError as e:
+                self.unviewable[case.place] = str(e)
+                print(f"evaluate: passing over place {case.place} ({e}): its recognition is not "
+                      "measured", file=sys.stderr)
+                continue
+            kept.append(case)
+        if not kept:
+            raise EvaluationError("no place is in view of any kidnap pose: "
+                                  + "; ".join(self.unviewable.values()))
+        return kept
 
     def _viewable(self, case):
         """Whether the adversarial campaign finds a pose that views `case` (stray_sites): the
