@@ -219,33 +219,33 @@ class Evaluation:
         kept in `unviewable` (summary.json's settings): a place the plan counts but the camera
         cannot view from the band its kidnaps are sampled in (in ipa320's apartment a trigger
         the map's one-cell wall stub hung on a corner, where the wall it meets hides it) has no
-        recognition to measure, and the other places still have theirs. Searched from a stream
-        of their own (the trials' are untouched)."""
+        recognition to measure, and the other places still have theirs."""
         kept = []
         for case in cases:
-            try:
-                sample_in_view(np.random.default_rng(0), self.sim(case.world, campaign),
-                               self.gridmap, case, self.band(case))
-            except EvaluationError as e:
-                self.unviewable[case.place] = str(e)
-                print(f"evaluate: passing over place {case.place} ({e}): its recognition is not "
-                      "measured", file=sys.stderr)
+            why = self._unseen(case, self.sim(case.world, campaign), self.band(case))
+            if why is None:
+                kept.append(case)
                 continue
-            kept.append(case)
+            self.unviewable[case.place] = why
+            print(f"evaluate: passing over place {case.place} ({why}): its recognition is not "
+                  "measured", file=sys.stderr)
         if not kept:
             raise EvaluationError("no place is in view of any kidnap pose: "
                                   + "; ".join(self.unviewable.values()))
         return kept
 
     def _viewable(self, case):
-        """Whether the adversarial campaign finds a pose that views `case` (stray_sites): the
-        search its kidnaps make, from a stream of its own (the trials' are untouched)."""
+        """Whether the adversarial campaign finds a pose that views `case` (stray_sites)."""
+        return self._unseen(case, self.sim(self.world, "adversarial"), self.near) is None
+
+    def _unseen(self, case, sim, band):
+        """Why no pose in `band` views `case` in `sim`, or None: the search the kidnaps make,
+        from a stream of its own (the trials' are untouched)."""
         try:
-            sample_in_view(np.random.default_rng(0), self.sim(self.world, "adversarial"),
-                           self.gridmap, case, self.near)
-        except EvaluationError:
-            return False
-        return True
+            sample_in_view(np.random.default_rng(0), sim, self.gridmap, case, band)
+        except EvaluationError as e:
+            return str(e)
+        return None
 
     def band(self, case):
         """(min, max) distances from its trigger a case's kidnaps are sampled in: its place's
