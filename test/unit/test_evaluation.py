@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from kidnap_recovery.cli import main
+from kidnap_recovery.commands.evaluate import passed_over
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.evaluation import Evaluation, score, summarize
 from kidnap_recovery.evaluation.campaigns import CAMPAIGNS
@@ -211,8 +212,7 @@ def test_random_kidnaps_keep_to_each_places_planned_distances(world, library, tm
                               "places_by_default": list("ACDEF")}
 
 
-def test_a_place_no_kidnap_pose_views_is_passed_over_and_said_so(world, library, tmp_path,
-                                                                    capsys):
+def test_a_place_no_kidnap_pose_views_is_passed_over_and_said_so(world, library, tmp_path):
     """A place the camera cannot view from its band (here a plan promising B from 40 m, more than
     the hallway holds) has no recognition to measure: the campaign runs over the others, and says
     which it passed over and why, instead of stopping (ipa320's apartment, a trigger hidden in a
@@ -223,7 +223,8 @@ def test_a_place_no_kidnap_pose_views_is_passed_over_and_said_so(world, library,
     kidnapped = {ev.kidnap("random", i)[0].place for i in range(10)}
     assert kidnapped == set("ACDEF")
     assert list(ev.unviewable) == ["B"] and "no pose 40.0-41.0 m" in ev.unviewable["B"]
-    assert "passing over place B" in capsys.readouterr().err
+    said = passed_over({"settings": {"unviewable_places": ev.unviewable}})
+    assert len(said) == 1 and said[0].startswith("passed over place B (case B: no pose 40.0")
     everywhere = dataclasses.replace(library, extra={"marking": {"places": [
         {"id": p, "distance_m": [40.0, 41.0]} for p in library.places]}})
     with pytest.raises(InputError, match="no place is in view of any kidnap pose"):

@@ -3,6 +3,7 @@ import argparse
 import json
 import math
 import os
+import sys
 
 from ..errors import InputError
 from .render import resolution_arg  # the same WxH video mode as `render --resolution`
@@ -87,11 +88,20 @@ def run(args):
                        resolution=args.resolution, pose_model=args.pose_model,
                        anywhere=args.anywhere, campaigns=list(dict.fromkeys(args.campaign)),
                        map_path=args.map, profile=profile)
+    for line in passed_over(summary):
+        print(f"kidnap_recovery evaluate: {line}", file=sys.stderr)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         print(one_line(summary, args.out))
     return 0
+
+
+def passed_over(summary):
+    """A line for each place no kidnap pose viewed (summary.json's
+    settings.unviewable_places): its recognition is not in the figures."""
+    return [f"passed over place {pid} ({why}): its recognition is not measured"
+            for pid, why in summary["settings"].get("unviewable_places", {}).items()]
 
 
 def one_line(summary, out):

@@ -29,7 +29,6 @@ and a campaign's figures do not depend on which other campaigns ran.
 import functools
 import math
 import os
-import sys
 import time
 
 import numpy as np
@@ -215,8 +214,8 @@ class Evaluation:
         return self.distance[0], min(8.0, self.distance[1])
 
     def _viewed(self, campaign, cases):
-        """The place cases a kidnap pose views, each other one passed over, said on stderr and
-        kept in `unviewable` (summary.json's settings): a place the plan counts but the camera
+        """The place cases a kidnap pose views, each other one passed over and kept in
+        `unviewable` (summary.json's settings; `kidnap_recovery evaluate` says so): a place the plan counts but the camera
         cannot view from the band its kidnaps are sampled in (in ipa320's apartment a trigger
         the map's one-cell wall stub hung on a corner, where the wall it meets hides it) has no
         recognition to measure, and the other places still have theirs."""
@@ -227,8 +226,6 @@ class Evaluation:
                 kept.append(case)
                 continue
             self.unviewable[case.place] = why
-            print(f"evaluate: passing over place {case.place} ({why}): its recognition is not "
-                  "measured", file=sys.stderr)
         if not kept:
             raise EvaluationError("no place is in view of any kidnap pose: "
                                   + "; ".join(self.unviewable.values()))
