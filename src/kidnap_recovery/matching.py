@@ -30,6 +30,7 @@ The geometric check: the good pairs must fit a homography (USAC MAGSAC) with at 
 a plausible size and aspect). Without it, any textured scene yields a dozen ratio-test survivors
 and "matched" would mean little; with it a detection also says where the object is.
 """
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -55,6 +56,9 @@ class ImageError(InputError):
 
 
 MIN_IMAGE_SIDE = 16  # px: nothing a trigger could be recognised in is smaller
+# px: the side of the thumbnails a predicted view and its object's photo are compared at
+# (likeness: the order objects are tested in, never whether one is found)
+THUMB_PX = 24
 
 
 def read_gray(path):
@@ -744,10 +748,42 @@ class _SiftObject:
             raise ImageError(f"object '{pattern.id}' has too few SIFT features: {pattern.image}")
         self.id, self.size_px = pattern.id, (gray.shape[1], gray.shape[0])
         self.mean = float(gray.mean())  # grey level (ViewRegion's exposure)
+        self.thumb = thumbnail(gray)
         self.size_m = (pattern.width, pattern.height)
         self.points = np.float32([k.pt for k in kps])
         self.sizes = np.float32([k.size for k in kps])
         self.descriptors = desc
+
+
+def thumbnail(gray):
+    """`gray` shrunk to THUMB_PX x THUMB_PX, at zero mean and unit σ (zeros where it is flat)."""
+    t = cv2.resize(gray, (THUMB_PX, THUMB_PX), interpolation=cv2.INTER_AREA).astype(np.float32)
+    t -= t.mean()
+    sd = float(t.std())
+    return t / sd if sd > 1.0 else np.zeros_like(t)  # under a grey level: a bare wall
+
+
+def pyramid(gray):
+    """`gray` and its halvings (cv2.pyrDown) down to about a thumbnail's size."""
+    levels = [gray]
+    while min(levels[-1].shape[:2]) >= 4 * THUMB_PX:
+        levels.append(cv2.pyrDown(levels[-1]))
+    return levels
+
+
+def likeness(levels, corners, thumb):
+    """How much the frame's quadrilateral `corners` (TL, TR, BR, BL px), rectified, looks like
+    the photo whose thumbnail is `thumb`: their normalised correlation, -1 to 1, read from the
+    level of `levels` (pyramid) where the quadrilateral is at least a thumbnail wide."""
+    quad = np.asarray(corners, dtype=np.float32)
+    side = math.sqrt(max(abs(cv2.contourArea(quad)), 1.0))
+    level = int(min(len(levels) - 1, max(0, math.floor(math.log2(side / THUMB_PX)))))
+    edge = THUMB_PX - 1
+    H = cv2.getPerspectiveTransform(quad / (2 ** level), np.float32(
+        [[0, 0], [edge, 0], [edge, edge], [0, edge]]))
+    patch = cv2.warpPerspective(levels[level], H, (THUMB_PX, THUMB_PX), flags=cv2.INTER_LINEAR,
+                                borderMode=cv2.BORDER_REPLICATE)
+    return float(np.mean(thumbnail(patch) * thumb))
 
 
 def match_confidence(matched, dr_sum, n_query, r=CONFIDENCE_R):

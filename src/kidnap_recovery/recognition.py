@@ -23,11 +23,12 @@ people, lighting and a lens in the way (the realistic profile), one miss of the 
 object then handed the lead to a place that had failed earlier and forgotten it: Atrium Hall's
 north_wall_east, astronaut and coffee found, its low-texture moon missed, fell to 0.58 against
 west_corridor_end's floored 0.70, though west_corridor_end had failed its own chelsea first
-(summed: -0.30). The winner keeps the thesis's floor: summed, one object found and one missed
-for sure is below zero (R near 1 against 0.8-0.9): requiring the winner's sum above zero
-lowered realistic recognition (Broun Hall, seeds 1-3: 65 / 52.5 / 50 % against 62.5 / 60 / 70 %
-before), and allowing a sum below zero named a stray trigger with E's fire alarm and no poster
-E (adversarial campaign, seed 1: 11 wrong places).
+(summed: -0.30). The winner keeps the thesis's floor, over its reports with the objects found
+first (_finds_first): in the order tested a miss of its own before its first find was forgotten,
+and never being confidently wrong depended on the library's order (Broun Hall's objects listed
+posters first: a stray trigger at D's twin with a door was D, 27 wrong places in 200 adversarial
+trials). Allowing a sum below zero named a stray trigger with E's fire alarm and no poster E
+(adversarial campaign, seed 1: 11 wrong places).
 
 With the objects' layout and the camera (not in the thesis; docs/thesis_deviations.md):
 
@@ -42,6 +43,10 @@ With the objects' layout and the camera (not in the thesis; docs/thesis_deviatio
         view, it is not searched in the others': where it landed decides (it is one object,
         seen once; a holder predicting it elsewhere takes it as a place without it, as when
         its own view was searched and missed)
+    voting order: the frame's, the objects whose testable views look most like their photos
+        first (matching.likeness), the library's among equals: the vote cannot stop before an
+        object is found, and in the library's order a frame searched the absent objects of
+        every other place of the trigger first
     second look: when the winner fails its confirmation, the objects the early stop never
         reached are tested too, and a place that then leads alone and passes the confirmation
         (the others' failures not forgotten, the most of the objects found) is the answer, its
@@ -66,7 +71,7 @@ import numpy as np
 
 from .opencv_check import require_opencv
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
-    ViewRegion, landing_error, project, roi_around, to_gray
+    ViewRegion, landing_error, likeness, project, pyramid, roi_around, to_gray
 from .detectability import Detectability
 from .prediction import Standoff, ViewPredictor
 from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_binary, \
@@ -180,6 +185,8 @@ class Recognizer:
         frame = _Frame(self, gray, trig, places, sighting)
         t2 = time.perf_counter()
         order = [o for o in self.library.voting_order(places) if o not in frame.untested]
+        if frame.sighting is not None:
+            order = frame.most_alike_first(order)
         ideal = frame.ideal if frame.sighting is not None else None
         vote = match_then_vote(places, order, frame.test, self.threshold, ideal)
         t3 = time.perf_counter()
@@ -250,10 +257,20 @@ class Recognizer:
 
     @classmethod
     def _judged(cls, places, vote, confirmations, winner):
-        """The votes the confirmation judges `winner` by: its own floored as the thesis's, every
-        other place's summed (_evidence)."""
+        """The votes the confirmation judges `winner` by: its own floored as the thesis's, its
+        finds first (_finds_first), every other place's summed (_evidence)."""
         votes = cls._evidence(places, vote, confirmations)
-        votes[winner] = cls._votes_after(places, vote, confirmations)[winner]
+        votes[winner] = cls._finds_first(places, vote, confirmations)[winner]
+        return votes
+
+    @staticmethod
+    def _finds_first(places, vote, reports):
+        """Every place's vote, floored as the thesis's, over the vote's reports and `reports`
+        with the objects found taken first: the same whatever order they were tested in, so a
+        miss of its own tested before its first find is not forgotten."""
+        votes = {p.id: 0.0 for p in places}
+        for r in sorted(list(vote.reports) + list(reports), key=lambda r: not r.matched):
+            update(votes, {p.id for p in places if r.object in p.objects}, r)
         return votes
 
     @staticmethod
@@ -387,6 +404,23 @@ class _Frame:
 
     def _holders(self, oid):
         return [p.id for p in self.places if oid in p.objects]
+
+    def most_alike_first(self, order):
+        """`order` (the library's voting order) with the objects whose predicted views look the
+        most like their photos first (matching.likeness, the best of an object's testable
+        views; the library's order among equals). The vote stops once one place leads alone,
+        which it cannot before an object is found: in the library's order a frame of one of
+        many places searched every other place's absent objects first (marked Broun Hall, 25
+        places on one trigger: 6-7 objects a recovery). An object with no testable view laid
+        out is taken as neither alike nor unlike (0)."""
+        levels = pyramid(self.gray)
+
+        def alike(oid):
+            thumb = self.rec.matcher.objects[oid].thumb
+            views = [self._views_at[(pid, oid)] for pid in self._laid_out(oid)]
+            return max((likeness(levels, v.corners, thumb) for v in views if v.testable),
+                       default=0.0)
+        return sorted(order, key=lambda oid: -alike(oid))
 
     def _laid_out(self, oid):
         """The holders of `oid` that say where it hangs (none without a sighting)."""

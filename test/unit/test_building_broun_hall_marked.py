@@ -137,3 +137,22 @@ def test_planned_within_the_angle_the_trigger_detector_finds_a_trigger():
     assert found_share(TRIGGER_MAX_OFF_AXIS_DEG - 5) >= 0.85
     assert found_share(TRIGGER_MAX_OFF_AXIS_DEG) >= 0.6
     assert found_share(TRIGGER_MAX_OFF_AXIS_DEG + 15) <= 0.3
+
+
+def test_the_vote_tests_first_the_objects_the_frame_shows():
+    """25 places share one trigger here: in the library's order a frame of K searched nine
+    other places' absent objects before K's notice board. The objects whose predicted views look
+    most like their photos go first (recognition._Frame.most_alike_first): K is named after
+    its own objects."""
+    from kidnap_recovery.recognition import Recognizer
+    from kidnap_recovery.sim.renderer import Renderer
+    world, library = World.load(WORLD), Library.load(WORLD_LIB)
+    renderer = Renderer(world)
+    rec = Recognizer(library, camera=renderer.camera, mount=renderer.mount,
+                     gridmap=world.to_gridmap())
+    m = library.places["K"].marker
+    pose = (m.x + 4.0 * math.cos(m.yaw), m.y + 4.0 * math.sin(m.yaw), m.yaw + math.pi)
+    r = rec.recognize(renderer.render(pose))
+    assert r.place is not None and r.place.id == "K"
+    assert [s.object for s in r.vote.steps][:1] in (["notice_board"], ["fire_extinguisher"])
+    assert r.vote.tested <= 2

@@ -11,8 +11,8 @@ from kidnap_recovery import artwork, scenes
 from kidnap_recovery.library import Library
 from kidnap_recovery.matching import (ObjectMatcher, SceneFeatures, TriggerDetector,
                                       _hamming_knn, _two_nearest_kept, homography_inliers,
-                                      match_confidence, quad_is_sane, ratio_pairs,
-                                      shrunk_for_warp)
+                                      likeness, match_confidence, pyramid, quad_is_sane,
+                                      ratio_pairs, shrunk_for_warp, thumbnail)
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 
@@ -247,3 +247,22 @@ def test_artwork_is_deterministic():
     a = artwork.poster(120, 160, 7)
     assert np.array_equal(a, artwork.poster(120, 160, 7))
     assert not np.array_equal(a, artwork.poster(120, 160, 8))
+
+
+def test_a_view_looks_like_its_own_photo_more_than_a_bare_wall_or_another_photo():
+    """matching.likeness orders the vote (recognition._Frame.most_alike_first): a photo seen
+    small and obliquely in a frame is like itself, a bare wall like nothing, another photo
+    hardly."""
+    images = os.path.join(REPO, "config", "broun_hall", "images")
+    poster, door = (cv2.imread(os.path.join(images, f), cv2.IMREAD_GRAYSCALE)
+                    for f in ("poster_1.png", "door.png"))
+    frame = np.full((720, 1280), 170, np.uint8)
+    h, w = poster.shape
+    seen = np.float32([[300, 200], [420, 215], [420, 385], [300, 400]])  # 120 px, turned
+    H = cv2.getPerspectiveTransform(np.float32([[0, 0], [w - 1, 0], [w - 1, h - 1],
+                                                [0, h - 1]]), seen)
+    cv2.warpPerspective(poster, H, (1280, 720), frame, borderMode=cv2.BORDER_TRANSPARENT)
+    levels = pyramid(frame)
+    assert likeness(levels, seen, thumbnail(poster)) > 0.8
+    assert likeness(levels, seen, thumbnail(door)) < 0.5
+    assert likeness(levels, seen + [500, 0], thumbnail(poster)) == 0.0  # the bare wall

@@ -301,6 +301,31 @@ def test_the_winner_keeps_the_floor_a_stray_trigger_is_not_named_by_the_others_f
     assert not Recognizer.confirmed(places, vote, rest)
 
 
+def test_the_winners_miss_counts_whether_it_came_before_or_after_its_find():
+    """Adversarial campaign, Broun Hall with its objects listed posters first: a stray trigger at
+    D's twin with a door beside it and no poster 1. Poster 1 is tested first and missed, then the
+    door lands where D has it: D leads alone and its confirmation tests nothing (both tested).
+    Floored in the order tested D forgot its miss and was named; with the door first, as in
+    the shipped order, the miss takes D back to zero. Either way now: not confirmed."""
+    from kidnap_recovery.voting import Report, match_then_vote
+
+    lib = _places_holding({"B": ["fire_alarm", "door"], "C": ["fiducial", "door"],
+                           "D": ["door", "poster_1"], "E": ["fire_alarm", "poster_2"]})
+    places = lib.branch("t")
+    reports = {"poster_1": Report("poster_1", False, 1.0),
+               "poster_2": Report("poster_2", False, 1.0),
+               "fiducial": Report("fiducial", False, 1.0),
+               "fire_alarm": Report("fire_alarm", False, 1.0),
+               "door": Report("door", True, 0.9, counts_for=frozenset({"D"}))}
+    for order in (["poster_1", "door", "poster_2", "fiducial", "fire_alarm"],
+                  ["door", "poster_1", "poster_2", "fiducial", "fire_alarm"]):
+        vote = match_then_vote(places, order, reports.get)
+        assert vote.winner == "D"
+        tested = {r.object for r in vote.reports}
+        rest = [reports[o] for o in lib.places["D"].objects if o not in tested]
+        assert not Recognizer.confirmed(places, vote, rest), order
+
+
 def test_a_match_found_in_one_holders_view_counts_where_it_lands_for_another():
     """Realistic profile, Broun Hall, a frame of A: the fiducial (A's and C's, laid out alike)
     was found in C's rectified region only (6 inliers), 0.05 m from where A predicts it: it is

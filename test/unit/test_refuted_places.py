@@ -64,10 +64,14 @@ def test_a_place_that_cannot_explain_the_other_copy_is_not_named(scene):
     # without the check: B's objects crown B at A's trigger, published 3 m along the wall
     wrong = plain.recognize(gray)
     assert wrong.place.id == "B" and error(wrong) > 2.5
-    # taken for B's, A's trigger puts B's real one on a bare wall: B is no candidate
+    # taken for B's, A's trigger puts B's real one on a bare wall: B is no candidate there; by
+    # A's trigger A cannot be named either (its fiducial is gone: only B's fire alarm is A's
+    # too), and B is named by its own trigger, where the robot is
     rec = guided.recognize(gray)
-    assert "B" in rec.refuted and "A" not in rec.refuted
-    assert rec.place is None or error(rec) < 0.3
+    copies = guided.detector.detect(gray, copies=True)  # A's, the copy most seen, first
+    by_a = guided._recognize_at(gray, copies[0], copies, {}, None)
+    assert "B" in by_a.refuted and "A" not in by_a.refuted and by_a.place is None
+    assert rec.place is not None and rec.place.id == "B" and error(rec) < 0.3
 
 
 @pytest.mark.parametrize("place,distance", [("A", 2.5), ("A", 8.0), ("C", 10.0), ("E", 8.0)])

@@ -1,5 +1,6 @@
 """Campaign cases from any building: stray triggers on its own bare walls, off-centre lines in
 front of its own places, the thesis's tables only in the thesis's building."""
+import dataclasses
 import math
 import os
 
@@ -162,12 +163,12 @@ def test_where_strays_may_hang_a_twinned_place_needs_more_pictures_showing_than_
     world = World.load(os.path.join(base, "world.yaml"))
     library = Library.load(os.path.join(base, "library.yaml"))
     twinned = views.twinned_places(world, library, world.to_gridmap())
-    assert twinned == {"A", "B", "C", "D", "E"}  # F's room has none
+    assert twinned == {"A", "B", "C", "D", "E", "F"}  # F's room: its far wall, seen both ways
     cases = {c.name: c for c in views.adversarial_cases(world, library, str(tmp_path))}
     told = {name: views.answerable(c, library, (), twinned) for name, c in cases.items()}
     assert told["E without fire_alarm"] is False and told["D without door"] is False
     assert told["B without door"] is True  # two of its three pictures show
-    assert all(told[f"F without {o}"] for o in library.places["F"].objects)  # no twin
+    assert all(told[f"F without {o}"] for o in library.places["F"].objects)  # 3 of 4 show
     assert not any(told[c.name] for c in strays(cases.values()))
     # nothing is gone at a place itself; a person in front is no absence
     assert all(views.answerable(views.place_case(world, p), library, (), twinned)
@@ -201,3 +202,28 @@ def test_the_error_plot_takes_a_stray_trigger_trial_recovered_from_a_real_place_
             "heading_error_deg": 0.3}
     records = [dict(base, true_place="A", place="A"), dict(base, true_place="", place="L6")]
     assert plot_errors(records).shape[1] == 900  # L6 has a colour of its own
+
+
+def test_a_twin_is_any_wall_spot_where_the_laser_sees_the_same_in_front_of_it():
+    """Marked Broun Hall: F2's trigger on the south wall of a room the same both ways; L7's at a
+    stretch of hallway like L1's. Not twins of the floor's symmetries (the building is not the
+    same under a half turn there), yet a stray trigger at the room's north wall shows the
+    laser what F2 shows: F2 with its desk gone has no place to name. Behind the wall, which
+    the laser does not see, is not compared."""
+    from kidnap_recovery.gridmap import GridMap
+    base = os.path.join(REPO, "config", "broun_hall_marked")
+    world = World.load(os.path.join(base, "world.yaml"))
+    library = Library.load(os.path.join(base, "world_library.yaml"), check_images=False)
+    grid = GridMap.load(os.path.join(base, "map.yaml"))
+    assert {"F2", "L7"} <= views.twinned_places(world, library, grid)
+    f2 = views.place_case(world, "F2")
+    without_desk = dataclasses.replace(f2, objects=[o for o in f2.objects if o.label != "desk"])
+    assert not views.answerable(without_desk, library, (), views.twinned_places(
+        world, library, grid))
+    assert views.answerable(without_desk, library)  # where no stray may hang
+    # a spot is no twin of itself (nor of the wall next to it: BARE_RADIUS)
+    trig = f2.target
+    spots = views._wall_spots(world, grid, views.TWIN_STEP)
+    near = np.hypot(spots[:, 0] - trig.x, spots[:, 1] - trig.y) < views.BARE_RADIUS
+    assert not views._twin_along_the_walls(grid, np.array([trig.x, trig.y]),
+                                           np.asarray(trig.normal, float), spots[near])

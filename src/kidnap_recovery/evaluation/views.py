@@ -277,6 +277,9 @@ TWIN_RADIUS = 5.6  # m: how far the LIDAR (URG-04LX) sees; a twin looks the same
 TWIN_AGREEMENT = 0.9  # share of the free space around a place that its twin has too
 BARE_RADIUS = 1.5  # m: no picture this near a stray trigger on its side of the wall
 ON_WALL = 0.05  # m: a picture this near a wall line hangs on it
+TWIN_STEP = 0.25  # m between the wall spots a place's twin is looked for at, along the walls
+FACE_CLEAR = 0.3  # m: a wall face with floor this far in front of it faces the floor
+TWIN_COARSE_STEP, TWIN_COARSE_SLACK = 0.5, 0.1  # the quick filter's half disk and its leniency
 ROOM_IN_FRONT = 4.0  # m of free floor a stray trigger needs in front (poses 2-8 m away)
 
 
@@ -311,34 +314,85 @@ def floor_symmetries(world):
 
 
 def twinned_places(world, library, gridmap):
-    """The places whose trigger has a twin: a spot on a wall where a turn of the floor
-    (floor_symmetries; not a mirror, which the laser sees reversed) takes it, and where the
-    LIDAR sees what it sees at the place (_looks_alike). A stray trigger hung there with the
-    place's pictures shows the camera and the laser what the place shows (answerable)."""
+    """The places whose trigger has a twin: a spot on a wall, at least BARE_RADIUS from it, where
+    the LIDAR sees what it sees at the place (_looks_alike), the trigger's surroundings turned
+    and moved with it: a spot a turn of the floor takes it to (floor_symmetries; not a mirror,
+    which the laser sees reversed), or any spot along the walls, every TWIN_STEP, facing the
+    floor (a stretch of the same hallway, the far wall of a room alike both ways). A stray
+    trigger hung there with the place's pictures shows the camera and the laser what the place
+    shows (answerable)."""
+    spots = _wall_spots(world, gridmap, TWIN_STEP)
     out = set()
     for pid in library.places:
         trig = place_case(world, pid).target
-        at = np.array([trig.x, trig.y])
+        at, normal = np.array([trig.x, trig.y]), np.asarray(trig.normal, float)
         for _, matrix, centre in floor_symmetries(world):
             image = (at - centre) @ matrix.T + centre
             if (np.linalg.det(matrix) > 0 and math.hypot(*(image - at)) >= BARE_RADIUS
                     and point_segment_distance(image[0:1, None], image[1:2, None],
                                                world.segments.T).min() <= ON_WALL
-                    and _looks_alike(gridmap, at, matrix, centre)):
+                    and _looks_alike(gridmap, at, normal, matrix, centre - centre @ matrix.T)):
                 out.add(pid)
                 break
+        else:
+            if _twin_along_the_walls(gridmap, at, normal, spots):
+                out.add(pid)
     return frozenset(out)
 
 
-def _looks_alike(gridmap, at, matrix, centre):
-    """True when the free space within TWIN_RADIUS of point `at` maps onto free space under the
-    isometry (matrix, centre): the LIDAR cannot tell the two spots apart."""
-    step = 2 * gridmap.resolution
+def _wall_spots(world, gridmap, step):
+    """(x, y, yaw) every `step` m along each wall, on each face whose front is floor, facing it."""
+    out = []
+    for x1, y1, x2, y2 in world.segments:
+        length = math.hypot(x2 - x1, y2 - y1)
+        for u in np.arange(step / 2, length, step):
+            x, y = x1 + (x2 - x1) * u / length, y1 + (y2 - y1) * u / length
+            for side in (1, -1):
+                yaw = math.atan2(side * (x2 - x1), -side * (y2 - y1))
+                ahead = (x + FACE_CLEAR * math.cos(yaw), y + FACE_CLEAR * math.sin(yaw))
+                if gridmap.value_at(*ahead) == FREE:
+                    out.append((x, y, yaw))
+    return np.array(out).reshape(-1, 3)
+
+
+def _twin_along_the_walls(gridmap, at, normal, spots):
+    """Whether one of `spots` (_wall_spots) at least BARE_RADIUS from `at` looks, to the LIDAR,
+    as the wall spot `at` facing `normal` does: first on a coarse half disk of points (a quick
+    filter, TWIN_AGREEMENT less TWIN_COARSE_SLACK), then as _looks_alike."""
+    spots = spots[np.hypot(spots[:, 0] - at[0], spots[:, 1] - at[1]) >= BARE_RADIUS]
+    if not len(spots):
+        return False
+    pts = _half_disk(at, normal, TWIN_COARSE_STEP)
+    turn = spots[:, 2] - math.atan2(normal[1], normal[0])
+    c, s = np.cos(turn)[:, None], np.sin(turn)[:, None]
+    d = pts - at
+    ix = spots[:, 0:1] + c * d[:, 0] - s * d[:, 1]
+    iy = spots[:, 1:2] + s * d[:, 0] + c * d[:, 1]
+    a = gridmap.value_at(pts[:, 0], pts[:, 1]) == FREE
+    b = gridmap.value_at(ix.ravel(), iy.ravel()).reshape(ix.shape) == FREE
+    share = np.count_nonzero(a & b, axis=1) / np.maximum(np.count_nonzero(a | b, axis=1), 1)
+    for k in np.flatnonzero(share >= TWIN_AGREEMENT - TWIN_COARSE_SLACK):
+        matrix = np.array([[c[k, 0], -s[k, 0]], [s[k, 0], c[k, 0]]])
+        if _looks_alike(gridmap, at, normal, matrix, spots[k, :2] - at @ matrix.T):
+            return True
+    return False
+
+
+def _half_disk(at, normal, step):
+    """Points every `step` m within TWIN_RADIUS of `at` and in front of it (along `normal`, the
+    side its wall faces: what a LIDAR in front of it can see), N x 2."""
     u = np.arange(-TWIN_RADIUS, TWIN_RADIUS + step / 2, step)
     dx, dy = [a.ravel() for a in np.meshgrid(u, u)]
-    keep = dx * dx + dy * dy <= TWIN_RADIUS ** 2
-    pts = np.column_stack([dx[keep], dy[keep]]) + at
-    image = (pts - centre) @ matrix.T + centre
+    keep = (dx * dx + dy * dy <= TWIN_RADIUS ** 2) & (dx * normal[0] + dy * normal[1] > 0)
+    return np.column_stack([dx[keep], dy[keep]]) + at
+
+
+def _looks_alike(gridmap, at, normal, matrix, offset):
+    """True when the free space within TWIN_RADIUS in front of point `at` (facing `normal`)
+    maps onto free space under the isometry p -> matrix p + offset: the LIDAR cannot tell the
+    two spots apart."""
+    pts = _half_disk(at, normal, 2 * gridmap.resolution)
+    image = pts @ matrix.T + offset
     a = gridmap.value_at(pts[:, 0], pts[:, 1]) == FREE
     b = gridmap.value_at(image[:, 0], image[:, 1]) == FREE
     union = np.count_nonzero(a | b)
@@ -409,7 +463,8 @@ def stray_sites(world, library, gridmap, count=3, seen=None):
             if math.hypot(x - at[0], y - at[1]) < BARE_RADIUS:
                 continue  # on the symmetry's axis: its twin is itself
             nx, ny = matrix @ trig.normal
-            if _looks_alike(gridmap, at, matrix, centre):
+            if _looks_alike(gridmap, at, np.asarray(trig.normal, float), matrix,
+                            centre - centre @ matrix.T):
                 add(Site(pid, x, y, _snapped(math.atan2(ny, nx)), "twin"), trig, objs)
     # bare walls: points every metre along each wall, both faces, far from pictures first
     spots = []
