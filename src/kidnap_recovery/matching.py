@@ -771,10 +771,10 @@ def pyramid(gray):
     return levels
 
 
-def likeness(levels, corners, thumb):
-    """How much the frame's quadrilateral `corners` (TL, TR, BR, BL px), rectified, looks like
-    the photo whose thumbnail is `thumb`: their normalised correlation, -1 to 1, read from the
-    level of `levels` (pyramid) where the quadrilateral is at least a thumbnail wide."""
+def seen_thumbnail(levels, corners):
+    """The frame's quadrilateral `corners` (TL, TR, BR, BL px), rectified to a thumbnail
+    (thumbnail()), read from the level of `levels` (pyramid) where it is at least a thumbnail
+    wide."""
     quad = np.asarray(corners, dtype=np.float32)
     side = math.sqrt(max(abs(cv2.contourArea(quad)), 1.0))
     level = int(min(len(levels) - 1, max(0, math.floor(math.log2(side / THUMB_PX)))))
@@ -783,7 +783,14 @@ def likeness(levels, corners, thumb):
         [[0, 0], [edge, 0], [edge, edge], [0, edge]]))
     patch = cv2.warpPerspective(levels[level], H, (THUMB_PX, THUMB_PX), flags=cv2.INTER_LINEAR,
                                 borderMode=cv2.BORDER_REPLICATE)
-    return float(np.mean(thumbnail(patch) * thumb))
+    return thumbnail(patch)
+
+
+def likeness(seen, thumb):
+    """How much the quadrilaterals of the frame whose seen_thumbnails are `seen` (one, or a
+    stack of them) look like the photo whose thumbnail is `thumb`: their normalised
+    correlations, -1 to 1."""
+    return np.mean(np.asarray(seen) * thumb, axis=(-2, -1))
 
 
 def match_confidence(matched, dr_sum, n_query, r=CONFIDENCE_R):

@@ -396,8 +396,10 @@ class ViewPredictor:
 
     def views(self, sighting, pairs):
         """The predicted views of (place, laid-out object id) `pairs` in this sighting, in
-        order; those not predicted yet are judged for occlusion all at once (_hidden_all: the
-        rays of every view in one pass, not one small pass per view)."""
+        order; those not predicted yet are predicted all at once: their outlines and pose
+        spreads in one transform and projection (_outlines, _tolerances: with many places on
+        one trigger, a view at a time was most of a recovery's prediction), and their occlusion
+        in one pass (_hidden_all: the rays of every view)."""
         keys, pending = [], {}
         for place, oid in pairs:
             m, o, pattern = place.marker, place.layout[oid], self.library.objects[oid]
@@ -415,58 +417,80 @@ class ViewPredictor:
                            poses + [_pose_of(at @ r) for r in sighting.arc]]
                 sighting.robots[m.x, m.y, m.yaw] = (
                     poses, cameras, _seen_from(sighting.obstacles, poses[0], cameras[0]))
-            poses, cameras, seen = sighting.robots[m.x, m.y, m.yaw]
-            pending[key] = (self._outline(place.id, oid, o, z, poses[0], sighting.mount),
-                            o, z, poses, cameras, seen, surveyed_m)
-        looked = [(k, v) for k, v in pending.items() if v[0].testable]
-        hidden = self._hidden_all([(cameras, o, self.library.objects[view.object])
-                                   for _, (view, o, z, poses, cameras, _, _) in looked])
-        for (key, (view, o, z, poses, cameras, seen, surveyed_m)), occluded in zip(looked,
-                                                                                   hidden):
-            pending[key] = (dataclasses.replace(view, status=OCCLUDED) if occluded else
-                            dataclasses.replace(view, tolerance_m=self._tolerance(
-                                o, z, poses, view.wall_to_px, sighting.mount, surveyed_m),
-                                covered=_covered(seen, cameras[0], o,
-                                                 self.library.objects[view.object].width)),)
-        sighting.views.update((k, v[0]) for k, v in pending.items())
+            pending[key] = _Pending(place.id, oid, o, z, pattern, surveyed_m,
+                                    sighting.robots[m.x, m.y, m.yaw])
+        items = list(pending.values())
+        outlines = self._outlines(items, sighting.mount)
+        looked = [k for k, view in enumerate(outlines) if view.testable]
+        hidden = self._hidden_all([(items[k].robot[1], items[k].o, items[k].pattern)
+                                   for k in looked])
+        seen = [k for k, occluded in zip(looked, hidden) if not occluded]
+        for k in set(looked) - set(seen):
+            outlines[k] = dataclasses.replace(outlines[k], status=OCCLUDED)
+        tolerances = self._tolerances([items[k] for k in seen], [outlines[k] for k in seen],
+                                      sighting.mount)
+        for k, tolerance in zip(seen, tolerances):
+            item = items[k]
+            outlines[k] = dataclasses.replace(
+                outlines[k], tolerance_m=tolerance,
+                covered=_covered(item.robot[2], item.robot[1][0], item.o, item.pattern.width))
+        sighting.views.update(zip(pending, outlines))
         return [dataclasses.replace(sighting.views[key], place=place.id, object=oid)
                 for key, (place, oid) in zip(keys, pairs)]
 
-    def _outline(self, pid, oid, o, z, pose, mount):
-        """The view of the object laid out at `o` (height `z`) from the nominal `pose`, before
-        the occlusion test: OUT_OF_VIEW, TOO_SMALL, or testable with no tolerance yet."""
-        pattern = self.library.objects[oid]
+    def _outlines(self, items, mount):
+        """The views of `items` (_Pending) from their markers' nominal poses, before the
+        occlusion test: OUT_OF_VIEW, TOO_SMALL, or testable with no tolerance yet."""
+        if not items:
+            return []
         cam = self.camera
-        corners_m = marker_corners(pattern)
-        origin = np.array([o.x, o.y, z])
-        axes = marker_axes(o)
-        world = origin + corners_m @ axes.T
-        cam_pts = self._to_camera(world, pose, mount)
-        centre_cam = self._to_camera(origin[None, :], pose, mount)[0]
-        distance = float(np.linalg.norm(centre_cam))
-        normal = axes[:, 2] * -1.0  # the marker frame's Z points into the wall
-        cam_world = self._camera_position(pose)
-        ray = cam_world - origin
-        angle = math.acos(max(-1.0, min(1.0, float(ray @ normal) / max(np.linalg.norm(ray),
-                                                                          1e-9))))
-        if np.any(cam_pts[:, 2] <= 0.05) or ray @ normal <= 0:
-            return PredictedView(pid, oid, np.zeros((4, 2)), np.eye(3), 0.0, 0.0, angle,
-                                 distance, 0.0, 0.0, OUT_OF_VIEW)
-        quad = cam.project(cam_pts)
-        wall_to_px = cv2.getPerspectiveTransform(corners_m[:, :2].astype(np.float32),
-                                                 quad.astype(np.float32))
-        area = abs(cv2.contourArea(quad.astype(np.float32)))
-        size_px = math.sqrt(area)
-        ppm = size_px / math.sqrt(pattern.width * pattern.height)
-        edges = np.linalg.norm(np.roll(quad, -1, axis=0) - quad, axis=1)
-        status = None
-        in_frame = _in_frame(quad, cam.width, cam.height)
-        if in_frame < min(MIN_IN_FRAME * area, MIN_IN_FRAME_PX):
-            status = OUT_OF_VIEW
-        elif min(edges) < MIN_SIDE_PX or angle > MAX_ANGLE:
-            status = TOO_SMALL
-        return PredictedView(pid, oid, quad, wall_to_px, ppm, size_px, angle, distance,
-                             0.0, min(1.0, in_frame / area), status)
+        corners_m = np.array([marker_corners(it.pattern) for it in items])  # K x 4 x 3
+        origin = np.array([(it.o.x, it.o.y, it.z) for it in items])
+        axes = np.array([marker_axes(it.o) for it in items])
+        poses = [it.robot[0][0] for it in items]
+        world = origin[:, None, :] + corners_m @ axes.transpose(0, 2, 1)
+        cam_pts = self._to_cameras(world, poses, mount)
+        centre_cam = self._to_cameras(origin[:, None, :], poses, mount)[:, 0]
+        distance = np.linalg.norm(centre_cam, axis=1)
+        normal = -axes[:, :, 2]  # the marker frame's Z points into the wall
+        ray = np.array([self._camera_position(p) for p in poses]) - origin
+        facing = np.einsum("ij,ij->i", ray, normal)
+        angle = np.arccos(np.clip(facing / np.maximum(np.linalg.norm(ray, axis=1), 1e-9),
+                                  -1.0, 1.0))
+        ahead = (cam_pts[:, :, 2] > 0.05).all(axis=1) & (facing > 0)
+        quads = np.zeros((len(items), 4, 2))
+        if ahead.any():
+            quads[ahead] = cam.project(cam_pts[ahead].reshape(-1, 3)).reshape(-1, 4, 2)
+        views = []
+        for k, it in enumerate(items):
+            a, d = float(angle[k]), float(distance[k])
+            if not ahead[k]:
+                views.append(PredictedView(it.place, it.object, np.zeros((4, 2)), np.eye(3),
+                                           0.0, 0.0, a, d, 0.0, 0.0, OUT_OF_VIEW))
+                continue
+            quad = quads[k]
+            wall_to_px = cv2.getPerspectiveTransform(corners_m[k, :, :2].astype(np.float32),
+                                                     quad.astype(np.float32))
+            area = abs(cv2.contourArea(quad.astype(np.float32)))
+            size_px = math.sqrt(area)
+            ppm = size_px / math.sqrt(it.pattern.width * it.pattern.height)
+            edges = np.linalg.norm(np.roll(quad, -1, axis=0) - quad, axis=1)
+            status = None
+            in_frame = _in_frame(quad, cam.width, cam.height)
+            if in_frame < min(MIN_IN_FRAME * area, MIN_IN_FRAME_PX):
+                status = OUT_OF_VIEW
+            elif min(edges) < MIN_SIDE_PX or a > MAX_ANGLE:
+                status = TOO_SMALL
+            views.append(PredictedView(it.place, it.object, quad, wall_to_px, ppm, size_px, a,
+                                       d, 0.0, min(1.0, in_frame / area), status))
+        return views
+
+    def _to_cameras(self, world, poses, mount):
+        """_to_camera for many robots: points K x N x 3, each set seen from its pose of `poses`
+        (K of x, y, yaw)."""
+        xy0 = np.array([(p[0], p[1], 0.0) for p in poses])
+        rz = np.array([_rz(p[2]) for p in poses])
+        return mount.to_camera((world - xy0[:, None, :]) @ rz).reshape(world.shape)
 
     def _to_camera(self, world, pose, mount):
         """Map points (Nx3) in the optical frame of the camera (on `mount`) on a robot at pose
@@ -477,17 +501,31 @@ class ViewPredictor:
     def _camera_position(self, pose):
         return np.array([pose[0], pose[1], 0.0]) + _rz(pose[2]) @ self.mount.translation
 
-    def _tolerance(self, o, z, poses, wall_to_px, mount, surveyed_m):
-        """3 σ of where the object lands on the wall: the largest shift of its predicted centre
-        over the pose's 1-σ points, read back through the nominal view, and `surveyed_m` (its
-        layout's σ relative to its marker); at least MIN_TOLERANCE_M."""
-        centre = np.array([[o.x, o.y, z]])
-        c = np.vstack([self._to_camera(centre, pose, mount) for pose in poses[1:]])
-        if np.any(c[:, 2] <= 0.05):
-            return math.inf  # the pose's spread reaches behind the object: anything goes
-        px = self.camera.project(c).reshape(-1, 1, 2)
-        shifts = np.linalg.norm(cv2.perspectiveTransform(px, cv2.invert(wall_to_px)[1]), axis=2)
-        return max(MIN_TOLERANCE_M, 3.0 * math.hypot(float(shifts.max(initial=0.0)), surveyed_m))
+    def _tolerances(self, items, views, mount):
+        """For each of `items` (_Pending) and its testable view: 3 σ of where the object lands
+        on the wall: the largest shift of its predicted centre over the pose's 1-σ points, read
+        back through the nominal view, and its layout's σ relative to its marker; at least
+        MIN_TOLERANCE_M."""
+        if not items:
+            return []
+        centres = np.array([[(it.o.x, it.o.y, it.z)] for it in items])  # K x 1 x 3
+        spread = [it.robot[0][1:] for it in items]  # the 1-σ poses, as many for each
+        n = len(spread[0])
+        c = self._to_cameras(np.repeat(centres, n, axis=0),
+                             [p for poses in spread for p in poses], mount).reshape(-1, n, 3)
+        behind = (c[:, :, 2] <= 0.05).any(axis=1)  # the spread reaches behind: anything goes
+        shift = np.zeros(len(items))
+        if not behind.all():
+            px = self.camera.project(c[~behind].reshape(-1, 3)).reshape(-1, n, 2)
+            to_wall = np.linalg.inv(np.array([v.wall_to_px for v, b in zip(views, behind)
+                                              if not b]))
+            on_wall = np.concatenate([px, np.ones(px.shape[:2] + (1,))], axis=2) \
+                @ to_wall.transpose(0, 2, 1)
+            shift[~behind] = np.linalg.norm(on_wall[:, :, :2] / on_wall[:, :, 2:], axis=2).max(
+                axis=1, initial=0.0)
+        surveyed = np.array([it.surveyed_m for it in items])
+        return np.where(behind, math.inf,
+                        np.maximum(MIN_TOLERANCE_M, 3.0 * np.hypot(shift, surveyed))).tolist()
 
     def _hidden_all(self, items):
         """For each (cameras, o, pattern) of `items`: whether walls on the map stand between
@@ -520,6 +558,20 @@ class ViewPredictor:
             seen = np.maximum.reduceat(blocked, np.cumsum([0] + [len(g) for g in groups[:-1]]))
             hidden[rest[seen]] = False
         return hidden.tolist()
+
+
+@dataclass
+class _Pending:
+    """A view ViewPredictor.views has still to predict: its object laid out at `o` (height z)
+    and the robot's poses, cameras and laser returns (Sighting.robots) of its marker."""
+
+    place: str
+    object: str
+    o: object
+    z: float
+    pattern: object
+    surveyed_m: float
+    robot: tuple
 
 
 def _seen_from(obstacles, pose, camera):

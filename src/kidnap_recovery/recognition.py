@@ -71,7 +71,7 @@ import numpy as np
 
 from .opencv_check import require_opencv
 from .matching import ObjectMatcher, SceneFeatures, TriggerDetection, TriggerDetector, \
-    ViewRegion, landing_error, likeness, project, pyramid, roi_around, to_gray
+    ViewRegion, landing_error, likeness, project, pyramid, roi_around, seen_thumbnail, to_gray
 from .detectability import Detectability
 from .prediction import Standoff, ViewPredictor
 from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_binary, \
@@ -384,6 +384,7 @@ class _Frame:
         self._described = {}  # warp -> keypoints: regions warped alike (matching.ViewRegion)
         self._hosts = []  # regions described, for those lying in them (matching.ViewRegion)
         self._asked = set()  # (place, object) of the views matched so far
+        self._holding, self._laying = {}, {}  # object -> its holders, those laying it out
         self.sighting = sighting
         # every view predicted at once (their occlusion test in one pass), taken up as the vote
         # needs them: a region's growth reads the views taken up so far (matching.ViewRegion)
@@ -403,7 +404,9 @@ class _Frame:
                     counts_for=frozenset(), weights={})
 
     def _holders(self, oid):
-        return [p.id for p in self.places if oid in p.objects]
+        if oid not in self._holding:
+            self._holding[oid] = [p.id for p in self.places if oid in p.objects]
+        return self._holding[oid]
 
     def most_alike_first(self, order):
         """`order` (the library's voting order) with the objects whose predicted views look the
@@ -414,19 +417,29 @@ class _Frame:
         places on one trigger: 6-7 objects a recovery). An object with no testable view laid
         out is taken as neither alike nor unlike (0)."""
         levels = pyramid(self.gray)
+        seen = {}  # outline -> its seen_thumbnail: holders laid out alike share theirs
+
+        def seen_at(corners):
+            key = corners.tobytes()
+            if key not in seen:
+                seen[key] = seen_thumbnail(levels, corners)
+            return seen[key]
 
         def alike(oid):
             thumb = self.rec.matcher.objects[oid].thumb
-            views = [self._views_at[(pid, oid)] for pid in self._laid_out(oid)]
-            return max((likeness(levels, v.corners, thumb) for v in views if v.testable),
-                       default=0.0)
+            views = (self._views_at[(pid, oid)] for pid in self._laid_out(oid))
+            shown = [seen_at(v.corners) for v in views if v.testable]
+            return float(likeness(shown, thumb).max()) if shown else 0.0
         return sorted(order, key=lambda oid: -alike(oid))
 
     def _laid_out(self, oid):
         """The holders of `oid` that say where it hangs (none without a sighting)."""
         if self.sighting is None:
             return []
-        return [p.id for p in self.places if oid in p.objects and oid in (p.layout or {})]
+        if oid not in self._laying:
+            self._laying[oid] = [p.id for p in self.places
+                                 if oid in p.objects and oid in (p.layout or {})]
+        return self._laying[oid]
 
     def _view(self, pid, oid):
         self._predicted.setdefault((pid, oid), self._views_at[(pid, oid)])

@@ -12,7 +12,8 @@ from kidnap_recovery.library import Library
 from kidnap_recovery.matching import (ObjectMatcher, SceneFeatures, TriggerDetector,
                                       _hamming_knn, _two_nearest_kept, homography_inliers,
                                       likeness, match_confidence, pyramid, quad_is_sane,
-                                      ratio_pairs, shrunk_for_warp, thumbnail)
+                                      ratio_pairs, seen_thumbnail, shrunk_for_warp,
+                                      thumbnail)
 
 LIB = os.path.join(REPO, "config", "broun_hall", "library.yaml")
 
@@ -263,6 +264,6 @@ def test_a_view_looks_like_its_own_photo_more_than_a_bare_wall_or_another_photo(
                                                 [0, h - 1]]), seen)
     cv2.warpPerspective(poster, H, (1280, 720), frame, borderMode=cv2.BORDER_TRANSPARENT)
     levels = pyramid(frame)
-    assert likeness(levels, seen, thumbnail(poster)) > 0.8
-    assert likeness(levels, seen, thumbnail(door)) < 0.5
-    assert likeness(levels, seen + [500, 0], thumbnail(poster)) == 0.0  # the bare wall
+    assert likeness(seen_thumbnail(levels, seen), thumbnail(poster)) > 0.8
+    assert likeness(seen_thumbnail(levels, seen), thumbnail(door)) < 0.5
+    assert likeness(seen_thumbnail(levels, seen + [500, 0]), thumbnail(poster)) == 0.0  # wall

@@ -393,6 +393,7 @@ def test_a_match_is_shared_by_holders_laid_out_alike_whatever_their_landing_chec
     frame._views = lambda oid: views
     frame._match_view = lambda oid, view: results[view.place]
     frame._asked = set()  # the views matched so far (found in L1's: L4's and X's are not)
+    frame._holding = {}
     assert not _Frame._lands_found(frame, results["L1"], "water_fountain", views["L4"])
     report = frame.test("water_fountain")
     assert report.matched and report.counts_for == {"L1", "L4"}
@@ -414,5 +415,6 @@ def test_the_ideal_reports_share_a_match_with_holders_laid_out_alike_as_a_real_o
     frame.rec = SimpleNamespace(library=lib, detectability=None)
     frame.places = list(lib.places.values())
     frame._views = lambda oid: views
+    frame._holding = {}
     report = frame.ideal("L4")("water_fountain")
     assert report.matched and report.counts_for == {"L1", "L4"}
