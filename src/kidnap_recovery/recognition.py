@@ -80,8 +80,12 @@ from .voting import Report, VoteResult, match_then_vote, sole_leader, update, v_
 # the rectified region reaches this far beyond the object's edges, besides its tolerance
 VIEW_MARGIN_M = 0.05
 MAX_VIEW_MARGIN_M = 1.0
-# a match with fewer inliers than this share of the object's usual at that size is refused
-MIN_INLIER_SHARE = 0.2
+# a match with fewer inliers than this share of the object's usual at that size is refused: a
+# part of it, such as a look-alike's shared title. With the library's photos taken by a camera
+# (Broun Hall, seed 1): of 1,397 matches accepted in the ideal profile, 0.5 % kept under 0.52 of
+# the usual, and a look-alike of poster 2 0.21 (7 inliers where it gets 34: 0.2 let it crown a
+# stray trigger); of 408 in the realistic one, 1 % under 0.37 and 3 under 0.3 (doors, 0.25-0.3)
+MIN_INLIER_SHARE = 0.3
 
 # The place confidence a winner needs (Recognizer, Recoverer, the CLI and the node's default).
 MIN_CONFIDENCE = 0.9

@@ -166,7 +166,10 @@ def test_an_object_out_of_view_is_not_tested(lib, guided):
 def test_a_match_landing_away_from_its_place_is_refused(lib, guided, shift):
     """D's door hung `shift` m along the wall from where the layout has it (where a
     neighbouring door would be): the plain matcher counts it for D; guided, it lands off its
-    predicted place and counts for nobody."""
+    predicted place and counts for nobody. At 0.45 m D's region, centred where D predicts its
+    door, may hold too little of it to match at all (the camera's photo of the door has about
+    280 keypoints; 3 of 8 renderer seeds): then nothing was refused, and it counts for nobody
+    either."""
     door = world_object("D", "door")
     moved = dataclasses.replace(door, id="moved_door", x=door.x - shift)
     world = dataclasses.replace(WORLD, objects=[o for o in WORLD.objects if o.id != door.id]
@@ -179,7 +182,9 @@ def test_a_match_landing_away_from_its_place_is_refused(lib, guided, shift):
     door_report = next(x for x in r.vote.reports + r.confirmations if x.object == "door")
     assert not door_report.matched and door_report.counts_for == frozenset({"B", "C", "D", "F"}) \
         - {pid for pid, v in door_report.details["views"].items() if v["predicted"] != "in_view"}
-    assert door_report.details["views"]["D"]["refused"].startswith("landed"), door_report.details
+    refused = door_report.details["views"]["D"]["refused"]
+    if shift < 0.4 or refused is not None:
+        assert refused.startswith("landed"), door_report.details
 
 
 def test_a_match_of_the_wrong_size_on_the_wall_is_refused(lib, guided):
