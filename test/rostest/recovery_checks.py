@@ -31,6 +31,7 @@ HALLWAY_MARKERS = {"A": (0.0, 1.5, 0.0), "B": (30.0, 1.5, math.pi),
 FACING_WALL = (28.5, 14.5, 0.0)  # east hallway, facing its east wall: no trigger in sight
 NOWHERE = (15.0, 1.5, math.pi / 2)  # mid south hallway: every trigger too far to recognise
 SETTLE = 0.3  # s after a turn's last cmd_vel: the simulator has stopped
+RECEIPT_SLACK = 0.5  # s: messages on two topics, received in either order (test_g)
 
 
 def random_views(n, seed=6):
@@ -234,7 +235,10 @@ class RecoveryChecks(unittest.TestCase):
         step = self.search_step()
         spot = math.ceil(2 * math.pi / step)
         drives = self.legs(kidnapped)
-        approaches = [d for d in drives if (self.rec.said_last_before(d[0]) or "").startswith(
+        # the status saying so is published just before the drive's first command, but on
+        # another topic: received up to RECEIPT_SLACK later on a loaded machine (14 ms seen)
+        approaches = [d for d in drives if (self.rec.said_last_before(
+            d[0] + rospy.Duration(RECEIPT_SLACK)) or "").startswith(
             "approaching the trigger: driving")]
         legs = [d for d in drives if d not in approaches]
         param = rospy.get_param
