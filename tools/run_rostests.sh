@@ -7,6 +7,8 @@
 set -u
 cd "$(dirname "$0")/.."
 failed=() skipped=() passed=0
+log="$(mktemp)" failures="$(mktemp)"
+trap 'rm -f "$log" "$failures"' EXIT
 for t in test/rostest/*.test; do
   [ -e "$t" ] || continue
   name="$(basename "$t" .test)"
@@ -20,18 +22,20 @@ for t in test/rostest/*.test; do
     continue
   fi
   echo "== rostest $t"
-  if rostest kidnap_recovery "$(basename "$t")"; then
+  rostest kidnap_recovery "$(basename "$t")" 2>&1 | tee "$log"
+  if [ "${PIPESTATUS[0]}" -eq 0 ]; then
     passed=$((passed + 1))
   else
     failed+=("$t")
-    # The test node's own output (assertion messages) is in its result XML.
-    find "${ROS_HOME:-$HOME/.ros}/test_results/kidnap_recovery" -name "*${name}*.xml" \
-      -newer "$t" -exec sed -e 's/&#10;/\n/g' {} \; 2>/dev/null | tail -60
+    # rostest's summary names each failing test case, its message on the next line
+    grep -A1 -E '\]\[(FAILURE|ERROR)\]' "$log" | grep -v '^--$' | sed "s|^|${name}: |" \
+      >> "$failures"
   fi
 done
 echo "rostest: ${passed} passed, ${#failed[@]} failed, ${#skipped[@]} skipped"
 for s in "${skipped[@]}"; do echo "rostest: SKIPPED: $s"; done
 if [ ${#failed[@]} -gt 0 ]; then
+  cat "$failures" >&2  # again here, where a log's tail shows them
   echo "rostest: FAILED: ${failed[*]}" >&2
   exit 1
 fi
