@@ -4,6 +4,7 @@ import dataclasses
 import json
 import math
 import os
+import tempfile
 
 import numpy as np
 import pytest
@@ -431,6 +432,20 @@ def test_relief_folds_the_listed_pictures_out_of_the_wall(world, library, tmp_pa
             assert turns == pytest.approx([0.0, fold])  # one half on the wall, one turned out
             assert left.width == right.width == o.width / 2
     assert setup(world, library, []).world.objects == world.objects
+
+
+def test_pictures_cut_without_a_directory_given_go_to_a_temporary_one(world, library, tmp_path,
+                                                                        monkeypatch):
+    work, temp = tmp_path / "work", tmp_path / "temp"
+    work.mkdir(), temp.mkdir()
+    monkeypatch.chdir(work)  # not into the working directory (a checkout, say)
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))
+    halves = [o for o in setup(world, library, ["relief"]).world.objects
+              if o.id.endswith("_left")]
+    assert halves and all(os.path.isfile(o.texture) and o.texture.startswith(str(temp))
+                          for o in halves)
+    assert Evaluation(world, library).asset_dir.startswith(str(temp))
+    assert os.listdir(work) == []
 
 
 def test_a_walker_steps_round_the_robot_never_through_it(world):

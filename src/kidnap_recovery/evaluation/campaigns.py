@@ -29,6 +29,7 @@ and a campaign's figures do not depend on which other campaigns ran.
 import functools
 import math
 import os
+import tempfile
 import time
 
 import numpy as np
@@ -75,17 +76,20 @@ def mcl_params(path=LOCALIZER_PARAMS):
 class Evaluation:
     """Runs campaigns in one world with one library; trial records are flat dicts."""
 
-    def __init__(self, world, library, seed=0, camera=None, pose_model="pnp", asset_dir=".",
+    def __init__(self, world, library, seed=0, camera=None, pose_model="pnp", asset_dir=None,
                  mcl_config=None, mcl_time=MCL_TIME_S, distance=(2.0, 10.0), gridmap=None,
                  params=None, profile=None):
         """gridmap: the map the robot localizes against (scan check, refinement, MCL) and
         kidnaps land in; default the world's own, else the user's map the world was made from,
         so that the difference between the building and its map is part of what is measured.
         params: the recovery node's policy parameters (default config/recovery.yaml).
-        profile: a realistic.Profile (default ideal)."""
+        profile: a realistic.Profile (default ideal).
+        asset_dir: where the pictures the campaigns make (stray triggers, look-alikes, tags)
+        are written; default a new temporary directory, not the working one."""
         self.library, self.seed = library, int(seed)
         self.params = params or RecoveryParams.load()  # the recovery node's
         self.camera = camera or world.camera
+        asset_dir = asset_dir or tempfile.mkdtemp(prefix="kidnap_recovery_")
         self.pose_model, self.asset_dir = pose_model, asset_dir
         self.mcl_config = mcl_config or mcl_params()[0]
         self.mcl_time, self.distance = mcl_time, distance

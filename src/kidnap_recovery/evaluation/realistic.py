@@ -32,6 +32,7 @@ import dataclasses
 import functools
 import math
 import os
+import tempfile
 
 import cv2
 import numpy as np
@@ -178,12 +179,13 @@ class Profile:
         draws on or off does not shift)."""
         return np.random.default_rng([int(seed), 17, PARTS.index(part), *stream])
 
-    def apply(self, world, library, camera, seed, asset_dir="."):
+    def apply(self, world, library, camera, seed, asset_dir=None):
         """The Setup of an evaluation with this profile (asset_dir: where the pictures it cuts
-        are written)."""
+        are written; default a new temporary directory, not the working one)."""
         on = set(self.parts)
         if "relief" in on:
-            world = folded(world, rng=self.rng(seed, "relief"), asset_dir=asset_dir,
+            world = folded(world, rng=self.rng(seed, "relief"),
+                           asset_dir=asset_dir or tempfile.mkdtemp(prefix="kidnap_recovery_"),
                            **self.sizes["relief"])
         rng = {p: self.rng(seed, p) for p in PARTS}
         mount = world.camera_mount
