@@ -382,7 +382,7 @@ class ViewPredictor:
         """The frame pixels (Nx2) of `markers` (rows x, y, yaw, z) seen by a camera on a robot at
         `pose` and their depths; NaN for those behind the camera or facing away from it."""
         cam = self._camera_position(pose)
-        c = self._to_camera(markers[:, [0, 1, 3]], pose, mount)
+        c = self._to_cameras(markers[None, :, [0, 1, 3]], [pose], mount)[0]
         seen = (c[:, 2] > 0.05) & ((cam[0] - markers[:, 0]) * np.cos(markers[:, 2])
                                    + (cam[1] - markers[:, 1]) * np.sin(markers[:, 2]) > 0)
         out = np.full((len(markers), 2), np.nan)
@@ -486,17 +486,11 @@ class ViewPredictor:
         return views
 
     def _to_cameras(self, world, poses, mount):
-        """_to_camera for many robots: points K x N x 3, each set seen from its pose of `poses`
-        (K of x, y, yaw)."""
+        """Map points (K x N x 3) in the optical frame of the camera (on `mount`), each set of N
+        on a robot at its pose of `poses` (K of x, y, yaw)."""
         xy0 = np.array([(p[0], p[1], 0.0) for p in poses])
         rz = np.array([_rz(p[2]) for p in poses])
         return mount.to_camera((world - xy0[:, None, :]) @ rz).reshape(world.shape)
-
-    def _to_camera(self, world, pose, mount):
-        """Map points (Nx3) in the optical frame of the camera (on `mount`) on a robot at pose
-        (x, y, yaw)."""
-        return mount.to_camera((np.asarray(world, float) - [pose[0], pose[1], 0.0])
-                                    @ _rz(pose[2]))
 
     def _camera_position(self, pose):
         return np.array([pose[0], pose[1], 0.0]) + _rz(pose[2]) @ self.mount.translation
