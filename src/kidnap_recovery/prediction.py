@@ -40,7 +40,7 @@ import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
-from typing import Dict, Optional, Tuple
+from typing import Dict, NamedTuple, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -153,8 +153,7 @@ class Sighting:
     # views already predicted, keyed by what they depend on (ViewPredictor.view): places laid
     # out alike (the same marker pose and slot, an object of the same size) share one
     views: dict = field(default_factory=dict)
-    # marker pose -> the robot's poses, its cameras, the laser's returns seen from the first
-    robots: dict = field(default_factory=dict)
+    robots: dict = field(default_factory=dict)  # marker pose -> _Robot: once per marker
     obstacles: Optional[np.ndarray] = None  # the scan's returns in the robot's frame (N×2)
 
 
@@ -415,14 +414,14 @@ class ViewPredictor:
                 poses = [_pose_of(at @ r) for r in sighting.relative]
                 cameras = [self._camera_position(p) for p in
                            poses + [_pose_of(at @ r) for r in sighting.arc]]
-                sighting.robots[m.x, m.y, m.yaw] = (
+                sighting.robots[m.x, m.y, m.yaw] = _Robot(
                     poses, cameras, _seen_from(sighting.obstacles, poses[0], cameras[0]))
             pending[key] = _Pending(place.id, oid, o, z, pattern, surveyed_m,
                                     sighting.robots[m.x, m.y, m.yaw])
         items = list(pending.values())
         outlines = self._outlines(items, sighting.mount)
         looked = [k for k, view in enumerate(outlines) if view.testable]
-        hidden = self._hidden_all([(items[k].robot[1], items[k].o, items[k].pattern)
+        hidden = self._hidden_all([(items[k].robot.cameras, items[k].o, items[k].pattern)
                                    for k in looked])
         seen = [k for k, occluded in zip(looked, hidden) if not occluded]
         for k in set(looked) - set(seen):
@@ -431,9 +430,10 @@ class ViewPredictor:
                                       sighting.mount)
         for k, tolerance in zip(seen, tolerances):
             item = items[k]
+            robot = item.robot
             outlines[k] = dataclasses.replace(
                 outlines[k], tolerance_m=tolerance,
-                covered=_covered(item.robot[2], item.robot[1][0], item.o, item.pattern.width))
+                covered=_covered(robot.seen, robot.cameras[0], item.o, item.pattern.width))
         sighting.views.update(zip(pending, outlines))
         return [dataclasses.replace(sighting.views[key], place=place.id, object=oid)
                 for key, (place, oid) in zip(keys, pairs)]
@@ -447,7 +447,7 @@ class ViewPredictor:
         corners_m = np.array([marker_corners(it.pattern) for it in items])  # K x 4 x 3
         origin = np.array([(it.o.x, it.o.y, it.z) for it in items])
         axes = np.array([marker_axes(it.o) for it in items])
-        poses = [it.robot[0][0] for it in items]
+        poses = [it.robot.poses[0] for it in items]
         world = origin[:, None, :] + corners_m @ axes.transpose(0, 2, 1)
         cam_pts = self._to_cameras(world, poses, mount)
         centre_cam = self._to_cameras(origin[:, None, :], poses, mount)[:, 0]
@@ -503,7 +503,7 @@ class ViewPredictor:
         if not items:
             return []
         centres = np.array([[(it.o.x, it.o.y, it.z)] for it in items])  # K x 1 x 3
-        spread = [it.robot[0][1:] for it in items]  # the 1-σ poses, as many for each
+        spread = [it.robot.poses[1:] for it in items]  # the 1-σ poses, as many for each
         n = len(spread[0])
         c = self._to_cameras(np.repeat(centres, n, axis=0),
                              [p for poses in spread for p in poses], mount).reshape(-1, n, 3)
@@ -565,7 +565,17 @@ class _Pending:
     z: float
     pattern: object
     surveyed_m: float
-    robot: tuple
+    robot: "_Robot"
+
+
+class _Robot(NamedTuple):
+    """Where the robot stands for one marker (Sighting.robots): its poses (nominal, then the
+    1-σ points), its cameras' positions (those poses', then the arc's ends) and the laser's
+    returns seen from the nominal pose."""
+
+    poses: list
+    cameras: list
+    seen: object
 
 
 def _seen_from(obstacles, pose, camera):
