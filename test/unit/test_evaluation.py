@@ -231,6 +231,17 @@ def test_a_place_no_kidnap_pose_views_is_passed_over_and_said_so(world, library,
         Evaluation(world, everywhere, seed=2, asset_dir=str(tmp_path)).kidnap("random", 0)
 
 
+def test_an_adversarial_case_no_kidnap_pose_views_is_passed_over_too(world, library, tmp_path):
+    """The adversarial campaign's kidnaps are sampled within 8 m: a place no pose views from
+    there (here the room F, from 7.5-8 m) is passed over with its covered cases instead of the
+    whole evaluation stopping (ipa320's apartment: P41 with its object covered)."""
+    ev = Evaluation(world, library, seed=2, asset_dir=str(tmp_path), distance=(7.5, 30.0))
+    cases = ev.cases("adversarial")
+    assert cases and not any(c.place == "F" for c in cases)
+    assert any(c.place is None for c in cases)  # the stray triggers are still there
+    assert list(ev.unviewable) == ["F"] and "no pose 7.5-8.0 m" in ev.unviewable["F"]
+
+
 def test_a_wrong_plan_record_stops_the_evaluation_naming_file_and_key(world, library, tmp_path):
     planned = dataclasses.replace(library, extra={"marking": {"places": [
         {"id": "B", "distance_m": [7.0]}]}})

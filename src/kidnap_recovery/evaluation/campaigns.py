@@ -184,11 +184,11 @@ class Evaluation:
             return self._viewed(campaign,
                                 [place_case(self.world, pid) for pid in self.library.places])
         if campaign == "covered":
-            return covered_cases(self.world, self.library)
+            return self._viewed(campaign, covered_cases(self.world, self.library))
         if campaign == "fiducial":
             return fiducial.cases(self.world, self.library, self.asset_dir)
-        return adversarial_cases(self.world, self.library, self.asset_dir, self.gridmap,
-                                 seen=self._viewable)
+        return self._viewed(campaign, adversarial_cases(self.world, self.library, self.asset_dir,
+                                                        self.gridmap, seen=self._viewable))
 
     def kidnap(self, campaign, i, anywhere=False):
         """(case, pose, scan ranges, extra record fields) of trial i; deterministic."""
@@ -205,7 +205,7 @@ class Evaluation:
             if campaign == "offcentre":
                 pose, extra = self._offcentre_pose(rng, case, i // len(cases))
             else:
-                far = self.band(case) if campaign in ("random", "mcl", "fiducial") else self.near
+                far = self._band_in(campaign, case)
                 pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
         ranges = self.sim(case.world, campaign).scan_at(pose, rng)
         return case, pose, ranges, extra
@@ -217,19 +217,24 @@ class Evaluation:
         the cover does."""
         return self.distance[0], min(8.0, self.distance[1])
 
+    def _band_in(self, campaign, case):
+        """The distances a campaign's kidnaps of `case` are sampled in."""
+        return self.band(case) if campaign in ("random", "mcl", "fiducial") else self.near
+
     def _viewed(self, campaign, cases):
-        """The place cases a kidnap pose views, each other one passed over and kept in
-        `unviewable` (summary.json's settings; `kidnap_recovery evaluate` says so): a place the plan counts but the camera
-        cannot view from the band its kidnaps are sampled in (in ipa320's apartment a trigger
-        the map's one-cell wall stub hung on a corner, where the wall it meets hides it) has no
-        recognition to measure, and the other places still have theirs."""
+        """The cases a kidnap pose views, each other one passed over and kept in `unviewable`
+        by its place (summary.json's settings; `kidnap_recovery evaluate` says so): a place the
+        plan counts but the camera cannot view from the band its kidnaps are sampled in (in
+        ipa320's apartment a trigger the map's one-cell wall stub hung on a corner, where the
+        wall it meets hides it) has no recognition to measure, in the random campaign nor with
+        an object covered in the adversarial one, and the other places still have theirs."""
         kept = []
         for case in cases:
-            why = self._unseen(case, self.sim(case.world, campaign), self.band(case))
+            why = self._unseen(case, self.sim(case.world, campaign), self._band_in(campaign, case))
             if why is None:
                 kept.append(case)
                 continue
-            self.unviewable[case.place] = why
+            self.unviewable.setdefault(case.place or case.name, why)
         if not kept:
             raise EvaluationError("no place is in view of any kidnap pose: "
                                   + "; ".join(self.unviewable.values()))
