@@ -1,5 +1,6 @@
 """`kidnap_recovery photograph`: library photos taken with the simulated camera are photos of
 the world's pictures (found by SIFT, the picture's aspect ratio), reproducible for a seed."""
+import dataclasses
 import os
 
 import cv2
@@ -9,7 +10,8 @@ import yaml
 
 from kidnap_recovery.cli import main
 from kidnap_recovery.errors import InputError
-from kidnap_recovery.sim.photograph import DISTANCE_M, distance_range, take
+from kidnap_recovery.sim.photograph import (CRAMPED_STAND_OFF_M, DISTANCE_M, STAND_OFF_M,
+                                            distance_range, take)
 from kidnap_recovery.sim.world import World
 
 from conftest import REPO
@@ -89,6 +91,40 @@ def test_no_room_to_step_back_is_one_clear_error():
     door = next(o for o in world.objects if o.id == "door_w_s")  # across a 3 m corridor
     with pytest.raises(InputError, match=r"objects\[\d+\] \(door_w_s\): no pose 3.4-3.4 m"):
         take(world, door, np.random.default_rng(0), tries=5)
+
+
+def with_shelf(world, y):
+    """Atrium Hall with a shelf along the south wall, y m in front of it (x 1-5): the astronaut
+    at (3.1, 0) is then at the end of a narrow aisle."""
+    return dataclasses.replace(world, segments=np.vstack([world.segments, [[1.0, y, 5.0, y]]]),
+                               segment_colors=np.vstack([world.segment_colors,
+                                                         world.segment_colors[:1]]))
+
+
+def test_in_a_narrow_aisle_a_person_steps_in_with_their_back_to_the_shelf():
+    world = with_shelf(World.load(WORLD), 1.2)
+    astronaut = next(o for o in world.objects if o.id == "SW_astronaut")
+    near, _ = distance_range(astronaut, world.camera)
+    assert near > 1.2 - STAND_OFF_M  # no room to stand where a person usually would
+    photo, (x, y, z), d, _ = take(world, astronaut, np.random.default_rng(0))
+    assert d < near and y <= 1.2 - CRAMPED_STAND_OFF_M + 1e-9
+    assert photo.shape[1] / photo.shape[0] == pytest.approx(1.0, rel=0.02)
+
+
+def test_an_object_nothing_frames_is_said_and_the_others_photographed(tmp_path, capsys):
+    data = yaml.safe_load(open(WORLD))
+    data["walls"].append({"points": [[1.0, 0.5], [5.0, 0.5]]})  # 0.5 m in front of it
+    for o in data["objects"]:
+        if o.get("texture"):
+            o["texture"] = os.path.join(os.path.dirname(WORLD), o["texture"])
+    world = tmp_path / "world.yaml"
+    world.write_text(yaml.safe_dump(data))
+    lib = small_library(tmp_path)
+    assert main(["photograph", "--world", str(world), "--library", lib, "--out",
+                 str(tmp_path / "photos")]) == 2
+    err = capsys.readouterr().err
+    assert "(SW_astronaut): no pose" in err and "1 of 2 objects not photographed (astronaut" in err
+    assert os.listdir(tmp_path / "photos") == ["page.png"]
 
 
 def test_an_object_the_world_does_not_hang_is_refused(tmp_path, capsys):

@@ -5,9 +5,11 @@ photographed as a person would for the library: 1-3 m in front (further if it wo
 the frame), a few degrees off its normal, with the world's light and the camera's effects, then
 rectified by its corners and cropped (sim/photograph.py). The photos are written to the
 library's image paths (or, with --out, into DIR as <object>.png). Triggers and the room marker
-are printed from their files: their library pictures stay those files.
+are printed from their files: their library pictures stay those files. An object no spot in
+front of it frames whole is said on stderr, and the others are still photographed (exit 2).
 """
 import os
+import sys
 
 import cv2
 import numpy as np
@@ -54,8 +56,15 @@ def run(args):
             raise InputError(f"--out {args.out}: cannot create the directory ({e.strerror})") \
                 from None
     sift = cv2.SIFT_create()
+    unframed = []  # each object no spot frames whole: said, and the others still photographed
     for k, (oid, (obj, pattern)) in enumerate(pictures.items()):
-        photo, (x, y, z), d, off = take(world, obj, np.random.default_rng([args.seed, k]), camera)
+        try:
+            photo, (x, y, z), d, off = take(world, obj, np.random.default_rng([args.seed, k]),
+                                            camera)
+        except InputError as e:
+            print(f"kidnap_recovery photograph: {e}", file=sys.stderr)
+            unframed.append(oid)
+            continue
         path = os.path.join(args.out, f"{oid}.png") if args.out else pattern.image
         try:
             ok = cv2.imwrite(path, photo)
@@ -66,4 +75,8 @@ def run(args):
         n = len(sift.detect(cv2.cvtColor(photo, cv2.COLOR_BGR2GRAY)))
         print(f"{oid:22s} from ({x:.2f}, {y:.2f}, {z:.2f}), {d:.2f} m, {off:+.1f} deg off "
               f"axis: {photo.shape[1]}x{photo.shape[0]} px, {n} SIFT keypoints -> {path}")
+    if unframed:
+        raise InputError(f"{args.world}: {len(unframed)} of {len(pictures)} objects not "
+                         f"photographed ({', '.join(unframed)}; above); the others' photos "
+                         "are written")
     return 0
