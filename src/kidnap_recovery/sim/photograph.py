@@ -57,9 +57,10 @@ def take(world, obj, rng, camera=None, tries=50):
     cam = camera or world.camera
     near, far = distance_range(obj, cam)
     shot = _shoot(world, obj, rng, cam, (near, far), STAND_OFF_M, tries)
+    if shot is not None:
+        return shot
     cramped = min(near, max(NEAREST_M, _extent(obj, cam) / CRAMPED_FILL))
-    if shot is None:
-        shot = _shoot(world, obj, rng, cam, (cramped, far), CRAMPED_STAND_OFF_M, tries)
+    shot = _shoot(world, obj, rng, cam, (cramped, far), CRAMPED_STAND_OFF_M, tries)
     if shot is None:
         raise InputError(f"{world.source}: objects[{world.objects.index(obj)}] ({obj.id}): no "
                          f"pose {near:.1f}-{far:.1f} m in front of it sees it whole, nor "
