@@ -1,4 +1,6 @@
-<!-- Kidnapped-robot recovery in Broun Hall (the thesis's test area, §4.1).
+<!-- Kidnapped-robot recovery in Broun Hall (the thesis's test area, §4.1), or in any building
+     given its world, library and map (atrium_hall.launch and broun_hall_marked.launch set them
+     to the other shipped buildings; yours: README, "On your robot, in your building").
      sim:=true   the simulated TurtleBot (simulator, map server) - no hardware needed;
      sim:=false  the robot: urg_node (Hokuyo), usb_cam (the USB camera), the map server and the
                  sensors' mounts, as the thesis's Figure 19; the base driver (odom ->
@@ -18,7 +20,7 @@
   <arg name="world" default="$(find kidnap_recovery)/config/broun_hall/world.yaml" doc="simulated world (sim:=true)"/>
   <arg name="pose_model" default="pnp" doc="pnp | thesis: how the pose is computed from the trigger marker"/>
   <arg name="publish_tf" default="false" doc="the recovery node publishes map->odom (only without a localizer owning it)"/>
-  <arg name="demo" default="false" doc="run the scripted kidnapping (start lost, recover, kidnap, recover) and exit"/>
+  <arg name="demo" default="false" doc="run the scripted kidnapping (start lost, recover, kidnapped twice: the world's robot.kidnaps, or two drawn from it) and exit"/>
   <arg name="seed" default="-1" doc="simulator seed (-1: a fresh one)"/>
   <arg name="camera_rate" default="10" doc="camera frames per second (the simulator's, or usb_cam framerate)"/>
   <arg name="image_width" default="1280" doc="camera video mode width; 1920 (with image_height 1080) recognises more from beyond 9 m (README); sim:=false needs a camera_info_url calibrated in that mode"/>
@@ -112,7 +114,11 @@
   </node>
 
   <node if="$(arg demo)" pkg="kidnap_recovery" type="kidnap_demo" name="kidnap_demo"
-        output="screen" required="true"/>
+        output="screen" required="true">
+    <param name="world" value="$(arg world)"/>
+    <param name="map" value="$(arg map)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find kidnap_recovery)/rviz/broun_hall.rviz"/>

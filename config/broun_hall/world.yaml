@@ -92,6 +92,11 @@ objects:
   - {id: hall_door_29, color: [128, 92, 60], x: 16.75, y: 13, z: 1.0, yaw: 3.1415927, width: 0.86, height: 2.0}
 robot:
   start: {x: 6.5, y: 1.5, yaw: 3.14159265}   # south hallway, facing place A 6.5 m away
+  # the scripted demo's kidnaps (demo:=true): it turns until it sees place D; then the scan
+  # there looks like where it was, so the camera has to notice
+  kidnaps:
+    - {label: "kidnapped to the east hallway, facing the wall", x: 28.5, y: 14.5, yaw: 0.0}
+    - {label: "kidnapped to the cross hallway, facing place E", x: 15.0, y: 12.0, yaw: 1.57079633}
   max_v: 0.7          # m/s, TurtleBot 2 (Kobuki)
   max_w: 3.14159265   # rad/s
   odometry: {trans_per_trans: 4.0e-4, trans_per_rot: 1.0e-4, rot_per_rot: 4.0e-4,

@@ -167,7 +167,6 @@ marking:
     objects: [fiducial_1, poster_3]
     fiducials_added: []
     at: [2.225, 1.525]
-    min_distance: null
     total_distance: 0.0
     covers: 11504
   - id: G

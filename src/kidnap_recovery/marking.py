@@ -368,12 +368,15 @@ class MarkingReport:
 
     def to_dict(self):
         def r(x):
-            return None if x is None else round(float(x), 4)
+            return round(float(x), 4)
+
+        def known(**fields):  # a ROS parameter cannot be null (the node's library is loaded
+            return {k: r(v) for k, v in fields.items() if v is not None}  # as parameters)
 
         return {
             "places": [{"id": p.id, "kind": p.kind, "objects": list(p.objects),
                         "fiducials_added": list(p.fiducials_added),
-                        "at": [r(p.at[0]), r(p.at[1])], "min_distance": r(p.min_distance),
+                        "at": [r(p.at[0]), r(p.at[1])], **known(min_distance=p.min_distance),
                         "total_distance": r(p.total_distance), "covers": p.covers,
                         **({} if p.distance_m is None else
                            {"distance_m": [r(p.distance_m[0]), r(p.distance_m[1])]})}
@@ -381,7 +384,7 @@ class MarkingReport:
             "fiducials_used": list(self.fiducials_used),
             "free_cells": self.free_cells, "covered_cells": self.covered_cells,
             "coverage": r(self.coverage),
-            "min_distance": r(self.min_distance), "mean_distance": r(self.mean_distance),
+            **known(min_distance=self.min_distance, mean_distance=self.mean_distance),
             "uncovered": dict(self.uncovered),
             "uncovered_examples": {k: [[r(x), r(y)] for x, y in v]
                                    for k, v in self.uncovered_examples.items()},

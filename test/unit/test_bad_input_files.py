@@ -19,6 +19,7 @@ from kidnap_recovery.calibration import ThesisCalibration
 from kidnap_recovery.camera import CameraModel
 from kidnap_recovery.cli import build_parser
 from kidnap_recovery.commands.vote import load_reports
+from kidnap_recovery.evaluation.demo import demo_kidnaps
 from kidnap_recovery.errors import InputError
 from kidnap_recovery.evaluation.realistic import PROFILES_FILE, load_profiles
 from kidnap_recovery.gridmap import FREE, OCCUPIED, GridMap
@@ -375,3 +376,25 @@ def test_a_closed_door_is_a_wall(tmp_path):
     assert tuple(closed.segments[-1]) == closed.doors[0].leaf
     r, c = closed.to_gridmap().world_to_cell(27.0, 12.0)
     assert closed.to_gridmap().data[r, c] == OCCUPIED != open_.to_gridmap().data[r, c]
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["robot"].update(kidnaps={"x": 1}), r"robot.kidnaps: expected a list of poses"),
+    (lambda d: d["robot"]["kidnaps"][0].pop("yaw"), r"robot.kidnaps\[0\].yaw: missing"),
+    (lambda d: d["robot"]["kidnaps"][1].update(x="east"), r"robot.kidnaps\[1\].x: expected a "),
+    (lambda d: d["robot"]["kidnaps"][0].update(label=3), r"robot.kidnaps\[0\].label: expected a "),
+    (lambda d: d["robot"]["kidnaps"][0].update(z=1), r"robot.kidnaps\[0\].z: unknown key"),
+], ids=["not-a-list", "no-yaw", "coordinate", "label", "unknown"])
+def test_bad_demo_kidnaps(tmp_path, edit, message):
+    """The demo's kidnaps (robot.kidnaps), each mistake once."""
+    with pytest.raises(InputError, match=message):
+        World.load(_edited_world(tmp_path, edit))
+
+
+def test_a_demo_kidnap_off_the_floor_names_it(tmp_path):
+    world = World.load(_edited_world(
+        tmp_path, lambda d: d["robot"]["kidnaps"][1].update(x=0.1, y=1.5)))  # against A's wall
+    with pytest.raises(InputError) as e:
+        demo_kidnaps(world)
+    assert str(e.value).startswith(f"{world.source}: robot.kidnaps[1]: (0.1, 1.5) is not free floor")
+    assert "\n" not in str(e.value)

@@ -187,3 +187,38 @@ def test_each_robot_node_resolves_to_an_executable(node, package, node_type):
     out = roslaunch_cli("--args", node, "kidnap_recovery", "broun_hall.launch", "sim:=false",
                         "localizer:=amcl", "map_server:=ros")
     assert out.returncode == 0 and node_type in out.stdout, out.stdout + out.stderr
+
+
+# the launch files that start broun_hall.launch in another shipped building: its folder, library
+BUILDING_LAUNCHES = {"atrium_hall.launch": ("atrium_hall", "library.yaml"),
+                     "broun_hall_marked.launch": ("broun_hall_marked", "world_library.yaml")}
+
+
+@pytest.mark.parametrize("name", sorted(BUILDING_LAUNCHES))
+def test_a_building_launch_file_runs_everything_in_its_building(name):
+    folder, library = BUILDING_LAUNCHES[name]
+    base = os.path.realpath(os.path.join(REPO, "config", folder))
+    params = {k: p.value for k, p in load(os.path.join(LAUNCH, name), ["demo:=true"]).params.items()}
+
+    def path(key):
+        return os.path.realpath(params[key])
+    assert path("/simulator/world") == path("/kidnap_demo/world") == f"{base}/world.yaml"
+    assert path("/simulator/map") == path("/kidnap_demo/map") == f"{base}/map.yaml"
+    assert path("/kidnap_recovery/library_dir") == base
+    with open(os.path.join(base, library)) as f:
+        assert params["/kidnap_recovery/library/name"] == yaml.safe_load(f)["name"]
+
+
+@pytest.mark.parametrize("name", LAUNCH_FILES)
+def test_no_parameter_is_null(name):
+    """roslaunch cannot set a null parameter (XML-RPC has none): a library with `key: null`
+    stopped the launch before any node started (the marking planner wrote min_distance: null)."""
+    def nulls(value, key):
+        if isinstance(value, dict):
+            return [n for k, v in value.items() for n in nulls(v, f"{key}/{k}")]
+        if isinstance(value, list):
+            return [n for i, v in enumerate(value) for n in nulls(v, f"{key}[{i}]")]
+        return [key] if value is None else []
+    for argv in combinations(os.path.join(LAUNCH, name)):
+        cfg = load(os.path.join(LAUNCH, name), argv)
+        assert [n for k, p in cfg.params.items() for n in nulls(p.value, k)] == [], argv

@@ -248,6 +248,11 @@ def test_corridor_distinct_objects_need_no_fiducial(tmp_path):
     back = Library.load(str(path), check_images=False)
     assert list(back.places) == [p.id for p in m.report.places]
     assert back.extra["marking"]["fiducials_used"] == []
+    # the first place of a branch has no distance to the places before it: left out, not null
+    # (roslaunch cannot set a null parameter, and the node's library is loaded as parameters)
+    assert m.report.places[0].min_distance is None
+    assert "min_distance" not in back.extra["marking"]["places"][0]
+    assert "null" not in path.read_text()
 
 
 def test_a_choice_goes_to_the_candidate_without_a_poor_object():

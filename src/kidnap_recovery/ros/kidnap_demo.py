@@ -1,9 +1,14 @@
 """The scripted kidnapping of `roslaunch kidnap_recovery broun_hall.launch demo:=true`.
 
-The simulated robot starts lost and recovers; it is then kidnapped twice (once facing a wall, so
-that it has to turn to find a trigger, once facing a place) and recovers each time on its own.
-Each result is printed with its error against the simulator's ground truth, then the localizer's
-error once it has refined the pose. Exits 0 when every recovery succeeded within its limits.
+The simulated robot starts lost and recovers; it is then kidnapped twice (once facing away from
+every trigger, so that it has to turn to find one, once facing a place) and recovers each time
+on its own: to the world's `robot.kidnaps`, or to two poses drawn from the world
+(evaluation/demo.py). Each result is printed with its error against the simulator's ground
+truth, then the localizer's error once it has refined the pose. Exits 0 when every recovery
+succeeded within its limits, 2 on a world or map it cannot kidnap in.
+
+Parameters: ~world (the simulator's world file), ~map (the map_server YAML the robot localizes
+against; default the world's own), ~seed (of the drawn kidnaps; -1: a fresh one).
 """
 import json
 import math
@@ -15,21 +20,21 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from ..errors import InputError
+from ..evaluation.demo import demo_kidnaps
+from ..gridmap import GridMap
 from ..pose2d import wrap
+from ..sim.world import World
 from .conversions import pose_from_xy_yaw, xy_yaw_from_pose
 
-# (label, kidnap pose or None for the start pose)
-SCENARIO = [
-    ("start-up, lost", None),
-    ("kidnapped to the east hallway, facing the wall", (28.5, 14.5, 0.0)),
-    ("kidnapped to the cross hallway, facing place E", (15.0, 12.0, math.pi / 2)),
-]
 POSE_LIMIT = (0.5, math.radians(5.0))  # what /initialpose must be within (m, rad)
 SETTLE = 8.0  # s the localizer gets to refine the pose
 
 
 class Demo:
-    def __init__(self):
+    def __init__(self, scenario):
+        """scenario: [(label, kidnap pose (x, y, yaw), or None for the start pose)]."""
+        self.scenario = scenario
         self.truth = self.localizer_pose = None
         self.results = []
         rospy.Subscriber("simulator/ground_truth", Odometry, self._on_truth, queue_size=1)
@@ -62,7 +67,7 @@ class Demo:
         ok = True
         while self.truth is None and not rospy.is_shutdown():
             rospy.sleep(0.1)
-        for label, pose in SCENARIO:
+        for label, pose in self.scenario:
             since = len(self.results)
             t0 = rospy.Time.now()
             if pose is not None:
@@ -102,6 +107,24 @@ class Demo:
         return dist <= POSE_LIMIT[0] and ang <= POSE_LIMIT[1]
 
 
+def scenario():
+    """The start, then the kidnaps of the world and map the parameters name."""
+    seed = rospy.get_param("~seed", -1)
+    map_path = rospy.get_param("~map", "")
+    world_path = rospy.get_param("~world", "")
+    if not world_path:
+        raise InputError("~world is not set: the simulator's world file")
+    world = World.load(world_path)
+    gridmap = GridMap.load(map_path) if map_path else None
+    return [("start-up, lost", None)] + demo_kidnaps(world, gridmap,
+                                                     None if seed < 0 else seed)
+
+
 def main():
     rospy.init_node("kidnap_demo")
-    sys.exit(0 if Demo().run() else 1)
+    try:
+        demo = Demo(scenario())
+    except InputError as e:
+        rospy.logfatal(f"kidnap_demo: {e}")
+        sys.exit(2)
+    sys.exit(0 if demo.run() else 1)

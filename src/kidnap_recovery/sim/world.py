@@ -109,6 +109,9 @@ class World:
     floor_bgr: Tuple[int, int, int] = (120, 130, 138)
     ceiling_bgr: Tuple[int, int, int] = (235, 238, 240)
     doors: Tuple[Door, ...] = ()  # the closed ones' leaves are in segments
+    # the scripted demo's kidnaps (label, (x, y, yaw)); none: the demo draws its own
+    # (evaluation/demo.py)
+    kidnaps: Tuple[Tuple[str, Tuple[float, float, float]], ...] = ()
 
     @classmethod
     def load(cls, path):
@@ -227,9 +230,9 @@ class _Parser(yamlfile.Checker):
         objects = self.objects(data.get("objects") or [])
         rooms = self.rooms(data["rooms"])
         robot = self.mapping(data["robot"], "robot", required=("start",),
-                             optional=("max_v", "max_w", "odometry"))
-        start = self.mapping(robot["start"], "robot.start", required=("x", "y", "yaw"))
-        start = tuple(self.number(start[k], f"robot.start.{k}") for k in ("x", "y", "yaw"))
+                             optional=("max_v", "max_w", "odometry", "kidnaps"))
+        start = self.pose(robot["start"], "robot.start")
+        kidnaps = self.kidnaps(robot.get("kidnaps") or [])
         odometry = OdometryNoise(**self.fields(robot.get("odometry"), "robot.odometry",
                                                tuple(OdometryNoise.__dataclass_fields__)))
         camera, sensor, mount, rate, effects = self.camera(data.get("camera") or {})
@@ -251,10 +254,27 @@ class _Parser(yamlfile.Checker):
                      wall_height=wall_height, segments=segments, segment_colors=colors,
                      objects=objects, rooms=rooms, start=start, camera=camera, sensor=sensor,
                      camera_mount=mount, camera_rate=rate, effects=effects, laser=laser,
-                     odometry=odometry, doors=doors,
+                     odometry=odometry, doors=doors, kidnaps=kidnaps,
                      max_v=self.number(robot.get("max_v", 0.7), "robot.max_v", positive=True),
                      max_w=self.number(robot.get("max_w", math.pi), "robot.max_w", positive=True),
                      **extra)
+
+    def pose(self, value, key, optional=()):
+        pose = self.mapping(value, key, required=("x", "y", "yaw"), optional=optional)
+        return tuple(self.number(pose[k], f"{key}.{k}") for k in ("x", "y", "yaw"))
+
+    def kidnaps(self, kidnaps):
+        if not isinstance(kidnaps, list):
+            self.fail("robot.kidnaps", f"expected a list of poses, got {yamlfile.kind(kidnaps)}")
+        out = []
+        for i, k in enumerate(kidnaps):
+            key = f"robot.kidnaps[{i}]"
+            pose = self.pose(k, key, optional=("label",))
+            label = k.get("label", f"kidnapped to ({pose[0]:g}, {pose[1]:g})")
+            if not isinstance(label, str):
+                self.fail(f"{key}.label", f"expected a text, got {shown(label)}")
+            out.append((label, pose))
+        return tuple(out)
 
     def walls(self, walls, default_color):
         if not isinstance(walls, list) or not walls:
