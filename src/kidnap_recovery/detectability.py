@@ -42,6 +42,7 @@ TRIALS = 3
 FOCAL_PX = 1000.0
 PREDICTION_ERROR_PX = 1.5  # the predicted outline's error at 2-10 m (test_prediction.py)
 PRINT_JPEG_QUALITY = 88  # a camera's JPEG: the photo's second pass (module docstring)
+TRIGGER_MAX_M = 40.0  # trigger_reach looks no further
 CACHE_SUFFIX = ".detectability.json"
 VERSION = 6  # bump when the measurement changes: every cache entry goes stale
 
@@ -77,6 +78,59 @@ def as_printed(photo, rng):
     return cv2.imdecode(jpeg, cv2.IMREAD_GRAYSCALE)
 
 
+def _printed_on_wall(photo, quad, size, rng):
+    """A frame `size` (w, h) px of a mottled wall with the print of `photo` at `quad` (its
+    corners TL TR BR BL in the frame), blurred and noisy as a camera's."""
+    frame = _wall(rng, *size)
+    ph, pw = photo.shape
+    src = np.float32([[-0.5, -0.5], [pw - 0.5, -0.5], [pw - 0.5, ph - 0.5], [-0.5, ph - 0.5]])
+    warp = cv2.getPerspectiveTransform(src, np.asarray(quad, np.float32))
+    shown = cv2.warpPerspective(as_printed(photo, rng), warp, size, flags=cv2.INTER_AREA)
+    mask = cv2.warpPerspective(np.full_like(photo, 255), warp, size) > 127
+    frame[mask] = shown[mask]
+    frame = cv2.GaussianBlur(frame, (0, 0), 0.7)
+    return np.clip(frame + rng.normal(0, 2.5, frame.shape), 0, 255).astype(np.uint8)
+
+
+def trigger_reach(pattern, camera, seed=0):
+    """How far (m, to half a metre) a trigger `pattern` is still found head-on by the trigger
+    detector (matching.TriggerDetector) in at least half of TRIALS frames of `camera` (its size
+    and focal length): its print on a mottled wall as the objects' views show theirs, near the
+    frame's centre; from where it fills half the frame outwards, a metre at a time, then the half
+    metre past the last distance found. Without the world's light, people or other pictures in
+    the frame, so an upper bound: Broun Hall's trigger 8.5 / 13 / 20 m at 640x480 / 1280x720 /
+    1920x1080 of the C920, and in the simulated marked Broun Hall at 1280x720 every trigger the
+    ideal campaign missed (seeds 1-5 x 200) was 12.7-13.8 m away. 0: not found even there."""
+    from .matching import TriggerDetector
+
+    detector = TriggerDetector([pattern])
+    photo = read_gray(pattern.image)
+    rng = np.random.default_rng([seed, int(_key(pattern)[:8], 16)])
+
+    def found_at(d):
+        w, h = camera.fx * pattern.width / d, camera.fy * pattern.height / d
+        found = 0
+        for _ in range(TRIALS):
+            cx = camera.width * (0.5 + rng.uniform(-0.15, 0.15))
+            cy = camera.height * (0.5 + rng.uniform(-0.15, 0.15))
+            quad = [[cx - w / 2, cy - h / 2], [cx + w / 2, cy - h / 2],
+                    [cx + w / 2, cy + h / 2], [cx - w / 2, cy + h / 2]]
+            frame = _printed_on_wall(photo, quad, (camera.width, camera.height), rng)
+            found += any(t.id == pattern.id for t in detector.detect(frame))
+        return found >= TRIALS / 2
+
+    # nearer than where it fills half the frame the detector's largest pattern scale no longer
+    # covers it, and the far limit is the question
+    d = math.ceil(2 * max(camera.fx * pattern.width / camera.width,
+                          camera.fy * pattern.height / camera.height))
+    reach = 0.0
+    while d <= TRIGGER_MAX_M and found_at(d):
+        reach, d = float(d), d + 1
+    if reach and found_at(reach + 0.5):
+        reach += 0.5
+    return reach
+
+
 def _view(oid, photo, size_m, size_px, angle, rng):
     """A frame of the photo's print seen at `angle` (rad), size_px across, and the view
     predicted for it (with a small error)."""
@@ -88,15 +142,7 @@ def _view(oid, photo, size_m, size_px, angle, rng):
     pts = np.column_stack([corners_m[:, 0] * c, corners_m[:, 1], distance + corners_m[:, 0] * s])
     side = int(2.5 * size_px * max(w_m, h_m) / math.sqrt(w_m * h_m)) + 64
     quad = FOCAL_PX * pts[:, :2] / pts[:, 2:] + side / 2
-    frame = _wall(rng, side, side)
-    ph, pw = photo.shape
-    src = np.float32([[-0.5, -0.5], [pw - 0.5, -0.5], [pw - 0.5, ph - 0.5], [-0.5, ph - 0.5]])
-    warp = cv2.getPerspectiveTransform(src, quad.astype(np.float32))
-    shown = cv2.warpPerspective(as_printed(photo, rng), warp, (side, side), flags=cv2.INTER_AREA)
-    mask = cv2.warpPerspective(np.full_like(photo, 255), warp, (side, side)) > 127
-    frame[mask] = shown[mask]
-    frame = cv2.GaussianBlur(frame, (0, 0), 0.7)
-    frame = np.clip(frame + rng.normal(0, 2.5, frame.shape), 0, 255).astype(np.uint8)
+    frame = _printed_on_wall(photo, quad, (side, side), rng)
     guess = quad + rng.normal(0, PREDICTION_ERROR_PX, quad.shape)
     wall_to_px = cv2.getPerspectiveTransform(corners_m.astype(np.float32),
                                              guess.astype(np.float32))

@@ -156,3 +156,16 @@ def test_the_vote_tests_first_the_objects_the_frame_shows():
     assert r.place is not None and r.place.id == "K"
     assert [s.object for s in r.vote.steps][:1] in (["notice_board"], ["fire_extinguisher"])
     assert r.vote.tested <= 2
+
+
+@pytest.mark.parametrize("far, warned", [(14, True), (12, False)])
+def test_mark_warns_when_the_plan_promises_more_than_the_trigger_gives(tmp_path, capsys, far,
+                                                                         warned):
+    """The shipped plan's --fov 1.8,14 promises each place 14 m; the trigger is found head-on
+    up to 13 m at 1280x720 (detectability.trigger_reach)."""
+    assert main(["mark", "--map", MAP, "--candidates", CANDIDATES, "--fov", f"1.8,{far}",
+                 "--threshold", "0.6", "--start", "2.2,1.5", "--reach",
+                 "-o", str(tmp_path / "library.yaml")]) == 0
+    out = capsys.readouterr().out
+    assert (f"warning: --fov's far end {far} m is beyond the 13 m at which the trigger "
+            "'trigger' is still found head-on" in out) == warned, out

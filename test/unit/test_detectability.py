@@ -11,7 +11,8 @@ import yaml
 
 from conftest import REPO
 from kidnap_recovery import detectability
-from kidnap_recovery.detectability import Detectability
+from kidnap_recovery.camera import CameraModel
+from kidnap_recovery.detectability import Detectability, trigger_reach
 from kidnap_recovery.library import Library
 from kidnap_recovery.matching import ObjectMatcher
 from kidnap_recovery.recognition import Recognizer
@@ -115,3 +116,14 @@ def test_second_look_finds_the_place_whose_own_object_came_last():
     second = Recognizer._second_look(rec, places, order, vote, reports,
                                      SimpleNamespace(test=test, sighting=None))
     assert second["place"] == "P1" and [r.object for r in reports] == ["e"]
+
+
+def test_a_trigger_is_found_as_far_as_the_simulated_campaigns_find_it(lib):
+    """Broun Hall's trigger at the C920's 1280x720: every trigger the marked building's ideal
+    campaign missed (seeds 1-5 x 200) was 12.7-13.8 m away, every one nearer was found; at
+    640x480, half the focal length, about half as far."""
+    trigger = lib.triggers["trigger"]
+    hd = trigger_reach(trigger, CameraModel.from_sensor_geometry(width=1280, height=720))
+    vga = trigger_reach(trigger, CameraModel.from_sensor_geometry(width=640, height=480))
+    assert 12.5 <= hd <= 14.0
+    assert 0.5 * hd - 1.0 <= vga <= 0.5 * hd + 2.0

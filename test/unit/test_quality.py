@@ -66,6 +66,9 @@ def test_a_place_of_one_object_is_warned_of(capsys):
     print_findability({"objects": {"poster": {"keypoints": 900, "reach_m": 9.0,
                                               "max_angle_deg": 60, "warning": None}},
                        "without_weakest": {"P": {"weakest": "poster", "told_apart": False}},
-                       "lookalikes": [], "one_picture": ["P"], "proposed_order": ["poster"]})
+                       "lookalikes": [], "one_picture": ["P"], "proposed_order": ["poster"],
+                       "triggers": {"trigger": 13.0, "exit_sign": 8.5}})
     out = capsys.readouterr().out
     assert "warning: place P has one object: a stray trigger beside a copy of its picture" in out
+    assert "triggers: found head-on up to (m; detectability.trigger_reach): trigger 13, " \
+        "exit_sign 8.5" in out

@@ -124,7 +124,7 @@ def findability(lib, camera_file):
     """The quality report's figures (quality.py) as plain data."""
     from .. import quality
     from ..camera import CameraModel
-    from ..detectability import Detectability
+    from ..detectability import Detectability, trigger_reach
     from ..matching import ObjectMatcher
 
     camera = CameraModel.load_yaml(camera_file) if camera_file else \
@@ -134,6 +134,7 @@ def findability(lib, camera_file):
                                      camera.fx)
     apart = quality.told_apart_without_weakest(lib, figures)
     return {"objects": figures,
+            "triggers": {t: trigger_reach(p, camera) for t, p in lib.triggers.items()},
             "without_weakest": {p: {"weakest": w, "told_apart": ok} for p, (w, ok) in
                                 apart.items()},
             "lookalikes": [list(pair) for pair in quality.lookalikes(lib, matcher)],
@@ -160,3 +161,5 @@ def print_findability(f):
     for p in f["one_picture"]:
         print(f"warning: {one_picture_warning(p)}")
     print(f"proposed voting order (most telling first): {', '.join(f['proposed_order'])}")
+    print("triggers: found head-on up to (m; detectability.trigger_reach): " + ", ".join(
+        f"{t} {r:g}" for t, r in f["triggers"].items()))

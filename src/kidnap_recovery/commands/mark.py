@@ -7,6 +7,8 @@ import sys
 
 import numpy as np
 
+from ..camera import CameraModel
+from ..detectability import trigger_reach
 from ..errors import InputError
 from ..gridmap import GridMap
 from ..matching import TRIGGER_MAX_OFF_AXIS_DEG
@@ -65,8 +67,14 @@ def run(args):
     grid = GridMap.load(args.map)
     cands = Candidates.load(args.candidates)
     fov = FieldOfView(args.fov[0], args.fov[1], math.radians(args.angle))
-    figures = (object_figures(cands, args.camera) if args.prefer_detectable or args.reach
-               else {})
+    camera = (CameraModel.load_yaml(args.camera) if args.camera
+              else CameraModel.from_sensor_geometry())
+    figures = (object_figures(cands, camera) if args.prefer_detectable or args.reach else {})
+    # the trigger's own reach, which --fov's far end should not pass (the places' bands promise it)
+    # (of those with a picture: `world` draws the others)
+    reaches = {t: trigger_reach(p, camera) for t, p in cands.triggers.items()
+               if args.reach and p.image is not None}
+    beyond = {t: r for t, r in reaches.items() if args.fov[1] > r}
     poor = ({o: f["warning"] for o, f in figures.items() if f["warning"]}
             if args.prefer_detectable else {})
     reach = {o: f["reach_m"] for o, f in figures.items()} if args.reach else None
@@ -113,6 +121,11 @@ def run(args):
             print(f"room {room}: no place chosen")
     for warning in poor.values():
         print(f"warning: {warning}")
+    for tid, reach in beyond.items():
+        print(f"warning: --fov's far end {args.fov[1]:g} m is beyond the {reach:g} m at which "
+              f"the trigger '{tid}' is still found head-on (fx {camera.fx:.0f} px): the places' "
+              f"distance bands promise more than the camera gives; --fov {args.fov[0]:g},"
+              f"{reach:g} promises what it gives")
     from ..quality import one_picture_places, one_picture_warning
     for p in m.library.places.values():
         held = [o for o in p.objects if o in poor]
@@ -124,19 +137,16 @@ def run(args):
     return 0
 
 
-def object_figures(cands, camera_file):
+def object_figures(cands, camera):
     """object id -> the quality report's figures (keypoints, reach_m, max_angle_deg, warning)
     for the candidates' objects and fiducials with a picture (their detectability cached beside
-    the candidates file)."""
+    the candidates file), seen by `camera` (a CameraModel)."""
     from types import SimpleNamespace
 
     from .. import quality
-    from ..camera import CameraModel
     from ..detectability import Detectability
     from ..matching import ObjectMatcher
 
-    camera = (CameraModel.load_yaml(camera_file) if camera_file
-              else CameraModel.from_sensor_geometry())
     pictured = SimpleNamespace(
         objects={o: p for o, p in {**cands.objects, **cands.fiducials}.items()
                  if p.image is not None},
