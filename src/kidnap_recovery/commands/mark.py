@@ -70,11 +70,11 @@ def run(args):
     camera = (CameraModel.load_yaml(args.camera) if args.camera
               else CameraModel.from_sensor_geometry())
     figures = (object_figures(cands, camera) if args.prefer_detectable or args.reach else {})
-    # the trigger's own reach, which --fov's far end should not pass (the places' bands promise it)
-    # (of those with a picture: `world` draws the others)
-    reaches = {t: trigger_reach(p, camera) for t, p in cands.triggers.items()
-               if args.reach and p.image is not None}
-    beyond = {t: r for t, r in reaches.items() if args.fov[1] > r}
+    # the triggers' own reach, which --fov's far end should not pass as the places' bands promise
+    # it (those with a picture: `world` draws the others)
+    trigger_reaches = {t: trigger_reach(p, camera) for t, p in cands.triggers.items()
+                       if args.reach and p.image is not None}
+    beyond = {t: r for t, r in trigger_reaches.items() if args.fov[1] > r}
     poor = ({o: f["warning"] for o, f in figures.items() if f["warning"]}
             if args.prefer_detectable else {})
     reach = {o: f["reach_m"] for o, f in figures.items()} if args.reach else None
@@ -121,11 +121,11 @@ def run(args):
             print(f"room {room}: no place chosen")
     for warning in poor.values():
         print(f"warning: {warning}")
-    for tid, reach in beyond.items():
-        print(f"warning: --fov's far end {args.fov[1]:g} m is beyond the {reach:g} m at which "
+    for tid, far in beyond.items():
+        print(f"warning: --fov's far end {args.fov[1]:g} m is beyond the {far:g} m at which "
               f"the trigger '{tid}' is still found head-on (fx {camera.fx:.0f} px): the places' "
               f"distance bands promise more than the camera gives; --fov {args.fov[0]:g},"
-              f"{reach:g} promises what it gives")
+              f"{far:g} promises what it gives")
     from ..quality import one_picture_places, one_picture_warning
     for p in m.library.places.values():
         held = [o for o in p.objects if o in poor]
