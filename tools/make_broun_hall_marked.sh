@@ -4,10 +4,8 @@
 # objects in the building (world.yaml, world_library.yaml, generated pictures in textures/),
 # and the proposed objects are photographed there with the simulated camera (images/).
 # Deterministic. The field of view, and --reach (a place covers the cells that see its trigger
-# and each of its objects within the range SIFT matches it): docs/marking.md "A building the
-# planner marked". The shipped library.yaml and world_library.yaml predate the `marking` record's
-# per-place distances (distance_m) and this release's reach figures: a run adds those and changes
-# nothing else (README, "The marked building at the distances its plan promised").
+# within the range ORB finds it, 13 m at 1280x720, and each of its objects within the range
+# SIFT matches it): docs/marking.md "A building the planner marked".
 set -e
 cd "$(dirname "$0")/../config/broun_hall_marked"
 rm -rf images textures

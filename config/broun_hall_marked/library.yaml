@@ -121,16 +121,16 @@ places:
     kind: hallway
     marker: {x: 28.5, y: 20.0, yaw: -1.57079633, z: 0.8}
     objects: [poster_1, water_fountain]
-  J:
-    trigger: trigger
-    kind: hallway
-    marker: {x: 30.0, y: 18.5, yaw: 3.14159265, z: 0.8}
-    objects: [poster_3, calendar]
   M4:
     trigger: trigger
     kind: hallway
     marker: {x: 16.68, y: 17.0, yaw: 1.57079633, z: 0.8}
     objects: [calendar, map_board]
+  J:
+    trigger: trigger
+    kind: hallway
+    marker: {x: 30.0, y: 18.5, yaw: 3.14159265, z: 0.8}
+    objects: [poster_3, calendar]
   F:
     trigger: trigger
     kind: room
@@ -159,8 +159,9 @@ marking:
   angle_deg: 50.0
   threshold: 0.6
   start: [2.2, 1.5]
-  reach: {chair_2: 20.5, door: 13.7, fiducial_1: 12.2, fire_extinguisher: 15.1, poster_1: 21.8,
-    poster_2: 10.9, road_block: 14.1, turtlebot: 8.7}
+  reach: {chair_2: 13.7, door: 13.7, fiducial_1: 12.2, fire_extinguisher: 10.1, poster_1: 14.6,
+    poster_2: 14.6, road_block: 14.1, turtlebot: 8.7}
+  trigger_reach: {trigger: 13.0}
   places:
   - id: A
     kind: hallway
@@ -168,7 +169,8 @@ marking:
     fiducials_added: []
     at: [2.225, 1.525]
     total_distance: 0.0
-    covers: 11504
+    covers: 11505
+    distance_m: [1.8, 12.2]
   - id: G
     kind: hallway
     objects: [poster_3, timetable]
@@ -176,7 +178,8 @@ marking:
     at: [1.825, 1.925]
     min_distance: 0.6667
     total_distance: 0.6667
-    covers: 12821
+    covers: 11822
+    distance_m: [1.8, 13.0]
   - id: L1
     kind: hallway
     objects: [water_fountain, clock]
@@ -185,6 +188,7 @@ marking:
     min_distance: 1.0
     total_distance: 2.0
     covers: 1786
+    distance_m: [1.8, 13.0]
   - id: M1
     kind: hallway
     objects: [first_aid_kit, map_board]
@@ -193,6 +197,7 @@ marking:
     min_distance: 1.0
     total_distance: 3.0
     covers: 1739
+    distance_m: [1.8, 13.0]
   - id: C
     kind: hallway
     objects: [door, whiteboard]
@@ -200,7 +205,8 @@ marking:
     at: [-0.025, 9.775]
     min_distance: 1.0
     total_distance: 4.0
-    covers: 7614
+    covers: 7526
+    distance_m: [1.8, 13.0]
   - id: K
     kind: hallway
     objects: [notice_board, fire_extinguisher]
@@ -208,7 +214,8 @@ marking:
     at: [12.925, 2.775]
     min_distance: 1.0
     total_distance: 5.0
-    covers: 13142
+    covers: 9070
+    distance_m: [1.8, 10.1]
   - id: M2
     kind: hallway
     objects: [calendar, wet_floor_sign]
@@ -217,6 +224,7 @@ marking:
     min_distance: 1.0
     total_distance: 6.0
     covers: 1756
+    distance_m: [1.8, 13.0]
   - id: I
     kind: hallway
     objects: [calendar, notice_board]
@@ -224,7 +232,8 @@ marking:
     at: [2.775, 15.225]
     min_distance: 0.6667
     total_distance: 6.3333
-    covers: 11184
+    covers: 10502
+    distance_m: [1.8, 13.0]
   - id: L5
     kind: hallway
     objects: [bench, painting]
@@ -233,6 +242,7 @@ marking:
     min_distance: 1.0
     total_distance: 8.0
     covers: 1224
+    distance_m: [1.8, 13.0]
   - id: N2
     kind: hallway
     objects: [desk, road_block]
@@ -241,6 +251,7 @@ marking:
     min_distance: 1.0
     total_distance: 9.0
     covers: 1328
+    distance_m: [1.8, 13.0]
   - id: L6
     kind: hallway
     objects: [first_aid_kit, wet_floor_sign]
@@ -249,6 +260,7 @@ marking:
     min_distance: 0.6667
     total_distance: 9.3333
     covers: 1793
+    distance_m: [1.8, 13.0]
   - id: B
     kind: hallway
     objects: [poster_3, fire_extinguisher, door]
@@ -256,7 +268,8 @@ marking:
     at: [21.175, 1.225]
     min_distance: 0.75
     total_distance: 10.0
-    covers: 6608
+    covers: 6198
+    distance_m: [1.8, 10.1]
   - id: N1
     kind: hallway
     objects: [timetable, whiteboard]
@@ -265,14 +278,16 @@ marking:
     min_distance: 0.6667
     total_distance: 11.3333
     covers: 1435
+    distance_m: [1.8, 13.0]
   - id: E
     kind: hallway
     objects: [poster_3, poster_2]
     fiducials_added: []
-    at: [13.525, 12.775]
+    at: [13.725, 10.125]
     min_distance: 0.6667
     total_distance: 12.0833
-    covers: 9910
+    covers: 12074
+    distance_m: [1.8, 13.0]
   - id: H
     kind: hallway
     objects: [painting, notice_board]
@@ -280,7 +295,8 @@ marking:
     at: [25.375, 2.625]
     min_distance: 0.6667
     total_distance: 13.0
-    covers: 10250
+    covers: 9675
+    distance_m: [1.8, 13.0]
   - id: L4
     kind: hallway
     objects: [water_fountain, painting]
@@ -289,6 +305,7 @@ marking:
     min_distance: 0.6667
     total_distance: 14.0
     covers: 1581
+    distance_m: [1.8, 13.0]
   - id: L3
     kind: hallway
     objects: [clock, first_aid_kit]
@@ -297,6 +314,7 @@ marking:
     min_distance: 0.6667
     total_distance: 15.0
     covers: 1811
+    distance_m: [1.8, 13.0]
   - id: M3
     kind: hallway
     objects: [clock, painting]
@@ -305,30 +323,34 @@ marking:
     min_distance: 0.6667
     total_distance: 15.3333
     covers: 1703
+    distance_m: [1.8, 13.0]
   - id: D
     kind: hallway
     objects: [poster_1, water_fountain]
     fiducials_added: []
-    at: [27.225, 6.075]
+    at: [27.225, 7.075]
     min_distance: 0.6667
     total_distance: 17.3333
-    covers: 13215
-  - id: J
-    kind: hallway
-    objects: [poster_3, calendar]
-    fiducials_added: []
-    at: [16.025, 18.175]
-    min_distance: 0.6667
-    total_distance: 17.0833
-    covers: 13263
+    covers: 12163
+    distance_m: [1.8, 13.0]
   - id: M4
     kind: hallway
     objects: [calendar, map_board]
     fiducials_added: []
     at: [15.025, 19.525]
     min_distance: 0.6667
-    total_distance: 18.6667
+    total_distance: 18.0
     covers: 1688
+    distance_m: [1.8, 13.0]
+  - id: J
+    kind: hallway
+    objects: [poster_3, calendar]
+    fiducials_added: []
+    at: [17.325, 17.275]
+    min_distance: 0.6667
+    total_distance: 17.75
+    covers: 12200
+    distance_m: [1.8, 13.0]
   - id: F
     kind: room
     objects: [door, road_block, chair_2, turtlebot]
@@ -337,6 +359,7 @@ marking:
     min_distance: 0.8
     total_distance: 20.4333
     covers: 6592
+    distance_m: [1.0, 8.7]
   - id: F2
     kind: room
     objects: [desk, bookshelf]
@@ -345,6 +368,7 @@ marking:
     min_distance: 0.6667
     total_distance: 21.6667
     covers: 7049
+    distance_m: [1.0, 13.0]
   - id: L7
     kind: hallway
     objects: [recycling_bin, wet_floor_sign]
@@ -353,6 +377,7 @@ marking:
     min_distance: 0.6667
     total_distance: 22.3333
     covers: 1781
+    distance_m: [1.8, 13.0]
   - id: L8
     kind: hallway
     objects: [map_board, clock]
@@ -361,13 +386,14 @@ marking:
     min_distance: 0.6667
     total_distance: 22.3333
     covers: 1704
+    distance_m: [1.8, 13.0]
   fiducials_used: [fiducial_1]
   free_cells: 121760
-  covered_cells: 106567
-  coverage: 0.8752
+  covered_cells: 105552
+  coverage: 0.8669
   min_distance: 0.6667
   mean_distance: 0.9464
-  uncovered: {no candidate visible: 15193}
+  uncovered: {no candidate visible: 16208}
   uncovered_examples:
     no candidate visible:
     - [1.825, 1.525]

@@ -297,18 +297,18 @@ objects:
   x: 27.9494, y: 19.8992, z: 0.8, yaw: -1.5767, width: 0.6, height: 0.85}
 - {id: D_water_fountain, label: water_fountain, place: D, texture: textures/water_fountain.png,
   x: 27.2994, y: 19.903, z: 0.8, yaw: -1.5767, width: 0.5, height: 1.0, generated: true}
-- {id: J_trigger, label: trigger, place: J, texture: ../broun_hall/textures/trigger.png,
-  x: 29.9375, y: 18.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
-- {id: J_poster_3, label: poster_3, place: J, texture: textures/poster_3.png, x: 29.9375,
-  y: 17.95, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.85, generated: true}
-- {id: J_calendar, label: calendar, place: J, texture: textures/calendar.png, x: 29.9375,
-  y: 17.3, z: 0.8, yaw: -3.1416, width: 0.5, height: 0.6, generated: true}
 - {id: M4_trigger, label: trigger, place: M4, texture: ../broun_hall/textures/trigger.png,
   x: 16.6795, y: 17.0403, z: 0.8, yaw: 1.5824, width: 0.3, height: 0.6}
 - {id: M4_calendar, label: calendar, place: M4, texture: textures/calendar.png, x: 17.1795,
   y: 17.0461, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
 - {id: M4_map_board, label: map_board, place: M4, texture: textures/map_board.png,
   x: 17.7795, y: 17.0531, z: 0.8, yaw: 1.5824, width: 0.5, height: 0.6, generated: true}
+- {id: J_trigger, label: trigger, place: J, texture: ../broun_hall/textures/trigger.png,
+  x: 29.9375, y: 18.5, z: 0.8, yaw: -3.1416, width: 0.3, height: 0.6}
+- {id: J_poster_3, label: poster_3, place: J, texture: textures/poster_3.png, x: 29.9375,
+  y: 17.95, z: 0.8, yaw: -3.1416, width: 0.6, height: 0.85, generated: true}
+- {id: J_calendar, label: calendar, place: J, texture: textures/calendar.png, x: 29.9375,
+  y: 17.3, z: 0.8, yaw: -3.1416, width: 0.5, height: 0.6, generated: true}
 - {id: F_trigger, label: trigger, place: F, texture: ../broun_hall/textures/trigger.png,
   x: 24.0007, y: 14.9149, z: 0.8, yaw: -1.5628, width: 0.3, height: 0.6}
 - {id: F_room_marker, label: room_marker, place: F, texture: ../broun_hall/textures/room_marker.png,

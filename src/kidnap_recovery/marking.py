@@ -407,13 +407,16 @@ class Marking:
     visible: Dict[str, np.ndarray]  # candidate id -> flat indices of the cells that see it
 
 
-def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozenset(), reach=None):
+def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozenset(), reach=None,
+         trigger_reach=None):
     """Run the flood marking sequence from start=(x, y); returns a Marking. avoid: objects that
     are poor choices (the library quality report's warnings): where a cell's candidates offer a
     choice, those holding none of them are tried first, the others only when none passes.
     reach: object id -> metres at which it is still matched head-on (the detectability model's,
     as `library show` reports it); a place covers only the cells that see its trigger and each
-    of its objects, every one within its own reach (default: the field of view's range)."""
+    of its objects, every one within its own reach (default: the field of view's range).
+    trigger_reach: trigger id -> metres at which the trigger detector still finds it head-on
+    (detectability.trigger_reach): its places' field of view ends there."""
     fov.check()
     if not 0 < threshold <= 1:
         raise MarkingError(f"threshold: expected a set distance in (0, 1], got {threshold:g}")
@@ -442,8 +445,9 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
     floor = floor.reshape(h, w)
     segments = _segments(grid)
     hung = [_hung_objects(segments, candidates, c) for c in cands]
-    vis = [_coverage_of(grid, candidates, c, fov, (floor, solid), h, reach or {})
-           for c, h in zip(cands, hung)]
+    fovs = [_fov_of(fov, c, trigger_reach or {}) for c in cands]
+    vis = [_coverage_of(grid, candidates, c, f, (floor, solid), h, reach or {})
+           for c, f, h in zip(cands, fovs, hung)]
     seen_by = np.zeros(h * w, dtype=np.int32)
     for v in vis:
         seen_by[v] += 1
@@ -452,7 +456,7 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
         grid, candidates, cands, vis, order, seen_by, threshold, max_fiducials, unfit,
         frozenset(avoid))
     for k, r in zip(chosen, reports):
-        r.distance_m = distance_band(fov, cands[k], hung[k], reach or {})
+        r.distance_m = distance_band(fovs[k], hung[k], reach or {})
 
     library = _library(candidates, [cands[k] for k in chosen], [r.objects for r in reports])
     report, status = _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen,
@@ -461,6 +465,8 @@ def plan(grid, candidates, fov, threshold, start, max_fiducials=3, avoid=frozens
         "fov": [fov.min_range, fov.max_range], "angle_deg": round(math.degrees(fov.angle_limit), 6),
         "threshold": threshold, "start": [float(start[0]), float(start[1])],
         **({"reach": {o: float(r) for o, r in sorted(reach.items())}} if reach else {}),
+        **({"trigger_reach": {t: float(r) for t, r in sorted(trigger_reach.items())}}
+           if trigger_reach else {}),
         **report.to_dict()}
     return Marking(library, report, order, owner.reshape(h, w), status.reshape(h, w), floor,
                    {c.id: v for c, v in zip(cands, vis)})
@@ -674,17 +680,20 @@ def _report(grid, library, cands, vis, order, seen_by, covered, dead, chosen, re
     return report, status
 
 
-def distance_band(fov, c, hung, reach):
-    """(min, max) distances from candidate `c`'s trigger within which the plan counts it
-    recognised: its field of view, the far end brought in to the nearest reach of its objects
-    hung beside it (as _coverage_of counts its cells). The evaluation samples its kidnaps there
-    (planned_distances)."""
-    f = _fov_of(fov, c)
+def distance_band(f, hung, reach):
+    """(min, max) distances from a candidate's trigger within which the plan counts it
+    recognised: its field of view `f` (_fov_of), the far end brought in to the nearest reach of
+    its objects hung beside it (as _coverage_of counts its cells). The evaluation samples its
+    kidnaps there (planned_distances)."""
     return f.min_range, min([f.max_range] + [reach.get(o, f.max_range) for o in hung])
 
 
-def _fov_of(fov, c):
-    return fov if c.fov is None else FieldOfView(c.fov[0], c.fov[1], fov.angle_limit)
+def _fov_of(fov, c, trigger_reach):
+    """Candidate `c`'s field of view: the planner's, or its own ranges, the far end brought in
+    to its trigger's reach (no nearer than the near end: such a place covers nothing)."""
+    near, far = (fov.min_range, fov.max_range) if c.fov is None else c.fov
+    return FieldOfView(near, max(near, min(far, trigger_reach.get(c.trigger, far))),
+                       fov.angle_limit)
 
 
 def planned_distances(library):
@@ -723,12 +732,14 @@ def planned_distances(library):
     return out
 
 
-def _coverage_of(grid, candidates, c, fov, masks, hung, reach):
-    """The cells from which candidate `c` is recognised: they see its trigger (and a room's
-    second marker) and both ends of every object hung beside it, within its reach (the vote
-    needs them all: a place told from its neighbours by an object the camera cannot match from
-    here, hidden round a corner or too far for SIFT, is not recognised there)."""
-    f = _fov_of(fov, c)
+def _coverage_of(grid, candidates, c, f, masks, hung, reach):
+    """The cells from which candidate `c` is recognised within its field of view `f` (_fov_of):
+    they see its trigger (and a room's second marker) and both ends of every object hung beside
+    it, within its reach (the vote needs them all: a place told from its neighbours by an object
+    the camera cannot match from here, hidden round a corner or too far for SIFT, is not
+    recognised there)."""
+    if f.max_range <= f.min_range:
+        return np.empty(0, dtype=np.int32)
     v = visible_cells(grid, c.marker, f, *masks)
     if c.second_marker is not None:
         v = np.intersect1d(v, visible_cells(grid, c.second_marker, f, *masks), assume_unique=True)

@@ -158,14 +158,17 @@ def test_the_vote_tests_first_the_objects_the_frame_shows():
     assert r.vote.tested <= 2
 
 
-@pytest.mark.parametrize("far, warned", [(14, True), (12, False)])
-def test_mark_warns_when_the_plan_promises_more_than_the_trigger_gives(tmp_path, capsys, far,
-                                                                         warned):
-    """The shipped plan's --fov 1.8,14 promises each place 14 m; the trigger is found head-on
-    up to 13 m at 1280x720 (detectability.trigger_reach)."""
+@pytest.mark.parametrize("far, brought_in", [(14, True), (12, False)])
+def test_mark_ends_the_bands_where_the_trigger_is_still_found(tmp_path, capsys, far,
+                                                              brought_in):
+    """The shipped plan's --fov 1.8,14 would promise each place 14 m; the trigger is found
+    head-on up to 13 m at 1280x720 (detectability.trigger_reach), and no band goes farther."""
+    out_lib = tmp_path / "library.yaml"
     assert main(["mark", "--map", MAP, "--candidates", CANDIDATES, "--fov", f"1.8,{far}",
-                 "--threshold", "0.6", "--start", "2.2,1.5", "--reach",
-                 "-o", str(tmp_path / "library.yaml")]) == 0
+                 "--threshold", "0.6", "--start", "2.2,1.5", "--reach", "-o", str(out_lib)]) == 0
     out = capsys.readouterr().out
-    assert (f"warning: --fov's far end {far} m is beyond the 13 m at which the trigger "
-            "'trigger' is still found head-on" in out) == warned, out
+    assert ("the trigger 'trigger' is found head-on up to 13 m (fx 979 px), nearer than "
+            f"--fov's far end {far} m" in out) == brought_in, out
+    bands = {p["id"]: p["distance_m"] for p in _yaml(out_lib)["marking"]["places"]}
+    assert max(b[1] for b in bands.values()) == 13.0  # F2's own 14 m brought in too
+    assert bands["G"] == [1.8, min(far, 13.0)]  # its objects have no photo: no reach of theirs

@@ -647,6 +647,26 @@ def test_the_plan_records_the_distances_it_counts_each_place_seen_from(tmp_path)
     assert marking.planned_distances(Library.load(str(out))) == bands
 
 
+def test_a_place_is_counted_seen_no_farther_than_its_trigger_is_found():
+    """The trigger's reach ends its places' bands and coverage as an object's does, a
+    candidate's own field of view included; a trigger found no farther than the near end
+    covers nothing."""
+    grid, c, start = rooms()
+    m = plan(grid, c, FOV, 0.6, start, reach={"chair": 9.0}, trigger_reach={"t": 7.0})
+    bands = {p.id: p.distance_m for p in m.report.places}
+    assert bands["HW"] == bands["HE"] == (2.0, 7.0) and bands["R1"] == (1.0, 7.0)
+    assert m.library.extra["marking"]["trigger_reach"] == {"t": 7.0}
+    full = plan(grid, c, FOV, 0.6, start)
+    for cid in ("HW", "HE"):
+        marker = c.candidates[cid].marker
+        cells = m.visible[cid]
+        assert 0 < len(cells) < len(full.visible[cid])
+        x, y = grid.cell_to_world(*np.unravel_index(cells, grid.data.shape))
+        assert np.hypot(x - marker.x, y - marker.y).max() <= 7.0 + RES
+    blind = plan(grid, c, FOV, 0.6, start, trigger_reach={"t": 1.5})
+    assert not blind.library.places and not any(v.size for v in blind.visible.values())
+
+
 @pytest.mark.parametrize("record, key", [
     ({"id": "HW", "distance_m": [5.0, 2.0]}, "marking.places[0].distance_m"),
     ({"id": "HW", "distance_m": "far"}, "marking.places[0].distance_m"),

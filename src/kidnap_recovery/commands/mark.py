@@ -44,9 +44,10 @@ def add_parser(subparsers):
                         "poor ones and, where candidates offer a choice, prefer those without")
     p.add_argument("--reach", action="store_true",
                    help="limit each object's range to the distance at which it is still matched "
-                        "head-on (the detectability model's, as `library show` reports it; "
-                        "objects with a picture): a place covers only the cells that see its "
-                        "trigger and every object within its reach")
+                        "head-on, and each trigger's to where the trigger detector still finds "
+                        "it (the detectability model's, as `library show` reports them; those "
+                        "with a picture): a place covers only the cells that see its trigger "
+                        "and every object within their reach")
     p.add_argument("--camera", metavar="YAML",
                    help="camera_info YAML for --prefer-detectable's and --reach's figures "
                         "(default: a C920)")
@@ -70,16 +71,15 @@ def run(args):
     camera = (CameraModel.load_yaml(args.camera) if args.camera
               else CameraModel.from_sensor_geometry())
     figures = (object_figures(cands, camera) if args.prefer_detectable or args.reach else {})
-    # the triggers' own reach, which --fov's far end should not pass as the places' bands promise
-    # it (those with a picture: `world` draws the others)
+    # the triggers' own reach, where their places' bands end as the objects' do (those with a
+    # picture: `world` draws the others)
     trigger_reaches = {t: trigger_reach(p, camera) for t, p in cands.triggers.items()
                        if args.reach and p.image is not None}
-    beyond = {t: r for t, r in trigger_reaches.items() if args.fov[1] > r}
     poor = ({o: f["warning"] for o, f in figures.items() if f["warning"]}
             if args.prefer_detectable else {})
     reach = {o: f["reach_m"] for o, f in figures.items()} if args.reach else None
     m = plan(grid, cands, fov, args.threshold, args.start, args.max_fiducials, avoid=poor,
-             reach=reach)
+             reach=reach, trigger_reach=trigger_reaches)
     try:
         m.library.save(args.output)
     except OSError as e:
@@ -121,11 +121,15 @@ def run(args):
             print(f"room {room}: no place chosen")
     for warning in poor.values():
         print(f"warning: {warning}")
-    for tid, far in beyond.items():
-        print(f"warning: --fov's far end {args.fov[1]:g} m is beyond the {far:g} m at which "
-              f"the trigger '{tid}' is still found head-on (fx {camera.fx:.0f} px): the places' "
-              f"distance bands promise more than the camera gives; --fov {args.fov[0]:g},"
-              f"{far:g} promises what it gives")
+    for tid, far in trigger_reaches.items():
+        if far <= args.fov[0]:
+            print(f"warning: the trigger '{tid}' is not found head-on beyond {args.fov[0]:g} m "
+                  f"(fx {camera.fx:.0f} px; found to {far:g} m): its places cover nothing; "
+                  "a larger print, or a camera mode with more pixels")
+        elif far < args.fov[1]:
+            print(f"the trigger '{tid}' is found head-on up to {far:g} m (fx {camera.fx:.0f} "
+                  f"px), nearer than --fov's far end {args.fov[1]:g} m: its places cover, and "
+                  "promise, that far")
     from ..quality import one_picture_places, one_picture_warning
     for p in m.library.places.values():
         held = [o for o in p.objects if o in poor]
