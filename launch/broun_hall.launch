@@ -100,8 +100,7 @@
 
   <node pkg="kidnap_recovery" type="recovery_node" name="kidnap_recovery" output="screen">
     <rosparam command="load" file="$(find kidnap_recovery)/config/recovery.yaml"/>
-    <rosparam command="load" file="$(arg library)" ns="library"/>
-    <param name="library_dir" value="$(eval arg('library').rsplit('/', 1)[0])"/>
+    <param name="library_file" value="$(arg library)"/>
     <param name="pose_model" value="$(arg pose_model)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
     <remap from="image_raw" to="$(arg inputs_ns)camera/image_raw"/>

@@ -10,6 +10,7 @@ import unittest
 
 import rospy
 import rostest
+import yaml
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 from sensor_msgs.msg import Image
@@ -164,7 +165,8 @@ class RecoveryChecks(unittest.TestCase):
     # -- tests (run in name order) -----------------------------------------------------------
     def test_a_places_are_published_from_the_library(self):
         markers = rospy.wait_for_message("kidnap_recovery/places", MarkerArray, timeout=10)
-        places = rospy.get_param("kidnap_recovery/library/places")
+        with open(rospy.get_param("kidnap_recovery/library_file")) as f:
+            places = yaml.safe_load(f)["places"]
         arrows = {m.id: m for m in markers.markers if m.ns == "places"}
         names = [m.text for m in markers.markers if m.ns == "place_names"]
         self.assertEqual(len(arrows), len(places))

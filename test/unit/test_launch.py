@@ -204,9 +204,7 @@ def test_a_building_launch_file_runs_everything_in_its_building(name):
         return os.path.realpath(params[key])
     assert path("/simulator/world") == path("/kidnap_demo/world") == f"{base}/world.yaml"
     assert path("/simulator/map") == path("/kidnap_demo/map") == f"{base}/map.yaml"
-    assert path("/kidnap_recovery/library_dir") == base
-    with open(os.path.join(base, library)) as f:
-        assert params["/kidnap_recovery/library/name"] == yaml.safe_load(f)["name"]
+    assert path("/kidnap_recovery/library_file") == f"{base}/{library}"
 
 
 @pytest.mark.parametrize("name", LAUNCH_FILES)

@@ -25,6 +25,7 @@ one thread touches (Inputs, InputHealth, PendingRequest, Outputs, the last resul
 callers) is touched only under `self.lock`, never held across a frame, a turn or a recognition
 (the Condition's waits release it).
 """
+import os
 import sys
 import threading
 
@@ -104,11 +105,18 @@ class RecoveryNode:
             rospy.Timer(rospy.Duration(p.health.health_period), self._check_health, reset=True)
 
     def _load_library(self):
+        """From the file ~library_file names (its errors name the file and key; the photos and
+        the detectability cache beside it), else from ~library on the parameter server (its
+        images relative to ~library_dir)."""
+        path = rospy.get_param("~library_file", "")
+        if path:
+            return Library.load(os.path.expanduser(path))
         source = rospy.resolve_name("~library")
         data = rospy.get_param("~library", None)
         if data is None:
-            raise InputError(f"{source}: missing (load config/<building>/library.yaml there "
-                             "with <rosparam command=\"load\" ns=\"library\">)")
+            raise InputError(f"{source}: missing (set ~library_file to config/<building>/"
+                             "library.yaml, or load the file there with <rosparam "
+                             "command=\"load\" ns=\"library\">)")
         return Library.from_dict(data, source=source,
                                  base_dir=rospy.get_param("~library_dir", "."))
 
