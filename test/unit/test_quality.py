@@ -67,8 +67,27 @@ def test_a_place_of_one_object_is_warned_of(capsys):
                                               "max_angle_deg": 60, "warning": None}},
                        "without_weakest": {"P": {"weakest": "poster", "told_apart": False}},
                        "lookalikes": [], "one_picture": ["P"], "proposed_order": ["poster"],
-                       "triggers": {"trigger": 13.0, "exit_sign": 8.5}})
+                       "triggers": {"trigger": 13.0, "exit_sign": 8.5},
+                       "beyond_reach": {"Q": {"band_m": 14.0, "trigger": "trigger",
+                                              "reach_m": 13.0}}})
     out = capsys.readouterr().out
+    assert ("warning: the planned bands of 1 place end beyond the 13 m at which their trigger "
+            "'trigger' is found head-on (Q 14 m)") in out
+    assert "'exit_sign' is found head-on" not in out
     assert "warning: place P has one object: a stray trigger beside a copy of its picture" in out
     assert "triggers: found head-on up to (m; detectability.trigger_reach): trigger 13, " \
         "exit_sign 8.5" in out
+
+
+def test_a_planned_band_beyond_the_triggers_reach_is_found():
+    """The marked building's bands end at its trigger's 13 m (`mark --reach`); a camera mode
+    that finds the trigger only to 12 m leaves the places planned past it, and only those."""
+    from kidnap_recovery.commands.library import beyond_reach
+    lib = Library.load(os.path.join(REPO, "config", "broun_hall_marked", "world_library.yaml"))
+    assert beyond_reach(lib, {"trigger": 13.0}) == {}
+    short = beyond_reach(lib, {"trigger": 12.0})
+    # A to 12.2 m, G and F2 to 13; B and K to 10.1, F to 8.7
+    assert {"A", "G", "F2"} <= set(short) and not {"B", "K", "F"} & set(short)
+    assert short["A"] == {"band_m": 12.2, "trigger": "trigger", "reach_m": 12.0}
+    unplanned = Library.load(os.path.join(REPO, "config", "broun_hall", "library.yaml"))
+    assert beyond_reach(unplanned, {"trigger": 1.0}) == {}  # no plan, no band

@@ -133,13 +133,29 @@ def findability(lib, camera_file):
     figures = quality.object_figures(lib, Detectability.for_library(lib, matcher), matcher,
                                      camera.fx)
     apart = quality.told_apart_without_weakest(lib, figures)
+    reach = {t: trigger_reach(p, camera) for t, p in lib.triggers.items()}
     return {"objects": figures,
-            "triggers": {t: trigger_reach(p, camera) for t, p in lib.triggers.items()},
+            "triggers": reach,
+            "beyond_reach": beyond_reach(lib, reach),
             "without_weakest": {p: {"weakest": w, "told_apart": ok} for p, (w, ok) in
                                 apart.items()},
             "lookalikes": [list(pair) for pair in quality.lookalikes(lib, matcher)],
             "one_picture": quality.one_picture_places(lib),
             "proposed_order": quality.proposed_order(lib, figures)}
+
+
+def beyond_reach(lib, reach):
+    """place -> its planned band's far end, its trigger and that trigger's reach, for the places
+    whose band (`marking.places[].distance_m`) ends farther than their trigger is found: a plan
+    made without the trigger's reach (before `mark --reach` held it to it), or for another
+    camera mode."""
+    from ..marking import planned_distances
+    out = {}
+    for pid, (_, far) in planned_distances(lib).items():
+        trigger = lib.places[pid].trigger
+        if far > reach[trigger]:
+            out[pid] = {"band_m": far, "trigger": trigger, "reach_m": reach[trigger]}
+    return out
 
 
 def print_findability(f):
@@ -163,3 +179,12 @@ def print_findability(f):
     print(f"proposed voting order (most telling first): {', '.join(f['proposed_order'])}")
     print("triggers: found head-on up to (m; detectability.trigger_reach): " + ", ".join(
         f"{t} {r:g}" for t, r in f["triggers"].items()))
+    for trigger, reach in f["triggers"].items():  # one line a trigger: a plan has many places
+        late = {p: b["band_m"] for p, b in f["beyond_reach"].items() if b["trigger"] == trigger}
+        if late:
+            places = f"{len(late)} place{'s' if len(late) > 1 else ''}"
+            print(f"warning: the planned bands of {places} end beyond the {reach:g} m "
+                  f"at which their trigger '{trigger}' is found head-on ("
+                  + ", ".join(f"{p} {far:g} m" for p, far in late.items())
+                  + "): `evaluate` kidnaps them farther than it is found; plan again with "
+                  "`mark --reach`")
