@@ -172,3 +172,15 @@ def test_mark_ends_the_bands_where_the_trigger_is_still_found(tmp_path, capsys, 
     bands = {p["id"]: p["distance_m"] for p in _yaml(out_lib)["marking"]["places"]}
     assert max(b[1] for b in bands.values()) == 13.0  # F2's own 14 m brought in too
     assert bands["G"] == [1.8, min(far, 13.0)]  # its objects have no photo: no reach of theirs
+
+
+def test_mark_warns_of_a_trigger_not_found_within_the_field_of_view(tmp_path, capsys):
+    """Nearer than --fov's near end the trigger is lost (13 m at 1280x720, --fov 14,20): only
+    candidates with a nearer field of view of their own (F and F2, 1-14 m) can cover a cell."""
+    out_lib = tmp_path / "library.yaml"
+    assert main(["mark", "--map", MAP, "--candidates", CANDIDATES, "--fov", "14,20",
+                 "--threshold", "0.6", "--start", "2.2,1.5", "--reach", "-o", str(out_lib)]) == 0
+    out = capsys.readouterr().out
+    assert "warning: the trigger 'trigger' is not found head-on beyond 14 m" in out, out
+    own = {k for k, c in _yaml(CANDIDATES)["candidates"].items() if "fov" in c}
+    assert own and set(_yaml(out_lib)["places"]) == own

@@ -124,8 +124,9 @@ def run(args):
     for tid, far in trigger_reaches.items():
         if far <= args.fov[0]:
             print(f"warning: the trigger '{tid}' is not found head-on beyond {args.fov[0]:g} m "
-                  f"(fx {camera.fx:.0f} px; found to {far:g} m): its places cover nothing; "
-                  "a larger print, or a camera mode with more pixels")
+                  f"(fx {camera.fx:.0f} px; found to {far:g} m): its candidates cover nothing "
+                  "but within a nearer `fov` of their own; a larger print, or a camera mode "
+                  "with more pixels")
         elif far < args.fov[1]:
             print(f"the trigger '{tid}' is found head-on up to {far:g} m (fx {camera.fx:.0f} "
                   f"px), nearer than --fov's far end {args.fov[1]:g} m: its places cover, and "

@@ -56,11 +56,15 @@ def _facing_away(rng, sim, cases):
     headings = np.linspace(-math.pi, math.pi, HEADINGS, endpoint=False)
     for _ in range(TRIES):
         x, y, _ = random_free_pose(sim.gridmap, rng, clearance=ROBOT_RADIUS + 0.1)
-        seeing = [a for a in headings if any(
-            sees_case(sim.renderer, c, (x, y, a), SEEN_WITHIN_M) for c in cases)]
+        # the cheaper test first: a spot where every heading shows a trigger is passed over
+        # before its places' views are worked out
         blind = [a for a in headings
                  if not triggers_in_view(sim.renderer, (x, y, a), NOT_IN_VIEW)]
-        if not seeing or not blind:
+        if not blind:
+            continue
+        seeing = [a for a in headings if any(
+            sees_case(sim.renderer, c, (x, y, a), SEEN_WITHIN_M) for c in cases)]
+        if not seeing:
             continue
         yaw = max(blind, key=lambda a: min(abs(wrap(a - s)) for s in seeing))
         if min(abs(wrap(yaw - s)) for s in seeing) >= math.radians(AWAY_DEG):
