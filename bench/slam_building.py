@@ -5,7 +5,9 @@ straight stretch of the traced walls that can hold a trigger and an object (mapw
 a SLAM wall is jagged, so its traced segments are short but its straight stretches are not),
 facing the floor, MARKER_Z high; each with two objects of its own and one shared with the
 previous candidate (so places are alike, as real ones are), as many of them as fit beside the
-trigger, the group centred on the spot; all pictures are drawn by `world`. The planner marks
+trigger, the group centred on the spot; where only one fits, the next hangs above the trigger
+(a `layout` entry), as a user with a short wall would hang it, so that no place rests on one
+picture; all pictures are drawn by `world`. The planner marks
 from the largest room's seed; the evaluation kidnaps the robot in front of each place within
 the distances the plan recorded for it (random campaign; with --anywhere at any free pose,
 turning to search) and localizes against the map itself.
@@ -48,8 +50,8 @@ from kidnap_recovery.gridmap import GridMap
 from kidnap_recovery.library import Library
 from kidnap_recovery.matching import ObjectMatcher
 from kidnap_recovery.mapworld import (OBJECT_GAP_M, WALL_END_MARGIN_M, MapWorldError,
-                                      layout_along_wall, rooms_from, trace_walls, wall_at,
-                                      wall_spots)
+                                      layout_along_wall, overhang, rooms_from, trace_walls,
+                                      wall_at, wall_spots)
 
 SPACING_M = 3.0
 TRIGGER = (0.3, 0.6)
@@ -73,17 +75,25 @@ def candidates(grid, triggers=1):
         sizes = {o: OBJECT_SIZES[(k + i) % len(OBJECT_SIZES)] for i, o in enumerate(own)}
         if shared is not None:
             sizes[shared] = (objects[shared]["width"], objects[shared]["height"])
-        listed = list(sizes)  # as many of its objects as fit beside the trigger, its own first
-        while listed and not fits(walls, spot, [sizes[o][0] for o in listed]):
-            listed.pop()
-        if not listed:
+        beside = list(sizes)  # as many of its objects as fit beside the trigger, its own first
+        while beside and not fits(walls, spot, [sizes[o][0] for o in beside]):
+            beside.pop()
+        if not beside:
             continue
-        x, y = centred(spot, [sizes[o][0] for o in listed])
+        x, y = centred(spot, [sizes[o][0] for o in beside])
         for o in own:
             objects[o] = {"width": sizes[o][0], "height": sizes[o][1]}
-        spec[f"P{k}"] = {"kind": "hallway", "objects": listed, "trigger": ids[k % len(ids)],
-                         "marker": {"x": round(x, 3), "y": round(y, 3), "z": MARKER_Z,
-                                    "yaw": round(spot.yaw, 4)}}
+        marker = {"x": x, "y": y, "z": MARKER_Z, "yaw": round(spot.yaw, 4)}
+        spec[f"P{k}"] = {"kind": "hallway", "objects": beside, "trigger": ids[k % len(ids)],
+                         "marker": marker}
+        above = next((o for o in sizes if o not in beside), None)
+        if len(beside) == 1 and above is not None and fits_above(walls, marker, sizes[above][0]):
+            # a wall too short for a second picture beside the trigger takes it above the trigger
+            # (not a third: a picture up there is out of frame within about 3.4 m, and a place
+            # in a shallow alcove would be lost for it)
+            spec[f"P{k}"]["objects"] = beside + [above]
+            spec[f"P{k}"]["layout"] = {above: dict(marker, z=round(
+                MARKER_Z + TRIGGER[1] / 2 + OBJECT_GAP_M + sizes[above][1] / 2, 3))}
         shared = own[0]
     return {"name": os.path.splitext(os.path.basename(grid.source))[0],
             "triggers": {t: {"width": TRIGGER[0], "height": TRIGGER[1]} for t in ids},
@@ -100,6 +110,12 @@ def fits(walls, spot, widths):
     return layout_along_wall(wall, TRIGGER[0], widths) is not None
 
 
+def fits_above(walls, marker, width):
+    """Whether a picture `width` wide centred above the marker stays on its straight wall."""
+    wall = wall_at(walls.segments, marker["x"], marker["y"], marker["yaw"], "", "")
+    return overhang(wall, width) is None
+
+
 def centred(spot, widths):
     """The marker's point that centres it and its objects (laid out as `world` does) on the
     spot, kept on the spot's straight wall."""
@@ -110,7 +126,8 @@ def centred(spot, widths):
     margin = WALL_END_MARGIN_M
     shift = float(np.clip(-(lo + hi) / 2, -spot.left + margin - lo, spot.right - margin - hi))
     x, y = np.array([spot.x, spot.y]) + shift * spot.along
-    return float(x), float(y)
+    # as the candidates file writes it: fits() must judge the point `world` will hang it at
+    return round(float(x), 3), round(float(y), 3)
 
 
 def run(argv):

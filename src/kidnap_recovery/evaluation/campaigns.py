@@ -54,6 +54,11 @@ from .views import (Case, Cover, EvaluationError, adversarial_cases, answerable,
 CAMPAIGNS = ("random", "offcentre", "covered", "adversarial", "mcl", "fiducial")
 OFFCENTRE = {"thesis_place": "B", "distance": 8.0, "offsets": (0.0, 0.2, 0.5, 1.0),
              "rotation_deg": (5.7, 8.2)}  # Table 13's offsets (212, 543, 1035 mm) and rotations
+# a trial searches up to this many distances for a pose viewing its case (sample_in_view), where
+# the check that the case is viewed at all (_unseen) tries 200: a case seen from a few poses only
+# (a place in a shallow alcove) is then not lost to one trial's draws; a trial that finds its pose
+# within 200, as nearly all do, draws the same pose as with 200
+TRIAL_TRIES = 2000
 MCL_TIME_S = 60.0  # simulated seconds of driving before MCL is said not to have converged
 
 
@@ -206,7 +211,8 @@ class Evaluation:
                 pose, extra = self._offcentre_pose(rng, case, i // len(cases))
             else:
                 far = self._band_in(campaign, case)
-                pose, extra = sample_in_view(rng, sim, self.gridmap, case, far), {}
+                pose, extra = sample_in_view(rng, sim, self.gridmap, case, far,
+                                             tries=TRIAL_TRIES), {}
         ranges = self.sim(case.world, campaign).scan_at(pose, rng)
         return case, pose, ranges, extra
 
