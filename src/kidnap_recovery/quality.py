@@ -70,7 +70,8 @@ def one_picture_warning(place_id):
     """The warning for a place of one object (`library show`, `mark`)."""
     return (f"place {place_id} has one object: a stray trigger beside a copy of its picture "
             "looks the same to the camera, and only the laser tells them apart (not on a wall "
-            "whose surroundings look alike); hang a second object if the wall has room")
+            "whose surroundings look alike); hang a second object beside the trigger or, where "
+            "the wall is too short, above it (the place's `layout`)")
 
 
 def lookalikes(library, matcher):
