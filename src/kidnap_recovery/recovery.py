@@ -150,6 +150,10 @@ class RecoveryResult:
     scan: Optional[ScanFit] = None  # what the scan said about the marker's estimate
     # places the camera could not tell apart, and what the scan said of each (Recoverer)
     tiebreak: Optional[dict] = None
+    # the place this frame showed but could not tell from a stray trigger on a wall elsewhere
+    # (the scan fits a pose there as well or better): another frame from the same spot, its
+    # noise drawn afresh, must not name it (policy.search)
+    stray_alike: Optional[str] = None
 
     @property
     def ok(self):
@@ -204,6 +208,7 @@ class RecoveryResult:
                          "information": self.scan.information.round(6).tolist()}),
                "scan_alias": self.scan_alias,
                "scan_tiebreak": self.tiebreak,
+               "stray_alike": self.stray_alike,
                "refuted": dict(rec.refuted) if rec is not None else {},
                "timings": {k: round(v, 4) for k, v in self.timings.items()}}
         if self.pose is not None:
@@ -878,6 +883,7 @@ class Recoverer:
                    "no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
             tiebreak, checked = self._scan_tiebreak(rec, scan, timings)
+            alike = tiebreak.get("stray_alike") if tiebreak is not None else None
             if checked is not None:
                 place = self.library.places[tiebreak["place"]]
                 pose, agreement, fit = checked
@@ -891,7 +897,7 @@ class Recoverer:
             if tiebreak is not None:
                 why += f"; {tiebreak['why']}"
             return replace(self._done(NOT_RECOGNISED, why, rec, None, None, timings, t0),
-                           tiebreak=tiebreak)
+                           tiebreak=tiebreak, stray_alike=alike)
         if self.room_detector is not None and rec.place.kind == "room":
             try:
                 turn = room_turn(rec.place, rec.trigger, self.library.triggers[rec.trigger.id],
@@ -938,12 +944,14 @@ class Recoverer:
         if self.scan_matcher is not None and scan is not None:
             marker_pose = pose
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
-            if not rejected and len(rec.place.objects) == 1:
-                rejected = self._a_stray_fits_better(rec.place, marker_pose, pose, scan)
+            stray = None
+            if not rejected and (len(rec.place.objects) == 1 or rec.pictures_found == 1):
+                rejected = stray = self._a_stray_fits_better(rec.place, marker_pose, pose, scan)
             timings["scan"] = time.perf_counter() - t2
         if rejected:
-            return self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings, t0,
-                                 fit)
+            return replace(self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings,
+                                         t0, fit),
+                           stray_alike=rec.place.id if stray else None)
         return self._published(f"place {rec.place.id}", rec, second, pose, agreement, timings,
                                t0, fit)
 
@@ -956,15 +964,18 @@ class Recoverer:
                                    / ScanMatcher.ELSEWHERE_TRIES)
 
     def _a_stray_fits_better(self, place, marker_pose, pose, scan):
-        """Why a place of one picture is not named, or None: to the camera a trigger on any wall
-        with a copy of that picture beside it is the place, so the scan must not fit a pose in
+        """Why a place named on one picture found (Recognition.pictures_found: a place of one
+        picture, or one whose others were not seen or not matched) is not named, or None: to the
+        camera a trigger on any wall with a copy of that picture beside it is the place, so the
+        scan must not fit a pose in
         front of a wall with no marker (seen as the trigger is) clearly better than the place's
         `pose`, by the refinement's own tests of an alias and a rival (ScanMatcher.beats).
         Better, not as well: in a house's rooms some bare wall spot fits nearly as well as the
         truth (0.83-1.0 of the beams against 1.0), and refusing on that refused a tenth of the
         right places (commit b624ebe). In AWS RoboMaker's house a stray trigger with P24's only
         picture fitted P24's pose with 0.70-0.83 of the beams and its own wall with all of them
-        (5 of 600 adversarial trials published P24 before)."""
+        (5 of 600 adversarial trials published P24 before); given a second picture above its
+        trigger, P24 was named on the first alone where the second went untested (2 of 1,000)."""
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
@@ -1076,6 +1087,7 @@ class Recoverer:
                          if spot is None else f"{same_trigger[spot][0]}'s marker")
                 out["why"] = (f"the scan fits {winner}, and as well a pose at ({x:.1f}, {y:.1f}) "
                               f"in front of {there}")
+                out["stray_alike"] = winner
                 return out, None
         out.update(place=winner, why=None)
         return out, (pose, agreement, fit)

@@ -6,7 +6,7 @@ from kidnap_recovery.recovery import RECOVERED, RecoveryResult
 
 
 def result(status, place="B", pose=None, confidence=1.0, agreement=1.0, turn=None,
-           standoff=None):
+           standoff=None, stray_alike=None):
     vote = SimpleNamespace(confidence=confidence, winner=place)
     recognition = SimpleNamespace(place=SimpleNamespace(id=place) if place else None, vote=vote,
                                   standoff=standoff)
@@ -14,4 +14,4 @@ def result(status, place="B", pose=None, confidence=1.0, agreement=1.0, turn=Non
         pose = (0.0, 0.0, 0.0)
     estimate = SimpleNamespace(x=pose[0], y=pose[1], yaw=pose[2]) if pose else None
     return RecoveryResult(status, f"{status} {place}", recognition, estimate, agreement,
-                          turn=turn)
+                          turn=turn, stray_alike=stray_alike)

@@ -119,6 +119,29 @@ def test_a_trigger_lost_on_a_retry_does_not_end_the_view():
     assert kinds(actions) == "LTL"
 
 
+def test_a_place_a_frame_could_not_tell_from_a_stray_is_not_named_from_that_spot():
+    three = SearchParams(attempts_per_view=3, drive_legs=0)
+    doubt = result(NOT_RECOGNISED, stray_alike="B")  # a bare wall fits the scan as well
+    # the next frames' fresh noise passes the test: B is still not named from here
+    actions, done = play(SearchPlan(three, turns=False),
+                         [doubt, result(RECOVERED), result(RECOVERED)])
+    assert kinds(actions) == "LLL" and not done.result.ok
+    assert done.result is doubt
+    # nor at the spot's next view, after a turn; another place is
+    seq = [doubt, result(RECOVERED), result(RECOVERED), result(RECOVERED),
+           result(RECOVERED, place="C")]
+    actions, done = play(SearchPlan(three), seq)
+    assert kinds(actions) == "LLLTLL" and done.result.ok and done.result.place == "C"
+    # the doubt is the scene's at that spot: driven elsewhere (an approach), B may be named
+    standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
+    seq = [result(NOT_RECOGNISED, stray_alike="B", standoff=standoff)] * 3 + [result(RECOVERED)]
+    actions, done = play(SearchPlan(three), seq)
+    assert kinds(actions) == "LLLTDTL" and done.result.ok and done.result.place == "B"
+    # a frame that names B without any doubt before it publishes at once, as ever
+    _, done = play(SearchPlan(three), [result(RECOVERED)])
+    assert done.result.ok
+
+
 def test_without_turns_it_gives_up_at_this_view():
     actions, done = play(SearchPlan(P, turns=False), [result(NOT_RECOGNISED)] * 2)
     assert kinds(actions) == "LL" and done.reason == "not_recognised B"

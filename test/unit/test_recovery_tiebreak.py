@@ -14,7 +14,7 @@ from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.recognition import Recognition
 from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, SCAN_REJECTED, Recoverer, Scan
 from kidnap_recovery.sim.world import World
-from kidnap_recovery.voting import VoteResult
+from kidnap_recovery.voting import Report, VoteResult
 
 from sim_helpers import write_world
 
@@ -166,6 +166,7 @@ def test_a_stray_trigger_on_a_twin_of_the_place_wall_is_refused(building):
     assert stray.status == NOT_RECOGNISED and stray.place is None
     assert stray.tiebreak["checks"]["P"]["rejected"] is None  # P's pose alone would pass
     assert "in front of a wall with no marker" in stray.reason
+    assert stray.stray_alike == "P"  # no later frame from here names P (policy.search)
     assert math.hypot(stray.tiebreak["elsewhere"]["x"] + 6.0, stray.tiebreak["elsewhere"]["y"]) < 0.3
     # at P itself the laser cannot tell either: the same scan, refused alike
     assert rec.recover(None, scan_at(seen_from(markers["P"]))).place is None
@@ -217,6 +218,38 @@ def test_a_place_of_one_picture_is_not_named_where_a_bare_wall_fits_the_scan_far
     assert stray.status == SCAN_REJECTED and stray.place is None, stray.reason
     assert "its one picture" in stray.reason and "in front of a wall with no marker" in stray.reason
     assert 0.6 <= stray.scan_agreement < 0.8  # the scan check alone passes P's pose
+
+
+def test_a_place_named_on_one_of_its_pictures_is_held_to_the_one_picture_rule(building):
+    """P holds two pictures, and the camera found one: the other hangs above the trigger and
+    went untested, or was missed. To the camera that is a stray trigger beside a copy of the
+    one found, as for a place of one picture (AWS RoboMaker's house, P24 with a second picture
+    above its trigger: a stray beside a copy of the first was named P24)."""
+    hallway = [[-9, -1.5], [9, -1.5], [9, 1.5], [8, 1.5], [8, 4], [5.5, 4], [5.5, 1.5],
+               [-9, 1.5], [-9, -1.5]]
+    markers = {"P": (9.0, 0.0, math.pi)}
+
+    def found(*objects):
+        class Camera(NamingRecognizer):
+            def recognize(self, image, scan=None):
+                rec = super().recognize(image)
+                reports = [Report(o, o in objects, 0.9) for o in ("poster", "clock")]
+                vote = VoteResult("P", 1.0, 1.0, False, 2, [], reports)
+                return Recognition(rec.trigger, vote, rec.place)
+        return Camera
+
+    rec, scan_at = building(hallway, markers, found("poster"), objects=("poster", "clock"))
+    assert rec.recognizer.recognize(None).pictures_found == 1
+    stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
+    assert stray.status == SCAN_REJECTED and stray.place is None, stray.reason
+    assert "in front of a wall with no marker" in stray.reason
+    assert stray.stray_alike == "P" and stray.to_dict()["stray_alike"] == "P"
+    assert rec.recover(None, scan_at(seen_from(markers["P"]))).status == RECOVERED
+    # both found: the camera tells it from a stray beside one copy, and the scan is not asked
+    rec, scan_at = building(hallway, markers, found("poster", "clock"),
+                            objects=("poster", "clock"))
+    both = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
+    assert both.status == RECOVERED and both.stray_alike is None, both.reason
 
 
 def test_a_place_of_one_picture_is_named_where_a_bare_wall_fits_only_as_well(building):

@@ -16,7 +16,12 @@
 A view with a trigger in sight but no place recognised is tried for attempts_per_view frames,
 each after standing still retry_wait s (a person in front of an object walks on meanwhile; a
 retry that gets less far than an earlier frame of the view, a person having stepped in front of
-the trigger or an object, neither ends them nor replaces the view's result); then (or at once,
+the trigger or an object, neither ends them nor replaces the view's result). A place a frame
+could not tell from a stray trigger on a wall elsewhere (RecoveryResult.stray_alike: the scan
+fits a pose there as well) is not published by a later frame from the same spot: that is what
+the scene is, not the frame's noise, and a fresh draw passing the test it failed is chance
+(AWS RoboMaker's house: a stray trigger beside a copy of P24's picture, refused by one frame as
+fitting a bare wall as well, then named P24 by the next, 2 of 1,000 adversarial trials); then (or at once,
 when no trigger is in sight) the robot turns search_step, until a full turn is done (by
 odometry; what is left under half a step is no new view: odometry's error would otherwise add a
 turn of a few degrees). Before either, a view whose trigger is seen but whose frames publish no
@@ -108,10 +113,14 @@ class SearchPlan:
         yaw, came_from, legs, result = 0.0, None, 0, None  # yaw: by odometry, from the start
         approaches, best = 0, None  # best: the frame that got farthest, of the whole search
         while True:
-            turned, around = 0.0, Surroundings()
+            turned, around, doubted = 0.0, Surroundings(), set()
             while True:
                 for attempt in range(self.p.attempts_per_view):
                     look = yield Look(wait=self.p.retry_wait if attempt else 0.0)
+                    if look.stray_alike is not None:
+                        doubted.add(look.stray_alike)
+                    if look.ok and look.place in doubted:
+                        continue  # a frame from this spot could not tell it from a stray trigger
                     if attempt and _progress(look) < _progress(result):
                         continue  # someone stepped in front: the view's earlier frame stands
                     result = look
@@ -130,7 +139,8 @@ class SearchPlan:
                 if self._approachable(result, approaches):
                     approaches += 1
                     yaw += yield from self._approach(result.standoff)
-                    turned, around = 0.0, Surroundings()  # a new spot: its own turn and scans
+                    # a new spot: its own turn, scans and doubts
+                    turned, around, doubted = 0.0, Surroundings(), set()
                     continue
                 if not self.turns:
                     yield Finish(best, best.reason)
