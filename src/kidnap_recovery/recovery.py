@@ -437,7 +437,11 @@ class ScanMatcher:
     WALL_STEP = 0.1  # m between the wall spots where a marker could hang (wall_spots)
     # the wall's direction read from the map is this good (rad); the turns tried about it
     WALL_TURNS = np.radians([-3.0, -1.5, 0.0, 1.5, 3.0])
-    ELSEWHERE_TRIES = 5  # the best coarse fits refined, at least 0.5 m apart
+    # the best coarse fits refined, at least 0.5 m apart: in a house of 30 places five missed
+    # the bare wall a stray trigger hung on (its coarse fit, off by the spot's spacing and
+    # facing, ranked below rooms alike), and its place was named (AWS RoboMaker's house, seed 5
+    # trial 160 of the adversarial campaign; ten find it)
+    ELSEWHERE_TRIES = 10
     WALL_SPOT_SPREAD = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2  # a wall spot's pose error
 
     @classmethod
@@ -958,8 +962,9 @@ class Recoverer:
     # _a_stray_fits_better's test: the best of fit_elsewhere's ELSEWHERE_TRIES refined poses
     # must beat the place's at the alias test's level (TOLD_APART_Z: one-sided 95 %) shared
     # among them (Bonferroni): the best of several fits the scan better than the truth by
-    # chance more often than one does. Its z at the right places it refused in Willow Garage
-    # at TOLD_APART_Z: 1.9 and 2.2; at stray triggers in AWS RoboMaker's house: 3.2-3.9.
+    # chance more often than one does (2.58 for ten). Its z at the right places it refused in
+    # Willow Garage at TOLD_APART_Z: 1.9 and 2.2; at stray triggers in AWS RoboMaker's house:
+    # 3.2-3.9.
     STRAY_Z = NormalDist().inv_cdf(1 - (1 - NormalDist().cdf(ScanMatcher.TOLD_APART_Z))
                                    / ScanMatcher.ELSEWHERE_TRIES)
 
