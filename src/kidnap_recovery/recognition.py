@@ -115,16 +115,14 @@ class Recognition:
     def recognised(self):
         return self.place is not None
 
-    @property
-    def pictures_found(self):
-        """How many of the named place's objects the frame matched where they land for it (the
-        vote's and the confirmations' reports)."""
-        if self.place is None or self.vote is None:
+    def pictures_found(self, place):
+        """How many of library place `place`'s objects the frame matched where they land for it
+        (the vote's and the confirmations' reports)."""
+        if self.vote is None:
             return 0
-        pid = self.place.id
         return len({r.object for r in list(self.vote.reports) + list(self.confirmations)
-                    if r.matched and r.object in self.place.objects
-                    and (r.counts_for is None or pid in r.counts_for)})
+                    if r.matched and r.object in place.objects
+                    and (r.counts_for is None or place.id in r.counts_for)})
 
     @functools.cached_property
     def standoff(self) -> Optional[Standoff]:

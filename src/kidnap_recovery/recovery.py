@@ -437,11 +437,14 @@ class ScanMatcher:
     WALL_STEP = 0.1  # m between the wall spots where a marker could hang (wall_spots)
     # the wall's direction read from the map is this good (rad); the turns tried about it
     WALL_TURNS = np.radians([-3.0, -1.5, 0.0, 1.5, 3.0])
-    # the best coarse fits refined, at least 0.5 m apart: in a house of 30 places five missed
-    # the bare wall a stray trigger hung on (its coarse fit, off by the spot's spacing and
-    # facing, ranked below rooms alike), and its place was named (AWS RoboMaker's house, seed 5
-    # trial 160 of the adversarial campaign; ten find it)
-    ELSEWHERE_TRIES = 10
+    ELSEWHERE_TRIES = 5  # the best coarse fits refined, at least 0.5 m apart
+    # as many where the camera found one picture of the place, which a stray trigger beside a
+    # copy of it shows alike: in a house of 30 places five missed the bare wall such a stray hung
+    # on (its coarse fit, off by the spots' spacing and facing, ranked below rooms alike), and
+    # its place was named (AWS RoboMaker's house, seed 5 trial 160 of the adversarial campaign;
+    # ten find it). Wider everywhere, the tie refused right places of two pictures found that
+    # some wall fits nearly as well (Atrium Hall's adversarial campaign, 3 in 240)
+    STRAY_TRIES = 10
     WALL_SPOT_SPREAD = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2  # a wall spot's pose error
 
     @classmethod
@@ -469,7 +472,7 @@ class ScanMatcher:
         x, y = grid.cell_to_world(rows[keep], cols[keep])
         return np.column_stack([x, y, np.arctan2(ny[keep], nx[keep])])
 
-    def fit_elsewhere(self, pose, cov3, marker, scan, known=()):
+    def fit_elsewhere(self, pose, cov3, marker, scan, known=(), tries=ELSEWHERE_TRIES):
         """(pose, agreement, k) of the best fit of `scan` with the robot where it would be had the
         marker it saw at `marker` (x, y, facing) hung on another wall spot, beyond where
         refine()'s alias search looks (ALIAS_SCALE gates of the marker's estimate `pose`, with
@@ -508,7 +511,7 @@ class ScanMatcher:
         tried = []
         # the known spots first (their best turn each), then the wall spots' best coarse fits
         for i in np.lexsort((-coarse, ~is_known)):
-            if len(tried) == self.ELSEWHERE_TRIES + len(known):
+            if len(tried) == tries + len(known):
                 break
             if all(math.hypot(*(hyps[i, :2] - hyps[t, :2])) >= 0.5 for t in tried):
                 tried.append(i)
@@ -949,7 +952,8 @@ class Recoverer:
             marker_pose = pose
             pose, agreement, fit, rejected = self.scan_check(rec.place, pose, scan)
             stray = None
-            if not rejected and (len(rec.place.objects) == 1 or rec.pictures_found == 1):
+            if not rejected and (len(rec.place.objects) == 1
+                                 or rec.pictures_found(rec.place) == 1):
                 rejected = stray = self._a_stray_fits_better(rec.place, marker_pose, pose, scan)
             timings["scan"] = time.perf_counter() - t2
         if rejected:
@@ -959,14 +963,14 @@ class Recoverer:
         return self._published(f"place {rec.place.id}", rec, second, pose, agreement, timings,
                                t0, fit)
 
-    # _a_stray_fits_better's test: the best of fit_elsewhere's ELSEWHERE_TRIES refined poses
+    # _a_stray_fits_better's test: the best of fit_elsewhere's STRAY_TRIES refined poses
     # must beat the place's at the alias test's level (TOLD_APART_Z: one-sided 95 %) shared
     # among them (Bonferroni): the best of several fits the scan better than the truth by
     # chance more often than one does (2.58 for ten). Its z at the right places it refused in
     # Willow Garage at TOLD_APART_Z: 1.9 and 2.2; at stray triggers in AWS RoboMaker's house:
     # 3.2-3.9.
     STRAY_Z = NormalDist().inv_cdf(1 - (1 - NormalDist().cdf(ScanMatcher.TOLD_APART_Z))
-                                   / ScanMatcher.ELSEWHERE_TRIES)
+                                   / ScanMatcher.STRAY_TRIES)
 
     def _a_stray_fits_better(self, place, marker_pose, pose, scan):
         """Why a place named on one picture found (Recognition.pictures_found: a place of one
@@ -984,7 +988,8 @@ class Recoverer:
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
-            (place.marker.x, place.marker.y, place.marker.yaw), scan)
+            (place.marker.x, place.marker.y, place.marker.yaw), scan,
+            tries=ScanMatcher.STRAY_TRIES)
         if elsewhere is None:
             return None
         found, fits, _ = elsewhere
@@ -1080,7 +1085,10 @@ class Recoverer:
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
             (marker.x, marker.y, marker.yaw), scan,
-            known=[(m.x, m.y, m.yaw) for _, m in same_trigger])
+            known=[(m.x, m.y, m.yaw) for _, m in same_trigger],
+            tries=(ScanMatcher.STRAY_TRIES
+                   if rec.pictures_found(self.library.places[winner]) <= 1
+                   else ScanMatcher.ELSEWHERE_TRIES))
         timings["scan_tiebreak"] = time.perf_counter() - t0
         if elsewhere is not None:
             (x, y, yaw), fits, spot = elsewhere

@@ -239,7 +239,8 @@ def test_a_place_named_on_one_of_its_pictures_is_held_to_the_one_picture_rule(bu
         return Camera
 
     rec, scan_at = building(hallway, markers, found("poster"), objects=("poster", "clock"))
-    assert rec.recognizer.recognize(None).pictures_found == 1
+    camera = rec.recognizer.recognize(None)
+    assert camera.pictures_found(camera.place) == 1
     stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
     assert stray.status == SCAN_REJECTED and stray.place is None, stray.reason
     assert "in front of a wall with no marker" in stray.reason
