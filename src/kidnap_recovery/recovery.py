@@ -151,9 +151,10 @@ class RecoveryResult:
     # places the camera could not tell apart, and what the scan said of each (Recoverer)
     tiebreak: Optional[dict] = None
     # the place this frame showed but could not tell from a stray trigger on a wall elsewhere
-    # (the scan fits a pose there as well or better): another frame from the same spot, its
-    # noise drawn afresh, must not name it (policy.search)
-    stray_alike: Optional[str] = None
+    # (the scan fits a pose there as well or better), with how many of its pictures it found:
+    # {"place": id, "pictures_found": n}. Another frame from the same spot that finds no more of
+    # them, its noise drawn afresh, must not name it (policy.search)
+    stray_alike: Optional[dict] = None
 
     @property
     def ok(self):
@@ -164,6 +165,12 @@ class RecoveryResult:
         """The recognised place's id; None when no place was recognised."""
         rec = self.recognition
         return rec.place.id if rec is not None and rec.place is not None else None
+
+    @property
+    def pictures_found(self):
+        """How many of the recognised place's pictures the frame found (0 without a place)."""
+        rec = self.recognition
+        return rec.pictures_found(rec.place) if self.place is not None else 0
 
     @property
     def candidate(self):
@@ -959,7 +966,8 @@ class Recoverer:
         if rejected:
             return replace(self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings,
                                          t0, fit),
-                           stray_alike=rec.place.id if stray else None)
+                           stray_alike=({"place": rec.place.id, "pictures_found":
+                                         rec.pictures_found(rec.place)} if stray else None))
         return self._published(f"place {rec.place.id}", rec, second, pose, agreement, timings,
                                t0, fit)
 
@@ -1100,7 +1108,8 @@ class Recoverer:
                          if spot is None else f"{same_trigger[spot][0]}'s marker")
                 out["why"] = (f"the scan fits {winner}, and as well a pose at ({x:.1f}, {y:.1f}) "
                               f"in front of {there}")
-                out["stray_alike"] = winner
+                out["stray_alike"] = {"place": winner, "pictures_found": rec.pictures_found(
+                    self.library.places[winner])}
                 return out, None
         out.update(place=winner, why=None)
         return out, (pose, agreement, fit)

@@ -121,7 +121,8 @@ def test_a_trigger_lost_on_a_retry_does_not_end_the_view():
 
 def test_a_place_a_frame_could_not_tell_from_a_stray_is_not_named_from_that_spot():
     three = SearchParams(attempts_per_view=3, drive_legs=0)
-    doubt = result(NOT_RECOGNISED, stray_alike="B")  # a bare wall fits the scan as well
+    # a bare wall fits the scan as well, the frame having found one of B's pictures
+    doubt = result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1})
     # the next frames' fresh noise passes the test: B is still not named from here
     actions, done = play(SearchPlan(three, turns=False),
                          [doubt, result(RECOVERED), result(RECOVERED)])
@@ -134,9 +135,13 @@ def test_a_place_a_frame_could_not_tell_from_a_stray_is_not_named_from_that_spot
     assert kinds(actions) == "LLLTLL" and done.result.ok and done.result.place == "C"
     # the doubt is the scene's at that spot: driven elsewhere (an approach), B may be named
     standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
-    seq = [result(NOT_RECOGNISED, stray_alike="B", standoff=standoff)] * 3 + [result(RECOVERED)]
+    seq = [result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1},
+                  standoff=standoff)] * 3 + [result(RECOVERED)]
     actions, done = play(SearchPlan(three), seq)
     assert kinds(actions) == "LLLTDTL" and done.result.ok and done.result.place == "B"
+    # a frame that finds another of B's pictures shows what a stray beside one copy would not
+    _, done = play(SearchPlan(three, turns=False), [doubt, result(RECOVERED, pictures=2)])
+    assert done.result.ok and done.result.place == "B"
     # a frame that names B without any doubt before it publishes at once, as ever
     _, done = play(SearchPlan(three), [result(RECOVERED)])
     assert done.result.ok

@@ -166,7 +166,7 @@ def test_a_stray_trigger_on_a_twin_of_the_place_wall_is_refused(building):
     assert stray.status == NOT_RECOGNISED and stray.place is None
     assert stray.tiebreak["checks"]["P"]["rejected"] is None  # P's pose alone would pass
     assert "in front of a wall with no marker" in stray.reason
-    assert stray.stray_alike == "P"  # no later frame from here names P (policy.search)
+    assert stray.stray_alike["place"] == "P"  # no later frame from here names P on as little
     assert math.hypot(stray.tiebreak["elsewhere"]["x"] + 6.0, stray.tiebreak["elsewhere"]["y"]) < 0.3
     # at P itself the laser cannot tell either: the same scan, refused alike
     assert rec.recover(None, scan_at(seen_from(markers["P"]))).place is None
@@ -244,7 +244,8 @@ def test_a_place_named_on_one_of_its_pictures_is_held_to_the_one_picture_rule(bu
     stray = rec.recover(None, scan_at(seen_from((-9.0, 0.0, 0.0))))
     assert stray.status == SCAN_REJECTED and stray.place is None, stray.reason
     assert "in front of a wall with no marker" in stray.reason
-    assert stray.stray_alike == "P" and stray.to_dict()["stray_alike"] == "P"
+    assert stray.stray_alike == {"place": "P", "pictures_found": 1}
+    assert stray.to_dict()["stray_alike"] == stray.stray_alike
     assert rec.recover(None, scan_at(seen_from(markers["P"]))).status == RECOVERED
     # both found: the camera tells it from a stray beside one copy, and the scan is not asked
     rec, scan_at = building(hallway, markers, found("poster", "clock"),

@@ -18,8 +18,10 @@ each after standing still retry_wait s (a person in front of an object walks on 
 retry that gets less far than an earlier frame of the view, a person having stepped in front of
 the trigger or an object, neither ends them nor replaces the view's result). A place a frame
 could not tell from a stray trigger on a wall elsewhere (RecoveryResult.stray_alike: the scan
-fits a pose there as well) is not published by a later frame from the same spot: that is what
-the scene is, not the frame's noise, and a fresh draw passing the test it failed is chance
+fits a pose there as well) is not published by a later frame from the same spot that finds no
+more of its pictures: that is what the scene is, not the frame's noise, and a fresh draw passing
+the test it failed is chance; a frame that finds another of its pictures brings what a stray
+beside one copy would not show (Atrium Hall: the retina found on a retry)
 (AWS RoboMaker's house: a stray trigger beside a copy of P24's picture, refused by one frame as
 fitting a bare wall as well, then named P24 by the next, 2 of 1,000 adversarial trials); then (or at once,
 when no trigger is in sight) the robot turns search_step, until a full turn is done (by
@@ -113,13 +115,14 @@ class SearchPlan:
         yaw, came_from, legs, result = 0.0, None, 0, None  # yaw: by odometry, from the start
         approaches, best = 0, None  # best: the frame that got farthest, of the whole search
         while True:
-            turned, around, doubted = 0.0, Surroundings(), set()
+            turned, around, doubted = 0.0, Surroundings(), {}
             while True:
                 for attempt in range(self.p.attempts_per_view):
                     look = yield Look(wait=self.p.retry_wait if attempt else 0.0)
                     if look.stray_alike is not None:
-                        doubted.add(look.stray_alike)
-                    if look.ok and look.place in doubted:
+                        place, found = look.stray_alike["place"], look.stray_alike["pictures_found"]
+                        doubted[place] = max(found, doubted.get(place, 0))
+                    if look.ok and look.pictures_found <= doubted.get(look.place, -1):
                         continue  # a frame from this spot could not tell it from a stray trigger
                     if attempt and _progress(look) < _progress(result):
                         continue  # someone stepped in front: the view's earlier frame stands
@@ -140,7 +143,7 @@ class SearchPlan:
                     approaches += 1
                     yaw += yield from self._approach(result.standoff)
                     # a new spot: its own turn, scans and doubts
-                    turned, around, doubted = 0.0, Surroundings(), set()
+                    turned, around, doubted = 0.0, Surroundings(), {}
                     continue
                 if not self.turns:
                     yield Finish(best, best.reason)
