@@ -449,8 +449,8 @@ class ScanMatcher:
     # copy of it shows alike: in a house of 30 places five missed the bare wall such a stray hung
     # on (its coarse fit, off by the spots' spacing and facing, ranked below rooms alike), and
     # its place was named (AWS RoboMaker's house, seed 5 trial 160 of the adversarial campaign;
-    # ten find it). Wider everywhere, the tie refused right places of two pictures found that
-    # some wall fits nearly as well (Atrium Hall's adversarial campaign, 3 in 240)
+    # ten find it). With two pictures found a stray would need copies of both: the tie keeps the
+    # five every earlier campaign was measured with
     STRAY_TRIES = 10
     WALL_SPOT_SPREAD = np.diag([0.1, 0.1, np.radians(2.0)]) ** 2  # a wall spot's pose error
 
