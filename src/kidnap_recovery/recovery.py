@@ -897,7 +897,8 @@ class Recoverer:
                    "no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
             tiebreak, checked = self._scan_tiebreak(rec, scan, timings)
-            alike = tiebreak.get("stray_alike") if tiebreak is not None else None
+            # the result carries it, not the tie's record as well
+            alike = tiebreak.pop("stray_alike", None) if tiebreak is not None else None
             if checked is not None:
                 place = self.library.places[tiebreak["place"]]
                 pose, agreement, fit = checked

@@ -20,12 +20,11 @@ the trigger or an object, neither ends them nor replaces the view's result). A p
 could not tell from a stray trigger on a wall elsewhere (RecoveryResult.stray_alike: the scan
 fits a pose there as well) is not published by a later frame from the same spot that finds no
 more of its pictures: that is what the scene is, not the frame's noise, and a fresh draw passing
-the test it failed is chance; a frame that finds another of its pictures brings what a stray
-beside one copy would not show (Atrium Hall: the retina found on a retry)
-(AWS RoboMaker's house: a stray trigger beside a copy of P24's picture, refused by one frame as
-fitting a bare wall as well, then named P24 by the next, 2 of 1,000 adversarial trials); then (or at once,
-when no trigger is in sight) the robot turns search_step, until a full turn is done (by
-odometry; what is left under half a step is no new view: odometry's error would otherwise add a
+the test it failed is chance (AWS RoboMaker's house: a stray trigger beside a copy of P24's
+picture, refused by one frame as fitting a bare wall as well, then named P24 by the next, 2 of
+1,000 adversarial trials); a frame that finds another of its pictures brings what a stray beside
+one copy would not show (Atrium Hall: the retina found on a retry). Then (or at once, when no
+trigger is in sight) the robot turns search_step, until a full turn is done (by odometry; what is left under half a step is no new view: odometry's error would otherwise add a
 turn of a few degrees). Before either, a view whose trigger is seen but whose frames publish no
 pose sends the robot to that trigger's head-on view that shows its places' objects
 (prediction.Standoff), approach_legs times a recovery at most: it turns toward it, drives there
