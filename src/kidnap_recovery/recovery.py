@@ -28,6 +28,7 @@ from .geometry import (PoseError, PoseEstimate, SecondSighting, covariance_6x6, 
 from .localizer import LikelihoodField, beam_endpoints, evenly_spread, select_beams
 from .mapworld import floor_edge_distance
 from .matching import TriggerDetector, to_gray
+from .panorama import panorama
 from .pose2d import wrap
 from .recognition import MIN_CONFIDENCE, Recognition, Recognizer
 
@@ -537,6 +538,19 @@ class ScanMatcher:
         best, best_spot = found[winner], int(spot[tried[winner]])
         return best, self.agreement(best, scan), (best_spot if best_spot < len(known) else None)
 
+    def refit(self, pose, scan):
+        """(pose, agreement): the best fit of `scan` about `pose` (x, y, yaw) by the scan alone,
+        searched as fit_elsewhere searches about a wall spot, so that the two compare alike."""
+        beams, _ = self._beams(scan)
+        pose = np.asarray(pose, dtype=float)
+        if len(beams[0]) == 0:
+            return pose, self.agreement(pose, scan)
+        log_lik, _ = self._log_likelihood(scan, beams)
+        (found,), _ = self._search(log_lik, pose[None], self.WALL_SPOT_SPREAD, self.standable,
+                                   best=pose[None])
+        found = pose if found is None else found
+        return found, self.agreement(found, scan)
+
     def agreement(self, pose, scan: Scan):
         beams, _ = self._beams(scan)
         if len(beams[0]) == 0:
@@ -882,8 +896,13 @@ class Recoverer:
                               if pose_model == "thesis" and library.room_marker is not None
                               else None)
 
-    def recover(self, image, scan: Optional[Scan] = None) -> RecoveryResult:
+    def recover(self, image, scan: Optional[Scan] = None, around=()) -> RecoveryResult:
+        """around: (rotation, Scan) pairs, the scans of a turn in place from here (rotation by
+        odometry, rad, CCW > 0): the tests of whether the scan fits a pose elsewhere as well as
+        the place's read them with `scan` (panorama), the pose itself is `scan`'s."""
         t0 = time.perf_counter()
+        wide = (panorama(scan, around, ScanMatcher.MAX_RANGE_TOLERANCE)
+                if around and scan is not None else scan)
         rec = self.recognizer.recognize(image, scan)
         timings = {f"recognition_{k}": v for k, v in rec.timings.items()}
         if rec.trigger is None:
@@ -896,7 +915,7 @@ class Recoverer:
                    if vote is None and rec.refuted else
                    "no place leads the vote" if vote is None or vote.winner is None else
                    f"place {vote.winner} not confirmed (confidence {vote.confidence:.2f})")
-            tiebreak, checked = self._scan_tiebreak(rec, scan, timings)
+            tiebreak, checked = self._scan_tiebreak(rec, scan, timings, wide)
             # the result carries it, not the tie's record as well
             alike = tiebreak.pop("stray_alike", None) if tiebreak is not None else None
             if checked is not None:
@@ -923,7 +942,7 @@ class Recoverer:
             return replace(self._done(NEEDS_SECOND, f"place {rec.place.id} is a room: its "
                                       f"second marker is needed (turn {math.degrees(turn):.0f}°)",
                                       rec, None, None, timings, t0), turn=turn)
-        return self._posed(rec, None, scan, timings, t0)
+        return self._posed(rec, None, scan, timings, t0, wide)
 
     def recover_second(self, first: RecoveryResult, image, rotation,
                        scan: Optional[Scan] = None) -> RecoveryResult:
@@ -941,9 +960,9 @@ class Recoverer:
         second = SecondSighting(found[0], self.library.room_marker, rotation)
         return self._posed(rec, second, scan, timings, t0)
 
-    def _posed(self, rec, second, scan, timings, t0):
+    def _posed(self, rec, second, scan, timings, t0, wide=None):
         """The recognised place's pose from its marker (and the room's second sighting), refined
-        with the scan and checked against it."""
+        with the scan and checked against it; `wide`: the scan with a turn's (recover)."""
         t1 = time.perf_counter()
         pattern = self.library.triggers[rec.trigger.id]
         try:
@@ -962,7 +981,8 @@ class Recoverer:
             stray = None
             if not rejected and (len(rec.place.objects) == 1
                                  or rec.pictures_found(rec.place) == 1):
-                rejected = stray = self._a_stray_fits_better(rec.place, marker_pose, pose, scan)
+                rejected = stray = self._a_stray_fits_better(rec.place, marker_pose, pose, scan,
+                                                             wide)
             timings["scan"] = time.perf_counter() - t2
         if rejected:
             return replace(self._refuted(SCAN_REJECTED, rejected, rec, pose, agreement, timings,
@@ -981,7 +1001,7 @@ class Recoverer:
     STRAY_Z = NormalDist().inv_cdf(1 - (1 - NormalDist().cdf(ScanMatcher.TOLD_APART_Z))
                                    / ScanMatcher.STRAY_TRIES)
 
-    def _a_stray_fits_better(self, place, marker_pose, pose, scan):
+    def _a_stray_fits_better(self, place, marker_pose, pose, scan, wide=None):
         """Why a place named on one picture found (Recognition.pictures_found: a place of one
         picture, or one whose others were not seen or not matched) is not named, or None: to the
         camera a trigger on any wall with a copy of that picture beside it is the place, so the
@@ -993,16 +1013,21 @@ class Recoverer:
         right places (commit b624ebe). In AWS RoboMaker's house a stray trigger with P24's only
         picture fitted P24's pose with 0.70-0.83 of the beams and its own wall with all of them
         (5 of 600 adversarial trials published P24 before); given a second picture above its
-        trigger, P24 was named on the first alone where the second went untested (2 of 1,000)."""
+        trigger, P24 was named on the first alone where the second went untested (2 of 1,000).
+        With `wide` (the scan with a turn's, recover), both poses are fitted to it."""
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
+        wide = scan if wide is None else wide
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
-            (place.marker.x, place.marker.y, place.marker.yaw), scan,
+            (place.marker.x, place.marker.y, place.marker.yaw), wide,
             tries=ScanMatcher.STRAY_TRIES)
         if elsewhere is None:
             return None
         found, fits, _ = elsewhere
-        z = self.scan_matcher.beats(found, (pose.x, pose.y, pose.yaw), scan, self.STRAY_Z)
+        here = (pose.x, pose.y, pose.yaw)
+        if wide is not scan:
+            here, _ = self.scan_matcher.refit(here, wide)
+        z = self.scan_matcher.beats(found, here, wide, self.STRAY_Z)
         if z is None:
             return None
         return (f"its one picture, which a stray trigger beside a copy of it shows alike, and "
@@ -1031,7 +1056,7 @@ class Recoverer:
         rec = replace(rec, place=None, refuted={**rec.refuted, pid: why})
         return self._done(status, f"place {pid}: {why}", rec, pose, agreement, timings, t0, fit)
 
-    def _scan_tiebreak(self, rec, scan, timings):
+    def _scan_tiebreak(self, rec, scan, timings, wide=None):
         """What the scan says of the places the camera could not tell apart
         (Recognizer.tied_places; not in the thesis, docs/thesis_deviations.md), or None when
         there are none or no scan: (a dict with the candidates, each one's check, the place told
@@ -1041,7 +1066,8 @@ class Recoverer:
         every other tied place's is rejected with TIEBREAK_MARGIN fewer beams on the map, and
         nowhere else a marker could hang (the library's other markers of this trigger, the map's
         other wall spots, seen as the trigger is) fits as well either: a stray trigger on a twin
-        of the place's wall, where the laser sees what it sees at the place, must not be named."""
+        of the place's wall, where the laser sees what it sees at the place, must not be named.
+        With `wide` (the scan with a turn's, recover), that last test fits both poses to it."""
         if self.scan_matcher is None or scan is None or self.room_detector is not None:
             return None, None
         tied = self.recognizer.tied_places(rec)
@@ -1089,11 +1115,14 @@ class Recoverer:
             return out, None
         marker = self.library.places[winner].marker
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
+        wide = scan if wide is None else wide
+        here = (agreement if wide is scan else
+                self.scan_matcher.refit((pose.x, pose.y, pose.yaw), wide)[1])
         same_trigger = [(pid, p.marker) for pid, p in self.library.places.items()
                         if pid != winner and p.trigger == rec.trigger.id]
         elsewhere = self.scan_matcher.fit_elsewhere(
             (marker_pose.x, marker_pose.y, marker_pose.yaw), cov[np.ix_([0, 1, 5], [0, 1, 5])],
-            (marker.x, marker.y, marker.yaw), scan,
+            (marker.x, marker.y, marker.yaw), wide,
             known=[(m.x, m.y, m.yaw) for _, m in same_trigger],
             tries=(ScanMatcher.STRAY_TRIES
                    if rec.pictures_found(self.library.places[winner]) <= 1
@@ -1104,10 +1133,11 @@ class Recoverer:
             out["elsewhere"] = {"x": float(x), "y": float(y), "yaw": float(yaw),
                                 "agreement": fits,
                                 "place": None if spot is None else same_trigger[spot][0]}
-            if fits > agreement - TIEBREAK_MARGIN:
+            if fits > here - TIEBREAK_MARGIN:
                 there = ("a wall with no marker (a trigger there would look the same)"
                          if spot is None else f"{same_trigger[spot][0]}'s marker")
-                out["why"] = (f"the scan fits {winner}, and as well a pose at ({x:.1f}, {y:.1f}) "
+                scans = "the scan fits" if wide is scan else "a full turn's scans fit"
+                out["why"] = (f"{scans} {winner}, and as well a pose at ({x:.1f}, {y:.1f}) "
                               f"in front of {there}")
                 out["stray_alike"] = {"place": winner, "pictures_found": rec.pictures_found(
                     self.library.places[winner])}

@@ -119,20 +119,25 @@ def test_a_trigger_lost_on_a_retry_does_not_end_the_view():
     assert kinds(actions) == "LTL"
 
 
+def a_scan(yaw):
+    return Scan(np.full(5, 2.0), np.linspace(-0.5, 0.5, 5), 0.1, 5.0)
+
+
 def test_a_place_a_frame_could_not_tell_from_a_stray_is_not_named_from_that_spot():
     three = SearchParams(attempts_per_view=3, drive_legs=0)
     # a bare wall fits the scan as well, the frame having found one of B's pictures
     doubt = result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1})
-    # the next frames' fresh noise passes the test: B is still not named from here
+    # the next frames' fresh noise passes the test: B is still not named from here (without a
+    # laser there is no turn of scans to look again with)
     actions, done = play(SearchPlan(three, turns=False),
                          [doubt, result(RECOVERED), result(RECOVERED)])
-    assert kinds(actions) == "LLL" and not done.result.ok
+    assert kinds(actions) == "LLL" + "ST" * 9 and not done.result.ok
     assert done.result is doubt
     # nor at the spot's next view, after a turn; another place is
     seq = [doubt, result(RECOVERED), result(RECOVERED), result(RECOVERED),
            result(RECOVERED, place="C")]
     actions, done = play(SearchPlan(three), seq)
-    assert kinds(actions) == "LLLTLL" and done.result.ok and done.result.place == "C"
+    assert kinds(actions) == "LLLSTLL" and done.result.ok and done.result.place == "C"
     # the doubt is the scene's at that spot: driven elsewhere (an approach), B may be named
     standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
     seq = [result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1},
@@ -145,6 +150,35 @@ def test_a_place_a_frame_could_not_tell_from_a_stray_is_not_named_from_that_spot
     # a frame that names B without any doubt before it publishes at once, as ever
     _, done = play(SearchPlan(three), [result(RECOVERED)])
     assert done.result.ok
+
+
+def test_a_place_the_scan_could_not_tell_from_a_bare_wall_is_looked_at_again_with_a_turn():
+    three = SearchParams(attempts_per_view=3, drive_legs=0)
+    doubt = result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1})
+    # without search turns: a turn with the laser alone, then a frame with its scans
+    error = math.radians(0.5)
+    actions, done = play(SearchPlan(three, turns=False), [doubt] * 3 + [result(RECOVERED)],
+                         turn_error=error, scans=a_scan)
+    assert kinds(actions) == "LLL" + "ST" * 9 + "L" and done.result.ok
+    assert actions[4].status.startswith("telling a place from a bare wall: turning with the laser")
+    around = actions[-1].around
+    assert len(around) == 9 and all(isinstance(scan, Scan) for _, scan in around)
+    # each stop's rotation from the heading now, by odometry: the turn's last step is what was
+    # left of 360°, so the whole turn odometry measured is 360° and one step's error
+    assert [r for r, _ in around] == pytest.approx(
+        [wrap(k * (P.search_step + error) - 2 * math.pi - error) for k in range(9)])
+    # it does not publish: the search's farthest frame is the last
+    again = result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1})
+    _, done = play(SearchPlan(three, turns=False), [doubt] * 3 + [again], scans=a_scan)
+    assert not done.result.ok and done.result is again
+    # searching: the search's own full turn gathers the scans; back at the heading of the doubt
+    nothing = result(NO_TRIGGER, place=None)
+    seq = [nothing, doubt, doubt, doubt] + [nothing] * 8 + [result(RECOVERED)]
+    actions, done = play(SearchPlan(three), seq, scans=a_scan)
+    # (the laser read from the doubt on only: with no legs to drive the search needs no scans)
+    assert kinds(actions) == "LT" + "LLLST" + "LST" * 7 + "LS" + "TL" and done.result.ok
+    assert actions[-2].angle == pytest.approx(P.search_step)  # 40° on from where it began
+    assert len(actions[-1].around) == 9
 
 
 def test_without_turns_it_gives_up_at_this_view():

@@ -12,6 +12,7 @@ from kidnap_recovery import recovery
 from kidnap_recovery.geometry import PoseEstimate, covariance_6x6
 from kidnap_recovery.gridmap import FREE, OCCUPIED, UNKNOWN, GridMap
 from kidnap_recovery.recognition import Recognition
+from kidnap_recovery.pose2d import wrap
 from kidnap_recovery.recovery import NOT_RECOGNISED, RECOVERED, SCAN_REJECTED, Recoverer, Scan
 from kidnap_recovery.sim.world import World
 from kidnap_recovery.voting import Report, VoteResult
@@ -170,6 +171,34 @@ def test_a_stray_trigger_on_a_twin_of_the_place_wall_is_refused(building):
     assert math.hypot(stray.tiebreak["elsewhere"]["x"] + 6.0, stray.tiebreak["elsewhere"]["y"]) < 0.3
     # at P itself the laser cannot tell either: the same scan, refused alike
     assert rec.recover(None, scan_at(seen_from(markers["P"]))).place is None
+
+
+def turned_scans(scan_at, pose, odometry_error):
+    """The scans of a full turn in place at `pose` by 40° steps, each with the rotation odometry
+    measured, `odometry_error` off a radian (Recoverer.recover's around)."""
+    steps = np.radians(40.0) * np.arange(1, 9)
+    return [(wrap(t * (1 + odometry_error)), scan_at((pose[0], pose[1], pose[2] + t)))
+            for t in steps]
+
+
+def test_a_full_turn_of_scans_tells_a_place_from_its_twin_wall_that_the_front_cannot(building):
+    """The west hallway's end is the east one's twin to a laser facing it (on its front half
+    only), but the hallway is 3.3 m long, not 6: turned around, the laser sees the hallway go on
+    at P and the middle open just behind the robot at the stray. With a turn's scans (odometry
+    2 % off) P is named at P; the stray is still refused."""
+    walls = [[-6.3, -1.5], [-3, -1.5], [-3, -3], [3, -3], [3, -1.5], [9, -1.5], [9, 1.5],
+             [3, 1.5], [3, 3], [-3, 3], [-3, 1.5], [-6.3, 1.5], [-6.3, -1.5]]
+    markers = {"P": (9.0, 0.0, math.pi), "Q": (0.0, 3.0, -math.pi / 2)}
+    rec, scan_at = building(walls, markers)
+    at_p, at_stray = seen_from(markers["P"]), seen_from((-6.3, 0.0, 0.0))
+    front = rec.recover(None, scan_at(at_p))
+    assert front.place is None and "in front of a wall with no marker" in front.reason
+    named = rec.recover(None, scan_at(at_p), turned_scans(scan_at, at_p, 0.02))
+    assert named.status == RECOVERED and named.place == "P", named.reason
+    assert math.hypot(named.pose.x - at_p[0], named.pose.y - at_p[1]) < 0.1
+    stray = rec.recover(None, scan_at(at_stray), turned_scans(scan_at, at_stray, 0.02))
+    assert stray.place is None and stray.stray_alike["place"] == "P", stray.reason
+    assert "a full turn's scans fit P, and as well" in stray.reason
 
 
 def test_a_place_the_camera_left_out_of_the_tie_is_tried_where_its_marker_hangs(building):

@@ -342,7 +342,7 @@ class Evaluation:
                     o.id for o in case.objects if o.label in self.poor_objects}, twinned)
                 if case.target is not None:
                     trigger_hidden = cover(case.target)
-                result = recoverer.recover(frame, self.scan(ranges))
+                result = recoverer.recover(frame, self.scan(ranges), action.around)
             else:  # the room's second sighting
                 result = recoverer.recover_second(action.first, frame, action.rotation,
                                                   self.scan(ranges))

@@ -70,18 +70,23 @@ class Surroundings:
     """The scans of one spot, each with the robot's heading when it was taken."""
 
     def __init__(self):
-        self._points, self._views, self._reach = [], [], None
+        self._points, self._views, self._reach, self._scans = [], [], None, []
 
     def add(self, scan, yaw):
         """A Scan (recovery.Scan, or None when there is none) taken at heading `yaw` (rad)."""
         if scan is None:
             return
+        self._scans.append((yaw, scan))
         points, (lo, hi) = endpoints(scan)
         c, s = math.cos(yaw), math.sin(yaw)
         self._points.append(points @ np.array([[c, s], [-s, c]]))
         self._views.append((yaw + lo, hi - lo))
         reach = scan.range_max - BAND
         self._reach = reach if self._reach is None else min(self._reach, reach)
+
+    def about(self, yaw):
+        """The scans as (rotation from heading `yaw`, Scan) pairs (Recoverer.recover's around)."""
+        return tuple((wrap(y - yaw), scan) for y, scan in self._scans)
 
     def seen(self, heading):
         """Whether some scan looked along `heading`."""

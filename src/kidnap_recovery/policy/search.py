@@ -53,16 +53,20 @@ from .leg import HEADING_STEP, Surroundings
 from .params import SearchParams
 
 FULL_TURN = 2 * math.pi
+APPROACHING = "approaching the trigger"
 
 
 @dataclass(frozen=True)
 class Look:
     """Take a new frame and recover from it, after standing still `wait` s; with `first`, as the
-    room's second sighting after `rotation` (rad) of turning."""
+    room's second sighting after `rotation` (rad) of turning. around: (rotation, Scan) pairs, the
+    scans of a full turn from here, each's rotation from the heading now (rad, by odometry):
+    Recoverer.recover(frame, scan, around)."""
 
     first: Optional[RecoveryResult] = None
     rotation: float = 0.0
     wait: float = 0.0
+    around: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -114,13 +118,16 @@ class SearchPlan:
         yaw, came_from, legs, result = 0.0, None, 0, None  # yaw: by odometry, from the start
         approaches, best = 0, None  # best: the frame that got farthest, of the whole search
         while True:
-            turned, around, doubted = 0.0, Surroundings(), {}
+            # doubted: places a frame here could not tell from a stray trigger; tie: the heading
+            # of the last such view, looked at again with a full turn's scans
+            turned, around, doubted, tie = 0.0, Surroundings(), {}, None
             while True:
                 for attempt in range(self.p.attempts_per_view):
                     look = yield Look(wait=self.p.retry_wait if attempt else 0.0)
                     if look.stray_alike is not None:
                         place, found = look.stray_alike["place"], look.stray_alike["pictures_found"]
                         doubted[place] = max(found, doubted.get(place, 0))
+                        tie = yaw
                     if look.ok and look.pictures_found <= doubted.get(look.place, -1):
                         continue  # a frame from this spot could not tell it from a stray trigger
                     if attempt and _progress(look) < _progress(result):
@@ -142,13 +149,18 @@ class SearchPlan:
                     approaches += 1
                     yaw += yield from self._approach(result.standoff)
                     # a new spot: its own turn, scans and doubts
-                    turned, around, doubted = 0.0, Surroundings(), {}
+                    turned, around, doubted, tie = 0.0, Surroundings(), {}, None
                     continue
                 if not self.turns:
+                    if tie is not None:
+                        around, yaw = yield from self._scanning_turn(yaw)
+                        yaw, best = yield from self._look_again(tie, yaw, around, best)
                     yield Finish(best, best.reason)
-                if self.p.drive_legs:
+                if self.p.drive_legs or tie is not None:
                     around.add((yield Survey()), yaw)
                 if self._full(turned):
+                    if tie is not None:
+                        yaw, best = yield from self._look_again(tie, yaw, around, best)
                     break
                 step = yield Turn(min(self.p.search_step, FULL_TURN - turned),
                                   f"searching: {result.reason}; turning "
@@ -170,6 +182,32 @@ class SearchPlan:
                                       f"space (leg {legs + 1} of {self.p.drive_legs})")
             came_from, legs = wrap(yaw + math.pi), legs + 1
 
+    def _scanning_turn(self, yaw):
+        """A full turn by search steps, a scan at each stop but the last (the frame's own), no
+        frame: (the Surroundings, the heading after it)."""
+        around, turned = Surroundings(), 0.0
+        while not self._full(turned):
+            around.add((yield Survey()), yaw)
+            step = yield Turn(min(self.p.search_step, FULL_TURN - turned),
+                              f"telling a place from a bare wall: turning with the laser "
+                              f"({math.degrees(turned):.0f}° of 360° so far)")
+            turned, yaw = turned + step, yaw + step
+        return around, yaw
+
+    def _look_again(self, tie, yaw, around, best):
+        """Back at heading `tie` (a view whose place the scan could not tell from a stray
+        trigger on a bare wall), a frame recovered with the spot's full turn of scans; finishes
+        when it publishes: (the heading, the search's farthest frame so far). Without scans (no
+        laser) there is nothing to look again with."""
+        if not around.about(yaw):
+            return yaw, best
+        yaw += yield from self._turned(wrap(tie - yaw), "telling a place from a bare wall",
+                                       "back to it")
+        look = yield Look(around=around.about(yaw))
+        if look.ok:
+            yield Finish(look)
+        return yaw, (look if _progress(look) >= _progress(best) else best)
+
     def _approachable(self, result, approaches):
         """Whether to drive to the head-on view of the trigger this view saw without a pose."""
         standoff = result.standoff
@@ -180,22 +218,21 @@ class SearchPlan:
         """Turn toward the standoff, drive there (stopping short of what is ahead), turn the
         camera to the marker from where the drive stopped: the angle turned in all."""
         (mx, my), (sx, sy) = standoff.marker, standoff.position
-        turned = yield from self._turned(math.atan2(sy, sx), "toward its head-on view "
-                                         f"{standoff.distance:.1f} m out")
+        turned = yield from self._turned(math.atan2(sy, sx), APPROACHING, "toward its head-on "
+                                         f"view {standoff.distance:.1f} m out")
         driven = yield Drive(standoff.away, f"approaching the trigger: driving "
                                             f"{standoff.away:.1f} m to its head-on view", True)
         px, py = driven * math.cos(turned), driven * math.sin(turned)
         face = wrap(math.atan2(my - py, mx - px) - standoff.camera_yaw - turned)
-        return turned + (yield from self._turned(face, "to face it"))
+        return turned + (yield from self._turned(face, APPROACHING, "to face it"))
 
     @staticmethod
-    def _turned(angle, why):
-        """A turn of `angle` toward the trigger (none under half a heading step: odometry's
-        error): the angle turned."""
+    def _turned(angle, doing, why):
+        """A turn of `angle` (none under half a heading step: odometry's error), its status
+        saying what the robot is `doing` and `why` it turns: the angle turned."""
         if abs(angle) < HEADING_STEP / 2:
             return 0.0
-        return (yield Turn(angle, f"approaching the trigger: turning "
-                                  f"{math.degrees(angle):.0f}° {why}"))
+        return (yield Turn(angle, f"{doing}: turning {math.degrees(angle):.0f}° {why}"))
 
     def _full(self, turned):
         return FULL_TURN - abs(turned) < self.p.search_step / 2

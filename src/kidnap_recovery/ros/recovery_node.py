@@ -306,7 +306,7 @@ class RecoveryNode:
         stamp = msg.header.stamp
         scan = self.robot.scan_at(stamp) if self.gridmap is not None else None
         if look.first is None:
-            result = self.recoverer.recover(image, scan)
+            result = self.recoverer.recover(image, scan, look.around)
         else:
             result = self.recoverer.recover_second(look.first, image, look.rotation, scan)
         self.outputs.debug(image, result, msg)
