@@ -138,12 +138,14 @@ def test_a_place_a_frame_could_not_tell_from_a_stray_is_not_named_from_that_spot
            result(RECOVERED, place="C")]
     actions, done = play(SearchPlan(three), seq)
     assert kinds(actions) == "LLLSTLL" and done.result.ok and done.result.place == "C"
-    # the doubt is the scene's at that spot: driven elsewhere (an approach), B may be named
+    # the doubt is the scene's at that spot: driven elsewhere (an approach), B may be named (the
+    # turn before it, with no laser, brings no scans to look again with)
     standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
     seq = [result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1},
                   standoff=standoff)] * 3 + [result(RECOVERED)]
     actions, done = play(SearchPlan(three), seq)
-    assert kinds(actions) == "LLLTDTL" and done.result.ok and done.result.place == "B"
+    assert kinds(actions) == "LLL" + "ST" * 9 + "TDTL" and done.result.ok
+    assert done.result.place == "B"
     # a frame that finds another of B's pictures shows what a stray beside one copy would not
     _, done = play(SearchPlan(three, turns=False), [doubt, result(RECOVERED, pictures=2)])
     assert done.result.ok and done.result.place == "B"
@@ -179,6 +181,14 @@ def test_a_place_the_scan_could_not_tell_from_a_bare_wall_is_looked_at_again_wit
     assert kinds(actions) == "LT" + "LLLST" + "LST" * 7 + "LS" + "TL" and done.result.ok
     assert actions[-2].angle == pytest.approx(P.search_step)  # 40° on from where it began
     assert len(actions[-1].around) == 9
+    # a view it would drive to the head-on view of: the turn first, before driving off
+    standoff = Standoff(marker=(5.0, 2.0), position=(3.0, -3.0), distance=4.0, camera_yaw=0.0)
+    far = result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1},
+                 standoff=standoff)
+    for turns in (False, True):
+        actions, done = play(SearchPlan(three, turns=turns), [far] * 4 + [result(RECOVERED)],
+                             scans=a_scan)
+        assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "TDT" + "L" and done.result.ok
 
 
 def test_without_turns_it_gives_up_at_this_view():

@@ -25,7 +25,11 @@ picture, refused by one frame as fitting a bare wall as well, then named P24 by 
 1,000 adversarial trials); a frame that finds another of its pictures brings what a stray beside
 one copy would not show (Atrium Hall: the retina found on a retry). Then (or at once, when no
 trigger is in sight) the robot turns search_step, until a full turn is done (by odometry; what is left under half a step is no new view: odometry's error would otherwise add a
-turn of a few degrees). Before either, a view whose trigger is seen but whose frames publish no
+turn of a few degrees). A view whose place a frame could not tell from a stray trigger is
+looked at again once the spot's full turn is done, its scans in hand (Look.around; before an
+approach or where turns are off, a turn with the laser alone, Survey at each stop): what lies
+behind the robot tells a place from a bare wall alike in front (docs/thesis_deviations.md, "A
+full turn's scans"). Before turning, a view whose trigger is seen but whose frames publish no
 pose sends the robot to that trigger's head-on view that shows its places' objects
 (prediction.Standoff), approach_legs times a recovery at most: it turns toward it, drives there
 (stopping short of what is ahead) and turns its camera to the marker, and the view there is
@@ -145,6 +149,12 @@ class SearchPlan:
                         yield Finish(result)
                     if result.status == NO_TRIGGER:
                         break
+                if tie is not None and (not self.turns
+                                        or self._approachable(result, approaches)):
+                    # before driving off: a turn with the laser alone, then the view again
+                    around, yaw = yield from self._scanning_turn(yaw)
+                    yaw, best = yield from self._look_again(tie, yaw, around, best)
+                    tie = None
                 if self._approachable(result, approaches):
                     approaches += 1
                     yaw += yield from self._approach(result.standoff)
@@ -152,14 +162,11 @@ class SearchPlan:
                     turned, around, doubted, tie = 0.0, Surroundings(), {}, None
                     continue
                 if not self.turns:
-                    if tie is not None:
-                        around, yaw = yield from self._scanning_turn(yaw)
-                        yaw, best = yield from self._look_again(tie, yaw, around, best)
                     yield Finish(best, best.reason)
                 if self.p.drive_legs or tie is not None:
                     around.add((yield Survey()), yaw)
                 if self._full(turned):
-                    if tie is not None:
+                    if tie is not None:  # the search's own turn gathered the scans
                         yaw, best = yield from self._look_again(tie, yaw, around, best)
                     break
                 step = yield Turn(min(self.p.search_step, FULL_TURN - turned),
