@@ -189,6 +189,15 @@ def test_a_place_the_scan_could_not_tell_from_a_bare_wall_is_looked_at_again_wit
         actions, done = play(SearchPlan(three, turns=turns), [far] * 4 + [result(RECOVERED)],
                              scans=a_scan)
         assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "TDT" + "L" and done.result.ok
+    # the approach goes by the frame taken after the turn, its standoff seen from the heading
+    # the turn ended at (odometry's error over it would turn the earlier one's)
+    ahead = Standoff(marker=(5.0, 0.0), position=(3.0, 0.0), distance=2.0, camera_yaw=0.0)
+    again = result(NOT_RECOGNISED, stray_alike={"place": "B", "pictures_found": 1},
+                   standoff=ahead)
+    actions, done = play(SearchPlan(three, turns=False), [far] * 3 + [again, result(RECOVERED)],
+                         scans=a_scan)
+    assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "D" + "L" and done.result.ok
+    assert actions[-2].distance == pytest.approx(3.0)
 
 
 def test_without_turns_it_gives_up_at_this_view():

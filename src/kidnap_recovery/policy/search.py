@@ -98,6 +98,11 @@ class Finish:
     reason: Optional[str] = None  # why nothing is published (None: result.ok)
 
 
+def _farther(look, than):
+    """`look` where it gets as far as `than` (the later of the two), else `than`."""
+    return look if look is not None and _progress(look) >= _progress(than) else than
+
+
 def _progress(result):
     """How far a frame got: no trigger, a trigger but no place, a place (its pose refused or
     not). Another frame of a view that gets less far does not replace the view's result, nor
@@ -151,9 +156,12 @@ class SearchPlan:
                         break
                 if tie is not None and (not self.turns
                                         or self._approachable(result, approaches)):
-                    # before driving off: a turn with the laser alone, then the view again
+                    # before driving off: a turn with the laser alone, then the view again, whose
+                    # frame, taken after the turn, is the one to approach from where it gets as
+                    # far (odometry's error over the turn would turn the earlier one's standoff)
                     around, yaw = yield from self._scanning_turn(yaw)
-                    yaw, best = yield from self._look_again(tie, yaw, around, best)
+                    yaw, look = yield from self._look_again(tie, yaw, around)
+                    result, best = _farther(look, result), _farther(look, best)
                     tie = None
                 if self._approachable(result, approaches):
                     approaches += 1
@@ -167,7 +175,8 @@ class SearchPlan:
                     around.add((yield Survey()), yaw)
                 if self._full(turned):
                     if tie is not None:  # the search's own turn gathered the scans
-                        yaw, best = yield from self._look_again(tie, yaw, around, best)
+                        yaw, look = yield from self._look_again(tie, yaw, around)
+                        best = _farther(look, best)
                     break
                 step = yield Turn(min(self.p.search_step, FULL_TURN - turned),
                                   f"searching: {result.reason}; turning "
@@ -201,19 +210,19 @@ class SearchPlan:
             turned, yaw = turned + step, yaw + step
         return around, yaw
 
-    def _look_again(self, tie, yaw, around, best):
+    def _look_again(self, tie, yaw, around):
         """Back at heading `tie` (a view whose place the scan could not tell from a stray
         trigger on a bare wall), a frame recovered with the spot's full turn of scans; finishes
-        when it publishes: (the heading, the search's farthest frame so far). Without scans (no
-        laser) there is nothing to look again with."""
+        when it publishes: (the heading, the frame's result). Without scans (no laser) there is
+        nothing to look again with: (the heading, None)."""
         if not around.about(yaw):
-            return yaw, best
+            return yaw, None
         yaw += yield from self._turned(wrap(tie - yaw), "telling a place from a bare wall",
                                        "back to it")
         look = yield Look(around=around.about(yaw))
         if look.ok:
             yield Finish(look)
-        return yaw, (look if _progress(look) >= _progress(best) else best)
+        return yaw, look
 
     def _approachable(self, result, approaches):
         """Whether to drive to the head-on view of the trigger this view saw without a pose."""
