@@ -198,6 +198,11 @@ def test_a_place_the_scan_could_not_tell_from_a_bare_wall_is_looked_at_again_wit
                          scans=a_scan)
     assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "D" + "L" and done.result.ok
     assert actions[-2].distance == pytest.approx(3.0)
+    # ... not by one that shows no head-on view to drive to (no place led its vote)
+    lost = result(NOT_RECOGNISED, place=None)
+    actions, done = play(SearchPlan(three, turns=False), [far] * 3 + [lost, result(RECOVERED)],
+                         scans=a_scan)
+    assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "TDT" + "L" and done.result.ok
 
 
 def test_without_turns_it_gives_up_at_this_view():

@@ -157,12 +157,14 @@ class SearchPlan:
                 if tie is not None and (not self.turns
                                         or self._approachable(result, approaches)):
                     # before driving off: a turn with the laser alone, then the view again, whose
-                    # frame, taken after the turn, is the one to approach from where it gets as
-                    # far (odometry's error over the turn would turn the earlier one's standoff)
+                    # frame, taken after the turn, is the one to approach by where it gets as far
+                    # and has a head-on view (odometry's error over the turn would turn the
+                    # earlier one's)
                     around, yaw = yield from self._scanning_turn(yaw)
                     yaw, look = yield from self._look_again(tie, yaw, around)
-                    result, best = _farther(look, result), _farther(look, best)
-                    tie = None
+                    if look is not None and look.standoff is not None:
+                        result = _farther(look, result)
+                    best, tie = _farther(look, best), None
                 if self._approachable(result, approaches):
                     approaches += 1
                     yaw += yield from self._approach(result.standoff)
