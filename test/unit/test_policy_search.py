@@ -198,8 +198,8 @@ def test_a_place_the_scan_could_not_tell_from_a_bare_wall_is_looked_at_again_wit
                          scans=a_scan)
     assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "D" + "L" and done.result.ok
     assert actions[-2].distance == pytest.approx(3.0)
-    # ... not by one that shows no head-on view to drive to (no place led its vote)
-    lost = result(NOT_RECOGNISED, place=None)
+    # ... not by one that saw less (no place led its vote; its head-on view another trigger's)
+    lost = result(NOT_RECOGNISED, place=None, standoff=ahead)
     actions, done = play(SearchPlan(three, turns=False), [far] * 3 + [lost, result(RECOVERED)],
                          scans=a_scan)
     assert kinds(actions) == "LLL" + "ST" * 9 + "L" + "TDT" + "L" and done.result.ok

@@ -157,13 +157,14 @@ class SearchPlan:
                 if tie is not None and (not self.turns
                                         or self._approachable(result, approaches)):
                     # before driving off: a turn with the laser alone, then the view again, whose
-                    # frame, taken after the turn, is the one to approach by where it gets as far
-                    # and has a head-on view (odometry's error over the turn would turn the
-                    # earlier one's)
+                    # frame, taken after the turn, is the one to approach by where it saw the
+                    # same again (odometry's error over the turn would turn the earlier one's
+                    # head-on view); one that saw less (no place led its vote, another trigger's
+                    # head-on view behind the robot: house, seed 1 trial 170) is not
                     around, yaw = yield from self._scanning_turn(yaw)
                     yaw, look = yield from self._look_again(tie, yaw, around)
-                    if look is not None and look.standoff is not None:
-                        result = _farther(look, result)
+                    if look is not None and look.stray_alike is not None and look.standoff:
+                        result = look
                     best, tie = _farther(look, best), None
                 if self._approachable(result, approaches):
                     approaches += 1
