@@ -331,7 +331,7 @@ def test_an_anywhere_search_turns_as_the_node_does(world, library, tmp_path):
     class NothingInSight:
         scan_matcher = None
 
-        def recover(self, image, scan):
+        def recover(self, image, scan, around=()):
             yaws.append(ev.sim(world, "random").robot.pose[2])
             return RecoveryResult(NO_TRIGGER, "no trigger marker in sight",
                                   timings={"total": 0.0})
@@ -358,7 +358,7 @@ def test_an_anywhere_search_drives_on_after_each_full_turn(world, library, tmp_p
     class NothingInSight:
         scan_matcher = None
 
-        def recover(self, image, scan):
+        def recover(self, image, scan, around=()):
             spots.append(sim.robot.pose[:2])
             return RecoveryResult(NO_TRIGGER, "no trigger marker in sight",
                                   timings={"total": 0.0})
@@ -389,7 +389,7 @@ def test_a_trigger_not_recognised_is_retried_as_the_node_does(world, library, tm
     class NeverRecognised:
         scan_matcher = None
 
-        def recover(self, image, scan):
+        def recover(self, image, scan, around=()):
             frames.append(image)
             return RecoveryResult(NOT_RECOGNISED, "place B not confirmed",
                                   timings={"total": 0.0})
@@ -408,7 +408,7 @@ def test_a_retried_frame_is_taken_after_the_wait_the_people_walking_on(world, li
     class NeverRecognised:
         scan_matcher = None
 
-        def recover(self, image, scan):
+        def recover(self, image, scan, around=()):
             sim = ev.sim(ev.world, "random")
             looks.append((sim.clock, sim.robot.pose, [(f.x, f.y) for f in sim.renderer.crowd]))
             return RecoveryResult(NOT_RECOGNISED, "place B not confirmed",
@@ -451,7 +451,7 @@ def test_a_view_without_a_pose_is_approached_to_the_triggers_head_on_view(world,
     class NeverTold:
         scan_matcher = None
 
-        def recover(self, image, scan):
+        def recover(self, image, scan, around=()):
             result = real.recover(image, scan)
             seen.append((sim.robot.pose, result.standoff))
             return dataclasses.replace(result, status=NOT_RECOGNISED, reason="not told")

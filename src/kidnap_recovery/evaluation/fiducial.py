@@ -120,12 +120,12 @@ class SideBySide:
     def __init__(self, ours, peer):
         self.ours, self.peer, self.frames, self.last = ours, peer, 0, None
 
-    def recover(self, image, scan=None):
+    def recover(self, image, scan=None, around=()):
         self.frames += 1
         if self.frames % 2:
             self.last = self.peer.locate(image)
-            return self.ours.recover(image, scan)
-        result = self.ours.recover(image, scan)
+            return self.ours.recover(image, scan, around)
+        result = self.ours.recover(image, scan, around)
         self.last = self.peer.locate(image)
         return result
 
