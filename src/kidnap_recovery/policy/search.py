@@ -163,7 +163,8 @@ class SearchPlan:
                     # head-on view behind the robot: house, seed 1 trial 170) is not
                     around, yaw = yield from self._scanning_turn(yaw)
                     yaw, look = yield from self._look_again(tie, yaw, around)
-                    if look is not None and look.stray_alike is not None and look.standoff:
+                    if (look is not None and look.stray_alike is not None
+                            and look.standoff is not None):
                         result = look
                     best, tie = _farther(look, best), None
                 if self._approachable(result, approaches):
