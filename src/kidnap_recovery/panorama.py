@@ -17,10 +17,11 @@ from .policy.leg import endpoints
 
 CELL = 0.02  # m: the raster the registration scores endpoints on
 NEAR = 0.05  # m: an endpoint this close to one seen before is seen again
-# the rotation searched about odometry's: beyond its error over a full turn (3σ of 1.1° a radian)
+# the rotation searched about odometry's: its error over a full turn (the simulated TurtleBot's:
+# 3σ of 1.1° per √rad is 8°, and it under-reads turns by 0.5 %, 2°)
 SEARCH = math.radians(10.0)
 COARSE, FINE = math.radians(0.5), math.radians(0.05)
-MIN_SHARED = 20  # endpoints seen again below which a scan's rotation stays odometry's
+MIN_SHARED = 20  # endpoints' worth seen again (_Seen.shared) below which odometry's rotation stays
 
 
 def _turned(points, rotation):
