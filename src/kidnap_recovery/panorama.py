@@ -13,7 +13,7 @@ from dataclasses import replace
 import cv2
 import numpy as np
 
-from .policy.leg import endpoints
+from .policy.leg import endpoints, turned_back
 
 CELL = 0.02  # m: the raster the registration scores endpoints on
 NEAR = 0.05  # m: an endpoint this close to one seen before is seen again
@@ -22,12 +22,6 @@ NEAR = 0.05  # m: an endpoint this close to one seen before is seen again
 SEARCH = math.radians(10.0)
 COARSE, FINE = math.radians(0.5), math.radians(0.05)
 MIN_SHARED = 20  # endpoints' worth seen again (_Seen.shared) below which odometry's rotation stays
-
-
-def _turned(points, rotation):
-    """Base-frame points (N×2) in the base's frame `rotation` (rad) before it turned."""
-    c, s = math.cos(rotation), math.sin(rotation)
-    return points @ np.array([[c, s], [-s, c]])
 
 
 class _Seen:
@@ -62,7 +56,7 @@ def _registered(seen, points, rotation):
     for step, reach in ((COARSE, SEARCH), (FINE, COARSE)):
         centre = best
         for r in centre + np.arange(-reach, reach + step / 2, step):
-            shared = seen.shared(_turned(points, r))
+            shared = seen.shared(turned_back(points, r))
             if shared > best_shared:
                 best, best_shared = float(r), shared
     return best if best_shared >= MIN_SHARED else rotation
@@ -88,7 +82,7 @@ def panorama(front, turned, range_margin=0.0):
     seen.add(points[0])
     for rotation, scan in sorted(turned, key=lambda t: abs(t[0])):
         own = echoes(scan)
-        points.append(_turned(own, _registered(seen, own, rotation)))
+        points.append(turned_back(own, _registered(seen, own, rotation)))
         seen.add(points[-1])
     p = np.vstack(points) - (mx, my)
     ranges = np.hypot(p[:, 0], p[:, 1])

@@ -901,13 +901,13 @@ class Recoverer:
         odometry, rad, CCW > 0): the tests of whether the scan fits a pose elsewhere as well as
         the place's read them with `scan` (panorama), the pose itself is `scan`'s."""
         t0 = time.perf_counter()
-        wide = (panorama(scan, around, ScanMatcher.MAX_RANGE_TOLERANCE)
-                if around and scan is not None else scan)
         rec = self.recognizer.recognize(image, scan)
         timings = {f"recognition_{k}": v for k, v in rec.timings.items()}
         if rec.trigger is None:
             return self._done(NO_TRIGGER, "no trigger marker in sight", rec, None, None, timings,
                               t0)
+        wide = (panorama(scan, around, ScanMatcher.MAX_RANGE_TOLERANCE)
+                if around and scan is not None else scan)
         if rec.place is None:
             vote = rec.vote
             # refuted: by another copy of the trigger in view, or standing the robot off the floor
@@ -1116,7 +1116,7 @@ class Recoverer:
         marker = self.library.places[winner].marker
         cov = np.asarray(marker_pose.covariance, dtype=float).reshape(6, 6)
         wide = scan if wide is None else wide
-        here = (agreement if wide is scan else
+        here = (agreement if wide is scan else  # the place refitted as the wall spots are
                 self.scan_matcher.refit((pose.x, pose.y, pose.yaw), wide)[1])
         same_trigger = [(pid, p.marker) for pid, p in self.library.places.items()
                         if pid != winner and p.trigger == rec.trigger.id]

@@ -47,6 +47,12 @@ def endpoints(scan):
     return points, (float(a.min()), float(a.max()))
 
 
+def turned_back(points, rotation):
+    """Base-frame points (N×2) in the frame the base had before it turned by `rotation` (rad)."""
+    c, s = math.cos(rotation), math.sin(rotation)
+    return points @ np.array([[c, s], [-s, c]])
+
+
 def clear_along(points, heading, reach):
     """m the robot's centre can travel along `heading` (rad, the points' frame) before it comes
     within BAND of a point; at most `reach`."""
@@ -78,8 +84,7 @@ class Surroundings:
             return
         self._scans.append((yaw, scan))
         points, (lo, hi) = endpoints(scan)
-        c, s = math.cos(yaw), math.sin(yaw)
-        self._points.append(points @ np.array([[c, s], [-s, c]]))
+        self._points.append(turned_back(points, yaw))
         self._views.append((yaw + lo, hi - lo))
         reach = scan.range_max - BAND
         self._reach = reach if self._reach is None else min(self._reach, reach)
